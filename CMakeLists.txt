@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.20)
+project(apathy VERSION 0.1.0 LANGUAGES CXX)
+
+# Star-shaped tensor face models (Grasshof et al., FG 2017).
+# Layers: core/ (Eigen + small parsers, no GL) <- cli/ <- viewer/ (later).
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(APATHY_NATIVE "Optimise for the building machine's CPU (-march=native)" ON)
+option(APATHY_BUILD_TESTS "Build the doctest suite" ON)
+option(APATHY_BUILD_BENCHMARKS "Build the Google Benchmark program" ON)
+
+if(APATHY_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-march=native)
+endif()
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # -Wno-(maybe-)uninitialized: GCC 12 reports false positives inside its own AVX-512 headers.
+  add_compile_options(-Wall -Wextra -Wno-maybe-uninitialized -Wno-uninitialized)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tinyobjloader CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+add_subdirectory(core)
+add_subdirectory(cli)
+
+if(APATHY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(APATHY_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(benchmarks)
+  else()
+    message(STATUS "Google Benchmark not found: benchmarks/ skipped")
+  endif()
+endif()

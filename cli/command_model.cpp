@@ -1,0 +1,61 @@
+// `apathy train` and `apathy info`: build a model from data, and describe one.
+#include "commands.hpp"
+#include "sources.hpp"
+#include "summary.hpp"
+
+#include "apathy/model_file.hpp"
+
+#include <iostream>
+
+namespace apathy::cli {
+
+void register_train(CLI::App& app, Action& run) {
+    auto* cmd = app.add_subcommand("train", "Train a model on a dataset folder (or the built-in default) and save it");
+    struct Options {
+        std::string data, out;
+        int person_rank = 0, expression_rank = 0;
+    };
+    auto o = std::make_shared<Options>();
+    cmd->add_option("--data", o->data, "Dataset folder (manifest.csv + OBJ files) or 'builtin'")->required();
+    cmd->add_option("--out", o->out, "Model file to write (.npz; written atomically)")->required();
+    cmd->add_option("--person-rank", o->person_rank, "Person rank L2 (default: smallest rank holding 98% of the mode-2 energy)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--expression-rank", o->expression_rank,
+                    "Expression rank L3 (default: 99% of the mode-3 energy, at most emotions + 1 and E - 1)")
+        ->check(CLI::PositiveNumber);
+    cmd->callback([&run, o] {
+        run = [o] {
+            TrainOptions options;
+            options.ranks.person_rank = o->person_rank;
+            options.ranks.expression_rank = o->expression_rank;
+            Model model = train_model(load_data(o->data), options);
+            save_model(model, o->out);
+            std::cout << model_summary_text(model) << "wrote " << o->out << "\n";
+            return 0;
+        };
+    });
+}
+
+void register_info(CLI::App& app, Action& run) {
+    auto* cmd = app.add_subcommand("info", "Describe a model: ranks, point of apathy, emotion lines, axes, landmarks");
+    struct Options {
+        std::string model, data;
+        bool json = false;
+    };
+    auto o = std::make_shared<Options>();
+    cmd->add_option("--model", o->model, "Model file");
+    cmd->add_option("--data", o->data, "Train in memory on a dataset folder or 'builtin' instead of loading a model");
+    cmd->add_flag("--json", o->json, "Print JSON instead of text");
+    cmd->callback([&run, o] {
+        run = [o] {
+            Model model = load_or_train(o->model, o->data);
+            if (o->json)
+                std::cout << model_summary(model).dump(2) << "\n";
+            else
+                std::cout << model_summary_text(model);
+            return 0;
+        };
+    });
+}
+
+}  // namespace apathy::cli

@@ -1,0 +1,155 @@
+// `apathy synth` and `apathy fit`: from coefficients to a shape, and back.
+#include "commands.hpp"
+#include "sources.hpp"
+#include "summary.hpp"
+
+#include "apathy/error.hpp"
+#include "apathy/fit.hpp"
+#include "apathy/mesh_io.hpp"
+#include "apathy/model_file.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+namespace apathy::cli {
+namespace {
+
+double parse_number(const std::string& text, const std::string& what) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(value))
+        throw InputError(what + ": '" + text + "' is not a finite number");
+    return value;
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+    std::vector<std::string> parts;
+    std::stringstream stream(text);
+    std::string part;
+    while (std::getline(stream, part, separator)) parts.push_back(part);
+    return parts;
+}
+
+std::vector<std::pair<std::string, double>> parse_weights(const std::string& text) {
+    std::vector<std::pair<std::string, double>> weights;
+    for (const auto& item : split(text, ',')) {
+        const size_t eq = item.find('=');
+        if (eq == std::string::npos || eq == 0) throw InputError("--person-weights: '" + item + "' is not ID=WEIGHT");
+        weights.emplace_back(item.substr(0, eq), parse_number(item.substr(eq + 1), "--person-weights"));
+    }
+    return weights;
+}
+
+}  // namespace
+
+void register_synth(CLI::App& app, Action& run) {
+    auto* cmd = app.add_subcommand("synth", "Synthesise the shape of a person (or mix) with an expression, as OBJ");
+    struct Options {
+        std::string model, data, person, person_weights, expression, emotion, axes, out;
+        double strength = 0;
+        bool apathy = false;
+    };
+    auto o = std::make_shared<Options>();
+    cmd->add_option("--model", o->model, "Model file");
+    cmd->add_option("--data", o->data, "Train in memory on a dataset folder or 'builtin' instead");
+    auto* person = cmd->add_option("--person", o->person, "Training person ID, e.g. p007");
+    auto* weights = cmd->add_option("--person-weights", o->person_weights, "Weighted mix, e.g. p000=0.5,p001=0.5");
+    person->excludes(weights);
+    auto* expression = cmd->add_option("--expression", o->expression, "Training expression, e.g. happiness_3, neutral_0");
+    auto* emotion = cmd->add_option("--emotion", o->emotion, "Emotion along its fitted line (with --strength)");
+    auto* strength = cmd->add_option("--strength", o->strength,
+                                     "Strength on the level scale: 0 apathy, 1..4 training levels, >4 extrapolates, <0 conjugate");
+    auto* apathy = cmd->add_flag("--apathy", o->apathy, "The point of apathy");
+    auto* axes = cmd->add_option("--axes", o->axes, "Apathy-centred axis coordinates c1,c2,... (projection pursuit basis)");
+    emotion->needs(strength);
+    strength->needs(emotion);
+    expression->excludes(emotion)->excludes(apathy)->excludes(axes);
+    emotion->excludes(apathy)->excludes(axes);
+    apathy->excludes(axes);
+    cmd->add_option("--out", o->out, "OBJ file to write")->required();
+    cmd->callback([&run, o] {
+        run = [o] {
+            Model model = load_or_train(o->model, o->data);
+            Eigen::VectorXd u2, u3;
+            if (!o->person.empty()) u2 = model.person_coefficients(model.person_index(o->person));
+            else if (!o->person_weights.empty()) u2 = model.person_mix(parse_weights(o->person_weights));
+            else throw InputError("synth needs --person ID or --person-weights ID=W,...");
+            if (!o->expression.empty()) u3 = model.expression_coefficients(model.expression_index(o->expression));
+            else if (!o->emotion.empty()) u3 = model.emotion_coefficients(o->emotion, o->strength);
+            else if (o->apathy) u3 = model.apathy_coefficients();
+            else if (!o->axes.empty()) {
+                auto parts = split(o->axes, ',');
+                Eigen::VectorXd c(static_cast<Eigen::Index>(parts.size()));
+                for (size_t i = 0; i < parts.size(); ++i) c[static_cast<Eigen::Index>(i)] = parse_number(parts[i], "--axes");
+                u3 = model.axes_to_expression(c);
+            } else
+                throw InputError("synth needs --expression LABEL, --emotion NAME --strength S, --apathy or --axes");
+            write_obj(o->out, model.synthesize(u2, u3), model.faces);
+            std::cout << "wrote " << o->out << " (" << model.vertex_count() << " vertices)\n";
+            return 0;
+        };
+    });
+}
+
+void register_fit(CLI::App& app, Action& run) {
+    auto* cmd = app.add_subcommand("fit", "Fit person and expression coefficients to a shape (OBJ in the model's vertex order)");
+    struct Options {
+        std::string model, data, shape, method = "prop1";
+        bool json = false;
+    };
+    auto o = std::make_shared<Options>();
+    cmd->add_option("--model", o->model, "Model file");
+    cmd->add_option("--data", o->data, "Train in memory on a dataset folder or 'builtin' instead");
+    cmd->add_option("--shape", o->shape, "OBJ file to fit")->required();
+    cmd->add_option("--method", o->method, "baseline (Eq. 2), prop1 (Eq. 5) or prop2 (prop1 on apathy-centred axes)")
+        ->check(CLI::IsMember({"baseline", "prop1", "prop2"}));
+    cmd->add_flag("--json", o->json, "Print JSON");
+    cmd->callback([&run, o] {
+        run = [o] {
+            const FitMethod method = parse_fit_method(o->method);
+            Model model = load_or_train(o->model, o->data);
+            Mesh mesh = read_obj(o->shape);
+            if (mesh.vertex_count() != model.vertex_count())
+                throw InputError(o->shape, std::to_string(mesh.vertex_count()) + " vertices, the model has " +
+                                               std::to_string(model.vertex_count()));
+            FitResult fit = fit_shape(model, mesh.positions, method);
+            // The training person whose coefficients are nearest to the fitted u2.
+            Eigen::Index nearest_person = 0;
+            (model.hosvd.person_basis.rowwise() - fit.u2.transpose()).rowwise().squaredNorm().minCoeff(&nearest_person);
+            const std::string emotion = fit.reading.line >= 0 ? model.star.lines[static_cast<size_t>(fit.reading.line)].emotion : "";
+            if (o->json) {
+                nlohmann::json j;
+                j["method"] = fit_method_name(method);
+                j["relative_error"] = fit.relative_error;
+                j["iterations"] = fit.iterations;
+                j["energy"] = {{"first", fit.energy.front()}, {"last", fit.energy.back()}};
+                j["u2"] = to_json(fit.u2);
+                j["u3"] = to_json(fit.u3);
+                if (fit.p2.size()) j["p2"] = to_json(fit.p2);
+                if (fit.p3.size()) j["p3"] = to_json(fit.p3);
+                if (fit.axes.size()) j["axes"] = to_json(fit.axes);
+                j["nearest_person"] = model.persons[static_cast<size_t>(nearest_person)];
+                if (fit.reading.line >= 0) {
+                    j["emotion"] = emotion;
+                    j["strength"] = fit.reading.strength;
+                    j["distance_to_line"] = fit.reading.distance;
+                } else {
+                    j["emotion"] = nullptr;
+                    j["strength"] = nullptr;
+                }
+                std::cout << j.dump(2) << "\n";
+            } else {
+                std::printf("method %s: relative error %.6g after %d iterations\n", fit_method_name(method),
+                            fit.relative_error, fit.iterations);
+                std::printf("nearest person %s\n", model.persons[static_cast<size_t>(nearest_person)].c_str());
+                if (fit.reading.line >= 0)
+                    std::printf("nearest emotion %s at strength %.3f (distance to its line %.4g)\n", emotion.c_str(),
+                                fit.reading.strength, fit.reading.distance);
+            }
+            return 0;
+        };
+    });
+}
+
+}  // namespace apathy::cli

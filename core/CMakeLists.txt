@@ -1,0 +1,18 @@
+# apathy_core: the model library. Eigen and small parsing libraries only; no OpenGL, no window.
+add_library(apathy_core
+  src/atomic_file.cpp
+  src/dataset_io.cpp
+  src/fit.cpp
+  src/hosvd.cpp
+  src/mesh_io.cpp
+  src/model.cpp
+  src/model_file.cpp
+  src/npz.cpp
+  src/planted.cpp
+  src/pursuit.cpp
+  src/star.cpp
+)
+target_include_directories(apathy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(apathy_core
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json)

@@ -1,0 +1,63 @@
+#pragma once
+// The person x expression shape collection every part of apathy trains on,
+// and the interchange format it is read from (see docs/DATASET.md).
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace apathy {
+
+/// One expression of the BU-3DFE scheme: "neutral" at level 0, or an emotion at level 1..4.
+struct ExpressionLabel {
+    std::string emotion;
+    int level = 0;
+    /// The manifest's label, e.g. "happiness_3", "neutral_0".
+    std::string name() const { return emotion + "_" + std::to_string(level); }
+    bool is_neutral() const { return emotion == "neutral"; }
+    bool operator==(const ExpressionLabel& o) const { return emotion == o.emotion && level == o.level; }
+};
+
+/// Parses "happiness_3" / "neutral_0"; throws InputError on anything else.
+ExpressionLabel parse_expression_label(const std::string& text);
+
+/// Named sets of landmark vertex indices, e.g. "ibug68", "bu3dfe83".
+using LandmarkSets = std::map<std::string, std::vector<int>>;
+
+/// A complete 3N x P x E shape tensor with its labels.
+///
+/// Shapes are stored as the columns of a 3N x (P*E) matrix, x,y,z interleaved,
+/// column index p + P*e (person fastest). This is the column-major layout of the
+/// tensor W_orig of the paper (Sec. II-A) with modes (coordinate, person, expression).
+struct Dataset {
+    std::vector<std::string> persons;          ///< P person IDs, sorted
+    std::vector<ExpressionLabel> expressions;  ///< E labels: neutral first, then emotions by name and level
+    Eigen::MatrixXd shapes;                    ///< 3N x (P*E), millimetres
+    Eigen::Matrix3Xi faces;                    ///< triangles (0-based), empty for point sets
+    LandmarkSets landmarks;                    ///< optional, carried into the model
+
+    int person_count() const { return static_cast<int>(persons.size()); }
+    int expression_count() const { return static_cast<int>(expressions.size()); }
+    int vertex_count() const { return static_cast<int>(shapes.rows() / 3); }
+    Eigen::Index column(int person, int expression) const {
+        return person + static_cast<Eigen::Index>(person_count()) * expression;
+    }
+    auto shape(int person, int expression) const { return shapes.col(column(person, expression)); }
+};
+
+/// Canonical expression order: neutral first, then emotions alphabetically, levels ascending.
+bool expression_order(const ExpressionLabel& a, const ExpressionLabel& b);
+
+/// Reads a dataset folder: manifest.csv (header `file,person,emotion,level`) and the
+/// OBJ files it names, plus an optional landmarks.json ({"ibug68": [indices...]}).
+/// Every defect is an InputError naming the file and, where there is one, the line.
+Dataset read_dataset(const std::string& folder);
+
+/// Checks shape/label consistency (counts, finite values, landmark range); throws InputError
+/// naming `source` when something is off. read_dataset calls it; generators should too.
+void validate_dataset(const Dataset& data, const std::string& source);
+
+/// Writes a dataset folder in the interchange format, atomically per file.
+void write_dataset(const Dataset& data, const std::string& folder);
+
+}  // namespace apathy

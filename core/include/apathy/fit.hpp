@@ -1,0 +1,48 @@
+#pragma once
+// Fitting person and expression coefficients to a new shape (paper Sec. II-III, Eq. 2-5).
+#include "apathy/model.hpp"
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace apathy {
+
+enum class FitMethod {
+    baseline,  ///< Eq. 2: unregularised alternating least squares on u2, u3
+    prop1,     ///< Eq. 5: Tikhonov and sum-to-one on p2 and p3
+    prop2,     ///< prop1 with u3 = apathy + U3~ c and Tikhonov on c (pulls towards apathy)
+};
+
+FitMethod parse_fit_method(const std::string& name);
+const char* fit_method_name(FitMethod method);
+
+struct FitOptions {
+    int max_iterations = 500;
+    double tolerance = 1e-10;  ///< stop when the energy drops by less than this fraction
+};
+
+struct FitResult {
+    FitMethod method = FitMethod::prop1;
+    Eigen::VectorXd u2, u3;          ///< model coefficients (L2, L3)
+    Eigen::VectorXd p2;              ///< P weights over training persons (prop1, prop2)
+    Eigen::VectorXd p3;              ///< E weights over training expressions (prop1)
+    Eigen::VectorXd axes;            ///< apathy-centred axis coordinates c of u3 (when the model has them)
+    std::vector<double> energy;      ///< total energy after each ALS step (non-increasing)
+    int iterations = 0;
+    double relative_error = 0;       ///< Eq. 7 on the mean-corrected shape
+    StarReading reading;             ///< nearest emotion and strength of u3
+};
+
+/// Fits a shape (3N absolute coordinates in the model's vertex order). The energy of every
+/// method is evaluated exactly after each half-step; each half-step is the exact minimiser of
+/// a convex quadratic in one block, so the energy never increases.
+FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod method,
+                    const FitOptions& options = {});
+
+/// The same fit from the precomputed projection g = M^T (shape - W0) and |shape - W0|^2,
+/// for callers (leave-one-out loops, landmark fitting) that form them differently.
+FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
+                        FitMethod method, const FitOptions& options = {});
+
+}  // namespace apathy

@@ -1,0 +1,28 @@
+#pragma once
+// Wavefront OBJ in and out. Reading goes through tinyobjloader; a line scan first
+// checks every `v` line so that NaN/Inf or malformed numbers are reported with their
+// line (tinyobjloader silently reads them as 0).
+#include <Eigen/Core>
+#include <string>
+
+namespace apathy {
+
+struct Mesh {
+    Eigen::VectorXd positions;  ///< 3N, x,y,z interleaved
+    Eigen::Matrix3Xi faces;     ///< triangles, 0-based; empty for a point set
+    int vertex_count() const { return static_cast<int>(positions.size() / 3); }
+};
+
+/// Reads an OBJ file (polygons are triangulated). Throws InputError naming the file
+/// (and line) when it is missing, unreadable, or holds a non-finite coordinate.
+Mesh read_obj(const std::string& path);
+
+/// Serialises positions (and faces, when non-empty) as OBJ text; coordinates are written in
+/// the shortest form that reads back exactly.
+std::string obj_text(const Eigen::Ref<const Eigen::VectorXd>& positions, const Eigen::Matrix3Xi& faces);
+
+/// Writes an OBJ file atomically (temporary file, then rename).
+void write_obj(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& positions,
+               const Eigen::Matrix3Xi& faces);
+
+}  // namespace apathy

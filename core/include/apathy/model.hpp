@@ -1,0 +1,84 @@
+#pragma once
+// The trained star-shaped tensor face model: HOSVD factors, the point of apathy with its
+// emotion lines, the apathy-centred projection-pursuit basis, and what fitting precomputes.
+#include "apathy/dataset.hpp"
+#include "apathy/hosvd.hpp"
+#include "apathy/pursuit.hpp"
+#include "apathy/star.hpp"
+
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace apathy {
+
+/// Regularisation weights of Eq. 5, relative to the model's shape scale (the mean squared
+/// norm of a mean-corrected training shape), so that the same values suit data in any unit.
+struct Lambdas {
+    double person_tikhonov = 1e-3;      ///< lambda_1 on ||p2||^2
+    double person_sum = 1.0;            ///< lambda_2 on (1^T p2 - 1)^2
+    double expression_tikhonov = 1e-3;  ///< lambda_3 on ||p3||^2 (prop1) or ||c||^2 (prop2)
+    double expression_sum = 1.0;        ///< lambda_4 on (1^T p3 - 1)^2 (prop1)
+};
+
+struct TrainOptions {
+    RankChoice ranks;
+    Lambdas lambdas;
+};
+
+struct Model {
+    std::vector<std::string> persons;
+    std::vector<ExpressionLabel> expressions;
+    Hosvd hosvd;
+    Eigen::Matrix3Xi faces;
+    LandmarkSets landmarks;
+    StarStructure star;
+    PursuitBasis pursuit;  ///< empty (0 x 0) when the star is unavailable
+    Lambdas lambdas;
+
+    /// Derived at training and at load, never stored: the Gram matrix M^T M of the projected
+    /// core, so a fit costs one pass over M (for M^T w) plus small L2/L3-sized solves.
+    Eigen::MatrixXd core_gram;
+
+    int person_count() const { return static_cast<int>(persons.size()); }
+    int expression_count() const { return static_cast<int>(expressions.size()); }
+    int vertex_count() const { return static_cast<int>(hosvd.mean_shape.size() / 3); }
+    int person_rank() const { return hosvd.person_rank(); }
+    int expression_rank() const { return hosvd.expression_rank(); }
+    /// Mean squared norm of a mean-corrected training shape; absolute lambda = relative * this.
+    double shape_scale() const;
+
+    /// Index of a person ID / expression label; InputError naming the valid choices when absent.
+    int person_index(const std::string& id) const;
+    int expression_index(const std::string& label) const;
+    /// Index of the neutral expression, or -1.
+    int neutral_index() const;
+
+    /// u2 of a training person (row of U2), u3 of a training expression (row of U3).
+    Eigen::VectorXd person_coefficients(int person) const;
+    Eigen::VectorXd expression_coefficients(int expression) const;
+    /// u2 = U2^T p2 for weights over training persons (p2 as given: weights that sum to one
+    /// stay inside the person space spanned by the cohort).
+    Eigen::VectorXd person_mix(const std::vector<std::pair<std::string, double>>& weights) const;
+    /// u3 of an emotion at a strength on the level scale (0 = apathy, 1..4 the training levels).
+    Eigen::VectorXd emotion_coefficients(const std::string& emotion, double strength) const;
+    /// u3 of the point of apathy.
+    Eigen::VectorXd apathy_coefficients() const;
+    /// u3 = apathy + U3~ c for apathy-centred pursuit-axis coordinates c.
+    Eigen::VectorXd axes_to_expression(const Eigen::VectorXd& c) const;
+    Eigen::VectorXd expression_to_axes(const Eigen::VectorXd& u3) const;
+
+    /// The shape (3N, absolute coordinates) for person coefficients u2 and expression
+    /// coefficients u3: W0 + M x2 u2^T x3 u3^T (Eq. 2).
+    Eigen::VectorXd synthesize(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const;
+
+    /// Recomputes core_gram; train_model and load_model call it.
+    void prepare();
+};
+
+/// Trains the model on a dataset: HOSVD (Eq. 1), pencil of lines (Sec. III-A) and
+/// projection pursuit about apathy (Sec. IV, Eq. 6).
+Model train_model(const Dataset& data, const TrainOptions& options = {});
+
+}  // namespace apathy

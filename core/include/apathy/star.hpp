@@ -1,0 +1,61 @@
+#pragma once
+// The star-shaped expression space (paper Sec. III-A): each emotion's strength levels lie
+// near a line, and all lines meet at one vertex, the point of apathy.
+#include "apathy/dataset.hpp"
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace apathy {
+
+/// One emotion's fitted line a + t * direction in expression coordinates.
+struct EmotionLine {
+    std::string emotion;
+    Eigen::VectorXd direction;      ///< unit vector, oriented so that strength grows along it
+    std::vector<int> expressions;   ///< indices of the training expressions on this line, by level
+    std::vector<int> levels;        ///< their levels (ascending)
+    std::vector<double> positions;  ///< t = direction . (x - a) of each, same order
+    double residual = 0;            ///< RMS distance of the line's points from the line
+};
+
+/// The pencil of lines with a common vertex, fitted in least squares:
+///   min over a, |d_k| = 1 of  sum_k sum_l || (I - d_k d_k^T)(x_{k,l} - a) ||^2
+/// (neutral is left out of the fit).
+struct StarStructure {
+    bool available = false;       ///< false when the data has no emotion with two or more levels
+    Eigen::VectorXd apathy;       ///< a, L3
+    std::vector<EmotionLine> lines;
+    int iterations = 0;
+    double residual = 0;          ///< RMS distance over all fitted points
+
+    /// Index of the line for an emotion name, or -1.
+    int line_of(const std::string& emotion) const;
+    /// Strength on the level scale for line position t: 0 at apathy, level l at the position
+    /// where the training level l lies (piecewise linear between), extrapolated beyond the last
+    /// level and on the conjugate side (t < 0) with the mean slope (last level / its position).
+    double strength_at(int line, double t) const;
+    /// Inverse of strength_at.
+    double position_at(int line, double strength) const;
+    /// Expression coordinates of an emotion at a strength (may be > 4 or < 0).
+    Eigen::VectorXd point(int line, double strength) const;
+};
+
+/// Fits the pencil by alternating: for fixed a, d_k is the top eigenvector of the scatter of
+/// line k about a; for fixed d_k, a solves sum_k n_k (I - d_k d_k^T) a = sum_k (I - d_k d_k^T) sum_l x_kl.
+/// `coordinates` is E x L3 (row j = expression j). Converges to a stationary point; the
+/// objective never increases.
+StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& coordinates, const std::vector<ExpressionLabel>& labels);
+
+/// Where an expression sits relative to the star.
+struct StarReading {
+    int line = -1;            ///< nearest emotion line, -1 when the star is unavailable
+    double strength = 0;      ///< on the level scale (negative = conjugate side)
+    double distance = 0;      ///< distance from that line in expression coordinates
+    double apathy_distance = 0;  ///< |x - a|
+};
+
+/// The emotion whose half-line from apathy is nearest to x, and x's strength along its line.
+StarReading read_star(const StarStructure& star, const Eigen::VectorXd& x);
+
+}  // namespace apathy

@@ -1,0 +1,59 @@
+#include "apathy/atomic_file.hpp"
+
+#include "apathy/error.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace apathy {
+
+void write_file_atomically(const std::string& path, const std::string& bytes) {
+    // mkstemp in the target's folder keeps the rename on one file system (atomic).
+    std::string temp = path + ".tmp-XXXXXX";
+    int fd = ::mkstemp(temp.data());
+    if (fd < 0) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
+    const char* data = bytes.data();
+    size_t left = bytes.size();
+    while (left > 0) {
+        ssize_t n = ::write(fd, data, left);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            int err = errno;
+            ::close(fd);
+            ::unlink(temp.c_str());
+            throw InputError(path, std::string("cannot write: ") + std::strerror(err));
+        }
+        data += n;
+        left -= static_cast<size_t>(n);
+    }
+    // mkstemp creates 0600; published files get the usual 0644 (less umask).
+    mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::fchmod(fd, 0666 & ~mask);
+    if (::fsync(fd) != 0 || ::close(fd) != 0) {
+        ::unlink(temp.c_str());
+        throw InputError(path, "cannot flush to disk");
+    }
+    if (std::rename(temp.c_str(), path.c_str()) != 0) {
+        int err = errno;
+        ::unlink(temp.c_str());
+        throw InputError(path, std::string("cannot replace: ") + std::strerror(err));
+    }
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, "cannot open file");
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    if (in.bad()) throw InputError(path, "read failed");
+    return buffer.str();
+}
+
+}  // namespace apathy

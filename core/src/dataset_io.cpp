@@ -1,0 +1,254 @@
+#include "apathy/dataset.hpp"
+
+#include "apathy/atomic_file.hpp"
+#include "apathy/error.hpp"
+#include "apathy/mesh_io.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace apathy {
+namespace fs = std::filesystem;
+
+ExpressionLabel parse_expression_label(const std::string& text) {
+    size_t cut = text.rfind('_');
+    if (cut == std::string::npos || cut == 0 || cut + 1 >= text.size())
+        throw InputError("expression label '" + text + "' is not EMOTION_LEVEL (e.g. happiness_3)");
+    ExpressionLabel label;
+    label.emotion = text.substr(0, cut);
+    const std::string digits = text.substr(cut + 1);
+    if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }) || digits.size() > 3)
+        throw InputError("expression label '" + text + "' has no integer level");
+    label.level = std::stoi(digits);
+    return label;
+}
+
+bool expression_order(const ExpressionLabel& a, const ExpressionLabel& b) {
+    if (a.is_neutral() != b.is_neutral()) return a.is_neutral();
+    if (a.emotion != b.emotion) return a.emotion < b.emotion;
+    return a.level < b.level;
+}
+
+namespace {
+
+std::string trim(const std::string& s) {
+    size_t b = s.find_first_not_of(" \t\r\"");
+    if (b == std::string::npos) return "";
+    size_t e = s.find_last_not_of(" \t\r\"");
+    return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+    std::vector<std::string> fields;
+    std::stringstream stream(line);
+    std::string field;
+    while (std::getline(stream, field, ',')) fields.push_back(trim(field));
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    return fields;
+}
+
+struct ManifestRow {
+    std::string file;
+    std::string person;
+    ExpressionLabel expression;
+    long line = 0;
+};
+
+std::vector<ManifestRow> read_manifest(const std::string& manifest_path) {
+    if (!fs::exists(manifest_path)) throw InputError(manifest_path, "file not found");
+    std::stringstream text(read_file(manifest_path));
+    std::string line;
+    long line_number = 0;
+    std::vector<ManifestRow> rows;
+    bool header_seen = false;
+    while (std::getline(text, line)) {
+        ++line_number;
+        if (trim(line).empty()) continue;
+        auto fields = split_csv_line(line);
+        if (!header_seen) {
+            if (fields != std::vector<std::string>{"file", "person", "emotion", "level"})
+                throw InputError(manifest_path, line_number, "header must be 'file,person,emotion,level'");
+            header_seen = true;
+            continue;
+        }
+        if (fields.size() != 4)
+            throw InputError(manifest_path, line_number, "expected 4 fields, found " + std::to_string(fields.size()));
+        ManifestRow row;
+        row.file = fields[0];
+        row.person = fields[1];
+        row.expression.emotion = fields[2];
+        row.line = line_number;
+        if (row.file.empty() || row.person.empty() || row.expression.emotion.empty())
+            throw InputError(manifest_path, line_number, "empty field");
+        const std::string& level = fields[3];
+        if (level.empty() || level.size() > 3 ||
+            !std::all_of(level.begin(), level.end(), [](char c) { return c >= '0' && c <= '9'; }))
+            throw InputError(manifest_path, line_number, "level '" + level + "' is not a non-negative integer");
+        row.expression.level = std::stoi(level);
+        if (row.expression.is_neutral() != (row.expression.level == 0))
+            throw InputError(manifest_path, line_number, "level 0 is for neutral only, and neutral has level 0");
+        if (row.expression.emotion.find_first_of("_ ") != std::string::npos)
+            throw InputError(manifest_path, line_number, "emotion name must not contain '_' or spaces");
+        rows.push_back(row);
+    }
+    if (!header_seen) throw InputError(manifest_path, "empty manifest (no header)");
+    if (rows.empty()) throw InputError(manifest_path, "empty manifest (no shapes listed)");
+    return rows;
+}
+
+LandmarkSets read_landmarks_json(const std::string& path, int vertex_count) {
+    LandmarkSets sets;
+    nlohmann::json document;
+    try {
+        document = nlohmann::json::parse(read_file(path));
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(path, std::string("not valid JSON: ") + e.what());
+    }
+    if (!document.is_object()) throw InputError(path, "expected an object of named index lists");
+    for (auto it = document.begin(); it != document.end(); ++it) {
+        if (!it.value().is_array()) throw InputError(path, "landmark set '" + it.key() + "' is not a list");
+        std::vector<int> indices;
+        for (const auto& v : it.value()) {
+            if (!v.is_number_integer()) throw InputError(path, "landmark set '" + it.key() + "' holds a non-integer");
+            long long index = v.get<long long>();
+            if (index < 0 || index >= vertex_count)
+                throw InputError(path, "landmark index " + std::to_string(index) + " out of range in '" + it.key() + "'");
+            indices.push_back(static_cast<int>(index));
+        }
+        sets[it.key()] = std::move(indices);
+    }
+    return sets;
+}
+
+}  // namespace
+
+void validate_dataset(const Dataset& data, const std::string& source) {
+    const Eigen::Index expected = static_cast<Eigen::Index>(data.person_count()) * data.expression_count();
+    if (data.person_count() == 0 || data.expression_count() == 0) throw InputError(source, "no shapes");
+    if (data.shapes.cols() != expected || data.shapes.rows() % 3 != 0 || data.shapes.rows() == 0)
+        throw InputError(source, "shape matrix does not match the person and expression counts");
+    if (!data.shapes.allFinite()) throw InputError(source, "non-finite coordinate");
+    if (data.faces.size() > 0 && (data.faces.minCoeff() < 0 || data.faces.maxCoeff() >= data.vertex_count()))
+        throw InputError(source, "face index out of range");
+    for (const auto& [name, indices] : data.landmarks)
+        for (int i : indices)
+            if (i < 0 || i >= data.vertex_count()) throw InputError(source, "landmark '" + name + "' out of range");
+}
+
+Dataset read_dataset(const std::string& folder) {
+    if (!fs::is_directory(folder)) throw InputError(folder, "dataset folder not found");
+    const std::string manifest_path = (fs::path(folder) / "manifest.csv").string();
+    std::vector<ManifestRow> rows = read_manifest(manifest_path);
+
+    // Labels and the uniqueness of (person, emotion, level).
+    std::set<std::string> person_set;
+    std::vector<ExpressionLabel> labels;
+    std::set<std::pair<std::string, std::string>> seen;
+    for (const auto& row : rows) {
+        if (!seen.insert({row.person, row.expression.name()}).second)
+            throw InputError(manifest_path, row.line,
+                             "duplicate shape for person " + row.person + ", " + row.expression.name());
+        person_set.insert(row.person);
+        if (std::find(labels.begin(), labels.end(), row.expression) == labels.end()) labels.push_back(row.expression);
+    }
+    std::sort(labels.begin(), labels.end(), expression_order);
+    Dataset data;
+    data.persons.assign(person_set.begin(), person_set.end());
+    data.expressions = labels;
+    for (const auto& person : data.persons)
+        for (const auto& label : labels)
+            if (!seen.count({person, label.name()}))
+                throw InputError(manifest_path, "person " + person + " has no " + label.name() +
+                                                    " (every person needs every expression)");
+
+    auto index_of_person = [&](const std::string& id) {
+        return static_cast<int>(std::lower_bound(data.persons.begin(), data.persons.end(), id) - data.persons.begin());
+    };
+    auto index_of_expression = [&](const ExpressionLabel& l) {
+        return static_cast<int>(std::find(labels.begin(), labels.end(), l) - labels.begin());
+    };
+
+    // The first row fixes topology and vertex count; the rest load in parallel.
+    const std::string first_path = (fs::path(folder) / rows[0].file).string();
+    Mesh first = read_obj(first_path);
+    data.faces = first.faces;
+    const Eigen::Index rows3n = first.positions.size();
+    data.shapes.resize(rows3n, static_cast<Eigen::Index>(rows.size()));
+    data.shapes.col(data.column(index_of_person(rows[0].person), index_of_expression(rows[0].expression))) =
+        first.positions;
+
+    std::exception_ptr failure;
+    long failed_row = -1;
+#pragma omp parallel for schedule(dynamic, 8)
+    for (long r = 1; r < static_cast<long>(rows.size()); ++r) {
+        try {
+            const auto& row = rows[static_cast<size_t>(r)];
+            const std::string path = (fs::path(folder) / row.file).string();
+            if (!fs::exists(path))
+                throw InputError(path, "file not found (listed in manifest.csv line " + std::to_string(row.line) + ")");
+            Mesh mesh = read_obj(path);
+            if (mesh.positions.size() != rows3n)
+                throw InputError(path, std::to_string(mesh.vertex_count()) + " vertices, expected " +
+                                           std::to_string(rows3n / 3) + " as in " + rows[0].file);
+            data.shapes.col(data.column(index_of_person(row.person), index_of_expression(row.expression))) =
+                mesh.positions;
+        } catch (...) {
+#pragma omp critical
+            if (failed_row < 0 || r < failed_row) {  // report the first bad row, whatever the thread order
+                failed_row = r;
+                failure = std::current_exception();
+            }
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
+
+    const std::string landmarks_path = (fs::path(folder) / "landmarks.json").string();
+    if (fs::exists(landmarks_path)) data.landmarks = read_landmarks_json(landmarks_path, data.vertex_count());
+    validate_dataset(data, folder);
+    return data;
+}
+
+void write_dataset(const Dataset& data, const std::string& folder) {
+    validate_dataset(data, folder);
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec) throw InputError(folder, "cannot create folder: " + ec.message());
+    std::string manifest = "file,person,emotion,level\n";
+    std::vector<std::pair<std::string, Eigen::Index>> jobs;
+    for (int p = 0; p < data.person_count(); ++p)
+        for (int e = 0; e < data.expression_count(); ++e) {
+            const auto& label = data.expressions[static_cast<size_t>(e)];
+            std::string file = data.persons[static_cast<size_t>(p)] + "_" + label.name() + ".obj";
+            manifest += file + "," + data.persons[static_cast<size_t>(p)] + "," + label.emotion + "," +
+                        std::to_string(label.level) + "\n";
+            jobs.emplace_back(file, data.column(p, e));
+        }
+    // Faces are written to every file so each OBJ opens on its own in other tools.
+    std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 8)
+    for (long j = 0; j < static_cast<long>(jobs.size()); ++j) {
+        try {
+            const auto& [file, column] = jobs[static_cast<size_t>(j)];
+            write_obj((fs::path(folder) / file).string(), data.shapes.col(column), data.faces);
+        } catch (...) {
+#pragma omp critical
+            if (!failure) failure = std::current_exception();
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
+    if (!data.landmarks.empty()) {
+        nlohmann::json document = nlohmann::json::object();
+        for (const auto& [name, indices] : data.landmarks) document[name] = indices;
+        write_file_atomically((fs::path(folder) / "landmarks.json").string(), document.dump(1) + "\n");
+    }
+    // The manifest goes last: a folder with a manifest is a complete dataset.
+    write_file_atomically((fs::path(folder) / "manifest.csv").string(), manifest);
+}
+
+}  // namespace apathy

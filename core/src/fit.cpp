@@ -1,0 +1,238 @@
+#include "apathy/fit.hpp"
+
+#include "apathy/error.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+
+namespace apathy {
+
+FitMethod parse_fit_method(const std::string& name) {
+    if (name == "baseline") return FitMethod::baseline;
+    if (name == "prop1") return FitMethod::prop1;
+    if (name == "prop2") return FitMethod::prop2;
+    throw InputError("unknown fit method '" + name + "' (baseline, prop1 or prop2)");
+}
+
+const char* fit_method_name(FitMethod method) {
+    switch (method) {
+        case FitMethod::baseline: return "baseline";
+        case FitMethod::prop1: return "prop1";
+        case FitMethod::prop2: return "prop2";
+    }
+    return "?";
+}
+
+namespace {
+
+// ||M kron(u3,u2) - w||^2 = k^T H k - 2 g^T k + |w|^2 with H = M^T M and g = M^T w: every
+// quantity of the fit lives in the r = L2*L3 dimensional core space.
+struct ReducedProblem {
+    const Eigen::MatrixXd& gram;  // H
+    const Eigen::VectorXd& projection;  // g
+    double target_energy;  // |w|^2
+    Eigen::Index L2, L3;
+
+    Eigen::VectorXd kron(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
+        Eigen::VectorXd k(L2 * L3);
+        for (Eigen::Index a = 0; a < L3; ++a) k.segment(a * L2, L2) = u2 * u3[a];
+        return k;
+    }
+    double shape_energy(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
+        const Eigen::VectorXd k = kron(u2, u3);
+        return std::max(0.0, k.dot(gram * k) - 2 * projection.dot(k) + target_energy);
+    }
+    // With u3 fixed: shape energy = u2^T A u2 - 2 b^T u2 + const.
+    void person_system(const Eigen::VectorXd& u3, Eigen::MatrixXd& A, Eigen::VectorXd& b) const {
+        Eigen::MatrixXd right = Eigen::MatrixXd::Zero(L2 * L3, L2);  // H * kron(u3, I)
+        for (Eigen::Index c = 0; c < L3; ++c) right.noalias() += u3[c] * gram.middleCols(c * L2, L2);
+        A = Eigen::MatrixXd::Zero(L2, L2);
+        b = Eigen::VectorXd::Zero(L2);
+        for (Eigen::Index a = 0; a < L3; ++a) {
+            A.noalias() += u3[a] * right.middleRows(a * L2, L2);
+            b.noalias() += u3[a] * projection.segment(a * L2, L2);
+        }
+        A = 0.5 * (A + A.transpose());
+    }
+    // With u2 fixed: shape energy = u3^T A u3 - 2 b^T u3 + const.
+    void expression_system(const Eigen::VectorXd& u2, Eigen::MatrixXd& A, Eigen::VectorXd& b) const {
+        Eigen::MatrixXd right(L2 * L3, L3);  // H * kron(I, u2)
+        for (Eigen::Index c = 0; c < L3; ++c) right.col(c).noalias() = gram.middleCols(c * L2, L2) * u2;
+        A.resize(L3, L3);
+        b.resize(L3);
+        for (Eigen::Index a = 0; a < L3; ++a) {
+            A.row(a).noalias() = u2.transpose() * right.middleRows(a * L2, L2);
+            b[a] = u2.dot(projection.segment(a * L2, L2));
+        }
+        A = 0.5 * (A + A.transpose());
+    }
+};
+
+// Tikhonov + sum-to-one over the weights p (length n) of the training rows of a basis U
+// (n x L, orthonormal columns), with u = U^T p. Only u reaches the shape, so the part of p
+// orthogonal to U's columns is solved in closed form, leaving an L-dimensional problem:
+//   min lambda_t |u|^2 + lambda_s' (o^T u - 1)^2,  o = U^T 1,
+//   lambda_s' = lambda_t lambda_s / (lambda_t + lambda_s |1 - U o|^2).
+struct WeightPrior {
+    const Eigen::MatrixXd& basis;
+    double tikhonov, sum_to_one;
+    Eigen::VectorXd ones_in_basis;  // o
+    double outside = 0;             // |1 - U o|^2 = n - |o|^2
+    double reduced_sum = 0;         // lambda_s'
+
+    WeightPrior(const Eigen::MatrixXd& U, double lt, double ls) : basis(U), tikhonov(lt), sum_to_one(ls) {
+        ones_in_basis = U.transpose() * Eigen::VectorXd::Ones(U.rows());
+        outside = std::max(0.0, static_cast<double>(U.rows()) - ones_in_basis.squaredNorm());
+        if (outside < 1e-9 * static_cast<double>(U.rows())) outside = 0;
+        const double denominator = tikhonov + sum_to_one * outside;
+        reduced_sum = denominator > 0 ? tikhonov * sum_to_one / denominator : (outside > 0 ? 0 : sum_to_one);
+    }
+    Eigen::VectorXd solve(Eigen::MatrixXd A, Eigen::VectorXd b) const {
+        A.diagonal().array() += tikhonov;
+        A.noalias() += reduced_sum * ones_in_basis * ones_in_basis.transpose();
+        b += reduced_sum * ones_in_basis;
+        Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+        if (ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.rcond() > 1e-14) return ldlt.solve(b);
+        return A.completeOrthogonalDecomposition().solve(b);
+    }
+    // The full weights p for a u, with the orthogonal part at its optimum.
+    Eigen::VectorXd weights(const Eigen::VectorXd& u) const {
+        const double s = ones_in_basis.dot(u);
+        const double denominator = tikhonov + sum_to_one * outside;
+        const double mu = denominator > 0 ? -sum_to_one * (s - 1) / denominator : (outside > 0 ? -(s - 1) / outside : 0);
+        Eigen::VectorXd p = basis * u;
+        if (outside > 0) p += mu * (Eigen::VectorXd::Ones(basis.rows()) - basis * ones_in_basis);
+        return p;
+    }
+    double energy(const Eigen::VectorXd& p) const {
+        return tikhonov * p.squaredNorm() + sum_to_one * std::pow(p.sum() - 1, 2);
+    }
+};
+
+// The exact minimiser of u^T A u - 2 b^T u for a positive semi-definite A (baseline: no prior).
+Eigen::VectorXd least_squares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(A);
+    if (ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.rcond() > 1e-13) return ldlt.solve(b);
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(A.rows(), A.cols());
+    cod.setThreshold(1e-15);
+    cod.compute(A);
+    return cod.solve(b);
+}
+
+}  // namespace
+
+FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
+                        FitMethod method, const FitOptions& options) {
+    const Eigen::MatrixXd& U2 = model.hosvd.person_basis;
+    const Eigen::MatrixXd& U3 = model.hosvd.expression_basis;
+    const ReducedProblem problem{model.core_gram, projection, target_energy, U2.cols(), U3.cols()};
+    if (projection.size() != U2.cols() * U3.cols()) throw Error("fit: projection size does not match the model");
+    if (method == FitMethod::prop2 && model.pursuit.axes.size() == 0)
+        throw InputError("prop2 needs the apathy-centred basis, which this model lacks (no emotion levels)");
+
+    const double scale = model.shape_scale();
+    const Lambdas& l = model.lambdas;
+    const bool regularised = method != FitMethod::baseline;
+    const WeightPrior person_prior(U2, regularised ? l.person_tikhonov * scale : 0, regularised ? l.person_sum * scale : 0);
+    const WeightPrior expression_prior(U3, l.expression_tikhonov * scale, l.expression_sum * scale);
+    const double axes_tikhonov = l.expression_tikhonov * scale;
+
+    FitResult result;
+    result.method = method;
+    Eigen::VectorXd axes;
+    if (method == FitMethod::prop2) {
+        axes = Eigen::VectorXd::Zero(U3.cols());
+        result.u3 = model.star.apathy;
+    } else {
+        result.u3 = U3.transpose() * Eigen::VectorXd::Constant(U3.rows(), 1.0 / static_cast<double>(U3.rows()));
+    }
+    result.u2 = U2.transpose() * Eigen::VectorXd::Constant(U2.rows(), 1.0 / static_cast<double>(U2.rows()));
+    if (method == FitMethod::baseline) {
+        // From the mean rows, unregularised ALS tends to stall in the valleys of the
+        // ill-conditioned Eq. 2 (relative errors of 0.3 on exact data). It starts instead from
+        // the training expression whose rank-one fit (with u2 solved for) explains w best.
+        double best = std::numeric_limits<double>::infinity();
+        Eigen::MatrixXd A0;
+        Eigen::VectorXd b0;
+        for (Eigen::Index j = 0; j < U3.rows(); ++j) {
+            const Eigen::VectorXd u3 = U3.row(j).transpose();
+            problem.person_system(u3, A0, b0);
+            const Eigen::VectorXd u2 = least_squares(A0, b0);
+            const double e = problem.shape_energy(u2, u3);
+            if (e < best) {
+                best = e;
+                result.u2 = u2;
+                result.u3 = u3;
+            }
+        }
+    }
+    auto total_energy = [&]() {
+        double e = problem.shape_energy(result.u2, result.u3);
+        if (method == FitMethod::baseline) return e;
+        e += person_prior.energy(person_prior.weights(result.u2));
+        if (method == FitMethod::prop1) e += expression_prior.energy(expression_prior.weights(result.u3));
+        if (method == FitMethod::prop2) e += axes_tikhonov * axes.squaredNorm();
+        return e;
+    };
+
+    const double person_row_scale = U2.norm() / std::sqrt(static_cast<double>(U2.rows()));
+    const double expression_row_scale = U3.norm() / std::sqrt(static_cast<double>(U3.rows()));
+    Eigen::MatrixXd A;
+    Eigen::VectorXd b;
+    double previous = total_energy();
+    for (result.iterations = 1; result.iterations <= options.max_iterations; ++result.iterations) {
+        problem.person_system(result.u3, A, b);
+        result.u2 = regularised ? person_prior.solve(A, b) : least_squares(A, b);
+        result.energy.push_back(total_energy());
+
+        problem.expression_system(result.u2, A, b);
+        if (method == FitMethod::baseline) {
+            result.u3 = least_squares(A, b);
+        } else if (method == FitMethod::prop1) {
+            result.u3 = expression_prior.solve(A, b);
+        } else {  // prop2: u3 = a + U3~ c, Tikhonov on c
+            const Eigen::MatrixXd& T = model.pursuit.axes;
+            Eigen::MatrixXd system = T.transpose() * A * T;
+            system.diagonal().array() += axes_tikhonov;
+            axes = system.ldlt().solve(T.transpose() * (b - A * model.star.apathy));
+            result.u3 = model.star.apathy + T * axes;
+        }
+        if (method == FitMethod::baseline) {
+            // Eq. 2 is invariant under (a u2, u3 / a); without a prior ALS drifts along that
+            // valley towards huge u2 and tiny u3 and stalls. Rebalancing to the training rows'
+            // scale leaves the shape, hence the energy, unchanged.
+            const double n2 = result.u2.norm() / person_row_scale, n3 = result.u3.norm() / expression_row_scale;
+            if (n2 > 0 && n3 > 0) {
+                const double a = std::sqrt(n3 / n2);
+                result.u2 *= a;
+                result.u3 /= a;
+            }
+        }
+        const double current = total_energy();
+        result.energy.push_back(current);
+        if (previous - current <= options.tolerance * std::max(previous, 1e-300)) break;
+        previous = current;
+    }
+    result.iterations = std::min(result.iterations, options.max_iterations);
+
+    if (regularised) result.p2 = person_prior.weights(result.u2);
+    if (method == FitMethod::prop1) result.p3 = expression_prior.weights(result.u3);
+    if (model.pursuit.axes.size() > 0) result.axes = model.expression_to_axes(result.u3);
+    result.relative_error =
+        target_energy > 0 ? std::sqrt(problem.shape_energy(result.u2, result.u3) / target_energy) : 0.0;
+    result.reading = read_star(model.star, result.u3);
+    return result;
+}
+
+FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod method, const FitOptions& options) {
+    if (shape.size() != model.hosvd.mean_shape.size())
+        throw InputError("shape has " + std::to_string(shape.size() / 3) + " vertices, the model " +
+                         std::to_string(model.vertex_count()));
+    if (!shape.allFinite()) throw InputError("shape has a non-finite coordinate");
+    const Eigen::VectorXd target = shape - model.hosvd.mean_shape;
+    const Eigen::VectorXd projection = model.hosvd.projected.transpose() * target;
+    return fit_projected(model, projection, target.squaredNorm(), method, options);
+}
+
+}  // namespace apathy

@@ -1,0 +1,153 @@
+#include "apathy/hosvd.hpp"
+
+#include "apathy/error.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <omp.h>
+#include <vector>
+
+namespace apathy {
+namespace {
+
+// Rows of the 3N dimension handled at a time: a chunk of 3N_c x (P*E) doubles stays small
+// (about 20 MB for 1024 rows of a 100 x 25 tensor) while keeping the GEMMs efficient.
+constexpr Eigen::Index kChunkRows = 1024;
+
+struct Chunk {
+    Eigen::Index begin, rows;
+};
+
+std::vector<Chunk> chunks_of(Eigen::Index total) {
+    std::vector<Chunk> out;
+    for (Eigen::Index b = 0; b < total; b += kChunkRows) out.push_back({b, std::min(kChunkRows, total - b)});
+    return out;
+}
+
+// Eigen-decomposition of a symmetric Gram matrix, eigenvalues descending, each eigenvector's
+// largest entry made positive so the basis does not flip between runs or machines.
+void sorted_eigen(const Eigen::MatrixXd& gram, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
+    if (solver.info() != Eigen::Success) throw Error("HOSVD: eigen-decomposition did not converge");
+    const Eigen::Index n = gram.rows();
+    values = solver.eigenvalues().reverse();
+    vectors = solver.eigenvectors().rowwise().reverse();
+    for (Eigen::Index i = 0; i < n; ++i) {
+        values[i] = std::max(values[i], 0.0);  // Grams are PSD; negative values are round-off
+        Eigen::Index arg;
+        vectors.col(i).cwiseAbs().maxCoeff(&arg);
+        if (vectors(arg, i) < 0) vectors.col(i) *= -1;
+    }
+}
+
+int choose_rank(int requested, const Eigen::VectorXd& spectrum, double energy, int cap, int mode_size,
+                const char* what) {
+    if (requested > 0) {
+        if (requested > mode_size)
+            throw InputError(std::string(what) + " rank " + std::to_string(requested) + " exceeds the " +
+                             std::to_string(mode_size) + " available");
+        return requested;
+    }
+    int rank = rank_for_energy(spectrum, energy);
+    if (cap > 0) rank = std::min(rank, cap);
+    return std::max(1, std::min(rank, mode_size));
+}
+
+}  // namespace
+
+int rank_for_energy(const Eigen::VectorXd& descending_eigenvalues, double fraction) {
+    const double total = descending_eigenvalues.sum();
+    if (total <= 0) return 1;
+    double running = 0;
+    for (Eigen::Index i = 0; i < descending_eigenvalues.size(); ++i) {
+        running += descending_eigenvalues[i];
+        if (running >= fraction * total * (1 - 1e-12)) return static_cast<int>(i + 1);
+    }
+    return static_cast<int>(descending_eigenvalues.size());
+}
+
+double Hosvd::kept_energy() const { return projected.squaredNorm(); }
+
+Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int P, int E, const RankChoice& ranks) {
+    if (P < 1 || E < 1 || shapes.cols() != static_cast<Eigen::Index>(P) * E)
+        throw Error("HOSVD: shape matrix does not have P*E columns");
+    const Eigen::Index rows = shapes.rows();
+    Hosvd h;
+    h.mean_shape = shapes.rowwise().mean();
+
+    const std::vector<Chunk> chunks = chunks_of(rows);
+    const int threads = omp_get_max_threads();
+    std::vector<Eigen::MatrixXd> gram2(threads, Eigen::MatrixXd::Zero(P, P));
+    std::vector<Eigen::MatrixXd> gram3(threads, Eigen::MatrixXd::Zero(E, E));
+
+    // Pass 1: Gram matrices of the mode-2 and mode-3 unfoldings of the centred tensor.
+#pragma omp parallel
+    {
+        const int t = omp_get_thread_num();
+        Eigen::MatrixXd centred;
+#pragma omp for schedule(dynamic)
+        for (long c = 0; c < static_cast<long>(chunks.size()); ++c) {
+            const Chunk& ch = chunks[static_cast<size_t>(c)];
+            centred = shapes.middleRows(ch.begin, ch.rows);
+            centred.colwise() -= h.mean_shape.segment(ch.begin, ch.rows);
+            for (int e = 0; e < E; ++e) {
+                auto block = centred.middleCols(static_cast<Eigen::Index>(e) * P, P);
+                gram2[t].selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
+            }
+            // Column-major (rows x P*E) is also ((rows*P) x E): rows (coordinate, person).
+            Eigen::Map<const Eigen::MatrixXd> by_expression(centred.data(), ch.rows * P, E);
+            gram3[t].selfadjointView<Eigen::Lower>().rankUpdate(by_expression.transpose());
+        }
+    }
+    Eigen::MatrixXd g2 = Eigen::MatrixXd::Zero(P, P), g3 = Eigen::MatrixXd::Zero(E, E);
+    for (int t = 0; t < threads; ++t) {
+        g2 += gram2[t];
+        g3 += gram3[t];
+    }
+    g2 = g2.selfadjointView<Eigen::Lower>();
+    g3 = g3.selfadjointView<Eigen::Lower>();
+    h.total_energy = g2.trace();
+
+    Eigen::MatrixXd v2, v3;
+    sorted_eigen(g2, h.person_spectrum, v2);
+    sorted_eigen(g3, h.expression_spectrum, v3);
+    int cap3 = E > 1 ? E - 1 : 1;
+    if (ranks.expression_rank_cap > 0) cap3 = std::min(cap3, ranks.expression_rank_cap);
+    const int L2 = choose_rank(ranks.person_rank, h.person_spectrum, ranks.person_energy, 0, P, "person");
+    const int L3 = choose_rank(ranks.expression_rank, h.expression_spectrum, ranks.expression_energy, cap3, E,
+                               "expression");
+    h.person_basis = v2.leftCols(L2);
+    h.expression_basis = v3.leftCols(L3);
+
+    // Pass 2: M = W x3 U3^T x2 U2^T, chunk by chunk (each chunk owns its rows of M).
+    h.projected.resize(rows, static_cast<Eigen::Index>(L2) * L3);
+#pragma omp parallel
+    {
+        Eigen::MatrixXd centred, by_level3;
+#pragma omp for schedule(dynamic)
+        for (long c = 0; c < static_cast<long>(chunks.size()); ++c) {
+            const Chunk& ch = chunks[static_cast<size_t>(c)];
+            centred = shapes.middleRows(ch.begin, ch.rows);
+            centred.colwise() -= h.mean_shape.segment(ch.begin, ch.rows);
+            Eigen::Map<const Eigen::MatrixXd> by_expression(centred.data(), ch.rows * P, E);
+            by_level3.noalias() = by_expression * h.expression_basis;  // (rows*P) x L3
+            for (int l3 = 0; l3 < L3; ++l3) {
+                Eigen::Map<const Eigen::MatrixXd> slice(by_level3.col(l3).data(), ch.rows, P);
+                h.projected.block(ch.begin, static_cast<Eigen::Index>(l3) * L2, ch.rows, L2).noalias() =
+                    slice * h.person_basis;
+            }
+        }
+    }
+    return h;
+}
+
+Eigen::VectorXd contract(const Eigen::MatrixXd& projected, const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) {
+    const Eigen::Index L2 = u2.size(), L3 = u3.size();
+    if (projected.cols() != L2 * L3) throw Error("contract: coefficient sizes do not match the model");
+    // kron(u3, u2) has entry l2 + L2*l3 = u2[l2] * u3[l3], matching M's column order.
+    Eigen::VectorXd coefficients(L2 * L3);
+    for (Eigen::Index l3 = 0; l3 < L3; ++l3) coefficients.segment(l3 * L2, L2) = u2 * u3[l3];
+    return projected * coefficients;
+}
+
+}  // namespace apathy

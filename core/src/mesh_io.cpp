@@ -1,0 +1,129 @@
+#include "apathy/mesh_io.hpp"
+
+#include "apathy/atomic_file.hpp"
+#include "apathy/error.hpp"
+
+#include <tiny_obj_loader.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sys/stat.h>
+#include <vector>
+
+namespace apathy {
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+
+// tinyobjloader turns "nan", "inf" and garbage into 0 without a word, and keeps positions in
+// single precision. So the vertex lines are read here, in double precision, with every
+// number checked (three finite numbers, or the file and line are reported); tinyobjloader
+// supplies the faces (polygons, negative indices, triangulation).
+std::vector<double> read_vertex_lines(const std::string& path, const std::string& text) {
+    std::vector<double> positions;
+    long line_number = 0;
+    size_t pos = 0;
+    while (pos < text.size()) {
+        size_t end = text.find('\n', pos);
+        if (end == std::string::npos) end = text.size();
+        ++line_number;
+        size_t i = pos;
+        while (i < end && is_space(text[i])) ++i;
+        if (i + 1 < end && text[i] == 'v' && is_space(text[i + 1])) {
+            std::string line = text.substr(i + 2, end - i - 2);
+            const char* cursor = line.c_str();
+            for (int axis = 0; axis < 3; ++axis) {
+                char* after = nullptr;
+                double value = std::strtod(cursor, &after);
+                if (after == cursor)
+                    throw InputError(path, line_number, "vertex needs three numbers");
+                if (!std::isfinite(value))
+                    throw InputError(path, line_number, "vertex coordinate is not finite");
+                positions.push_back(value);
+                cursor = after;
+            }
+        }
+        pos = end + 1;
+    }
+    return positions;
+}
+
+}  // namespace
+
+Mesh read_obj(const std::string& path) {
+    struct stat info {};
+    if (::stat(path.c_str(), &info) != 0) throw InputError(path, "file not found");
+    if (!S_ISREG(info.st_mode)) throw InputError(path, "not a regular file");
+    std::string text = read_file(path);
+    const std::vector<double> positions = read_vertex_lines(path, text);
+
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = true;
+    config.vertex_color = false;
+    tinyobj::ObjReader reader;
+    if (!reader.ParseFromString(text, "", config)) {
+        std::string message = reader.Error();
+        while (!message.empty() && (message.back() == '\n' || message.back() == '\r')) message.pop_back();
+        for (char& c : message)
+            if (c == '\n') c = ' ';
+        throw InputError(path, "unreadable OBJ: " + (message.empty() ? std::string("parse error") : message));
+    }
+    const auto& attrib = reader.GetAttrib();
+    if (positions.empty()) throw InputError(path, "no vertices");
+    if (attrib.vertices.size() != positions.size()) throw InputError(path, "vertex lines could not be matched up");
+
+    Mesh mesh;
+    mesh.positions = Eigen::Map<const Eigen::VectorXd>(positions.data(), static_cast<Eigen::Index>(positions.size()));
+
+    size_t triangle_count = 0;
+    for (const auto& shape : reader.GetShapes()) triangle_count += shape.mesh.num_face_vertices.size();
+    mesh.faces.resize(3, static_cast<Eigen::Index>(triangle_count));
+    Eigen::Index t = 0;
+    const int vertex_count = mesh.vertex_count();
+    for (const auto& shape : reader.GetShapes()) {
+        size_t offset = 0;
+        for (unsigned char arity : shape.mesh.num_face_vertices) {
+            if (arity != 3) throw InputError(path, "face is not a triangle after triangulation");
+            for (int k = 0; k < 3; ++k) {
+                int index = shape.mesh.indices[offset + k].vertex_index;
+                if (index < 0 || index >= vertex_count) throw InputError(path, "face refers to a missing vertex");
+                mesh.faces(k, t) = index;
+            }
+            offset += 3;
+            ++t;
+        }
+    }
+    return mesh;
+}
+
+std::string obj_text(const Eigen::Ref<const Eigen::VectorXd>& positions, const Eigen::Matrix3Xi& faces) {
+    std::string out;
+    out.reserve(static_cast<size_t>(positions.size()) * 12 + static_cast<size_t>(faces.cols()) * 24);
+    char line[128];
+    for (Eigen::Index i = 0; i + 2 < positions.size(); i += 3) {
+        // Shortest text that reads back to the same double: exact round trips, compact files.
+        char* cursor = line;
+        *cursor++ = 'v';
+        for (int axis = 0; axis < 3; ++axis) {
+            *cursor++ = ' ';
+            cursor = std::to_chars(cursor, line + sizeof line, positions[i + axis]).ptr;
+        }
+        *cursor++ = '\n';
+        out.append(line, static_cast<size_t>(cursor - line));
+    }
+    for (Eigen::Index f = 0; f < faces.cols(); ++f) {
+        int n = std::snprintf(line, sizeof line, "f %d %d %d\n", faces(0, f) + 1, faces(1, f) + 1, faces(2, f) + 1);
+        out.append(line, static_cast<size_t>(n));
+    }
+    return out;
+}
+
+void write_obj(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& positions,
+               const Eigen::Matrix3Xi& faces) {
+    write_file_atomically(path, obj_text(positions, faces));
+}
+
+}  // namespace apathy

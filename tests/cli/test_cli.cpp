@@ -1,0 +1,150 @@
+// The `apathy` program end to end on generated data: train, info, synth, fit, and its errors.
+#include "apathy/dataset.hpp"
+#include "apathy/mesh_io.hpp"
+#include "apathy/planted.hpp"
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+using namespace apathy;
+namespace fs = std::filesystem;
+
+namespace {
+struct Run {
+    int code;
+    std::string out, err;
+};
+Run run(const std::string& arguments) {
+    const fs::path err_file = fs::temp_directory_path() / "apathy_cli_stderr.txt";
+    const std::string command = std::string(APATHY_CLI) + " " + arguments + " 2>" + err_file.string();
+    FILE* pipe = popen(command.c_str(), "r");
+    REQUIRE(pipe != nullptr);
+    std::string out;
+    std::array<char, 4096> buffer{};
+    size_t n;
+    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
+    const int status = pclose(pipe);
+    std::ifstream in(err_file);
+    std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
+}
+int line_count(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+struct Workspace {
+    fs::path root = fs::temp_directory_path() / "apathy_cli_test";
+    PlantedDataset planted;
+    Workspace() {
+        fs::remove_all(root);
+        fs::create_directories(root);
+        PlantedSpec spec;
+        spec.persons = 10;
+        spec.grid = 8;
+        planted = make_planted_dataset(spec);
+        write_dataset(planted.data, (root / "data").string());
+    }
+    ~Workspace() { fs::remove_all(root); }
+    std::string at(const std::string& name) const { return (root / name).string(); }
+};
+}  // namespace
+
+TEST_CASE("train, info, synth and fit end to end") {
+    Workspace w;
+    const std::string model = w.at("model.npz");
+    Run train = run("train --data " + w.at("data") + " --out " + model + " --person-rank 5 --expression-rank 7");
+    REQUIRE(train.code == 0);
+    CHECK(train.out.find("10 persons x 25 expressions, 64 vertices") != std::string::npos);
+    CHECK(fs::exists(model));
+
+    Run info = run("info --model " + model + " --json");
+    REQUIRE(info.code == 0);
+    const auto j = nlohmann::json::parse(info.out);
+    CHECK(j["persons"].size() == 10);
+    CHECK(j["expressions"].size() == 25);
+    CHECK(j["ranks"]["person"] == 5);
+    CHECK(j["ranks"]["expression"] == 7);
+    CHECK(j["apathy"].size() == 7);
+    CHECK(j["lines"].size() == 6);
+    CHECK(j["lines"][3]["emotion"] == "happiness");
+    CHECK(j["lines"][3]["residual"].get<double>() < 1e-6);
+    CHECK(j["neutral_distance_to_apathy"].get<double>() > 0.01);
+    CHECK(j["landmarks"].is_object());
+    CHECK(run("info --model " + model).out.find("point of apathy:") != std::string::npos);
+
+    // A training expression reproduces the training shape; apathy reproduces the planted apathy shape.
+    REQUIRE(run("synth --model " + model + " --person p003 --expression happiness_3 --out " + w.at("h3.obj")).code == 0);
+    const Mesh h3 = read_obj(w.at("h3.obj"));
+    CHECK((h3.positions - w.planted.data.shape(3, 15)).cwiseAbs().maxCoeff() < 1e-4);
+    CHECK(h3.faces == w.planted.data.faces);
+    REQUIRE(run("synth --model " + model + " --person p003 --apathy --out " + w.at("a.obj")).code == 0);
+    CHECK((read_obj(w.at("a.obj")).positions - w.planted.apathy_shape(3)).cwiseAbs().maxCoeff() < 1e-4);
+    REQUIRE(run("synth --model " + model + " --person-weights p001=0.5,p002=0.5 --emotion surprise --strength 5 --out " +
+                w.at("mix.obj")).code == 0);
+    Eigen::VectorXd x_mix = 0.5 * (w.planted.person_factors.row(1) + w.planted.person_factors.row(2)).transpose();
+    Eigen::VectorXd y(7);
+    y << 1, w.planted.apathy + 5 * w.planted.directions.col(5);
+    CHECK((read_obj(w.at("mix.obj")).positions - w.planted.shape(x_mix, y)).cwiseAbs().maxCoeff() < 1e-4);
+    REQUIRE(run("synth --model " + model + " --person p000 --axes 0.5,0,0,0,0,0,0 --out " + w.at("ax.obj")).code == 0);
+
+    // Fitting a training shape: the planted label comes back.
+    const std::string shape = w.at("data/p004_sadness_2.obj");
+    for (const char* method : {"baseline", "prop1", "prop2"}) {
+        CAPTURE(method);
+        Run fit = run("fit --model " + model + " --shape " + shape + " --method " + method + " --json");
+        REQUIRE(fit.code == 0);
+        const auto f = nlohmann::json::parse(fit.out);
+        CHECK(f["relative_error"].get<double>() < 0.05);
+        CHECK(f["u2"].size() == 5);
+        CHECK(f["u3"].size() == 7);
+        if (std::string(method) != "baseline") {
+            CHECK(f["emotion"] == "sadness");
+            CHECK(f["strength"].get<double>() == doctest::Approx(2).epsilon(0.1));
+            CHECK(f["nearest_person"] == "p004");
+        }
+    }
+    CHECK(run("info --data builtin").code == 0);
+}
+
+TEST_CASE("bad input: one line naming the file, exit code 2") {
+    Workspace w;
+    const std::string model = w.at("model.npz");
+    REQUIRE(run("train --data " + w.at("data") + " --out " + model).code == 0);
+    auto expect_bad = [](const Run& r, const std::string& fragment) {
+        CAPTURE(r.err);
+        CHECK(r.code == 2);
+        CHECK(line_count(r.err) == 1);
+        CHECK(r.err.find(fragment) != std::string::npos);
+    };
+    expect_bad(run("train --data " + w.at("nowhere") + " --out " + w.at("m2.npz")), w.at("nowhere") + ": dataset folder not found");
+    std::ofstream(w.at("data/p002_fear_4.obj")) << "v 1 2 3\nv 4 nan 6\n";
+    expect_bad(run("train --data " + w.at("data") + " --out " + w.at("m2.npz")), w.at("data/p002_fear_4.obj") + ":2:");
+    CHECK(!fs::exists(w.at("m2.npz")));
+    std::ofstream(w.at("junk.npz")) << "not a model";
+    expect_bad(run("info --model " + w.at("junk.npz")), w.at("junk.npz") + ": not an apathy model");
+    expect_bad(run("info --model " + w.at("missing.npz")), w.at("missing.npz") + ": cannot open file");
+    expect_bad(run("synth --model " + model + " --person p999 --apathy --out " + w.at("x.obj")), "unknown person 'p999'");
+    expect_bad(run("synth --model " + model + " --person p001 --expression joy_9 --out " + w.at("x.obj")), "unknown expression 'joy_9'");
+    expect_bad(run("synth --model " + model + " --person p001 --emotion joy --strength 1 --out " + w.at("x.obj")), "unknown emotion 'joy'");
+    expect_bad(run("synth --model " + model + " --person-weights p001=abc --apathy --out " + w.at("x.obj")), "not a finite number");
+    expect_bad(run("synth --model " + model + " --person p001 --apathy --out /nonexistent/dir/x.obj"), "/nonexistent/dir/x.obj: cannot write");
+    std::ofstream(w.at("small.obj")) << "v 0 0 0\nv 1 1 1\nv 2 2 2\n";
+    expect_bad(run("fit --model " + model + " --shape " + w.at("small.obj")), w.at("small.obj") + ": 3 vertices, the model has 64");
+    expect_bad(run("fit --model " + model + " --shape " + w.at("none.obj")), w.at("none.obj") + ": file not found");
+    expect_bad(run("fit --model " + model + " --shape " + w.at("small.obj") + " --method magic"), "--method");
+    expect_bad(run("frobnicate"), "subcommand");
+    expect_bad(run("synth --model " + model + " --out x.obj"), "--person");
+}
+
+TEST_CASE("--help on every command, exit code 0") {
+    for (const char* command : {"", "train ", "info ", "synth ", "fit "}) {
+        CAPTURE(command);
+        const Run r = run(std::string(command) + "--help");
+        CHECK(r.code == 0);
+        CHECK(r.out.find("--help") != std::string::npos);
+    }
+}
