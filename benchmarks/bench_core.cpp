@@ -6,7 +6,9 @@
 #include "apathy/planted.hpp"
 
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
+#include <cstring>
+#include <fstream>
+#include <string>
 
 namespace {
 
@@ -28,23 +30,34 @@ const apathy::Model& paper_model() {
     return model;
 }
 
-long peak_rss_kib() {
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return usage.ru_maxrss;
+// Resident-set figures from /proc/self/status (kB): VmHWM is the peak, VmRSS the current.
+long status_kib(const char* key) {
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    while (std::getline(status, line))
+        if (line.rfind(key, 0) == 0) return std::stol(line.substr(std::strlen(key)));
+    return -1;
 }
+// Writing 5 to clear_refs resets VmHWM (Linux >= 4.0), so the peak seen after it is training's.
+void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 void BM_train(benchmark::State& state) {
     const auto& data = paper_sized().data;
-    const long before = peak_rss_kib();
+    paper_model();  // built outside the measurement
+    reset_peak_rss();
+    const long resident_before = status_kib("VmRSS:");
     for (auto _ : state) {
         apathy::Model model = apathy::train_model(data);
         benchmark::DoNotOptimize(model.hosvd.projected.data());
     }
     const double tensor_mib = static_cast<double>(data.shapes.size()) * sizeof(double) / (1024.0 * 1024.0);
+    const double peak_mib = static_cast<double>(status_kib("VmHWM:")) / 1024.0;
     state.counters["tensor_MiB"] = tensor_mib;
-    state.counters["peak_rss_MiB"] = static_cast<double>(peak_rss_kib()) / 1024.0;
-    state.counters["rss_before_MiB"] = static_cast<double>(before) / 1024.0;
+    // Everything resident at the peak of training (tensor, generator's ground truth, model)
+    // over the tensor's own size.
+    state.counters["peak_rss_MiB"] = peak_mib;
+    state.counters["rss_before_MiB"] = static_cast<double>(resident_before) / 1024.0;
+    state.counters["peak_over_tensor"] = peak_mib / tensor_mib;
     state.counters["L2"] = paper_model().person_rank();
     state.counters["L3"] = paper_model().expression_rank();
 }

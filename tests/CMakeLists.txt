@@ -19,3 +19,12 @@ target_link_libraries(test_cli PRIVATE apathy_core doctest::doctest)
 target_compile_definitions(test_cli PRIVATE APATHY_CLI="$<TARGET_FILE:apathy>")
 add_dependencies(test_cli apathy)
 doctest_discover_tests(test_cli PROPERTIES LABELS cli)
+
+# The model file opened with numpy alone (Debian's python3-numpy; the setup script installs it).
+find_program(APATHY_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(APATHY_SYSTEM_PYTHON)
+  add_test(NAME numpy_reads_model
+           COMMAND ${APATHY_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/numpy_reads_model.py
+                   $<TARGET_FILE:apathy> ${CMAKE_CURRENT_BINARY_DIR}/numpy_reads_model)
+  set_tests_properties(numpy_reads_model PROPERTIES LABELS cli)
+endif()

@@ -10,9 +10,10 @@
 namespace apathy {
 namespace {
 
-// Rows of the 3N dimension handled at a time: a chunk of 3N_c x (P*E) doubles stays small
-// (about 20 MB for 1024 rows of a 100 x 25 tensor) while keeping the GEMMs efficient.
-constexpr Eigen::Index kChunkRows = 1024;
+// Rows of the 3N dimension handled at a time. A chunk of 256 x (P*E) doubles (5 MB for a
+// 100 x 25 tensor) stays in cache while its centred copy feeds the Gram and mode-3 GEMMs;
+// measured on the 2-core machine, 256 rows beat 1024 by a quarter and 4096 by 4x.
+constexpr Eigen::Index kChunkRows = 256;
 
 struct Chunk {
     Eigen::Index begin, rows;

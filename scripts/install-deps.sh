@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian packages apathy needs, only those missing (sudo when not root).
+set -euo pipefail
+
+packages=(
+  cmake ninja-build g++ pkg-config
+  libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libcli11-dev
+  doctest-dev libbenchmark-dev python3-numpy
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "installing: ${missing[*]}"
+run_as_root=()
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "apathy: need root or sudo to install ${missing[*]}" >&2; exit 1; }
+  run_as_root=(sudo)
+fi
+"${run_as_root[@]}" apt-get update -qq
+DEBIAN_FRONTEND=noninteractive "${run_as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
