@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 using namespace apathy;
 namespace fs = std::filesystem;
@@ -20,8 +21,11 @@ struct Run {
     int code;
     std::string out, err;
 };
+// ctest runs cases in parallel processes: every path carries the process ID.
+std::string unique(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
+
 Run run(const std::string& arguments) {
-    const fs::path err_file = fs::temp_directory_path() / "apathy_cli_stderr.txt";
+    const fs::path err_file = fs::temp_directory_path() / unique("apathy_cli_stderr.txt");
     const std::string command = std::string(APATHY_CLI) + " " + arguments + " 2>" + err_file.string();
     FILE* pipe = popen(command.c_str(), "r");
     REQUIRE(pipe != nullptr);
@@ -37,7 +41,7 @@ Run run(const std::string& arguments) {
 int line_count(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 struct Workspace {
-    fs::path root = fs::temp_directory_path() / "apathy_cli_test";
+    fs::path root = fs::temp_directory_path() / unique("apathy_cli_test");
     PlantedDataset planted;
     Workspace() {
         fs::remove_all(root);
