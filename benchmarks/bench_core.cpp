@@ -1,6 +1,7 @@
-// Speed targets of the core (issue "Core"): train a 100 x 25 x 9,409-vertex tensor in memory
+// Speed targets of the core (issue "Core") and the built-in cohort: train a 100 x 25 x 9,409-vertex tensor in memory
 // <= 0.5 s with peak memory <= 2x the tensor; prop1 fit of one shape <= 2 ms; synth <= 1 ms.
 // Run: build/benchmarks/apathy_bench   (results recorded in docs/BENCHMARKS.md)
+#include "apathy/cohort.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/planted.hpp"
@@ -83,6 +84,15 @@ void BM_synth(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_synth)->Unit(benchmark::kMicrosecond);
+
+// Issue "built-in cohort": generating the default cohort (100 x 25 x 7,342) in memory <= 1 s.
+void BM_generate_cohort(benchmark::State& state) {
+    for (auto _ : state) {
+        apathy::Cohort cohort = apathy::make_cohort();
+        benchmark::DoNotOptimize(cohort.data.shapes.data());
+    }
+}
+BENCHMARK(BM_generate_cohort)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
 }  // namespace
 

@@ -18,7 +18,7 @@ void register_train(CLI::App& app, Action& run) {
     auto o = std::make_shared<Options>();
     cmd->add_option("--data", o->data, "Dataset folder (manifest.csv + OBJ files) or 'builtin'")->required();
     cmd->add_option("--out", o->out, "Model file to write (.npz; written atomically)")->required();
-    cmd->add_option("--person-rank", o->person_rank, "Person rank L2 (default: smallest rank holding 98% of the mode-2 energy)")
+    cmd->add_option("--person-rank", o->person_rank, "Person rank L2 (default: smallest rank holding 99.9% of the mode-2 energy)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--expression-rank", o->expression_rank,
                     "Expression rank L3 (default: 99% of the mode-3 energy, at most emotions + 1 and E - 1)")

@@ -13,5 +13,6 @@ void register_train(CLI::App& app, Action& run);
 void register_info(CLI::App& app, Action& run);
 void register_synth(CLI::App& app, Action& run);
 void register_fit(CLI::App& app, Action& run);
+void register_demo_data(CLI::App& app, Action& run);
 
 }  // namespace apathy::cli

@@ -2,20 +2,13 @@
 
 #include "apathy/error.hpp"
 #include "apathy/model_file.hpp"
-#include "apathy/planted.hpp"
+#include "apathy/cohort.hpp"
 
 namespace apathy::cli {
 
 Dataset load_data(const std::string& data) {
-    if (data == "builtin") {
-        // Until the procedural face cohort exists, the embedded default is a planted-structure
-        // dataset: 20 persons x 25 expressions on a 900-vertex patch, answer known.
-        PlantedSpec spec;
-        spec.persons = 20;
-        spec.grid = 30;
-        spec.noise = 0.05;
-        return make_planted_dataset(spec).data;
-    }
+    // The built-in demo cohort, made in memory: 100 persons x 25 expressions, 7,342 vertices.
+    if (data == "builtin") return make_cohort().data;
     return read_dataset(data);
 }
 

@@ -1,9 +1,14 @@
 # apathy_core: the model library. Eigen and small parsing libraries only; no OpenGL, no window.
 add_library(apathy_core
   src/atomic_file.cpp
+  src/cohort.cpp
+  src/cohort_expressions.cpp
+  src/cohort_face.cpp
+  src/cohort_landmarks.cpp
   src/dataset_io.cpp
   src/fit.cpp
   src/hosvd.cpp
+  src/memory.cpp
   src/mesh_io.cpp
   src/model.cpp
   src/model_file.cpp

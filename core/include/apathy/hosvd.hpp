@@ -19,7 +19,7 @@ namespace apathy {
 struct RankChoice {
     int person_rank = 0;
     int expression_rank = 0;
-    double person_energy = 0.98;
+    double person_energy = 0.999;
     double expression_energy = 0.99;
     int expression_rank_cap = 0;  ///< 0 = no cap beyond E - 1
 };

@@ -1,9 +1,10 @@
 #pragma once
-// A small, fully specified random generator (xoshiro256** seeded by splitmix64, Box-Muller
+// A small, fully specified random generator (xoshiro256** seeded by splitmix64, ziggurat
 // normals) so that generated data are byte-identical across compilers and standard libraries,
 // which std::normal_distribution does not promise.
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 
 namespace apathy {
 
@@ -32,27 +33,58 @@ public:
     /// Uniform in [0, 1).
     double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
     double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-    /// Standard normal.
+    /// Standard normal, by Marsaglia and Tsang's ziggurat (128 layers): a table look-up and a
+    /// multiply for 98% of draws, which keeps noise on millions of coordinates cheap.
     double normal() {
-        if (has_spare_) {
-            has_spare_ = false;
-            return spare_;
+        const Ziggurat& z = ziggurat();
+        for (;;) {
+            const auto hz = static_cast<int32_t>(next() >> 32);
+            const uint32_t iz = static_cast<uint32_t>(hz) & 127u;
+            const double x = hz * z.w[iz];
+            if (std::abs(static_cast<int64_t>(hz)) < z.k[iz]) return x;
+            if (iz == 0) {  // the tail beyond r
+                double tail, y;
+                do {
+                    tail = -std::log(1 - uniform()) / Ziggurat::r;
+                    y = -std::log(1 - uniform());
+                } while (y + y < tail * tail);
+                return hz > 0 ? Ziggurat::r + tail : -Ziggurat::r - tail;
+            }
+            if (z.f[iz] + uniform() * (z.f[iz - 1] - z.f[iz]) < std::exp(-0.5 * x * x)) return x;
         }
-        double u1 = uniform();
-        while (u1 <= 0) u1 = uniform();
-        const double u2 = uniform();
-        const double radius = std::sqrt(-2.0 * std::log(u1));
-        spare_ = radius * std::sin(6.283185307179586 * u2);
-        has_spare_ = true;
-        return radius * std::cos(6.283185307179586 * u2);
     }
     double normal(double mean, double sd) { return mean + sd * normal(); }
 
 private:
+    struct Ziggurat {
+        static constexpr double r = 3.442619855899;
+        int64_t k[128];
+        double w[128], f[128];
+        Ziggurat() {
+            const double m1 = 2147483648.0, v = 9.91256303526217e-3;
+            double dn = r, tn = r;
+            const double q = v / std::exp(-0.5 * dn * dn);
+            k[0] = static_cast<int64_t>((dn / q) * m1);
+            k[1] = 0;
+            w[0] = q / m1;
+            w[127] = dn / m1;
+            f[0] = 1;
+            f[127] = std::exp(-0.5 * dn * dn);
+            for (int i = 126; i >= 1; --i) {
+                dn = std::sqrt(-2 * std::log(v / dn + std::exp(-0.5 * dn * dn)));
+                k[i + 1] = static_cast<int64_t>((dn / tn) * m1);
+                tn = dn;
+                f[i] = std::exp(-0.5 * dn * dn);
+                w[i] = dn / m1;
+            }
+        }
+    };
+    static const Ziggurat& ziggurat() {
+        static const Ziggurat table;
+        return table;
+    }
     static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
     uint64_t state_[4];
-    double spare_ = 0;
-    bool has_spare_ = false;
 };
 
 }  // namespace apathy
