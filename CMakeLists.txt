@@ -31,6 +31,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_subdirectory(core)
 add_subdirectory(cli)
+option(APATHY_BUILD_VIEWER "Build the GLFW viewer and the OSMesa renderer" ON)
+if(APATHY_BUILD_VIEWER)
+  add_subdirectory(viewer)
+endif()
 
 if(APATHY_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,6 @@
 // `apathy train` and `apathy info`: build a model from data, and describe one.
 #include "commands.hpp"
-#include "sources.hpp"
+#include "apathy/sources.hpp"
 #include "summary.hpp"
 
 #include "apathy/model_file.hpp"

@@ -1,6 +1,6 @@
 // `apathy synth` and `apathy fit`: from coefficients to a shape, and back.
 #include "commands.hpp"
-#include "sources.hpp"
+#include "apathy/sources.hpp"
 #include "summary.hpp"
 
 #include "apathy/error.hpp"
@@ -13,55 +13,25 @@
 #include <sstream>
 
 namespace apathy::cli {
-namespace {
-
-double parse_number(const std::string& text, const std::string& what) {
-    char* end = nullptr;
-    const double value = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !std::isfinite(value))
-        throw InputError(what + ": '" + text + "' is not a finite number");
-    return value;
-}
-
-std::vector<std::string> split(const std::string& text, char separator) {
-    std::vector<std::string> parts;
-    std::stringstream stream(text);
-    std::string part;
-    while (std::getline(stream, part, separator)) parts.push_back(part);
-    return parts;
-}
-
-std::vector<std::pair<std::string, double>> parse_weights(const std::string& text) {
-    std::vector<std::pair<std::string, double>> weights;
-    for (const auto& item : split(text, ',')) {
-        const size_t eq = item.find('=');
-        if (eq == std::string::npos || eq == 0) throw InputError("--person-weights: '" + item + "' is not ID=WEIGHT");
-        weights.emplace_back(item.substr(0, eq), parse_number(item.substr(eq + 1), "--person-weights"));
-    }
-    return weights;
-}
-
-}  // namespace
 
 void register_synth(CLI::App& app, Action& run) {
     auto* cmd = app.add_subcommand("synth", "Synthesise the shape of a person (or mix) with an expression, as OBJ");
     struct Options {
-        std::string model, data, person, person_weights, expression, emotion, axes, out;
-        double strength = 0;
-        bool apathy = false;
+        std::string model, data, out;
+        ShapeRequest request;
     };
     auto o = std::make_shared<Options>();
     cmd->add_option("--model", o->model, "Model file");
     cmd->add_option("--data", o->data, "Train in memory on a dataset folder or 'builtin' instead");
-    auto* person = cmd->add_option("--person", o->person, "Training person ID, e.g. p007");
-    auto* weights = cmd->add_option("--person-weights", o->person_weights, "Weighted mix, e.g. p000=0.5,p001=0.5");
+    auto* person = cmd->add_option("--person", o->request.person, "Training person ID, e.g. p007");
+    auto* weights = cmd->add_option("--person-weights", o->request.person_weights, "Weighted mix, e.g. p000=0.5,p001=0.5");
     person->excludes(weights);
-    auto* expression = cmd->add_option("--expression", o->expression, "Training expression, e.g. happiness_3, neutral_0");
-    auto* emotion = cmd->add_option("--emotion", o->emotion, "Emotion along its fitted line (with --strength)");
-    auto* strength = cmd->add_option("--strength", o->strength,
+    auto* expression = cmd->add_option("--expression", o->request.expression, "Training expression, e.g. happiness_3, neutral_0");
+    auto* emotion = cmd->add_option("--emotion", o->request.emotion, "Emotion along its fitted line (with --strength)");
+    auto* strength = cmd->add_option("--strength", o->request.strength,
                                      "Strength on the level scale: 0 apathy, 1..4 training levels, >4 extrapolates, <0 conjugate");
-    auto* apathy = cmd->add_flag("--apathy", o->apathy, "The point of apathy");
-    auto* axes = cmd->add_option("--axes", o->axes, "Apathy-centred axis coordinates c1,c2,... (projection pursuit basis)");
+    auto* apathy = cmd->add_flag("--apathy", o->request.apathy, "The point of apathy");
+    auto* axes = cmd->add_option("--axes", o->request.axes, "Apathy-centred axis coordinates c1,c2,... (projection pursuit basis)");
     emotion->needs(strength);
     strength->needs(emotion);
     expression->excludes(emotion)->excludes(apathy)->excludes(axes);
@@ -71,20 +41,8 @@ void register_synth(CLI::App& app, Action& run) {
     cmd->callback([&run, o] {
         run = [o] {
             Model model = load_or_train(o->model, o->data);
-            Eigen::VectorXd u2, u3;
-            if (!o->person.empty()) u2 = model.person_coefficients(model.person_index(o->person));
-            else if (!o->person_weights.empty()) u2 = model.person_mix(parse_weights(o->person_weights));
-            else throw InputError("synth needs --person ID or --person-weights ID=W,...");
-            if (!o->expression.empty()) u3 = model.expression_coefficients(model.expression_index(o->expression));
-            else if (!o->emotion.empty()) u3 = model.emotion_coefficients(o->emotion, o->strength);
-            else if (o->apathy) u3 = model.apathy_coefficients();
-            else if (!o->axes.empty()) {
-                auto parts = split(o->axes, ',');
-                Eigen::VectorXd c(static_cast<Eigen::Index>(parts.size()));
-                for (size_t i = 0; i < parts.size(); ++i) c[static_cast<Eigen::Index>(i)] = parse_number(parts[i], "--axes");
-                u3 = model.axes_to_expression(c);
-            } else
-                throw InputError("synth needs --expression LABEL, --emotion NAME --strength S, --apathy or --axes");
+            const Eigen::VectorXd u2 = requested_person(model, o->request);
+            const Eigen::VectorXd u3 = requested_expression(model, o->request);
             write_obj(o->out, model.synthesize(u2, u3), model.faces);
             std::cout << "wrote " << o->out << " (" << model.vertex_count() << " vertices)\n";
             return 0;

@@ -12,9 +12,11 @@ add_library(apathy_core
   src/mesh_io.cpp
   src/model.cpp
   src/model_file.cpp
+  src/morph.cpp
   src/npz.cpp
   src/planted.cpp
   src/pursuit.cpp
+  src/sources.cpp
   src/star.cpp
 )
 target_include_directories(apathy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

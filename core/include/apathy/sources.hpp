@@ -1,0 +1,36 @@
+#pragma once
+// Where the CLI and the viewer get data and models from: a dataset folder, the built-in cohort,
+// a model file.
+#include "apathy/dataset.hpp"
+#include "apathy/model.hpp"
+
+#include <string>
+
+namespace apathy {
+
+/// `builtin` is the embedded default dataset (made in memory); anything else is a folder.
+Dataset load_data(const std::string& data);
+/// A model file, or (when `data` is set instead) a model trained in memory on that data.
+Model load_or_train(const std::string& model_path, const std::string& data, const TrainOptions& options = {});
+
+}  // namespace apathy
+
+namespace apathy {
+
+/// The person and expression options of `apathy synth` and `apathy-render`, as given.
+struct ShapeRequest {
+    std::string person;          ///< --person ID
+    std::string person_weights;  ///< --person-weights ID=W,ID=W
+    std::string expression;      ///< --expression LABEL
+    std::string emotion;         ///< --emotion NAME (with strength)
+    double strength = 0;
+    bool apathy = false;         ///< --apathy
+    std::string axes;            ///< --axes c1,c2,...
+};
+
+/// u2 for the request, or `fallback` when it names no person (empty fallback: InputError).
+Eigen::VectorXd requested_person(const Model& model, const ShapeRequest& request, const Eigen::VectorXd& fallback = {});
+/// u3 for the request, or `fallback` when it names no expression (empty fallback: InputError).
+Eigen::VectorXd requested_expression(const Model& model, const ShapeRequest& request, const Eigen::VectorXd& fallback = {});
+
+}  // namespace apathy

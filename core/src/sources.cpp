@@ -1,0 +1,81 @@
+#include "apathy/sources.hpp"
+
+#include "apathy/error.hpp"
+#include "apathy/model_file.hpp"
+#include "apathy/cohort.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <vector>
+
+namespace apathy {
+
+Dataset load_data(const std::string& data) {
+    // The built-in demo cohort, made in memory: 100 persons x 25 expressions, 7,342 vertices.
+    if (data == "builtin") return make_cohort().data;
+    return read_dataset(data);
+}
+
+Model load_or_train(const std::string& model_path, const std::string& data, const TrainOptions& options) {
+    if (!model_path.empty() && !data.empty()) throw InputError("give either --model or --data, not both");
+    if (!model_path.empty()) return load_model(model_path);
+    if (!data.empty()) return train_model(load_data(data), options);
+    throw InputError("one of --model MODEL or --data DIR|builtin is required");
+}
+
+}  // namespace apathy
+
+namespace apathy {
+namespace {
+
+double parse_number(const std::string& text, const std::string& what) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(value)) throw InputError(what + ": '" + text + "' is not a finite number");
+    return value;
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+    std::vector<std::string> parts;
+    std::stringstream stream(text);
+    std::string part;
+    while (std::getline(stream, part, separator)) parts.push_back(part);
+    return parts;
+}
+
+}  // namespace
+
+Eigen::VectorXd requested_person(const Model& model, const ShapeRequest& r, const Eigen::VectorXd& fallback) {
+    if (!r.person.empty() && !r.person_weights.empty()) throw InputError("give --person or --person-weights, not both");
+    if (!r.person.empty()) return model.person_coefficients(model.person_index(r.person));
+    if (!r.person_weights.empty()) {
+        std::vector<std::pair<std::string, double>> weights;
+        for (const auto& item : split(r.person_weights, ',')) {
+            const size_t eq = item.find('=');
+            if (eq == std::string::npos || eq == 0) throw InputError("--person-weights: '" + item + "' is not ID=WEIGHT");
+            weights.emplace_back(item.substr(0, eq), parse_number(item.substr(eq + 1), "--person-weights"));
+        }
+        return model.person_mix(weights);
+    }
+    if (fallback.size() == 0) throw InputError("needs --person ID or --person-weights ID=W,...");
+    return fallback;
+}
+
+Eigen::VectorXd requested_expression(const Model& model, const ShapeRequest& r, const Eigen::VectorXd& fallback) {
+    const int given = !r.expression.empty() + !r.emotion.empty() + r.apathy + !r.axes.empty();
+    if (given > 1) throw InputError("give one of --expression, --emotion/--strength, --apathy, --axes");
+    if (!r.expression.empty()) return model.expression_coefficients(model.expression_index(r.expression));
+    if (!r.emotion.empty()) return model.emotion_coefficients(r.emotion, r.strength);
+    if (r.apathy) return model.apathy_coefficients();
+    if (!r.axes.empty()) {
+        const auto parts = split(r.axes, ',');
+        Eigen::VectorXd c(static_cast<Eigen::Index>(parts.size()));
+        for (size_t i = 0; i < parts.size(); ++i) c[static_cast<Eigen::Index>(i)] = parse_number(parts[i], "--axes");
+        return model.axes_to_expression(c);
+    }
+    if (fallback.size() == 0) throw InputError("needs --expression LABEL, --emotion NAME --strength S, --apathy or --axes");
+    return fallback;
+}
+
+}  // namespace apathy

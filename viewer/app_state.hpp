@@ -1,0 +1,80 @@
+#pragma once
+// Everything the viewer shows, as one plain struct, and the actions the panels perform on it.
+// No GL and no ImGui here: every click and drag is a function that tests can call.
+#include "camera.hpp"
+
+#include "apathy/model.hpp"
+#include "apathy/morph.hpp"
+#include "apathy/star.hpp"
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace apathy::viewer {
+
+struct DisplayOptions {
+    bool wireframe = false;
+    bool landmarks = false;
+    bool heat_map = false;       ///< colour by distance from the person's apathy shape
+    float heat_max_mm = 6;       ///< top of the heat-map scale
+    bool show_ui = true;
+};
+
+struct AppState {
+    std::shared_ptr<const Model> model;
+    std::string model_source;        ///< a model path, a dataset folder, or "builtin"
+
+    // Person: the coefficients u2, and the weights over training persons that made them
+    // (empty after a random person).
+    Eigen::VectorXd person;
+    Eigen::VectorXd person_weights;  ///< P, summing to one
+    int morph_a = 0, morph_b = 1;
+    float morph_t = 0;
+
+    // Expression: the coefficients u3 (the truth), and the emotion slider's state.
+    Eigen::VectorXd expression;
+    int emotion = 0;                 ///< index into model->star.lines
+    float strength = 0;
+
+    DisplayOptions display;
+    Camera camera;
+    std::string error;               ///< shown in the window; the state stays as it was
+    std::string status;
+
+    // What changed since the mesh was last updated (libigl-style dirty flags).
+    bool person_dirty = true, expression_dirty = true;
+};
+
+/// A fresh state for a model: person p000, expression at apathy (or the mean expression when
+/// the model has no star), camera framed on the mean shape.
+AppState make_state(std::shared_ptr<const Model> model, std::string source);
+
+// Person actions (weights are renormalised to sum to one).
+void select_person(AppState& s, int person);
+void set_person_weights(AppState& s, const Eigen::VectorXd& weights);
+void set_person_weight(AppState& s, int person, double weight);  ///< the others scale to keep the sum at one
+void morph_persons(AppState& s, int a, int b, float t);
+void random_person(AppState& s, uint64_t seed);  ///< u2 drawn from the training persons' Gaussian
+
+// Expression actions.
+int axis_count(const AppState& s);
+double axis_value(const AppState& s, int axis);
+void set_axis(AppState& s, int axis, double value);
+/// Range of an axis slider: the training data's extent along it, widened by half on each side.
+void axis_range(const AppState& s, int axis, float& lo, float& hi);
+void set_emotion_strength(AppState& s, int emotion, float strength);
+void set_apathy(AppState& s);
+void set_training_expression(AppState& s, int expression);
+void set_neutral(AppState& s);
+/// The Fig. 1 plot: expression coordinates (dims i, j of u3) of the training expressions, and
+/// a click at (x, y) moves those two coordinates of the current expression there.
+void set_plot_point(AppState& s, int dim_x, int dim_y, double x, double y);
+/// Where the current expression sits: nearest emotion line and strength.
+StarReading current_reading(const AppState& s);
+
+/// Shape (3N) of the current state, and the person's apathy shape (for the heat map).
+Eigen::VectorXd current_shape(const AppState& s);
+
+}  // namespace apathy::viewer

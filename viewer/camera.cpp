@@ -1,0 +1,60 @@
+#include "camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace apathy::viewer {
+
+glm::vec3 Camera::eye() const {
+    const glm::vec3 direction(std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch));
+    return target + distance * direction;
+}
+
+glm::mat4 Camera::view() const { return glm::lookAt(eye(), target, glm::vec3(0, 1, 0)); }
+
+glm::mat4 Camera::projection(float aspect) const {
+    const float near_plane = std::max(1.0f, distance - 3 * scene_radius);
+    return glm::perspective(glm::radians(fov_degrees), aspect, near_plane, distance + 3 * scene_radius);
+}
+
+void Camera::orbit(float dx, float dy) {
+    yaw -= dx * 0.008f;
+    pitch = std::clamp(pitch + dy * 0.008f, -1.5f, 1.5f);
+}
+
+void Camera::pan(float dx, float dy, float viewport_height) {
+    // One pixel moves the target by the size of a pixel at the target's depth.
+    const float pixel = 2 * distance * std::tan(glm::radians(fov_degrees) / 2) / std::max(viewport_height, 1.0f);
+    const glm::vec3 forward = glm::normalize(target - eye());
+    const glm::vec3 right = glm::normalize(glm::cross(forward, glm::vec3(0, 1, 0)));
+    const glm::vec3 up = glm::cross(right, forward);
+    target += (-dx * right + dy * up) * pixel;
+}
+
+void Camera::zoom(float steps) { distance = std::clamp(distance * std::pow(0.9f, steps), scene_radius * 0.3f, scene_radius * 30); }
+
+void Camera::frame(const glm::vec3& centre, float radius) {
+    scene_radius = std::max(radius, 1e-3f);
+    target = centre;
+    front();
+}
+
+void Camera::front() {
+    yaw = 0;
+    pitch = 0;
+    distance = scene_radius / std::sin(glm::radians(fov_degrees) / 2) * 1.05f;
+}
+
+void Camera::side() {
+    front();
+    yaw = glm::radians(90.0f);
+}
+
+void Camera::three_quarter() {
+    front();
+    yaw = glm::radians(40.0f);
+    pitch = glm::radians(8.0f);
+}
+
+}  // namespace apathy::viewer

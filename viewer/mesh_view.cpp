@@ -1,0 +1,46 @@
+#include "mesh_view.hpp"
+
+namespace apathy::viewer {
+
+MeshView::MeshView() = default;
+
+void MeshView::sync(AppState& s) {
+    const Model& m = *s.model;
+    if (model_ != &m) {
+        model_ = &m;
+        morpher_ = std::make_unique<Morpher>(m);
+        std::vector<int> landmarks;
+        auto it = m.landmarks.find("ibug68");
+        if (it == m.landmarks.end() && !m.landmarks.empty()) it = m.landmarks.begin();
+        if (it != m.landmarks.end()) landmarks = it->second;
+        renderer_.set_topology(m.faces, m.vertex_count(), landmarks);
+        s.person_dirty = s.expression_dirty = true;
+    }
+    if (!s.person_dirty && !s.expression_dirty && heat_was_on_ == s.display.heat_map) return;
+    if (s.person_dirty) {
+        morpher_->set_person(s.person);
+        // The heat map's reference: this person at apathy (or at the mean expression).
+        const Eigen::VectorXd reference =
+            m.star.available ? m.star.apathy : Eigen::VectorXd(m.hosvd.expression_basis.colwise().mean().transpose());
+        morpher_->set_expression(reference);
+        apathy_shape_ = morpher_->shape();
+    }
+    morpher_->set_expression(s.expression);
+    const Eigen::VectorXf* heat = nullptr;
+    if (s.display.heat_map) {
+        const Eigen::VectorXd& shape = morpher_->shape();
+        heat_.resize(shape.size() / 3);
+        for (Eigen::Index v = 0; v < heat_.size(); ++v)
+            heat_[v] = static_cast<float>((shape.segment<3>(3 * v) - apathy_shape_.segment<3>(3 * v)).norm());
+        heat = &heat_;
+    }
+    renderer_.update_vertices(morpher_->positions(), morpher_->normals(), heat);
+    heat_was_on_ = s.display.heat_map;
+    s.person_dirty = s.expression_dirty = false;
+}
+
+void MeshView::draw(const AppState& s, int x, int y, int width, int height, bool clear) {
+    renderer_.draw(s.camera, s.display, x, y, width, height, clear);
+}
+
+}  // namespace apathy::viewer

@@ -1,0 +1,30 @@
+#pragma once
+// Keeps the renderer's buffers in step with an AppState: re-uploads only what the dirty flags
+// say changed (a person change re-contracts the core; an expression change is one product).
+#include "app_state.hpp"
+#include "renderer.hpp"
+
+#include "apathy/morph.hpp"
+
+#include <memory>
+
+namespace apathy::viewer {
+
+class MeshView {
+public:
+    MeshView();
+    /// Brings the GPU mesh up to date with the state and clears its dirty flags.
+    void sync(AppState& state);
+    void draw(const AppState& state, int x, int y, int width, int height, bool clear = true);
+    Renderer& renderer() { return renderer_; }
+
+private:
+    Renderer renderer_;
+    const Model* model_ = nullptr;
+    std::unique_ptr<Morpher> morpher_;
+    Eigen::VectorXd apathy_shape_;  // the current person's, for the heat map
+    Eigen::VectorXf heat_;
+    bool heat_was_on_ = false;
+};
+
+}  // namespace apathy::viewer

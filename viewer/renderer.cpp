@@ -1,0 +1,150 @@
+#include "renderer.hpp"
+
+#include "shader_sources.hpp"
+
+#include "apathy/error.hpp"
+
+// Compiled with GL_GLEXT_PROTOTYPES and linked against no GL library: the executable brings
+// libGL (window) or libOSMesa (headless), never both (see ../shared/notes/toolchain.md).
+#include <GL/gl.h>
+#include <GL/glext.h>
+#include <glm/gtc/type_ptr.hpp>
+
+namespace apathy::viewer {
+namespace {
+
+unsigned compile(GLenum type, const char* source, const char* name) {
+    const unsigned shader = glCreateShader(type);
+    glShaderSource(shader, 1, &source, nullptr);
+    glCompileShader(shader);
+    GLint ok = 0;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[2048];
+        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+        throw Error(std::string("shader ") + name + " does not compile: " + log);
+    }
+    return shader;
+}
+
+int uniform(unsigned program, const char* name) { return glGetUniformLocation(program, name); }
+
+}  // namespace
+
+Renderer::Renderer() {
+    if (!glGetString(GL_VERSION)) throw Error("no current OpenGL context");
+    const unsigned vs = compile(GL_VERTEX_SHADER, k_mesh_vert, "mesh.vert");
+    const unsigned fs = compile(GL_FRAGMENT_SHADER, k_mesh_frag, "mesh.frag");
+    program_ = glCreateProgram();
+    glAttachShader(program_, vs);
+    glAttachShader(program_, fs);
+    glLinkProgram(program_);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(program_, GL_LINK_STATUS, &ok);
+    if (!ok) throw Error("shader program does not link");
+    glGenVertexArrays(1, &vao_);
+    glGenBuffers(1, &position_buffer_);
+    glGenBuffers(1, &normal_buffer_);
+    glGenBuffers(1, &heat_buffer_);
+    glGenBuffers(1, &triangle_buffer_);
+    glGenBuffers(1, &landmark_buffer_);
+}
+
+Renderer::~Renderer() {
+    const unsigned buffers[] = {position_buffer_, normal_buffer_, heat_buffer_, triangle_buffer_, landmark_buffer_};
+    glDeleteBuffers(5, buffers);
+    glDeleteVertexArrays(1, &vao_);
+    glDeleteProgram(program_);
+}
+
+std::string Renderer::gl_version() const { return reinterpret_cast<const char*>(glGetString(GL_VERSION)); }
+
+void Renderer::set_topology(const Eigen::Matrix3Xi& faces, int vertex_count, const std::vector<int>& landmarks) {
+    vertex_count_ = vertex_count;
+    glBindVertexArray(vao_);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, triangle_buffer_);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(faces.size() * sizeof(int)), faces.data(), GL_STATIC_DRAW);
+    triangle_index_count_ = static_cast<int>(faces.size());
+    glBindVertexArray(0);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, landmark_buffer_);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(landmarks.size() * sizeof(int)), landmarks.data(),
+                 GL_STATIC_DRAW);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    landmark_count_ = static_cast<int>(landmarks.size());
+    const Eigen::VectorXf zeros = Eigen::VectorXf::Zero(3 * vertex_count);
+    update_vertices(zeros, zeros, nullptr);
+}
+
+void Renderer::update_vertices(const Eigen::VectorXf& positions, const Eigen::VectorXf& normals, const Eigen::VectorXf* heat) {
+    glBindVertexArray(vao_);
+    auto upload = [](unsigned buffer, GLuint location, int size, const float* data, Eigen::Index count) {
+        glBindBuffer(GL_ARRAY_BUFFER, buffer);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(count * sizeof(float)), data, GL_DYNAMIC_DRAW);
+        glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glEnableVertexAttribArray(location);
+    };
+    upload(position_buffer_, 0, 3, positions.data(), positions.size());
+    upload(normal_buffer_, 1, 3, normals.data(), normals.size());
+    if (heat) {
+        upload(heat_buffer_, 2, 1, heat->data(), heat->size());
+    } else {
+        glDisableVertexAttribArray(2);
+        glVertexAttrib1f(2, 0.0f);
+    }
+    glBindVertexArray(0);
+}
+
+void Renderer::draw(const Camera& camera, const DisplayOptions& display, int x, int y, int width, int height, bool clear) {
+    if (clear) {
+        glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    }
+    glViewport(x, y, width, height);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDisable(GL_CULL_FACE);
+    glEnable(GL_PROGRAM_POINT_SIZE);
+    glUseProgram(program_);
+    const glm::mat4 view = camera.view(), projection = camera.projection(static_cast<float>(width) / std::max(height, 1));
+    glUniformMatrix4fv(uniform(program_, "model_view"), 1, GL_FALSE, glm::value_ptr(view));
+    glUniformMatrix4fv(uniform(program_, "projection"), 1, GL_FALSE, glm::value_ptr(projection));
+    glUniform3f(uniform(program_, "base_color"), 0.86f, 0.70f, 0.60f);
+    glUniform1f(uniform(program_, "heat_max"), display.heat_max_mm);
+    glUniform1f(uniform(program_, "point_size"), 7.0f);
+    glBindVertexArray(vao_);
+
+    if (triangle_index_count_ > 0) {
+        glUniform1i(uniform(program_, "mode"), display.heat_map ? 1 : 0);
+        glUniform1f(uniform(program_, "depth_bias"), 0.0f);
+        glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, triangle_buffer_);
+        glDrawElements(GL_TRIANGLES, triangle_index_count_, GL_UNSIGNED_INT, nullptr);
+        if (display.wireframe) {
+            glUniform1i(uniform(program_, "mode"), 2);
+            glUniform3f(uniform(program_, "flat_color"), 0.12f, 0.12f, 0.14f);
+            glUniform1f(uniform(program_, "depth_bias"), 2e-4f);
+            glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+            glDrawElements(GL_TRIANGLES, triangle_index_count_, GL_UNSIGNED_INT, nullptr);
+            glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+        }
+    } else {  // a point set: every vertex as a point
+        glUniform1i(uniform(program_, "mode"), display.heat_map ? 1 : 0);
+        glUniform1f(uniform(program_, "depth_bias"), 0.0f);
+        glUniform1f(uniform(program_, "point_size"), 4.0f);
+        glDrawArrays(GL_POINTS, 0, vertex_count_);
+        glUniform1f(uniform(program_, "point_size"), 7.0f);
+    }
+    if (display.landmarks && landmark_count_ > 0) {
+        glUniform1i(uniform(program_, "mode"), 2);
+        glUniform3f(uniform(program_, "flat_color"), 0.95f, 0.25f, 0.20f);
+        glUniform1f(uniform(program_, "depth_bias"), 1e-3f);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, landmark_buffer_);
+        glDrawElements(GL_POINTS, landmark_count_, GL_UNSIGNED_INT, nullptr);
+    }
+    glBindVertexArray(0);
+    glUseProgram(0);
+}
+
+}  // namespace apathy::viewer

@@ -1,0 +1,6 @@
+#pragma once
+// GLSL sources from shaders/, embedded at build time (see embed_shaders.cmake).
+namespace apathy::viewer {
+extern const char* const k_mesh_vert;
+extern const char* const k_mesh_frag;
+}  // namespace apathy::viewer

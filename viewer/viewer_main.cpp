@@ -1,0 +1,230 @@
+// apathy-viewer: the interactive face-morphing viewer (GLFW window, OpenGL 3.3 core, Dear ImGui).
+#include "image.hpp"
+#include "mesh_view.hpp"
+#include "scene.hpp"
+#include "ui.hpp"
+
+#include "apathy/error.hpp"
+#include "apathy/mesh_io.hpp"
+#include "apathy/sources.hpp"
+
+#include <CLI/CLI.hpp>
+#include <GL/gl.h>
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+using namespace apathy;
+using namespace apathy::viewer;
+
+namespace {
+
+float g_scroll = 0;  // wheel steps since the last frame (GLFW reports them by callback)
+
+std::shared_ptr<const Model> load_model_source(const std::string& model_path, const std::string& data) {
+    return std::make_shared<const Model>(load_or_train(model_path, data));
+}
+
+// Opens what the user typed in the Export panel: a scene (.json), a model file or a dataset folder.
+void open_path(AppState& state, const std::string& path) {
+    if (path.size() > 5 && path.substr(path.size() - 5) == ".json") {
+        const Scene scene = load_scene(path);
+        AppState next = state;
+        if (scene.model_source != state.model_source) {
+            const bool folder = scene.model_source == "builtin" || std::filesystem::is_directory(scene.model_source);
+            next = make_state(load_model_source(folder ? "" : scene.model_source, folder ? scene.model_source : ""),
+                              scene.model_source);
+        }
+        apply_scene(next, scene);
+        state = next;
+    } else {
+        const bool folder = path == "builtin" || std::filesystem::is_directory(path);
+        state = make_state(load_model_source(folder ? "" : path, folder ? path : ""), path);
+    }
+    state.status = "opened " + path;
+}
+
+// The 3D view is the part of the window between the panels (or all of it without the UI).
+void view_rect(const AppState& s, int width, int height, int& x, int& w) {
+    x = s.display.show_ui ? 330 : 0;
+    w = std::max(1, width - (s.display.show_ui ? 330 + 340 : 0));
+    (void)height;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"apathy-viewer: explore a star-shaped tensor face model live", "apathy-viewer"};
+    std::string model_path, data, scene_path, screenshot;
+    int frames = 3;
+    app.add_option("--model", model_path, "Model file");
+    app.add_option("--data", data, "Dataset folder or 'builtin' (the default: the built-in cohort)");
+    app.add_option("--scene", scene_path, "Scene JSON to restore (saved from the Export panel)");
+    app.add_option("--screenshot", screenshot, "Render the full window with its UI to this PNG and exit");
+    app.add_option("--frames", frames, "Frames to render before --screenshot (default 3)")->check(CLI::Range(1, 1000));
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "apathy-viewer: " << e.what() << " (see apathy-viewer --help)\n";
+        return 2;
+    }
+
+    AppState state;
+    try {
+        Scene scene;
+        if (!scene_path.empty()) {
+            scene = load_scene(scene_path);
+            if (model_path.empty() && data.empty()) {
+                const bool folder = scene.model_source == "builtin" || std::filesystem::is_directory(scene.model_source);
+                (folder ? data : model_path) = scene.model_source;
+            }
+        }
+        if (model_path.empty() && data.empty()) data = "builtin";
+        state = make_state(load_model_source(model_path, data), model_path.empty() ? data : model_path);
+        if (!scene_path.empty()) apply_scene(state, scene);
+    } catch (const Error& e) {
+        std::cerr << "apathy-viewer: " << e.what() << "\n";
+        return e.exit_code();
+    }
+
+    if (!glfwInit()) {
+        std::cerr << "apathy-viewer: no display (GLFW could not initialise; try xvfb-run, or apathy-render)\n";
+        return 1;
+    }
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GL_TRUE);
+    GLFWwindow* window = glfwCreateWindow(1280, 720, "apathy", nullptr, nullptr);
+    if (!window) {
+        std::cerr << "apathy-viewer: could not open an OpenGL 3.3 core window\n";
+        glfwTerminate();
+        return 1;
+    }
+    glfwMakeContextCurrent(window);
+    glfwSwapInterval(1);
+    glfwSetScrollCallback(window, [](GLFWwindow*, double, double dy) { g_scroll += static_cast<float>(dy); });
+
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains the scroll callback above
+    ImGui_ImplOpenGL3_Init("#version 330");
+
+    int exit_code = 0;
+    {
+        MeshView view;
+        UiContext ui;
+        double last_x = 0, last_y = 0;
+        glfwGetCursorPos(window, &last_x, &last_y);
+        int frames_left = frames, redraws = 3;
+        auto last_frame = std::chrono::steady_clock::now();
+        while (!glfwWindowShouldClose(window)) {
+            // Idle when nothing changes; a few extra frames after input let ImGui settle.
+            if (screenshot.empty() && redraws <= 0) glfwWaitEvents();
+            else glfwPollEvents();
+            redraws = std::max(redraws - 1, 0);
+            if (screenshot.empty() && redraws == 0) redraws = 2;
+
+            ImGui_ImplOpenGL3_NewFrame();
+            ImGui_ImplGlfw_NewFrame();
+            ImGui::NewFrame();
+            const ImGuiIO& io = ImGui::GetIO();
+            double mx, my;
+            glfwGetCursorPos(window, &mx, &my);
+            int fb_w, fb_h, win_w, win_h;
+            glfwGetFramebufferSize(window, &fb_w, &fb_h);
+            glfwGetWindowSize(window, &win_w, &win_h);
+            if (!io.WantCaptureMouse) {  // the camera ignores the mouse while ImGui uses it
+                const float dx = static_cast<float>(mx - last_x), dy = static_cast<float>(my - last_y);
+                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) state.camera.orbit(dx, dy);
+                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
+                    glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS)
+                    state.camera.pan(dx, dy, static_cast<float>(win_h));
+                if (g_scroll != 0) state.camera.zoom(g_scroll);
+            }
+            g_scroll = 0;
+            last_x = mx;
+            last_y = my;
+            if (!io.WantTextInput && ImGui::IsKeyPressed(GLFW_KEY_S)) ui.requests.screenshot = true;
+            if (!io.WantTextInput && ImGui::IsKeyPressed(GLFW_KEY_H)) state.display.show_ui = !state.display.show_ui;
+
+            if (state.display.show_ui) draw_ui(state, ui);
+            else if (state.display.heat_map) draw_heat_legend(state.display.heat_max_mm, io.DisplaySize.x, io.DisplaySize.y);
+            ImGui::Render();
+
+            // A slider drag updates the mesh in the same frame.
+            try {
+                view.sync(state);
+            } catch (const Error& e) {
+                state.error = e.what();
+            }
+            int vx, vw;
+            view_rect(state, fb_w, fb_h, vx, vw);
+            glViewport(0, 0, fb_w, fb_h);
+            glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
+            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+            view.draw(state, vx, 0, vw, fb_h, false);
+            const bool screenshot_without_ui = ui.requests.screenshot && !ui.requests.screenshot_with_ui;
+            if (screenshot_without_ui) {
+                try {
+                    write_png(read_framebuffer(fb_w, fb_h), ui.paths.screenshot);
+                    state.status = "saved " + ui.paths.screenshot;
+                } catch (const Error& e) {
+                    state.error = e.what();
+                }
+                ui.requests.screenshot = false;
+            }
+            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+            try {
+                if (ui.requests.screenshot) {
+                    write_png(read_framebuffer(fb_w, fb_h), ui.paths.screenshot);
+                    state.status = "saved " + ui.paths.screenshot;
+                }
+                if (ui.requests.export_obj) {
+                    write_obj(ui.paths.mesh, current_shape(state), state.model->faces);
+                    state.status = "wrote " + ui.paths.mesh;
+                }
+                if (ui.requests.save_scene) {
+                    save_scene(state, ui.paths.scene);
+                    state.status = "saved " + ui.paths.scene;
+                }
+                if (ui.requests.load) open_path(state, ui.paths.load);
+            } catch (const std::exception& e) {
+                state.error = e.what();  // the state stays as it was
+            }
+            ui.requests = UiRequests{false, ui.requests.screenshot_with_ui};
+
+            if (!screenshot.empty() && --frames_left <= 0) {
+                try {
+                    write_png(read_framebuffer(fb_w, fb_h), screenshot);
+                    std::cout << "wrote " << screenshot << " (" << fb_w << "x" << fb_h << ")\n";
+                } catch (const Error& e) {
+                    std::cerr << "apathy-viewer: " << e.what() << "\n";
+                    exit_code = e.exit_code();
+                }
+                break;
+            }
+            glfwSwapBuffers(window);
+            const auto now = std::chrono::steady_clock::now();
+            ui.fps = 1.0f / std::max(1e-3f, std::chrono::duration<float>(now - last_frame).count());
+            last_frame = now;
+        }
+    }
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window);
+    glfwTerminate();
+    return exit_code;
+}
