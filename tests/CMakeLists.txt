@@ -30,3 +30,18 @@ if(APATHY_SYSTEM_PYTHON)
                    $<TARGET_FILE:apathy> ${CMAKE_CURRENT_BINARY_DIR}/numpy_reads_model)
   set_tests_properties(numpy_reads_model PROPERTIES LABELS cli)
 endif()
+
+if(APATHY_BUILD_VIEWER)
+  # The panels' actions and the scene file, without a window.
+  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp)
+  target_link_libraries(test_viewer PRIVATE apathy_viewer_logic doctest::doctest)
+  doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
+
+  # Snapshot tests through OSMesa (label render).
+  add_executable(test_render test_main.cpp render/test_render.cpp)
+  target_link_libraries(test_render PRIVATE apathy_headless doctest::doctest)
+  target_compile_definitions(test_render PRIVATE
+    APATHY_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/baselines"
+    APATHY_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/render_output")
+  doctest_discover_tests(test_render PROPERTIES LABELS render)
+endif()

@@ -123,7 +123,7 @@ void Renderer::draw(const Camera& camera, const DisplayOptions& display, int x, 
         glDrawElements(GL_TRIANGLES, triangle_index_count_, GL_UNSIGNED_INT, nullptr);
         if (display.wireframe) {
             glUniform1i(uniform(program_, "mode"), 2);
-            glUniform3f(uniform(program_, "flat_color"), 0.12f, 0.12f, 0.14f);
+            glUniform3f(uniform(program_, "flat_color"), 0.42f, 0.36f, 0.33f);  // a shade darker than skin: lines, not a net
             glUniform1f(uniform(program_, "depth_bias"), 2e-4f);
             glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
             glDrawElements(GL_TRIANGLES, triangle_index_count_, GL_UNSIGNED_INT, nullptr);

@@ -1,0 +1,134 @@
+// Snapshot tests in the f3d way: fixed size and camera, a baseline PNG per case, a stated
+// threshold, and on failure the actual image and a diff image written for a person to look
+// at. A missing baseline is written and the test fails, so a new case starts with a look.
+#include "app_state.hpp"
+#include "headless.hpp"
+#include "image.hpp"
+
+#include "apathy/cohort.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+
+using namespace apathy;
+using namespace apathy::viewer;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kWidth = 320, kHeight = 240;
+
+std::shared_ptr<const Model> cohort_model() {
+    static const auto model = std::make_shared<const Model>(train_model(make_cohort().data));
+    return model;
+}
+
+struct Difference {
+    double mean = 0;       ///< mean absolute channel difference, 0..255
+    double changed = 0;    ///< fraction of pixels with a channel off by more than 16
+};
+
+Difference compare(const Image& a, const Image& b, Image& diff) {
+    Difference d;
+    diff = a;
+    size_t changed = 0;
+    for (size_t p = 0; p < a.rgba.size(); p += 4) {
+        int worst = 0;
+        for (int c = 0; c < 3; ++c) {
+            const int delta = std::abs(int(a.rgba[p + c]) - int(b.rgba[p + c]));
+            d.mean += delta;
+            worst = std::max(worst, delta);
+        }
+        changed += worst > 16;
+        const auto v = static_cast<uint8_t>(std::min(255, worst * 4));
+        diff.rgba[p] = v, diff.rgba[p + 1] = 0, diff.rgba[p + 2] = 0, diff.rgba[p + 3] = 255;
+    }
+    d.mean /= static_cast<double>(a.rgba.size() / 4 * 3);
+    d.changed = static_cast<double>(changed) / static_cast<double>(a.rgba.size() / 4);
+    return d;
+}
+
+// Threshold: mean channel difference <= 0.5 and at most 0.3% of pixels visibly different;
+// llvmpipe is deterministic, so a baseline from this driver matches exactly in practice.
+void check_snapshot(const std::string& name, AppState state) {
+    const Image actual = render_state(state, kWidth, kHeight);
+    const fs::path baseline = fs::path(APATHY_BASELINE_DIR) / (name + ".png");
+    const fs::path output = fs::path(APATHY_RENDER_OUTPUT_DIR);
+    fs::create_directories(output);
+    if (!fs::exists(baseline)) {
+        write_png(actual, baseline.string());
+        FAIL_CHECK("no baseline for '" << name << "': wrote " << baseline.string() << "; look at it, then commit it");
+        return;
+    }
+    const Image expected = read_png(baseline.string());
+    REQUIRE(expected.width == actual.width);
+    REQUIRE(expected.height == actual.height);
+    Image diff;
+    const Difference d = compare(actual, expected, diff);
+    CAPTURE(name);
+    CAPTURE(d.mean);
+    CAPTURE(d.changed);
+    const bool ok = d.mean <= 0.5 && d.changed <= 0.003;
+    if (!ok) {
+        write_png(actual, (output / (name + ".actual.png")).string());
+        write_png(diff, (output / (name + ".diff.png")).string());
+        MESSAGE("wrote " << (output / (name + ".actual.png")).string() << " and .diff.png");
+    }
+    CHECK(ok);
+}
+
+AppState base_state() { return make_state(cohort_model(), "builtin"); }
+
+}  // namespace
+
+TEST_CASE("snapshot: apathy and neutral") {
+    check_snapshot("apathy", base_state());
+    AppState s = base_state();
+    set_neutral(s);
+    check_snapshot("neutral", s);
+}
+
+TEST_CASE("snapshot: each emotion at level 4") {
+    const auto& lines = cohort_model()->star.lines;
+    for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
+        AppState s = base_state();
+        set_emotion_strength(s, k, 4);
+        check_snapshot(lines[static_cast<size_t>(k)].emotion + "_4", s);
+    }
+}
+
+TEST_CASE("snapshot: extrapolated and conjugate expressions") {
+    AppState s = base_state();
+    set_emotion_strength(s, cohort_model()->star.line_of("happiness"), 6);
+    check_snapshot("happiness_extrapolated_6", s);
+    set_emotion_strength(s, cohort_model()->star.line_of("surprise"), -2);
+    check_snapshot("surprise_conjugate_-2", s);
+}
+
+TEST_CASE("snapshot: a person-morph midpoint, wireframe and heat-map modes, another view") {
+    AppState s = base_state();
+    morph_persons(s, 3, 41, 0.5f);
+    set_emotion_strength(s, cohort_model()->star.line_of("happiness"), 3);
+    check_snapshot("morph_p003_p041_half", s);
+    AppState w = base_state();
+    w.display.wireframe = true;
+    w.display.landmarks = true;
+    check_snapshot("wireframe_landmarks", w);
+    AppState h = base_state();
+    set_emotion_strength(h, cohort_model()->star.line_of("surprise"), 4);
+    h.display.heat_map = true;
+    check_snapshot("heat_map_surprise_4", h);
+    AppState side = base_state();
+    side.camera.three_quarter();
+    set_emotion_strength(side, cohort_model()->star.line_of("fear"), 3);
+    check_snapshot("three_quarter_fear_3", side);
+}
+
+TEST_CASE("headless renders are byte-identical for the same state") {
+    AppState a = base_state(), b = base_state();
+    set_emotion_strength(a, 2, 2.5f);
+    set_emotion_strength(b, 2, 2.5f);
+    CHECK(png_bytes(render_state(a, 160, 120)) == png_bytes(render_state(b, 160, 120)));
+}

@@ -1,0 +1,162 @@
+// What the viewer's panels do to the state, tested without a window.
+#include "app_state.hpp"
+#include "scene.hpp"
+
+#include "apathy/error.hpp"
+#include "apathy/planted.hpp"
+
+#include <doctest/doctest.h>
+
+using namespace apathy;
+using namespace apathy::viewer;
+
+namespace {
+std::shared_ptr<const Model> small_model() {
+    static const auto model = [] {
+        PlantedSpec spec;
+        spec.persons = 9;
+        spec.grid = 8;
+        spec.noise = 0.01;
+        return std::make_shared<const Model>(train_model(make_planted_dataset(spec).data));
+    }();
+    return model;
+}
+AppState fresh() { return make_state(small_model(), "test"); }
+}  // namespace
+
+TEST_CASE("a fresh state shows person 0 at apathy") {
+    const AppState s = fresh();
+    CHECK(s.person == small_model()->person_coefficients(0));
+    CHECK(s.expression == small_model()->apathy_coefficients());
+    CHECK(s.person_weights.sum() == doctest::Approx(1));
+    CHECK(s.person_dirty);
+    CHECK(s.expression_dirty);
+}
+
+TEST_CASE("person panel: pick, mix with weights that keep summing to one, morph A to B, random") {
+    const Model& m = *small_model();
+    AppState s = fresh();
+    select_person(s, 4);
+    CHECK(s.person == m.person_coefficients(4));
+    set_person_weight(s, 2, 0.25);
+    CHECK(s.person_weights.sum() == doctest::Approx(1));
+    CHECK(s.person_weights[2] == doctest::Approx(0.25));
+    CHECK(s.person_weights[4] == doctest::Approx(0.75));
+    CHECK((s.person - (0.75 * m.person_coefficients(4) + 0.25 * m.person_coefficients(2))).norm() < 1e-12);
+    morph_persons(s, 1, 6, 0.5f);
+    CHECK((s.person - 0.5 * (m.person_coefficients(1) + m.person_coefficients(6))).norm() < 1e-12);
+    CHECK((current_shape(s) - m.synthesize(s.person, s.expression)).norm() < 1e-9);
+    random_person(s, 7);
+    const Eigen::VectorXd first = s.person;
+    random_person(s, 7);
+    CHECK(s.person == first);  // a seed gives the same person
+    random_person(s, 8);
+    CHECK(s.person != first);
+    CHECK(s.person.allFinite());
+    CHECK(s.person_weights.size() == 0);
+    // Plausible: about as far from the mean person as the training persons are.
+    const Eigen::RowVectorXd mean = m.hosvd.person_basis.colwise().mean();
+    double spread = 0;
+    for (int p = 0; p < m.person_count(); ++p) spread = std::max(spread, (m.hosvd.person_basis.row(p) - mean).norm());
+    CHECK((s.person.transpose() - mean).norm() < 3 * spread);
+}
+
+TEST_CASE("expression panel: axes, emotion strength, apathy, neutral, training expressions") {
+    const Model& m = *small_model();
+    AppState s = fresh();
+    REQUIRE(axis_count(s) == m.expression_rank());
+    set_axis(s, 1, 0.8);
+    CHECK(axis_value(s, 1) == doctest::Approx(0.8));
+    CHECK(axis_value(s, 0) == doctest::Approx(0).epsilon(1e-9));
+    float lo, hi;
+    axis_range(s, 0, lo, hi);
+    CHECK(lo < 0);
+    CHECK(hi > 0);
+    for (int j = 0; j < m.expression_count(); ++j) {
+        const double c = m.expression_to_axes(m.expression_coefficients(j))[0];
+        CHECK(c > lo);
+        CHECK(c < hi);
+    }
+    const int happiness = m.star.line_of("happiness");
+    set_emotion_strength(s, happiness, 2.5f);
+    StarReading r = current_reading(s);
+    CHECK(r.line == happiness);
+    CHECK(r.strength == doctest::Approx(2.5));
+    CHECK(r.distance < 1e-9);
+    set_apathy(s);
+    CHECK(current_reading(s).apathy_distance < 1e-12);
+    set_neutral(s);
+    CHECK(s.expression == m.expression_coefficients(m.neutral_index()));
+    set_training_expression(s, m.expression_index("surprise_3"));
+    CHECK(s.emotion == m.star.line_of("surprise"));
+    CHECK(s.strength == 3);
+    set_plot_point(s, 0, 2, 0.1, -0.2);
+    CHECK(s.expression[0] == 0.1);
+    CHECK(s.expression[2] == -0.2);
+}
+
+TEST_CASE("a failing action leaves the state as it was") {
+    AppState s = fresh();
+    set_axis(s, 0, 0.3);
+    const Eigen::VectorXd expression = s.expression, person = s.person;
+    CHECK_THROWS_AS(select_person(s, 99), InputError);
+    CHECK_THROWS_AS(set_axis(s, 42, 1.0), InputError);
+    CHECK_THROWS_AS(set_person_weights(s, Eigen::VectorXd::Zero(9)), InputError);
+    CHECK_THROWS_AS(set_emotion_strength(s, 17, 1.0f), InputError);
+    CHECK(s.expression == expression);
+    CHECK(s.person == person);
+}
+
+TEST_CASE("scene JSON round-trips the whole state exactly; bad scenes are clear errors") {
+    AppState s = fresh();
+    morph_persons(s, 2, 5, 0.3f);
+    set_emotion_strength(s, 1, 3.3f);
+    s.camera.orbit(40, -12);
+    s.camera.zoom(2);
+    s.display.wireframe = true;
+    s.display.heat_map = true;
+    s.display.heat_max_mm = 4.5f;
+    const std::string text = scene_json(s);
+    AppState t = fresh();
+    apply_scene(t, parse_scene(text, "scene.json"));
+    CHECK(t.person == s.person);
+    CHECK(t.person_weights == s.person_weights);
+    CHECK(t.expression == s.expression);
+    CHECK(t.camera.yaw == s.camera.yaw);
+    CHECK(t.camera.pitch == s.camera.pitch);
+    CHECK(t.camera.distance == s.camera.distance);
+    CHECK(t.display.wireframe);
+    CHECK(t.display.heat_max_mm == 4.5f);
+    CHECK(scene_json(t) == text);
+
+    CHECK_THROWS_WITH_AS(parse_scene("{not json", "bad.json"), doctest::Contains("bad.json: not valid JSON"), InputError);
+    CHECK_THROWS_WITH_AS(parse_scene("{\"format\": \"other\"}", "x.json"), doctest::Contains("not an apathy scene"), InputError);
+    std::string future = text;
+    future.replace(future.find("\"version\": 1"), 12, "\"version\": 9");
+    CHECK_THROWS_WITH_AS(parse_scene(future, "x.json"), doctest::Contains("scene version 9"), InputError);
+    Scene wrong = parse_scene(text, "x.json");
+    wrong.expression = Eigen::VectorXd::Zero(2);
+    const AppState before = t;
+    CHECK_THROWS_AS(apply_scene(t, wrong), InputError);
+    CHECK(t.expression == before.expression);
+}
+
+TEST_CASE("camera: orbit, clamped pitch and zoom, presets") {
+    Camera c;
+    c.frame({0, 0, 0}, 100);
+    const float front_distance = c.distance;
+    c.orbit(100, 0);
+    CHECK(c.yaw < 0);
+    c.orbit(0, 10000);
+    CHECK(c.pitch <= 1.5f);
+    c.zoom(1000);
+    CHECK(c.distance >= 30);
+    c.side();
+    CHECK(c.yaw == doctest::Approx(3.14159265f / 2));
+    CHECK(c.distance == doctest::Approx(front_distance));
+    c.front();
+    CHECK(c.eye().z > 0);
+    const glm::vec3 before = c.target;
+    c.pan(10, 0, 720);
+    CHECK(c.target.x < before.x);  // dragging right moves the face right: the target goes left
+}
