@@ -59,7 +59,9 @@ void expression_panel(AppState& s) {
         float strength = s.strength;
         if (ImGui::SliderFloat("strength", &strength, -4.0f, 8.0f, "%.2f"))
             guarded(s, [&] { set_emotion_strength(s, s.emotion, strength); });
-        ImGui::TextDisabled("0 apathy, 1..4 training levels, >4 beyond, <0 conjugate");
+        ImGui::PushTextWrapPos(0);
+        ImGui::TextDisabled("0 apathy, 1..4 training levels, >4 beyond, <0 the conjugate expression");
+        ImGui::PopTextWrapPos();
         if (ImGui::Button("apathy")) guarded(s, [&] { set_apathy(s); });
         ImGui::SameLine();
         if (m.neutral_index() >= 0 && ImGui::Button("neutral")) guarded(s, [&] { set_neutral(s); });
@@ -76,7 +78,9 @@ void expression_panel(AppState& s) {
             ImGui::PopID();
         }
         const StarReading r = current_reading(s);
-        if (r.line >= 0)
+        if (r.apathy_distance < 1e-9)
+            ImGui::Text("now: at the point of apathy");
+        else if (r.line >= 0)
             ImGui::Text("now: %s at strength %.2f (off its line by %.3f)", m.star.lines[static_cast<size_t>(r.line)].emotion.c_str(),
                         r.strength, r.distance);
     }

@@ -1,0 +1,78 @@
+// Speed targets of the viewer (issue "The viewer"), on the built-in cohort's mesh (7,342
+// vertices, 14,280 triangles) under Mesa's llvmpipe through OSMesa:
+//   a slider change to updated positions and normals <= 1 ms;
+//   a frame at 1280x720 <= 33 ms; a headless 1024x768 snapshot, PNG written, <= 150 ms.
+#include "headless.hpp"
+#include "image.hpp"
+#include "imgui_headless.hpp"
+#include "mesh_view.hpp"
+#include "offscreen.hpp"
+#include "ui.hpp"
+
+#include "apathy/cohort.hpp"
+#include "apathy/morph.hpp"
+
+#include <GL/gl.h>
+#include <benchmark/benchmark.h>
+#include <filesystem>
+#include <imgui.h>
+
+using namespace apathy;
+using namespace apathy::viewer;
+
+namespace {
+
+std::shared_ptr<const Model> cohort_model() {
+    static const auto model = std::make_shared<const Model>(train_model(make_cohort().data));
+    return model;
+}
+
+void BM_slider_update(benchmark::State& state) {
+    const Model& m = *cohort_model();
+    Morpher morpher(m);
+    morpher.set_person(m.person_coefficients(7));  // a person change is not part of a slider drag
+    Eigen::VectorXd c = Eigen::VectorXd::Zero(m.expression_rank());
+    double t = 0;
+    for (auto _ : state) {
+        c[0] = std::sin(t += 0.1);  // the slider moves
+        morpher.set_expression(m.axes_to_expression(c));
+        benchmark::DoNotOptimize(morpher.normals().data());
+    }
+}
+BENCHMARK(BM_slider_update)->Unit(benchmark::kMicrosecond);
+
+// A whole viewer frame at 1280x720: mesh update after a slider change, the mesh, the panels.
+void BM_frame_1280x720(benchmark::State& state) {
+    AppState s = make_state(cohort_model(), "builtin");
+    OffscreenContext context(1280, 720);
+    HeadlessImGui imgui(1280, 720);
+    MeshView view;
+    UiContext ui;
+    double t = 0;
+    for (auto _ : state) {
+        set_axis(s, 0, std::sin(t += 0.1));
+        imgui.begin_frame();
+        draw_ui(s, ui);
+        view.sync(s);
+        view.draw(s, 330, 0, 1280 - 670, 720);
+        imgui.end_frame();
+        glFinish();
+    }
+}
+BENCHMARK(BM_frame_1280x720)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_headless_snapshot_1024x768(benchmark::State& state) {
+    AppState s = make_state(cohort_model(), "builtin");
+    set_emotion_strength(s, 3, 3.0f);
+    const std::string path = (std::filesystem::temp_directory_path() / "apathy_bench_snapshot.png").string();
+    for (auto _ : state) {
+        s.expression_dirty = true;
+        write_png(render_state(s, 1024, 768), path);
+    }
+    std::filesystem::remove(path);
+}
+BENCHMARK(BM_headless_snapshot_1024x768)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
