@@ -13,7 +13,25 @@
 
 namespace apathy {
 
+namespace {
+// Devices and pipes (/dev/null, /dev/stdout, a FIFO) are written in place: renaming a temporary
+// file over them would replace the device node itself.
+bool is_special_file(const std::string& path) {
+    struct stat info {};
+    return ::stat(path.c_str(), &info) == 0 && !S_ISREG(info.st_mode) && !S_ISDIR(info.st_mode);
+}
+
+void write_in_place(const std::string& path, const std::string& bytes) {
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out) throw InputError(path, "cannot write");
+}
+}  // namespace
+
 void write_file_atomically(const std::string& path, const std::string& bytes) {
+    if (is_special_file(path)) return write_in_place(path, bytes);
+    struct stat info {};
+    if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) throw InputError(path, "is a folder, not a file");
     // mkstemp in the target's folder keeps the rename on one file system (atomic).
     std::string temp = path + ".tmp-XXXXXX";
     int fd = ::mkstemp(temp.data());

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sys/stat.h>
 
 using namespace apathy;
 namespace fs = std::filesystem;
@@ -156,4 +157,10 @@ TEST_CASE("atomic writes leave no temporary file and report unwritable folders")
     for (const auto& entry : fs::directory_iterator(t.path)) files += entry.is_regular_file();
     CHECK(files == 1);
     CHECK_THROWS_AS(write_file_atomically("/nonexistent-folder/x.txt", "x"), InputError);
+    CHECK_THROWS_AS(write_file_atomically(t.str(), "x"), InputError);  // a folder is not replaced
+    // A device is written in place, never replaced by a regular file.
+    write_file_atomically("/dev/null", "discarded");
+    struct stat info {};
+    REQUIRE(::stat("/dev/null", &info) == 0);
+    CHECK(S_ISCHR(info.st_mode));
 }
