@@ -44,4 +44,21 @@ if(APATHY_BUILD_VIEWER)
     APATHY_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/baselines"
     APATHY_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/render_output")
   doctest_discover_tests(test_render PROPERTIES LABELS render)
+
+  add_executable(test_render_cli test_main.cpp render/test_render_cli.cpp)
+  target_link_libraries(test_render_cli PRIVATE apathy_headless doctest::doctest)
+  target_compile_definitions(test_render_cli PRIVATE APATHY_RENDER="$<TARGET_FILE:apathy-render>"
+                                                     APATHY_VIEWER="$<TARGET_FILE:apathy-viewer>")
+  add_dependencies(test_render_cli apathy-render apathy-viewer)
+  doctest_discover_tests(test_render_cli PROPERTIES LABELS render)
 endif()
+
+# doctest_discover_tests passes case names through CMake lists: a ';' in a name would register a
+# test that filters out its own case and passes having run nothing. Refuse such names.
+file(GLOB_RECURSE APATHY_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(source ${APATHY_TEST_SOURCES})
+  file(STRINGS ${source} cases REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(cases)
+    message(FATAL_ERROR "${source}: a TEST_CASE name contains ';' (ctest would run nothing for it)")
+  endif()
+endforeach()

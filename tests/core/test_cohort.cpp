@@ -122,7 +122,7 @@ TEST_CASE("cohort: no degenerate or flipped triangles in any sample") {
     }
 }
 
-TEST_CASE("cohort: the mouth is closed at apathy and open at surprise level 4; the jaw drop is a rotation") {
+TEST_CASE("cohort: the mouth is closed at apathy and open at surprise level 4, the jaw drop is a rotation") {
     const Cohort& c = default_cohort();
     const auto& face = cohort::face_template();
     const int surprise4 = 24;

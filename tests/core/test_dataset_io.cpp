@@ -56,7 +56,7 @@ TEST_CASE("dataset write/read round trip") {
     CHECK(back.landmarks == d.landmarks);
 }
 
-TEST_CASE("manifest row order does not matter; labels are sorted canonically") {
+TEST_CASE("manifest row order does not matter, labels are sorted canonically") {
     TempFolder t("order");
     Dataset d = small();
     write_dataset(d, t.str());

@@ -23,7 +23,7 @@ TEST_CASE("the morpher gives what synthesize gives, for any person then any expr
     }
 }
 
-TEST_CASE("vertex normals of a flat grid point up; of a sphere, outwards") {
+TEST_CASE("vertex normals of a flat grid point up, of a sphere, outwards") {
     PlantedSpec spec;
     spec.grid = 5;
     Dataset d = make_planted_dataset(spec).data;

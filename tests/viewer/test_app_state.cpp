@@ -107,7 +107,7 @@ TEST_CASE("a failing action leaves the state as it was") {
     CHECK(s.person == person);
 }
 
-TEST_CASE("scene JSON round-trips the whole state exactly; bad scenes are clear errors") {
+TEST_CASE("scene JSON round-trips the whole state exactly, bad scenes are clear errors") {
     AppState s = fresh();
     morph_persons(s, 2, 5, 0.3f);
     set_emotion_strength(s, 1, 3.3f);
