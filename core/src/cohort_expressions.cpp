@@ -59,7 +59,7 @@ Eigen::Vector3d unit_displacement(int au, double x, double y, double jaw, double
         }
         case 4: {  // brow lowerer: brows down and together, glabella bunches
             const double w = gauss(ax - 20, y - 45, 16, 9);
-            return {-4 * side * w, -5 * w, 1.5 * gauss(x, y - 40, 7, 7)};
+            return {-5 * side * w, -7 * w, 2.5 * gauss(x, y - 40, 7, 7) + 1.5 * w};
         }
         case 5: {  // upper lid raiser
             const double w = gauss(ex, ey - 6, 12, 3.5);
@@ -74,10 +74,10 @@ Eigen::Vector3d unit_displacement(int au, double x, double y, double jaw, double
         }
         case 9: {  // nose wrinkler: nose sides up, medial brows down
             const double w = gauss(ax - 10, y + 2, 9, 12);
-            return {0, 4 * w - 3 * gauss(ax - 8, y - 44, 8, 6), 1.5 * w};
+            return {0, 6 * w - 4 * gauss(ax - 8, y - 44, 8, 6), 2.5 * w};
         }
         case 10:  // upper lip raiser
-            return {0, 5 * upper_lip, 1 * upper_lip};
+            return {0, 7 * upper_lip, 1.5 * upper_lip};
         case 12:  // lip corner puller: out, up and back
             return {6 * side * corner, 6 * corner, -3 * corner};
         case 15:  // lip corner depressor
@@ -91,10 +91,10 @@ Eigen::Vector3d unit_displacement(int au, double x, double y, double jaw, double
         case 20:  // lip stretcher
             return {6 * side * corner, -1 * corner, -1 * corner};
         case 23: {  // lip tightener: lips thinned towards the mouth line, corners in
-            return {-2 * side * corner, -2 * upper_lip + 2 * lower_lip, -1 * (upper_lip + lower_lip)};
+            return {-3 * side * corner, -2.5 * upper_lip + 2.5 * lower_lip, -1.5 * (upper_lip + lower_lip)};
         }
         case 24:  // lip pressor
-            return {0, -1 * upper_lip + 1 * lower_lip, -2 * (upper_lip + lower_lip)};
+            return {0, -1.5 * upper_lip + 1.5 * lower_lip, -3 * (upper_lip + lower_lip)};
         case 25:  // lips part
             return {0, 1 * upper_lip - 3 * jaw * gauss(x, y - (mouth_y - 3), 20, 6), 0};
         default:

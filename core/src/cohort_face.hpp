@@ -11,7 +11,7 @@ namespace apathy::cohort {
 
 // Template proportions (mm): half width, half height and depth of the base ellipsoid, and
 // where the mouth line and the eyes sit in front-view coordinates (X right, Y up).
-constexpr double kHalfWidth = 75, kHalfHeight = 92, kDepth = 88;
+constexpr double kHalfWidth = 73, kHalfHeight = 98, kDepth = 88;
 constexpr double kMouthY = -35, kMouthHalfWidth = 24;
 constexpr double kEyeX = 32, kEyeY = 30;
 

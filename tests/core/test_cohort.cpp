@@ -178,7 +178,7 @@ TEST_CASE("cohort: the synthesised apathy shape of each person is far closer to 
     }
     const double ratio = error_sum / neutral_sum;
     MESSAGE("apathy error / neutral distance = " << ratio << ", persons closer than their neutral: " << persons_closer);
-    CHECK(ratio < 0.4);  // reached: 0.24 (seed 1)
+    CHECK(ratio < 0.4);  // reached: 0.295 (seed 1)
     CHECK(persons_closer >= 95);
 }
 
@@ -214,5 +214,5 @@ TEST_CASE("cohort: nearest-centroid emotion classification of held-out persons i
         }
     const double accuracy = static_cast<double>(correct) / total;
     MESSAGE("prop1 nearest-centroid accuracy on 20 held-out persons: " << accuracy << " (chance 1/7)");
-    CHECK(accuracy > 0.5);  // reached: 0.69 (seed 1)
+    CHECK(accuracy > 0.5);  // reached: 0.77 (seed 1)
 }
