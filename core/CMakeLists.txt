@@ -6,6 +6,7 @@ add_library(apathy_core
   src/cohort_face.cpp
   src/cohort_landmarks.cpp
   src/dataset_io.cpp
+  src/experiments.cpp
   src/fit.cpp
   src/hosvd.cpp
   src/memory.cpp

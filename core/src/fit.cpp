@@ -55,6 +55,29 @@ struct ReducedProblem {
         }
         A = 0.5 * (A + A.transpose());
     }
+    // Gauss-Newton model of the shape energy in (u2, u3) jointly: with k = u3 (x) u2 and its
+    // Jacobian B = [u3 (x) I, I (x) u2], the matrix B^T H B = [[A2, C], [C^T, A3]] and the
+    // half-gradient B^T (H k - g) = [A2 u2 - b2; A3 u3 - b3].
+    void joint_system(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3, Eigen::MatrixXd& S, Eigen::VectorXd& G) const {
+        Eigen::MatrixXd h2 = Eigen::MatrixXd::Zero(L2 * L3, L2), h3(L2 * L3, L3);
+        for (Eigen::Index c = 0; c < L3; ++c) {
+            h2.noalias() += u3[c] * gram.middleCols(c * L2, L2);
+            h3.col(c).noalias() = gram.middleCols(c * L2, L2) * u2;
+        }
+        S.setZero(L2 + L3, L2 + L3);
+        G.setZero(L2 + L3);
+        for (Eigen::Index a = 0; a < L3; ++a) {
+            S.topLeftCorner(L2, L2).noalias() += u3[a] * h2.middleRows(a * L2, L2);
+            S.topRightCorner(L2, L3).noalias() += u3[a] * h3.middleRows(a * L2, L2);
+            S.block(L2 + a, L2, 1, L3).noalias() = u2.transpose() * h3.middleRows(a * L2, L2);
+            G.head(L2).noalias() -= u3[a] * projection.segment(a * L2, L2);
+            G[L2 + a] -= u2.dot(projection.segment(a * L2, L2));
+        }
+        S.bottomLeftCorner(L3, L2) = S.topRightCorner(L2, L3).transpose();
+        S = 0.5 * (S + S.transpose());
+        G.head(L2).noalias() += S.topLeftCorner(L2, L2) * u2;
+        G.tail(L3).noalias() += S.bottomRightCorner(L3, L3) * u3;
+    }
     // With u2 fixed: shape energy = u3^T A u3 - 2 b^T u3 + const.
     void expression_system(const Eigen::VectorXd& u2, Eigen::MatrixXd& A, Eigen::VectorXd& b) const {
         Eigen::MatrixXd right(L2 * L3, L3);  // H * kron(I, u2)
@@ -108,6 +131,13 @@ struct WeightPrior {
     double energy(const Eigen::VectorXd& p) const {
         return tikhonov * p.squaredNorm() + sum_to_one * std::pow(p.sum() - 1, 2);
     }
+    // The prior in u-space is u^T Q u - 2 q^T u + const.
+    Eigen::MatrixXd quadratic() const {
+        Eigen::MatrixXd Q = reduced_sum * ones_in_basis * ones_in_basis.transpose();
+        Q.diagonal().array() += tikhonov;
+        return Q;
+    }
+    Eigen::VectorXd linear() const { return reduced_sum * ones_in_basis; }
 };
 
 // The exact minimiser of u^T A u - 2 b^T u for a positive semi-definite A (baseline: no prior).
@@ -141,13 +171,19 @@ FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, d
     FitResult result;
     result.method = method;
     Eigen::VectorXd axes;
+    FitResult prop1_start;
     if (method == FitMethod::prop2) {
-        axes = Eigen::VectorXd::Zero(U3.cols());
-        result.u3 = model.star.apathy;
+        // Start where prop1 ends: from apathy with the mean person, the joint problem on the
+        // apathy-centred axes has poor local minima (expression-transfer errors above 2 in
+        // one fit in ten on the built-in cohort).
+        prop1_start = fit_projected(model, projection, target_energy, FitMethod::prop1, options);
+        axes = model.expression_to_axes(prop1_start.u3);
+        result.u3 = prop1_start.u3;
     } else {
         result.u3 = U3.transpose() * Eigen::VectorXd::Constant(U3.rows(), 1.0 / static_cast<double>(U3.rows()));
     }
     result.u2 = U2.transpose() * Eigen::VectorXd::Constant(U2.rows(), 1.0 / static_cast<double>(U2.rows()));
+    if (method == FitMethod::prop2) result.u2 = prop1_start.u2;
     if (method == FitMethod::baseline) {
         // From the mean rows, unregularised ALS tends to stall in the valleys of the
         // ill-conditioned Eq. 2 (relative errors of 0.3 on exact data). It starts instead from
@@ -181,7 +217,13 @@ FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, d
     Eigen::MatrixXd A;
     Eigen::VectorXd b;
     double previous = total_energy();
-    for (result.iterations = 1; result.iterations <= options.max_iterations; ++result.iterations) {
+    // ALS (exact block minimisers) makes fast progress at first but crawls along the bilinear
+    // valley (hundreds of sweeps on the built-in cohort); after a few sweeps a damped
+    // Gauss-Newton (Levenberg-Marquardt) step on (u2, u3) jointly finishes in a handful.
+    // Steps that would raise the energy are rejected, so the energy never increases.
+    const int als_sweeps = std::min(options.max_iterations, 3);
+    bool converged = false;
+    for (result.iterations = 1; result.iterations <= als_sweeps; ++result.iterations) {
         problem.person_system(result.u3, A, b);
         result.u2 = regularised ? person_prior.solve(A, b) : least_squares(A, b);
         result.energy.push_back(total_energy());
@@ -211,8 +253,78 @@ FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, d
         }
         const double current = total_energy();
         result.energy.push_back(current);
-        if (previous - current <= options.tolerance * std::max(previous, 1e-300)) break;
+        if (previous - current <= options.tolerance * std::max(previous, 1e-300)) {
+            converged = true;
+            break;
+        }
         previous = current;
+    }
+    if (!converged) {
+        const Eigen::Index L2 = U2.cols(), L3 = U3.cols();
+        const bool on_axes = method == FitMethod::prop2;
+        const Eigen::MatrixXd& T = model.pursuit.axes;
+        Eigen::MatrixXd prior = Eigen::MatrixXd::Zero(L2 + L3, L2 + L3);  // u^T Q u - 2 q^T u
+        Eigen::VectorXd prior_linear = Eigen::VectorXd::Zero(L2 + L3);
+        if (regularised) {
+            prior.topLeftCorner(L2, L2) = person_prior.quadratic();
+            prior_linear.head(L2) = person_prior.linear();
+        }
+        if (method == FitMethod::prop1) {
+            prior.bottomRightCorner(L3, L3) = expression_prior.quadratic();
+            prior_linear.tail(L3) = expression_prior.linear();
+        }
+        if (on_axes) prior.bottomRightCorner(L3, L3).diagonal().array() += axes_tikhonov;
+        auto parameters = [&] {
+            Eigen::VectorXd theta(L2 + L3);
+            theta << result.u2, (on_axes ? axes : result.u3);
+            return theta;
+        };
+        auto set_parameters = [&](const Eigen::VectorXd& theta) {
+            result.u2 = theta.head(L2);
+            if (on_axes) {
+                axes = theta.tail(L3);
+                result.u3 = model.star.apathy + T * axes;
+            } else {
+                result.u3 = theta.tail(L3);
+            }
+        };
+        Eigen::MatrixXd S;
+        Eigen::VectorXd G;
+        double damping = -1;
+        for (; result.iterations <= options.max_iterations; ++result.iterations) {
+            const Eigen::VectorXd theta = parameters();
+            problem.joint_system(result.u2, result.u3, S, G);
+            if (on_axes) {  // chain rule through u3 = a + T c
+                S.rightCols(L3) = S.rightCols(L3) * T;
+                S.bottomRows(L3) = T.transpose() * S.bottomRows(L3);
+                G.tail(L3) = T.transpose() * G.tail(L3);
+            }
+            S += prior;
+            G += prior * theta - prior_linear;
+            if (damping < 0) damping = 1e-4 * S.diagonal().cwiseAbs().mean();
+            bool accepted = false;
+            for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
+                Eigen::MatrixXd damped = S;
+                damped.diagonal().array() += damping * (1 + S.diagonal().cwiseAbs().array());
+                set_parameters(theta - damped.ldlt().solve(G));
+                const double current = total_energy();
+                if (std::isfinite(current) && current < previous) {
+                    accepted = true;
+                    damping = std::max(damping / 3, 1e-15);
+                    result.energy.push_back(current);
+                    const bool done = previous - current <= options.tolerance * std::max(previous, 1e-300);
+                    previous = current;
+                    if (done) converged = true;
+                } else {
+                    damping *= 4;
+                }
+            }
+            if (!accepted) {  // no descent left at machine precision: this is the minimum
+                set_parameters(theta);
+                converged = true;
+            }
+            if (converged) break;
+        }
     }
     result.iterations = std::min(result.iterations, options.max_iterations);
 

@@ -1,0 +1,63 @@
+#pragma once
+// The paper's experiments (Sec. V and VII): person and expression transfer by leave-one-out
+// retraining, expression classification of held-out persons, and lambdas by cross-validation.
+#include "apathy/fit.hpp"
+#include "apathy/model.hpp"
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace apathy {
+
+/// Called between folds: (step, fold done, folds in all). Throwing from it stops the run.
+using Progress = std::function<void(const std::string& step, int done, int total)>;
+
+struct ErrorSummary {
+    double mean = 0, median = 0, p90 = 0;
+    std::vector<double> values;  ///< every error, for the distributions of Fig. 5
+};
+ErrorSummary summarise(std::vector<double> errors);
+
+/// Eq. 7 errors per model: (a) the fit, (b) person transfer (true u2, estimated u3; from
+/// leave-one-expression-out) and (c) expression transfer (estimated u2, true u3; from
+/// leave-one-person-out). (a) pools both experiments.
+struct TransferErrors {
+    ErrorSummary fit, person_transfer, expression_transfer;
+};
+
+struct Classification {
+    double accuracy = 0;
+    std::vector<std::string> labels;           ///< neutral first, then the emotions
+    std::vector<std::vector<int>> confusion;   ///< [true][predicted]
+};
+
+struct EvaluationOptions {
+    TrainOptions train;
+    bool transfer = true, classify = true;
+    const std::atomic<bool>* cancel = nullptr;  ///< set from a signal handler: stop between folds
+    Progress progress;
+};
+
+struct Evaluation {
+    std::map<std::string, TransferErrors> transfer;        ///< by method: baseline, prop1, prop2
+    std::map<std::string, Classification> classification;  ///< baseline, prop1, prop2, apathy_angular
+};
+
+/// Leave-one-person-out (P folds) and, for transfer, leave-one-expression-out (E folds).
+/// Classification uses the leave-one-person-out fits: each held-out shape is fitted on its own
+/// and labelled by the nearest of the 7 emotion centroids of the fold's training expression
+/// coordinates; `apathy_angular` labels by the star instead (see classify_by_star).
+/// Throws Error("cancelled") when `cancel` is set.
+Evaluation evaluate(const Dataset& data, const EvaluationOptions& options);
+
+/// The star's rule: the nearest of the neutral point and the six emotion half-lines from
+/// apathy (the direction from apathy decides the emotion, the distance decides neutral).
+std::string classify_by_star(const Model& model, const Eigen::VectorXd& u3);
+
+/// Nearest-centroid label among the emotions of the model's training expressions.
+std::string classify_by_centroid(const Model& model, const Eigen::VectorXd& u3);
+
+}  // namespace apathy
