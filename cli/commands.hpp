@@ -14,5 +14,6 @@ void register_info(CLI::App& app, Action& run);
 void register_synth(CLI::App& app, Action& run);
 void register_fit(CLI::App& app, Action& run);
 void register_demo_data(CLI::App& app, Action& run);
+void register_evaluate(CLI::App& app, Action& run);
 
 }  // namespace apathy::cli

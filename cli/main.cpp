@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     apathy::cli::register_synth(app, run);
     apathy::cli::register_fit(app, run);
     apathy::cli::register_demo_data(app, run);
+    apathy::cli::register_evaluate(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -6,6 +6,7 @@ add_executable(test_core
   test_main.cpp
   core/test_cohort.cpp
   core/test_dataset_io.cpp
+  core/test_experiments.cpp
   core/test_fit.cpp
   core/test_hosvd.cpp
   core/test_model_file.cpp

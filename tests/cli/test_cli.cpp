@@ -144,8 +144,27 @@ TEST_CASE("bad input: one line naming the file, exit code 2") {
     expect_bad(run("synth --model " + model + " --out x.obj"), "--person");
 }
 
+TEST_CASE("evaluate writes report.json with every figure and report.md") {
+    Workspace w;
+    const Run r = run("evaluate --data " + w.at("data") + " --out " + w.at("report"));
+    REQUIRE(r.code == 0);
+    std::ifstream in(w.at("report/report.json"));
+    const auto report = nlohmann::json::parse(in);
+    for (const char* model : {"baseline", "prop1", "prop2"})
+        for (const char* error : {"fit", "person_transfer", "expression_transfer"})
+            for (const char* stat : {"mean", "median", "p90"}) CHECK(report["transfer"][model][error][stat].is_number());
+    for (const char* rule : {"baseline", "prop1", "prop2", "apathy_angular"}) {
+        CHECK(report["classification"][rule]["accuracy"].get<double>() > 1.0 / 7);
+        CHECK(report["classification"][rule]["confusion"].size() == 7);
+    }
+    CHECK(report["transfer"]["prop1"]["expression_transfer"]["mean"].get<double>() <
+          report["transfer"]["baseline"]["expression_transfer"]["mean"].get<double>());
+    CHECK(fs::exists(w.at("report/report.md")));
+    CHECK(run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --experiments magic").code == 2);
+}
+
 TEST_CASE("--help on every command, exit code 0") {
-    for (const char* command : {"", "train ", "info ", "synth ", "fit "}) {
+    for (const char* command : {"", "train ", "info ", "synth ", "fit ", "demo-data ", "evaluate "}) {
         CAPTURE(command);
         const Run r = run(std::string(command) + "--help");
         CHECK(r.code == 0);
