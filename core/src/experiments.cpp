@@ -49,9 +49,15 @@ void fill_without_expression(const Dataset& d, int removed, Dataset& out) {
                 d.shapes.middleCols(static_cast<Eigen::Index>(P) * e, P);
 }
 
-double relative(const Eigen::VectorXd& estimate, const Eigen::VectorXd& truth, const Eigen::VectorXd& mean) {
-    const double norm = (truth - mean).norm();
-    return norm > 0 ? (estimate - truth).norm() / norm : 0.0;
+// Eq. 7 for the shape W0 + M (u3 (x) u2) against w, from the fit's own projection g = M^T (w - W0):
+// ||M k - (w - W0)||^2 = k^T H k - 2 g^T k + |w - W0|^2, with no pass over M.
+double relative_error(const Model& m, const Eigen::VectorXd& projection, double target_energy, const Eigen::VectorXd& u2,
+                      const Eigen::VectorXd& u3) {
+    if (target_energy <= 0) return 0;
+    Eigen::VectorXd k(u2.size() * u3.size());
+    for (Eigen::Index a = 0; a < u3.size(); ++a) k.segment(a * u2.size(), u2.size()) = u2 * u3[a];
+    const double error = k.dot(m.core_gram * k) - 2 * projection.dot(k) + target_energy;
+    return std::sqrt(std::max(0.0, error) / target_energy);
 }
 
 void check_cancel(const EvaluationOptions& o) {
@@ -147,7 +153,7 @@ Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
                     const FitResult f = fit_projected(m, projection, target.squaredNorm(), kMethods[k]);
                     fit[static_cast<size_t>(k)][static_cast<size_t>(e)] = f.relative_error;
                     transfer[static_cast<size_t>(k)][static_cast<size_t>(e)] =
-                        relative(m.synthesize(f.u2, m.expression_coefficients(e)), shape, m.hosvd.mean_shape);
+                        relative_error(m, projection, target.squaredNorm(), f.u2, m.expression_coefficients(e));
                     predicted[static_cast<size_t>(k)][static_cast<size_t>(e)] = classify_by_centroid(m, f.u3);
                     if (kMethods[k] == FitMethod::prop1 && m.star.available)
                         predicted[3][static_cast<size_t>(e)] = classify_by_star(m, f.u3);
@@ -187,7 +193,7 @@ Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
                     const FitResult f = fit_projected(m, projection, target.squaredNorm(), kMethods[k]);
                     fit[static_cast<size_t>(k)][static_cast<size_t>(p)] = f.relative_error;
                     transfer[static_cast<size_t>(k)][static_cast<size_t>(p)] =
-                        relative(m.synthesize(m.person_coefficients(p), f.u3), shape, m.hosvd.mean_shape);
+                        relative_error(m, projection, target.squaredNorm(), m.person_coefficients(p), f.u3);
                 }
             }
             for (int k = 0; k < 3; ++k) {
