@@ -17,15 +17,11 @@
 namespace apathy {
 namespace {
 
-double clamp_normal(Random& random, double mean, double sd) {
-    return mean + sd * std::max(-2.5, std::min(2.5, random.normal()));
-}
-
 Performance draw_performance(Random& random) {
     Performance p;
     p.curve_exponent = random.uniform(0.8, 1.25);
     for (const auto& [emotion, prototype] : emotion_prototypes()) {
-        p.intensity[emotion] = clamp_normal(random, 1, 0.12);
+        p.intensity[emotion] = cohort::clamped_normal(random, 1, 0.12);
         Activations mix{};
         for (int u = 0; u < kActionUnitCount; ++u)
             mix[static_cast<size_t>(u)] = std::max(0.0, 1 + 0.15 * random.normal());

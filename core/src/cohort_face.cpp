@@ -115,10 +115,6 @@ FaceTemplate build_template() {
     return t;
 }
 
-double clamp_normal(Random& random, double mean, double sd) {
-    return mean + sd * std::max(-2.5, std::min(2.5, random.normal()));
-}
-
 // Height of the nose above the base surface along its midline, mm, by template Y.
 double nose_profile(double y, const Anatomy& a) {
     // A longer nose reaches further down; its tip moves, the skin around it does not.
@@ -189,21 +185,21 @@ const FaceTemplate& face_template() {
 
 Anatomy draw_anatomy(Random& random) {
     Anatomy a;
-    a.face_width = clamp_normal(random, 1, 0.05);
-    a.face_height = clamp_normal(random, 1, 0.05);
-    a.face_depth = clamp_normal(random, 1, 0.05);
-    a.jaw_width = clamp_normal(random, 1, 0.07);
-    a.chin = clamp_normal(random, 1, 0.2);
-    a.nose_length = clamp_normal(random, 1, 0.08);
-    a.nose_width = clamp_normal(random, 1, 0.1);
-    a.nose_bridge = clamp_normal(random, 1, 0.15);
-    a.eye_spacing = clamp_normal(random, 0, 2);
-    a.eye_size = clamp_normal(random, 1, 0.08);
-    a.brow_height = clamp_normal(random, 0, 2.5);
-    a.lip_thickness = clamp_normal(random, 1, 0.15);
-    a.cheekbones = clamp_normal(random, 1, 0.2);
+    a.face_width = clamped_normal(random, 1, 0.05);
+    a.face_height = clamped_normal(random, 1, 0.05);
+    a.face_depth = clamped_normal(random, 1, 0.05);
+    a.jaw_width = clamped_normal(random, 1, 0.07);
+    a.chin = clamped_normal(random, 1, 0.2);
+    a.nose_length = clamped_normal(random, 1, 0.08);
+    a.nose_width = clamped_normal(random, 1, 0.1);
+    a.nose_bridge = clamped_normal(random, 1, 0.15);
+    a.eye_spacing = clamped_normal(random, 0, 2);
+    a.eye_size = clamped_normal(random, 1, 0.08);
+    a.brow_height = clamped_normal(random, 0, 2.5);
+    a.lip_thickness = clamped_normal(random, 1, 0.15);
+    a.cheekbones = clamped_normal(random, 1, 0.2);
     a.low_frequency.resize(3 * 3 * 3);
-    for (double& c : a.low_frequency) c = clamp_normal(random, 0, 1);
+    for (double& c : a.low_frequency) c = clamped_normal(random, 0, 1);
     return a;
 }
 

@@ -5,6 +5,7 @@
 #include "apathy/random.hpp"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <vector>
 
 namespace apathy::cohort {
@@ -48,6 +49,11 @@ Eigen::Matrix3Xd expressive_face(const FaceTemplate& face, const Anatomy& anatom
 
 /// Vertex indices of the 68-point iBUG / Multi-PIE markup and of the 83 BU-3DFE points.
 LandmarkSets face_landmarks(const FaceTemplate& face);
+
+/// A normal draw clipped at 2.5 standard deviations (every distribution of the cohort).
+inline double clamped_normal(Random& random, double mean, double sd) {
+    return mean + sd * std::max(-2.5, std::min(2.5, random.normal()));
+}
 
 /// Smooth helpers shared by the face and its action units.
 inline double gauss(double dx, double dy, double sx, double sy) {

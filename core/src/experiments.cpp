@@ -116,6 +116,39 @@ std::string classify_by_star(const Model& m, const Eigen::VectorXd& u3) {
     return label;
 }
 
+namespace {
+
+// The three methods' fits of one shape, sharing one pass over M.
+struct MethodFits {
+    FitResult fit[3];
+    bool done[3] = {false, false, false};
+    Eigen::VectorXd projection;
+    double target_energy = 0;
+};
+
+MethodFits fit_methods(const Model& m, const Eigen::VectorXd& shape) {
+    MethodFits out;
+    const Eigen::VectorXd target = shape - m.hosvd.mean_shape;
+    out.projection = m.hosvd.projected.transpose() * target;
+    out.target_energy = target.squaredNorm();
+    for (int k = 0; k < 3; ++k) {
+        if (kMethods[k] == FitMethod::prop2 && m.pursuit.axes.size() == 0) continue;
+        out.fit[k] = fit_projected(m, out.projection, out.target_energy, kMethods[k]);
+        out.done[k] = true;
+    }
+    return out;
+}
+
+// Appends a fold's errors (one vector per method) to the run's, method by method.
+void append(std::map<std::string, std::vector<double>>& all, const std::vector<std::vector<double>>& fold,
+            const std::vector<std::vector<char>>& done) {
+    for (int k = 0; k < 3; ++k)
+        for (size_t i = 0; i < fold[static_cast<size_t>(k)].size(); ++i)
+            if (done[static_cast<size_t>(k)][i]) all[fit_method_name(kMethods[k])].push_back(fold[static_cast<size_t>(k)][i]);
+}
+
+}  // namespace
+
 Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
     validate_dataset(data, "dataset");
     const int P = data.person_count(), E = data.expression_count();
@@ -133,80 +166,59 @@ Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
     };
 
     Dataset fold;
-    if (o.transfer || o.classify) {
-        for (int p = 0; p < P; ++p) {  // leave one person out
+    // One experiment: `folds` retrainings, `shapes` held-out shapes each; `transfer_of` gives a
+    // shape's transfer error for a method's fit, `classify` labels it (or is null).
+    auto run_experiment = [&](const char* step, int folds, int shapes, auto&& make_fold, auto&& shape_of, auto&& transfer_of,
+                              std::map<std::string, std::vector<double>>* transfer_errors, bool classify) {
+        for (int f = 0; f < folds; ++f) {
             check_cancel(o);
-            if (o.progress) o.progress("leave-one-person-out", p, P);
-            fill_without_person(data, p, fold);
+            if (o.progress) o.progress(step, f, folds);
+            make_fold(f);
             const Model m = train_model(fold, o.train);
-            const bool star = m.pursuit.axes.size() > 0;
-            std::vector<std::vector<double>> fit(3, std::vector<double>(static_cast<size_t>(E))), transfer = fit;
-            std::vector<std::vector<std::string>> predicted(4, std::vector<std::string>(static_cast<size_t>(E)));
+            std::vector<std::vector<double>> fit(3, std::vector<double>(static_cast<size_t>(shapes))), transfer = fit;
+            std::vector<std::vector<char>> done(3, std::vector<char>(static_cast<size_t>(shapes), 0));
+            std::vector<std::vector<std::string>> predicted(4, std::vector<std::string>(static_cast<size_t>(shapes)));
 #pragma omp parallel for schedule(dynamic)
-            for (int e = 0; e < E; ++e) {
-                const Eigen::VectorXd shape = data.shape(p, e);
-                // One pass over M per shape, shared by the three methods.
-                const Eigen::VectorXd target = shape - m.hosvd.mean_shape;
-                const Eigen::VectorXd projection = m.hosvd.projected.transpose() * target;
+            for (int i = 0; i < shapes; ++i) {
+                const MethodFits fits = fit_methods(m, shape_of(f, i));
                 for (int k = 0; k < 3; ++k) {
-                    if (kMethods[k] == FitMethod::prop2 && !star) continue;
-                    const FitResult f = fit_projected(m, projection, target.squaredNorm(), kMethods[k]);
-                    fit[static_cast<size_t>(k)][static_cast<size_t>(e)] = f.relative_error;
-                    transfer[static_cast<size_t>(k)][static_cast<size_t>(e)] =
-                        relative_error(m, projection, target.squaredNorm(), f.u2, m.expression_coefficients(e));
-                    predicted[static_cast<size_t>(k)][static_cast<size_t>(e)] = classify_by_centroid(m, f.u3);
-                    if (kMethods[k] == FitMethod::prop1 && m.star.available)
-                        predicted[3][static_cast<size_t>(e)] = classify_by_star(m, f.u3);
+                    if (!fits.done[k]) continue;
+                    done[static_cast<size_t>(k)][static_cast<size_t>(i)] = 1;
+                    fit[static_cast<size_t>(k)][static_cast<size_t>(i)] = fits.fit[k].relative_error;
+                    transfer[static_cast<size_t>(k)][static_cast<size_t>(i)] = transfer_of(m, fits, k, f, i);
+                    if (classify) predicted[static_cast<size_t>(k)][static_cast<size_t>(i)] = classify_by_centroid(m, fits.fit[k].u3);
                 }
+                if (classify && m.star.available) predicted[3][static_cast<size_t>(i)] = classify_by_star(m, fits.fit[1].u3);
             }
-            for (int k = 0; k < 3; ++k) {
-                if (kMethods[k] == FitMethod::prop2 && !star) continue;
-                const std::string name = fit_method_name(kMethods[k]);
-                auto& a = fit_errors[name];
-                a.insert(a.end(), fit[static_cast<size_t>(k)].begin(), fit[static_cast<size_t>(k)].end());
-                auto& c = expression_errors[name];
-                c.insert(c.end(), transfer[static_cast<size_t>(k)].begin(), transfer[static_cast<size_t>(k)].end());
-            }
-            for (size_t r = 0; r < rules.size(); ++r)
-                for (int e = 0; e < E; ++e)
-                    if (!predicted[r][static_cast<size_t>(e)].empty())
-                        ++classes[rules[r]].confusion[label_index(data.expressions[static_cast<size_t>(e)].emotion)]
-                                                     [label_index(predicted[r][static_cast<size_t>(e)])];
+            append(fit_errors, fit, done);
+            if (transfer_errors) append(*transfer_errors, transfer, done);
+            if (classify)
+                for (size_t r = 0; r < rules.size(); ++r)
+                    for (int i = 0; i < shapes; ++i)
+                        if (!predicted[r][static_cast<size_t>(i)].empty())
+                            ++classes[rules[r]].confusion[label_index(data.expressions[static_cast<size_t>(i)].emotion)]
+                                                         [label_index(predicted[r][static_cast<size_t>(i)])];
         }
-    }
-    if (o.transfer) {
-        for (int e = 0; e < E; ++e) {  // leave one expression out
-            check_cancel(o);
-            if (o.progress) o.progress("leave-one-expression-out", e, E);
-            fill_without_expression(data, e, fold);
-            const Model m = train_model(fold, o.train);
-            const bool star = m.pursuit.axes.size() > 0;
-            std::vector<std::vector<double>> fit(3, std::vector<double>(static_cast<size_t>(P))), transfer = fit;
-#pragma omp parallel for schedule(dynamic)
-            for (int p = 0; p < P; ++p) {
-                const Eigen::VectorXd shape = data.shape(p, e);
-                // One pass over M per shape, shared by the three methods.
-                const Eigen::VectorXd target = shape - m.hosvd.mean_shape;
-                const Eigen::VectorXd projection = m.hosvd.projected.transpose() * target;
-                for (int k = 0; k < 3; ++k) {
-                    if (kMethods[k] == FitMethod::prop2 && !star) continue;
-                    const FitResult f = fit_projected(m, projection, target.squaredNorm(), kMethods[k]);
-                    fit[static_cast<size_t>(k)][static_cast<size_t>(p)] = f.relative_error;
-                    transfer[static_cast<size_t>(k)][static_cast<size_t>(p)] =
-                        relative_error(m, projection, target.squaredNorm(), m.person_coefficients(p), f.u3);
-                }
-            }
-            for (int k = 0; k < 3; ++k) {
-                if (kMethods[k] == FitMethod::prop2 && !star) continue;
-                const std::string name = fit_method_name(kMethods[k]);
-                auto& a = fit_errors[name];
-                a.insert(a.end(), fit[static_cast<size_t>(k)].begin(), fit[static_cast<size_t>(k)].end());
-                auto& b = person_errors[name];
-                b.insert(b.end(), transfer[static_cast<size_t>(k)].begin(), transfer[static_cast<size_t>(k)].end());
-            }
-        }
-    }
+    };
+
+    if (o.transfer || o.classify)  // leave one person out: expression transfer, classification
+        run_experiment(
+            "leave-one-person-out", P, E, [&](int p) { fill_without_person(data, p, fold); },
+            [&](int p, int e) { return Eigen::VectorXd(data.shape(p, e)); },
+            [&](const Model& m, const MethodFits& fits, int k, int, int e) {
+                return relative_error(m, fits.projection, fits.target_energy, fits.fit[k].u2, m.expression_coefficients(e));
+            },
+            o.transfer ? &expression_errors : nullptr, o.classify);
+    if (o.transfer)  // leave one expression out: person transfer
+        run_experiment(
+            "leave-one-expression-out", E, P, [&](int e) { fill_without_expression(data, e, fold); },
+            [&](int e, int p) { return Eigen::VectorXd(data.shape(p, e)); },
+            [&](const Model& m, const MethodFits& fits, int k, int, int p) {
+                return relative_error(m, fits.projection, fits.target_energy, m.person_coefficients(p), fits.fit[k].u3);
+            },
+            &person_errors, false);
     if (o.progress) o.progress("done", 1, 1);
+    if (!o.transfer) fit_errors.clear();
 
     Evaluation out;
     if (o.transfer)
