@@ -84,7 +84,7 @@ void register_evaluate(CLI::App& app, Action& run) {
     auto o = std::make_shared<Options>();
     cmd->add_option("--data", o->data, "Dataset folder or 'builtin'")->required();
     cmd->add_option("--out", o->out, "Report folder (report.json, report.md)")->required();
-    cmd->add_option("--experiments", o->experiments, "Comma-separated: transfer, classify (default both)");
+    cmd->add_option("--experiments", o->experiments, "Comma-separated: transfer, classify, lambda (default transfer,classify)");
     cmd->callback([&run, o] {
         run = [o] {
             EvaluationOptions options;
@@ -93,8 +93,8 @@ void register_evaluate(CLI::App& app, Action& run) {
             for (std::stringstream list(o->experiments); list.good();) {
                 std::string name;
                 std::getline(list, name, ',');
-                if (name != "transfer" && name != "classify")
-                    throw InputError("--experiments: unknown experiment '" + name + "' (transfer, classify)");
+                if (name != "transfer" && name != "classify" && name != "lambda")
+                    throw InputError("--experiments: unknown experiment '" + name + "' (transfer, classify, lambda)");
             }
             const Dataset data = load_data(o->data);
             std::signal(SIGINT, on_interrupt);
@@ -108,8 +108,11 @@ void register_evaluate(CLI::App& app, Action& run) {
                 std::fflush(stderr);
             };
             Evaluation ev;
+            LambdaCurve curve;
+            const bool lambda = o->experiments.find("lambda") != std::string::npos;
             try {
-                ev = evaluate(data, options);
+                if (options.transfer || options.classify) ev = evaluate(data, options);
+                if (lambda) curve = cross_validate_lambdas(data, options.train, 10, options.progress, options.cancel);
             } catch (const Error& e) {
                 std::fprintf(stderr, "\n");
                 if (g_interrupted) throw Interrupted();
@@ -128,6 +131,9 @@ void register_evaluate(CLI::App& app, Action& run) {
                                              {"expression_transfer", summary_json(t.expression_transfer)}};
             for (const auto& [rule, c] : ev.classification)
                 report["classification"][rule] = {{"accuracy", c.accuracy}, {"labels", c.labels}, {"confusion", c.confusion}};
+            if (lambda)
+                report["lambda"] = {{"grid", curve.grid}, {"expression_transfer_error", curve.error},
+                                    {"best", curve.best}, {"folds", curve.folds}};
             std::error_code ec;
             std::filesystem::create_directories(o->out, ec);
             if (ec) throw InputError(o->out, "cannot create folder: " + ec.message());

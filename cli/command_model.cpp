@@ -3,8 +3,10 @@
 #include "apathy/sources.hpp"
 #include "summary.hpp"
 
+#include "apathy/experiments.hpp"
 #include "apathy/model_file.hpp"
 
+#include <cstdio>
 #include <iostream>
 
 namespace apathy::cli {
@@ -14,6 +16,7 @@ void register_train(CLI::App& app, Action& run) {
     struct Options {
         std::string data, out;
         int person_rank = 0, expression_rank = 0;
+        std::string lambdas = "default";
     };
     auto o = std::make_shared<Options>();
     cmd->add_option("--data", o->data, "Dataset folder (manifest.csv + OBJ files) or 'builtin'")->required();
@@ -23,12 +26,21 @@ void register_train(CLI::App& app, Action& run) {
     cmd->add_option("--expression-rank", o->expression_rank,
                     "Expression rank L3 (default: 99% of the mode-3 energy, at most emotions + 1 and E - 1)")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--lambdas", o->lambdas,
+                    "default (relative Tikhonov 1e-3) or cv: leave-one-person-out cross-validation on a log grid")
+        ->check(CLI::IsMember({"default", "cv"}));
     cmd->callback([&run, o] {
         run = [o] {
             TrainOptions options;
             options.ranks.person_rank = o->person_rank;
             options.ranks.expression_rank = o->expression_rank;
-            Model model = train_model(load_data(o->data), options);
+            const Dataset data = load_data(o->data);
+            if (o->lambdas == "cv") {
+                const LambdaCurve curve = cross_validate_lambdas(data, options);
+                options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = curve.best;
+                std::printf("lambdas by cross-validation over %d held-out persons: Tikhonov %g (relative)\n", curve.folds, curve.best);
+            }
+            Model model = train_model(data, options);
             save_model(model, o->out);
             std::cout << model_summary_text(model) << "wrote " << o->out << "\n";
             return 0;

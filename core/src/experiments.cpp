@@ -237,3 +237,48 @@ Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
 }
 
 }  // namespace apathy
+
+namespace apathy {
+
+LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds, const Progress& progress,
+                                   const std::atomic<bool>* cancel) {
+    validate_dataset(data, "dataset");
+    const int P = data.person_count(), E = data.expression_count();
+    if (P < 3) throw InputError("cross-validation needs at least 3 persons");
+    LambdaCurve curve;
+    for (double exponent = -6; exponent <= 1.001; exponent += 1) curve.grid.push_back(std::pow(10.0, exponent));
+    curve.error.assign(curve.grid.size(), 0.0);
+    curve.folds = std::min(P, std::max(1, max_folds));
+    Dataset fold;
+    for (int f = 0; f < curve.folds; ++f) {
+        if (cancel && cancel->load()) throw Error("cancelled");
+        if (progress) progress("lambda cross-validation", f, curve.folds);
+        const int held = static_cast<int>(static_cast<long>(f) * P / curve.folds);
+        fill_without_person(data, held, fold);
+        Model m = train_model(fold, train);
+        std::vector<Eigen::VectorXd> projections(static_cast<size_t>(E));  // the same for every lambda
+        std::vector<double> energies(static_cast<size_t>(E));
+#pragma omp parallel for schedule(dynamic)
+        for (int e = 0; e < E; ++e) {
+            const Eigen::VectorXd target = data.shape(held, e) - m.hosvd.mean_shape;
+            projections[static_cast<size_t>(e)] = m.hosvd.projected.transpose() * target;
+            energies[static_cast<size_t>(e)] = target.squaredNorm();
+        }
+        for (size_t g = 0; g < curve.grid.size(); ++g) {
+            m.lambdas.person_tikhonov = m.lambdas.expression_tikhonov = curve.grid[g];
+            double sum = 0;
+#pragma omp parallel for reduction(+ : sum) schedule(dynamic)
+            for (int e = 0; e < E; ++e) {
+                const auto& projection = projections[static_cast<size_t>(e)];
+                const FitResult fit = fit_projected(m, projection, energies[static_cast<size_t>(e)], FitMethod::prop1);
+                sum += relative_error(m, projection, energies[static_cast<size_t>(e)], fit.u2, m.expression_coefficients(e));
+            }
+            curve.error[g] += sum / E / curve.folds;
+        }
+    }
+    if (progress) progress("done", 1, 1);
+    curve.best = curve.grid[static_cast<size_t>(std::min_element(curve.error.begin(), curve.error.end()) - curve.error.begin())];
+    return curve;
+}
+
+}  // namespace apathy

@@ -161,6 +161,18 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
           report["transfer"]["baseline"]["expression_transfer"]["mean"].get<double>());
     CHECK(fs::exists(w.at("report/report.md")));
     CHECK(run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --experiments magic").code == 2);
+
+    REQUIRE(run("evaluate --data " + w.at("data") + " --out " + w.at("r3") + " --experiments lambda").code == 0);
+    std::ifstream lambda_in(w.at("r3/report.json"));
+    const auto lambda = nlohmann::json::parse(lambda_in);
+    CHECK(lambda["lambda"]["grid"].size() == lambda["lambda"]["expression_transfer_error"].size());
+    CHECK(lambda["lambda"]["best"].get<double>() > 0);
+    CHECK(!lambda.contains("transfer"));
+
+    // train --lambdas cv stores the chosen weights in the model.
+    REQUIRE(run("train --data " + w.at("data") + " --lambdas cv --out " + w.at("cv.npz")).code == 0);
+    const auto info = nlohmann::json::parse(run("info --json --model " + w.at("cv.npz")).out);
+    CHECK(info["lambdas"]["person_tikhonov"].get<double>() == lambda["lambda"]["best"].get<double>());
 }
 
 TEST_CASE("--help on every command, exit code 0") {

@@ -3,6 +3,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace apathy;
@@ -68,4 +69,18 @@ TEST_CASE("error summaries: mean, median and 90th percentile") {
     CHECK(s.mean == doctest::Approx(5.5));
     CHECK(s.median == doctest::Approx(5.5));
     CHECK(s.p90 == doctest::Approx(9.1));
+}
+
+TEST_CASE("lambda cross-validation: on exact planted data the weakest prior wins, on noisy data the curve is finite") {
+    TrainOptions train;
+    train.ranks.person_rank = 5;
+    train.ranks.expression_rank = 7;
+    const LambdaCurve exact = cross_validate_lambdas(planted(0.0), train, 5);
+    CHECK(exact.folds == 5);
+    REQUIRE(exact.grid.size() == exact.error.size());
+    CHECK(exact.best == exact.grid.front());  // no noise: any prior only adds bias
+    for (size_t g = 1; g < exact.error.size(); ++g) CHECK(exact.error[g] >= exact.error[0] - 1e-9);
+    const LambdaCurve noisy = cross_validate_lambdas(planted(0.5), train, 4);
+    for (double e : noisy.error) CHECK(std::isfinite(e));
+    CHECK(noisy.error.back() > noisy.error[static_cast<size_t>(std::find(noisy.grid.begin(), noisy.grid.end(), noisy.best) - noisy.grid.begin())]);
 }

@@ -61,3 +61,21 @@ std::string classify_by_star(const Model& model, const Eigen::VectorXd& u3);
 std::string classify_by_centroid(const Model& model, const Eigen::VectorXd& u3);
 
 }  // namespace apathy
+
+namespace apathy {
+
+/// Leave-one-person-out cross-validation of the Tikhonov weights (lambda_1 = lambda_3, relative,
+/// on a log grid; the sum-to-one weights stay at 1): for each held-out person, the model trained
+/// without it fits that person's shapes with prop1, and the error is the expression-transfer
+/// error (c) of Sec. V, which is what the priors are for. At most `max_folds` persons are held
+/// out, evenly spread, to bound the time.
+struct LambdaCurve {
+    std::vector<double> grid;   ///< relative Tikhonov weights
+    std::vector<double> error;  ///< mean expression-transfer error for each
+    double best = 0;            ///< the grid value with the least error
+    int folds = 0;
+};
+LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds = 10,
+                                   const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+}  // namespace apathy
