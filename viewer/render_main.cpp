@@ -8,7 +8,6 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -55,18 +54,10 @@ int main(int argc, char** argv) {
     try {
         Scene scene;
         const bool has_scene = !scene_path.empty();
-        if (has_scene) {
-            scene = load_scene(scene_path);
-            if (model_path.empty() && data.empty()) {
-                if (scene.model_source == "builtin" || std::filesystem::is_directory(scene.model_source))
-                    data = scene.model_source;
-                else
-                    model_path = scene.model_source;
-            }
-        }
-        if (model_path.empty() && data.empty()) data = "builtin";
-        auto model = std::make_shared<const Model>(load_or_train(model_path, data));
-        AppState state = make_state(model, model_path.empty() ? data : model_path);
+        if (has_scene) scene = load_scene(scene_path);
+        const std::string source = pick_source(model_path, data, scene.model_source);
+        auto model = std::make_shared<const Model>(load_source(source));
+        AppState state = make_state(model, source);
         if (has_scene) apply_scene(state, scene);
         state.person = requested_person(*model, request, state.person);
         state.expression = requested_expression(*model, request, state.expression);

@@ -16,7 +16,6 @@
 #include <imgui.h>
 
 #include <chrono>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -27,25 +26,18 @@ namespace {
 
 float g_scroll = 0;  // wheel steps since the last frame (GLFW reports them by callback)
 
-std::shared_ptr<const Model> load_model_source(const std::string& model_path, const std::string& data) {
-    return std::make_shared<const Model>(load_or_train(model_path, data));
-}
+std::shared_ptr<const Model> load_shared(const std::string& source) { return std::make_shared<const Model>(load_source(source)); }
 
 // Opens what the user typed in the Export panel: a scene (.json), a model file or a dataset folder.
 void open_path(AppState& state, const std::string& path) {
     if (path.size() > 5 && path.substr(path.size() - 5) == ".json") {
         const Scene scene = load_scene(path);
         AppState next = state;
-        if (scene.model_source != state.model_source) {
-            const bool folder = scene.model_source == "builtin" || std::filesystem::is_directory(scene.model_source);
-            next = make_state(load_model_source(folder ? "" : scene.model_source, folder ? scene.model_source : ""),
-                              scene.model_source);
-        }
+        if (scene.model_source != state.model_source) next = make_state(load_shared(scene.model_source), scene.model_source);
         apply_scene(next, scene);
         state = next;
     } else {
-        const bool folder = path == "builtin" || std::filesystem::is_directory(path);
-        state = make_state(load_model_source(folder ? "" : path, folder ? path : ""), path);
+        state = make_state(load_shared(path), path);
     }
     state.status = "opened " + path;
 }
@@ -80,15 +72,9 @@ int main(int argc, char** argv) {
     AppState state;
     try {
         Scene scene;
-        if (!scene_path.empty()) {
-            scene = load_scene(scene_path);
-            if (model_path.empty() && data.empty()) {
-                const bool folder = scene.model_source == "builtin" || std::filesystem::is_directory(scene.model_source);
-                (folder ? data : model_path) = scene.model_source;
-            }
-        }
-        if (model_path.empty() && data.empty()) data = "builtin";
-        state = make_state(load_model_source(model_path, data), model_path.empty() ? data : model_path);
+        if (!scene_path.empty()) scene = load_scene(scene_path);
+        const std::string source = pick_source(model_path, data, scene.model_source);
+        state = make_state(load_shared(source), source);
         if (!scene_path.empty()) apply_scene(state, scene);
     } catch (const Error& e) {
         std::cerr << "apathy-viewer: " << e.what() << "\n";

@@ -102,8 +102,6 @@ Eigen::Vector3d unit_displacement(int au, double x, double y, double jaw, double
     }
 }
 
-// Where the jaw hinge sits relative to the template face (mm): behind the cheeks at ear level.
-constexpr double kHingeY = 2, kHingeZ = -35;
 constexpr double kJawDropRadians = 14 * 3.141592653589793 / 180;  // AU26 at activation 1
 
 }  // namespace

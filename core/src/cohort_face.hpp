@@ -15,6 +15,9 @@ namespace apathy::cohort {
 constexpr double kHalfWidth = 73, kHalfHeight = 98, kDepth = 88;
 constexpr double kMouthY = -35, kMouthHalfWidth = 24;
 constexpr double kEyeX = 32, kEyeY = 30;
+// Where the jaw hinge sits (Y, Z in mm, scaled by the person's height and depth): behind the
+// cheeks at ear level.
+constexpr double kHingeY = 2, kHingeZ = -35;
 
 struct FaceTemplate {
     int columns = 0, rows = 0;

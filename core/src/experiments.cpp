@@ -14,17 +14,23 @@ const FitMethod kMethods[] = {FitMethod::baseline, FitMethod::prop1, FitMethod::
 
 // Fold datasets reuse one buffer: allocating (and faulting in) a fresh 440 MB tensor per fold
 // cost more than training on it.
+// Labels of the fold and a tensor buffer of the right size (kept from the previous fold).
+void prepare_fold(const Dataset& d, int persons, int expressions, Dataset& out) {
+    out.faces = d.faces;
+    out.landmarks = d.landmarks;
+    const Eigen::Index columns = static_cast<Eigen::Index>(persons) * expressions;
+    if (out.shapes.rows() != d.shapes.rows() || out.shapes.cols() != columns) {
+        out.shapes.resize(d.shapes.rows(), columns);
+        advise_huge_pages(out.shapes.data(), static_cast<size_t>(out.shapes.size()) * sizeof(double));
+    }
+}
+
 void fill_without_person(const Dataset& d, int removed, Dataset& out) {
     const int P = d.person_count() - 1, E = d.expression_count();
+    prepare_fold(d, P, E, out);
     out.persons = d.persons;
     out.persons.erase(out.persons.begin() + removed);
     out.expressions = d.expressions;
-    out.faces = d.faces;
-    out.landmarks = d.landmarks;
-    if (out.shapes.rows() != d.shapes.rows() || out.shapes.cols() != static_cast<Eigen::Index>(P) * E) {
-        out.shapes.resize(d.shapes.rows(), static_cast<Eigen::Index>(P) * E);
-        advise_huge_pages(out.shapes.data(), static_cast<size_t>(out.shapes.size()) * sizeof(double));
-    }
 #pragma omp parallel for schedule(static)
     for (int e = 0; e < E; ++e)
         for (int p = 0, q = 0; p < d.person_count(); ++p)
@@ -33,15 +39,10 @@ void fill_without_person(const Dataset& d, int removed, Dataset& out) {
 
 void fill_without_expression(const Dataset& d, int removed, Dataset& out) {
     const int P = d.person_count(), E = d.expression_count() - 1;
+    prepare_fold(d, P, E, out);
     out.persons = d.persons;
     out.expressions = d.expressions;
     out.expressions.erase(out.expressions.begin() + removed);
-    out.faces = d.faces;
-    out.landmarks = d.landmarks;
-    if (out.shapes.rows() != d.shapes.rows() || out.shapes.cols() != static_cast<Eigen::Index>(P) * E) {
-        out.shapes.resize(d.shapes.rows(), static_cast<Eigen::Index>(P) * E);
-        advise_huge_pages(out.shapes.data(), static_cast<size_t>(out.shapes.size()) * sizeof(double));
-    }
 #pragma omp parallel for schedule(static)
     for (int e = 0; e < d.expression_count(); ++e)
         if (e != removed)

@@ -86,7 +86,7 @@ Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int P, int E, const RankChoic
     {
         const int t = omp_get_thread_num();
         Eigen::MatrixXd centred;
-// A static schedule gives every thread the same chunks on every run, so the partial Grams
+        // A static schedule gives every thread the same chunks on every run, so the partial Grams
         // and hence the model are bit-identical from run to run (for a given thread count).
 #pragma omp for schedule(static)
         for (long c = 0; c < static_cast<long>(chunks.size()); ++c) {

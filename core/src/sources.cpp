@@ -5,6 +5,7 @@
 #include "apathy/cohort.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <cstdlib>
 #include <sstream>
 #include <vector>
@@ -15,6 +16,18 @@ Dataset load_data(const std::string& data) {
     // The built-in demo cohort, made in memory: 100 persons x 25 expressions, 7,342 vertices.
     if (data == "builtin") return make_cohort().data;
     return read_dataset(data);
+}
+
+Model load_source(const std::string& source, const TrainOptions& options) {
+    const bool dataset = source == "builtin" || std::filesystem::is_directory(source);
+    return dataset ? train_model(load_data(source), options) : load_model(source);
+}
+
+std::string pick_source(const std::string& model_path, const std::string& data, const std::string& fallback) {
+    if (!model_path.empty() && !data.empty()) throw InputError("give either --model or --data, not both");
+    if (!model_path.empty()) return model_path;
+    if (!data.empty()) return data;
+    return fallback.empty() ? "builtin" : fallback;
 }
 
 Model load_or_train(const std::string& model_path, const std::string& data, const TrainOptions& options) {

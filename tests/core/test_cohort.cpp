@@ -142,7 +142,7 @@ TEST_CASE("cohort: the mouth is closed at apathy and open at surprise level 4, t
     const Eigen::Matrix3Xd rest = cohort::apathy_face(face, anatomy);
     const Eigen::Matrix3Xd moved = cohort::expressive_face(face, anatomy, rest, drop);
     const int chin = c.data.landmarks.at("ibug68")[8];
-    const Eigen::Vector2d hinge(2 * anatomy.face_height, -35 * anatomy.face_depth);
+    const Eigen::Vector2d hinge(cohort::kHingeY * anatomy.face_height, cohort::kHingeZ * anatomy.face_depth);
     const double before = (rest.col(chin).tail<2>() - hinge).norm(), after = (moved.col(chin).tail<2>() - hinge).norm();
     CHECK(after == doctest::Approx(before).epsilon(1e-12));
     CHECK(moved(1, chin) < rest(1, chin) - 10);    // the chin goes down

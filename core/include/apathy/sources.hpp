@@ -12,6 +12,11 @@ namespace apathy {
 Dataset load_data(const std::string& data);
 /// A model file, or (when `data` is set instead) a model trained in memory on that data.
 Model load_or_train(const std::string& model_path, const std::string& data, const TrainOptions& options = {});
+/// One string for either: `builtin` or a folder is a dataset to train on, anything else a model file.
+Model load_source(const std::string& source, const TrainOptions& options = {});
+/// The source named by --model or --data (InputError for both), else `fallback` (e.g. a scene's
+/// model), else `builtin`.
+std::string pick_source(const std::string& model_path, const std::string& data, const std::string& fallback = "");
 
 }  // namespace apathy
 
