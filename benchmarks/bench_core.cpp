@@ -95,13 +95,32 @@ void BM_generate_cohort(benchmark::State& state) {
 }
 BENCHMARK(BM_generate_cohort)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 
-// Issue "experiments": the whole evaluation (transfer and classification) of a 100 x 25 dataset
-// <= 60 s; run on the built-in cohort (7,342 vertices; the issue's 9,409 is the planted tensor
-// above, whose evaluation this machine cannot run twice within a benchmark run's patience).
+// Issue "experiments": the whole evaluation of a 100 x 25 x 9,409 dataset <= 60 s, as
+// `apathy evaluate` runs it by default (transfer, classification, lambdas on the same folds, and
+// the full model for the expression space): the planted tensor above, and the built-in cohort
+// (7,342 vertices) beside it.
+apathy::Evaluation evaluate_everything(const apathy::Dataset& data) {
+    apathy::EvaluationOptions options;
+    options.lambda = true;
+    apathy::Evaluation ev = apathy::evaluate(data, options);
+    apathy::Model full = apathy::train_model(data, options.train);
+    benchmark::DoNotOptimize(full.star.apathy.data());
+    return ev;
+}
+
+void BM_evaluate_paper_sized(benchmark::State& state) {
+    paper_sized();  // generated outside the measurement
+    for (auto _ : state) {
+        apathy::Evaluation ev = evaluate_everything(paper_sized().data);
+        benchmark::DoNotOptimize(ev.transfer.size());
+    }
+}
+BENCHMARK(BM_evaluate_paper_sized)->Unit(benchmark::kSecond)->Iterations(1);
+
 void BM_evaluate_cohort(benchmark::State& state) {
     static const apathy::Cohort cohort = apathy::make_cohort();
     for (auto _ : state) {
-        apathy::Evaluation ev = apathy::evaluate(cohort.data, {});
+        apathy::Evaluation ev = evaluate_everything(cohort.data);
         benchmark::DoNotOptimize(ev.transfer.size());
     }
 }

@@ -1,11 +1,13 @@
-// `apathy evaluate`: the paper's transfer and classification experiments in one run, written
-// as report.json (every figure) and report.md (tables). Progress goes to stderr; Ctrl-C stops
-// between folds and writes nothing.
+// `apathy evaluate`: the paper's experiments in one run (transfer errors, classification,
+// lambda cross-validation, the expression space), written as report.json (every number),
+// report.md (tables) and figures (SVG and PNG). Progress goes to stderr; Ctrl-C stops between
+// folds and writes nothing.
 #include "commands.hpp"
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
 #include "apathy/experiments.hpp"
+#include "apathy/figures.hpp"
 #include "apathy/sources.hpp"
 
 #include <nlohmann/json.hpp>
@@ -16,6 +18,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <omp.h>
+#include <set>
 #include <sstream>
 
 namespace apathy::cli {
@@ -31,6 +36,75 @@ struct Interrupted : Error {
 extern "C" void on_interrupt(int) { g_interrupted = true; }
 
 nlohmann::json summary_json(const ErrorSummary& s) { return {{"mean", s.mean}, {"median", s.median}, {"p90", s.p90}, {"n", s.values.size()}}; }
+
+const std::set<std::string> kExperiments = {"transfer", "classify", "lambda", "space"};
+
+std::set<std::string> parse_experiments(const std::string& list_text) {
+    std::set<std::string> chosen;
+    for (std::stringstream list(list_text); list.good();) {
+        std::string name;
+        std::getline(list, name, ',');
+        if (!kExperiments.count(name))
+            throw InputError("--experiments: unknown experiment '" + name + "' (transfer, classify, lambda, space)");
+        chosen.insert(name);
+    }
+    return chosen;
+}
+
+// The trained full model's expression space: ranks, spectra, the star and the coordinates.
+nlohmann::json space_json(const Model& m) {
+    nlohmann::json space;
+    auto vector = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    space["person_rank"] = m.person_rank();
+    space["expression_rank"] = m.expression_rank();
+    space["person_spectrum"] = vector(m.hosvd.person_spectrum);
+    space["expression_spectrum"] = vector(m.hosvd.expression_spectrum);
+    space["kept_energy_fraction"] = m.hosvd.total_energy > 0 ? m.hosvd.kept_energy() / m.hosvd.total_energy : 1.0;
+    for (int j = 0; j < m.expression_count(); ++j)
+        space["expressions"].push_back({{"name", m.expressions[static_cast<size_t>(j)].name()},
+                                        {"emotion", m.expressions[static_cast<size_t>(j)].emotion},
+                                        {"level", m.expressions[static_cast<size_t>(j)].level},
+                                        {"coordinates", vector(m.expression_coefficients(j))}});
+    space["star_available"] = m.star.available;
+    if (m.star.available) {
+        space["apathy"] = vector(m.star.apathy);
+        space["star_residual"] = m.star.residual;
+        for (const EmotionLine& line : m.star.lines)
+            space["lines"].push_back({{"emotion", line.emotion}, {"direction", vector(line.direction)}, {"levels", line.levels},
+                                      {"positions", line.positions}, {"residual", line.residual}});
+        if (m.neutral_index() >= 0)
+            space["neutral_distance_to_apathy"] = (m.expression_coefficients(m.neutral_index()) - m.star.apathy).norm();
+    }
+    return space;
+}
+
+std::string space_markdown(const Model& m) {
+    std::ostringstream md;
+    char line[256];
+    md << "## Expression space (the model trained on all the data)\n\n";
+    std::snprintf(line, sizeof line, "Ranks: L2 = %d persons, L3 = %d expressions; the truncated model keeps %.2f%% of the energy.\n\n",
+                  m.person_rank(), m.expression_rank(),
+                  100 * (m.hosvd.total_energy > 0 ? m.hosvd.kept_energy() / m.hosvd.total_energy : 1.0));
+    md << line;
+    if (!m.star.available) {
+        md << "No emotion has two or more levels, so the star-shape features (lines, apathy) are unavailable.\n\n";
+        return md.str();
+    }
+    md << "| emotion line | RMS residual | last level position |\n| --- | --- | --- |\n";
+    for (const EmotionLine& l : m.star.lines) {
+        std::snprintf(line, sizeof line, "| %s | %.4g | %.4g |\n", l.emotion.c_str(), l.residual, l.positions.empty() ? 0.0 : l.positions.back());
+        md << line;
+    }
+    std::snprintf(line, sizeof line, "\nStar residual (all points) %.4g.", m.star.residual);
+    md << line;
+    if (m.neutral_index() >= 0) {
+        std::snprintf(line, sizeof line, " Neutral lies %.4g from the point of apathy.",
+                      (m.expression_coefficients(m.neutral_index()) - m.star.apathy).norm());
+        md << line;
+    }
+    md << "\n\n";
+    return md.str();
+}
 
 std::string markdown(const Evaluation& ev, const std::string& source, double seconds) {
     std::ostringstream md;
@@ -50,7 +124,16 @@ std::string markdown(const Evaluation& ev, const std::string& source, double sec
                           t.expression_transfer.median, t.expression_transfer.p90);
             md << line;
         }
-        md << "\n";
+        md << "\n![Fig. 5](fig5_errors.svg)\n\n";
+    }
+    if (!ev.lambda.grid.empty()) {
+        md << "## Lambdas by leave-one-person-out cross-validation\n\n| lambda | expression-transfer error |\n| --- | --- |\n";
+        for (size_t g = 0; g < ev.lambda.grid.size(); ++g) {
+            std::snprintf(line, sizeof line, "| %g | %.4f |\n", ev.lambda.grid[g], ev.lambda.error[g]);
+            md << line;
+        }
+        std::snprintf(line, sizeof line, "\nChosen: %g (%d folds). `apathy train --lambdas cv` uses the same procedure.\n\n", ev.lambda.best, ev.lambda.folds);
+        md << line << "![lambda curve](fig_lambda.svg)\n\n";
     }
     if (!ev.classification.empty()) {
         md << "## Expression classification of held-out persons (leave one person out)\n\n| rule | accuracy |\n| --- | --- |\n";
@@ -70,6 +153,7 @@ std::string markdown(const Evaluation& ev, const std::string& source, double sec
                 md << "\n";
             }
         }
+        md << "\n![confusion matrices](fig_confusion.svg)\n";
     }
     return md.str();
 }
@@ -77,25 +161,25 @@ std::string markdown(const Evaluation& ev, const std::string& source, double sec
 }  // namespace
 
 void register_evaluate(CLI::App& app, Action& run) {
-    auto* cmd = app.add_subcommand("evaluate", "The paper's experiments: transfer errors (Fig. 5) and classification (Sec. VII)");
+    auto* cmd = app.add_subcommand("evaluate", "The paper's experiments: transfer errors (Fig. 5), classification (Sec. VII), lambdas, the expression space (Fig. 1)");
     struct Options {
-        std::string data, out, experiments = "transfer,classify";
+        std::string data, out, experiments = "transfer,classify,lambda,space";
+        int jobs = 0;
     };
     auto o = std::make_shared<Options>();
     cmd->add_option("--data", o->data, "Dataset folder or 'builtin'")->required();
-    cmd->add_option("--out", o->out, "Report folder (report.json, report.md)")->required();
-    cmd->add_option("--experiments", o->experiments, "Comma-separated: transfer, classify, lambda (default transfer,classify)");
+    cmd->add_option("--out", o->out, "Report folder (report.json, report.md, figures as SVG and PNG)")->required();
+    cmd->add_option("--experiments", o->experiments, "Comma-separated: transfer, classify, lambda, space (default all)");
+    cmd->add_option("--jobs", o->jobs, "Threads to use (default: every core)");
     cmd->callback([&run, o] {
         run = [o] {
+            const std::set<std::string> chosen = parse_experiments(o->experiments);
+            if (o->jobs < 0) throw InputError("--jobs must be 1 or more");
+            if (o->jobs > 0) omp_set_num_threads(o->jobs);
             EvaluationOptions options;
-            options.transfer = o->experiments.find("transfer") != std::string::npos;
-            options.classify = o->experiments.find("classify") != std::string::npos;
-            for (std::stringstream list(o->experiments); list.good();) {
-                std::string name;
-                std::getline(list, name, ',');
-                if (name != "transfer" && name != "classify" && name != "lambda")
-                    throw InputError("--experiments: unknown experiment '" + name + "' (transfer, classify, lambda)");
-            }
+            options.transfer = chosen.count("transfer") > 0;
+            options.classify = chosen.count("classify") > 0;
+            options.lambda = chosen.count("lambda") > 0;
             const Dataset data = load_data(o->data);
             std::signal(SIGINT, on_interrupt);
             options.cancel = &g_interrupted;
@@ -108,39 +192,58 @@ void register_evaluate(CLI::App& app, Action& run) {
                 std::fflush(stderr);
             };
             Evaluation ev;
-            LambdaCurve curve;
-            const bool lambda = o->experiments.find("lambda") != std::string::npos;
+            std::optional<Model> full;
             try {
-                if (options.transfer || options.classify) ev = evaluate(data, options);
-                if (lambda) curve = cross_validate_lambdas(data, options.train, 10, options.progress, options.cancel);
+                if (options.transfer || options.classify || options.lambda) ev = evaluate(data, options);
+                if (chosen.count("space")) full = train_model(data, options.train);
             } catch (const Error& e) {
                 std::fprintf(stderr, "\n");
                 if (g_interrupted) throw Interrupted();
                 throw;
             }
             std::fprintf(stderr, "\n");
+            if (g_interrupted) throw Interrupted();
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             nlohmann::json report;
             report["data"] = o->data;
             report["persons"] = data.person_count();
             report["expressions"] = data.expression_count();
+            report["vertices"] = data.vertex_count();
             report["seconds"] = seconds;
+            report["threads"] = omp_get_max_threads();
             for (const auto& [model, t] : ev.transfer)
                 report["transfer"][model] = {{"fit", summary_json(t.fit)},
                                              {"person_transfer", summary_json(t.person_transfer)},
                                              {"expression_transfer", summary_json(t.expression_transfer)}};
             for (const auto& [rule, c] : ev.classification)
                 report["classification"][rule] = {{"accuracy", c.accuracy}, {"labels", c.labels}, {"confusion", c.confusion}};
-            if (lambda)
-                report["lambda"] = {{"grid", curve.grid}, {"expression_transfer_error", curve.error},
-                                    {"best", curve.best}, {"folds", curve.folds}};
+            if (options.lambda)
+                report["lambda"] = {{"grid", ev.lambda.grid}, {"expression_transfer_error", ev.lambda.error},
+                                    {"best", ev.lambda.best}, {"folds", ev.lambda.folds}};
+            if (full) report["space"] = space_json(*full);
+
             std::error_code ec;
             std::filesystem::create_directories(o->out, ec);
             if (ec) throw InputError(o->out, "cannot create folder: " + ec.message());
-            const std::string folder = o->out;
-            write_file_atomically(folder + "/report.json", report.dump(2) + "\n");
-            write_file_atomically(folder + "/report.md", markdown(ev, o->data, seconds));
-            std::cout << markdown(ev, o->data, seconds);
+            const std::string folder = o->out + "/";
+            std::vector<std::string> figures;
+            auto figure = [&](const Figure& f, const std::string& stem) {
+                f.write(folder + stem);
+                figures.push_back(stem);
+            };
+            if (full) {
+                figure(expression_space_figure(*full), "fig1_expression_space");
+                figure(mode_spectra_figure(*full), "fig_mode_spectra");
+            }
+            if (!ev.transfer.empty()) figure(error_distributions_figure(ev.transfer), "fig5_errors");
+            if (!ev.classification.empty()) figure(confusion_figure(ev.classification), "fig_confusion");
+            if (options.lambda) figure(lambda_curve_figure(ev.lambda), "fig_lambda");
+            report["figures"] = figures;
+            std::string md = markdown(ev, o->data, seconds);
+            if (full) md += "\n" + space_markdown(*full) + "![Fig. 1](fig1_expression_space.svg)\n\n![mode spectra](fig_mode_spectra.svg)\n";
+            write_file_atomically(folder + "report.json", report.dump(2) + "\n");
+            write_file_atomically(folder + "report.md", md);
+            std::cout << md;
             return 0;
         };
     });

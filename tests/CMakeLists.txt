@@ -7,6 +7,7 @@ add_executable(test_core
   core/test_cohort.cpp
   core/test_dataset_io.cpp
   core/test_experiments.cpp
+  core/test_figures.cpp
   core/test_fit.cpp
   core/test_hosvd.cpp
   core/test_model_file.cpp

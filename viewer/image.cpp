@@ -1,12 +1,7 @@
 #include "image.hpp"
 
-#include "apathy/atomic_file.hpp"
-#include "apathy/error.hpp"
-
 #include <GL/gl.h>
 #include <algorithm>
-#include <stb_image.h>
-#include <stb_image_write.h>
 
 namespace apathy::viewer {
 
@@ -18,25 +13,6 @@ Image read_framebuffer(int width, int height) {
     const size_t row = static_cast<size_t>(width) * 4;
     for (int y = 0; y < height; ++y)  // GL rows start at the bottom
         std::copy_n(bottom_up.data() + (height - 1 - y) * row, row, image.rgba.data() + y * row);
-    return image;
-}
-
-std::string png_bytes(const Image& image) {
-    std::string out;
-    auto append = [](void* context, void* data, int size) { static_cast<std::string*>(context)->append(static_cast<char*>(data), size); };
-    if (!stbi_write_png_to_func(append, &out, image.width, image.height, 4, image.rgba.data(), image.width * 4))
-        throw Error("PNG encoding failed");
-    return out;
-}
-
-void write_png(const Image& image, const std::string& path) { write_file_atomically(path, png_bytes(image)); }
-
-Image read_png(const std::string& path) {
-    int w = 0, h = 0, channels = 0;
-    unsigned char* pixels = stbi_load(path.c_str(), &w, &h, &channels, 4);
-    if (!pixels) throw InputError(path, std::string("cannot read image: ") + stbi_failure_reason());
-    Image image{w, h, std::vector<uint8_t>(pixels, pixels + static_cast<size_t>(w) * h * 4)};
-    stbi_image_free(pixels);
     return image;
 }
 

@@ -148,12 +148,67 @@ void append(std::map<std::string, std::vector<double>>& all, const std::vector<s
             if (done[static_cast<size_t>(k)][i]) all[fit_method_name(kMethods[k])].push_back(fold[static_cast<size_t>(k)][i]);
 }
 
+std::vector<double> lambda_grid() {
+    std::vector<double> grid;
+    for (double exponent = -6; exponent <= 1.001; exponent += 1) grid.push_back(std::pow(10.0, exponent));
+    return grid;
+}
+
+// The persons held out for lambda cross-validation: `folds` of them, evenly spread.
+int lambda_fold_person(int fold, int folds, int persons) { return static_cast<int>(static_cast<long>(fold) * persons / folds); }
+
+// Mean prop1 expression-transfer error of one held-out person's shapes for each lambda of the
+// grid, with `m` trained without that person.
+std::vector<double> lambda_errors(Model m, const Dataset& data, int held, const std::vector<double>& grid) {
+    const int E = data.expression_count();
+    std::vector<Eigen::VectorXd> projections(static_cast<size_t>(E));  // the same for every lambda
+    std::vector<double> energies(static_cast<size_t>(E)), errors;
+#pragma omp parallel for schedule(dynamic)
+    for (int e = 0; e < E; ++e) {
+        const Eigen::VectorXd target = data.shape(held, e) - m.hosvd.mean_shape;
+        projections[static_cast<size_t>(e)] = m.hosvd.projected.transpose() * target;
+        energies[static_cast<size_t>(e)] = target.squaredNorm();
+    }
+    for (double lambda : grid) {
+        m.lambdas.person_tikhonov = m.lambdas.expression_tikhonov = lambda;
+        double sum = 0;
+#pragma omp parallel for reduction(+ : sum) schedule(dynamic)
+        for (int e = 0; e < E; ++e) {
+            const auto& projection = projections[static_cast<size_t>(e)];
+            const FitResult fit = fit_projected(m, projection, energies[static_cast<size_t>(e)], FitMethod::prop1);
+            sum += relative_error(m, projection, energies[static_cast<size_t>(e)], fit.u2, m.expression_coefficients(e));
+        }
+        errors.push_back(sum / E);
+    }
+    return errors;
+}
+
+void finish_lambda_curve(LambdaCurve& curve) {
+    curve.best = curve.grid[static_cast<size_t>(std::min_element(curve.error.begin(), curve.error.end()) - curve.error.begin())];
+}
+
 }  // namespace
 
 Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
     validate_dataset(data, "dataset");
     const int P = data.person_count(), E = data.expression_count();
     if (P < 3 || E < 3) throw InputError("evaluation needs at least 3 persons and 3 expressions");
+    if (o.lambda && !o.transfer && !o.classify) {
+        Evaluation out;
+        out.lambda = cross_validate_lambdas(data, o.train, o.lambda_folds, o.progress, o.cancel);
+        return out;
+    }
+    LambdaCurve curve;
+    if (o.lambda) {
+        curve.grid = lambda_grid();
+        curve.error.assign(curve.grid.size(), 0.0);
+        curve.folds = std::min(P, std::max(1, o.lambda_folds));
+    }
+    auto lambda_fold_of = [&](int person) {  // which lambda fold holds this person out, or -1
+        for (int f = 0; f < curve.folds; ++f)
+            if (lambda_fold_person(f, curve.folds, P) == person) return f;
+        return -1;
+    };
     std::map<std::string, std::vector<double>> fit_errors, person_errors, expression_errors;
     const std::vector<std::string> labels = class_labels(data.expressions);
     std::map<std::string, Classification> classes;
@@ -170,12 +225,16 @@ Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
     // One experiment: `folds` retrainings, `shapes` held-out shapes each; `transfer_of` gives a
     // shape's transfer error for a method's fit, `classify` labels it (or is null).
     auto run_experiment = [&](const char* step, int folds, int shapes, auto&& make_fold, auto&& shape_of, auto&& transfer_of,
-                              std::map<std::string, std::vector<double>>* transfer_errors, bool classify) {
+                              std::map<std::string, std::vector<double>>* transfer_errors, bool classify, bool lambda) {
         for (int f = 0; f < folds; ++f) {
             check_cancel(o);
             if (o.progress) o.progress(step, f, folds);
             make_fold(f);
             const Model m = train_model(fold, o.train);
+            if (lambda && lambda_fold_of(f) >= 0) {
+                const std::vector<double> errors = lambda_errors(m, data, f, curve.grid);
+                for (size_t g = 0; g < errors.size(); ++g) curve.error[g] += errors[g] / curve.folds;
+            }
             std::vector<std::vector<double>> fit(3, std::vector<double>(static_cast<size_t>(shapes))), transfer = fit;
             std::vector<std::vector<char>> done(3, std::vector<char>(static_cast<size_t>(shapes), 0));
             std::vector<std::vector<std::string>> predicted(4, std::vector<std::string>(static_cast<size_t>(shapes)));
@@ -209,7 +268,7 @@ Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
             [&](const Model& m, const MethodFits& fits, int k, int, int e) {
                 return relative_error(m, fits.projection, fits.target_energy, fits.fit[k].u2, m.expression_coefficients(e));
             },
-            o.transfer ? &expression_errors : nullptr, o.classify);
+            o.transfer ? &expression_errors : nullptr, o.classify, o.lambda);
     if (o.transfer)  // leave one expression out: person transfer
         run_experiment(
             "leave-one-expression-out", E, P, [&](int e) { fill_without_expression(data, e, fold); },
@@ -217,11 +276,15 @@ Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
             [&](const Model& m, const MethodFits& fits, int k, int, int p) {
                 return relative_error(m, fits.projection, fits.target_energy, m.person_coefficients(p), fits.fit[k].u3);
             },
-            &person_errors, false);
+            &person_errors, false, false);
     if (o.progress) o.progress("done", 1, 1);
     if (!o.transfer) fit_errors.clear();
 
     Evaluation out;
+    if (o.lambda) {
+        finish_lambda_curve(curve);
+        out.lambda = curve;
+    }
     if (o.transfer)
         for (const auto& [name, errors] : fit_errors)
             out.transfer[name] = {summarise(errors), summarise(person_errors[name]), summarise(expression_errors[name])};
@@ -244,41 +307,23 @@ namespace apathy {
 LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds, const Progress& progress,
                                    const std::atomic<bool>* cancel) {
     validate_dataset(data, "dataset");
-    const int P = data.person_count(), E = data.expression_count();
+    const int P = data.person_count();
     if (P < 3) throw InputError("cross-validation needs at least 3 persons");
     LambdaCurve curve;
-    for (double exponent = -6; exponent <= 1.001; exponent += 1) curve.grid.push_back(std::pow(10.0, exponent));
+    curve.grid = lambda_grid();
     curve.error.assign(curve.grid.size(), 0.0);
     curve.folds = std::min(P, std::max(1, max_folds));
     Dataset fold;
     for (int f = 0; f < curve.folds; ++f) {
         if (cancel && cancel->load()) throw Error("cancelled");
         if (progress) progress("lambda cross-validation", f, curve.folds);
-        const int held = static_cast<int>(static_cast<long>(f) * P / curve.folds);
+        const int held = lambda_fold_person(f, curve.folds, P);
         fill_without_person(data, held, fold);
-        Model m = train_model(fold, train);
-        std::vector<Eigen::VectorXd> projections(static_cast<size_t>(E));  // the same for every lambda
-        std::vector<double> energies(static_cast<size_t>(E));
-#pragma omp parallel for schedule(dynamic)
-        for (int e = 0; e < E; ++e) {
-            const Eigen::VectorXd target = data.shape(held, e) - m.hosvd.mean_shape;
-            projections[static_cast<size_t>(e)] = m.hosvd.projected.transpose() * target;
-            energies[static_cast<size_t>(e)] = target.squaredNorm();
-        }
-        for (size_t g = 0; g < curve.grid.size(); ++g) {
-            m.lambdas.person_tikhonov = m.lambdas.expression_tikhonov = curve.grid[g];
-            double sum = 0;
-#pragma omp parallel for reduction(+ : sum) schedule(dynamic)
-            for (int e = 0; e < E; ++e) {
-                const auto& projection = projections[static_cast<size_t>(e)];
-                const FitResult fit = fit_projected(m, projection, energies[static_cast<size_t>(e)], FitMethod::prop1);
-                sum += relative_error(m, projection, energies[static_cast<size_t>(e)], fit.u2, m.expression_coefficients(e));
-            }
-            curve.error[g] += sum / E / curve.folds;
-        }
+        const std::vector<double> errors = lambda_errors(train_model(fold, train), data, held, curve.grid);
+        for (size_t g = 0; g < errors.size(); ++g) curve.error[g] += errors[g] / curve.folds;
     }
     if (progress) progress("done", 1, 1);
-    curve.best = curve.grid[static_cast<size_t>(std::min_element(curve.error.begin(), curve.error.end()) - curve.error.begin())];
+    finish_lambda_curve(curve);
     return curve;
 }
 

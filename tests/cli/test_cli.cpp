@@ -1,5 +1,6 @@
 // The `apathy` program end to end on generated data: train, info, synth, fit, and its errors.
 #include "apathy/dataset.hpp"
+#include "apathy/image.hpp"
 #include "apathy/mesh_io.hpp"
 #include "apathy/planted.hpp"
 
@@ -160,7 +161,33 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
     CHECK(report["transfer"]["prop1"]["expression_transfer"]["mean"].get<double>() <
           report["transfer"]["baseline"]["expression_transfer"]["mean"].get<double>());
     CHECK(fs::exists(w.at("report/report.md")));
+    // Every figure, as SVG and as a PNG that decodes.
+    const std::vector<std::string> figures = {"fig1_expression_space", "fig_mode_spectra", "fig5_errors", "fig_confusion", "fig_lambda"};
+    CHECK(report["figures"].get<std::vector<std::string>>() == figures);
+    for (const std::string& stem : figures) {
+        std::ifstream svg(w.at("report/" + stem + ".svg"));
+        const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+        CHECK_MESSAGE(text.rfind("<svg ", 0) == 0, stem);
+        CHECK(text.find("</svg>") != std::string::npos);
+        const Image png = read_png(w.at("report/" + stem + ".png"));
+        CHECK(png.width >= 600);
+    }
+    // The space: the full model's star, as `apathy info` would show it.
+    CHECK(report["space"]["apathy"].size() == report["space"]["expression_rank"].get<size_t>());
+    CHECK(report["space"]["lines"].size() == 6);
+    CHECK(report["space"]["expressions"].size() == 25);
+    CHECK(report["space"]["neutral_distance_to_apathy"].get<double>() > 0);  // neutral is not apathy
     CHECK(run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --experiments magic").code == 2);
+    const Run bad_jobs = run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --jobs -1");
+    CHECK(bad_jobs.code == 2);
+    CHECK(bad_jobs.err.find("--jobs") != std::string::npos);
+    CHECK(!fs::exists(w.at("r2")));
+    REQUIRE(run("evaluate --data " + w.at("data") + " --out " + w.at("r4") + " --experiments space --jobs 1").code == 0);
+    std::ifstream space_in(w.at("r4/report.json"));
+    const auto space = nlohmann::json::parse(space_in);
+    CHECK(space["threads"] == 1);
+    CHECK(space["figures"].size() == 2);
+    CHECK(!space.contains("classification"));
 
     REQUIRE(run("evaluate --data " + w.at("data") + " --out " + w.at("r3") + " --experiments lambda").code == 0);
     std::ifstream lambda_in(w.at("r3/report.json"));

@@ -84,3 +84,20 @@ TEST_CASE("lambda cross-validation: on exact planted data the weakest prior wins
     for (double e : noisy.error) CHECK(std::isfinite(e));
     CHECK(noisy.error.back() > noisy.error[static_cast<size_t>(std::find(noisy.grid.begin(), noisy.grid.end(), noisy.best) - noisy.grid.begin())]);
 }
+
+TEST_CASE("lambdas from the evaluation's own folds equal a separate cross-validation") {
+    EvaluationOptions options;
+    options.transfer = false;
+    options.lambda = true;
+    options.lambda_folds = 5;
+    options.train.ranks.person_rank = 5;
+    options.train.ranks.expression_rank = 7;
+    const Dataset data = planted(0.3);
+    const Evaluation ev = evaluate(data, options);
+    const LambdaCurve separate = cross_validate_lambdas(data, options.train, 5);
+    REQUIRE(ev.lambda.grid == separate.grid);
+    CHECK(ev.lambda.folds == 5);
+    for (size_t g = 0; g < separate.error.size(); ++g) CHECK(ev.lambda.error[g] == doctest::Approx(separate.error[g]).epsilon(1e-9));
+    CHECK(ev.lambda.best == separate.best);
+    CHECK(ev.classification.count("prop1") == 1);
+}

@@ -34,9 +34,19 @@ struct Classification {
     std::vector<std::vector<int>> confusion;   ///< [true][predicted]
 };
 
+/// Leave-one-person-out cross-validation of the Tikhonov weights: see cross_validate_lambdas.
+struct LambdaCurve {
+    std::vector<double> grid;   ///< relative Tikhonov weights
+    std::vector<double> error;  ///< mean expression-transfer error for each
+    double best = 0;            ///< the grid value with the least error
+    int folds = 0;
+};
+
 struct EvaluationOptions {
     TrainOptions train;
     bool transfer = true, classify = true;
+    bool lambda = false;  ///< also cross-validate lambdas, on the leave-one-person-out folds
+    int lambda_folds = 10;
     const std::atomic<bool>* cancel = nullptr;  ///< set from a signal handler: stop between folds
     Progress progress;
 };
@@ -44,6 +54,7 @@ struct EvaluationOptions {
 struct Evaluation {
     std::map<std::string, TransferErrors> transfer;        ///< by method: baseline, prop1, prop2
     std::map<std::string, Classification> classification;  ///< baseline, prop1, prop2, apathy_angular
+    LambdaCurve lambda;                                    ///< empty grid unless options.lambda
 };
 
 /// Leave-one-person-out (P folds) and, for transfer, leave-one-expression-out (E folds).
@@ -68,13 +79,8 @@ namespace apathy {
 /// on a log grid; the sum-to-one weights stay at 1): for each held-out person, the model trained
 /// without it fits that person's shapes with prop1, and the error is the expression-transfer
 /// error (c) of Sec. V, which is what the priors are for. At most `max_folds` persons are held
-/// out, evenly spread, to bound the time.
-struct LambdaCurve {
-    std::vector<double> grid;   ///< relative Tikhonov weights
-    std::vector<double> error;  ///< mean expression-transfer error for each
-    double best = 0;            ///< the grid value with the least error
-    int folds = 0;
-};
+/// out, evenly spread, to bound the time. evaluate() with options.lambda gives the same curve
+/// from its own leave-one-person-out folds, without training again.
 LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds = 10,
                                    const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
