@@ -4,6 +4,7 @@
 #include "apathy/cohort.hpp"
 #include "apathy/experiments.hpp"
 #include "apathy/fit.hpp"
+#include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/planted.hpp"
 
@@ -125,6 +126,28 @@ void BM_evaluate_cohort(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_evaluate_cohort)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Issue "fit to a photo": one landmark fit (camera, person, expression from 68 points) <= 5 ms,
+// on the built-in cohort's model, a face at yaw 30 degrees with 1 px of noise.
+void BM_fit_landmarks(benchmark::State& state) {
+    static const apathy::Cohort cohort = apathy::make_cohort();
+    static const apathy::Model model = apathy::train_model(cohort.data);
+    const Eigen::VectorXd shape = cohort.data.shape(7, model.expression_index("surprise_3"));
+    const apathy::OrthoCamera camera = apathy::OrthoCamera::from_angles(30, 5, 0, 2.0, {320, 240});
+    const auto& landmarks = model.landmarks.at("ibug68");
+    const auto seen = apathy::visible_landmark_vertices(shape, landmarks, apathy::contour_candidates(model, landmarks), camera);
+    Eigen::Matrix2Xd points(2, 68);
+    for (int i = 0; i < 68; ++i) points.col(i) = camera.project(shape.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)])));
+    points += Eigen::Matrix2Xd::Random(2, 68);  // up to 1 px
+    int iterations = 0;
+    for (auto _ : state) {
+        apathy::LandmarkFit fit = apathy::fit_landmarks(model, points);
+        iterations = fit.iterations;
+        benchmark::DoNotOptimize(fit.shape.u3.data());
+    }
+    state.counters["alternations"] = iterations;
+}
+BENCHMARK(BM_fit_landmarks)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

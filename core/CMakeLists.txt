@@ -11,6 +11,7 @@ add_library(apathy_core
   src/fit.cpp
   src/hosvd.cpp
   src/image.cpp
+  src/landmark_fit.cpp
   src/memory.cpp
   src/mesh_io.cpp
   src/model.cpp
@@ -19,6 +20,7 @@ add_library(apathy_core
   src/npz.cpp
   src/planted.cpp
   src/plot.cpp
+  src/pts.cpp
   src/pursuit.cpp
   src/sources.cpp
   src/star.cpp

@@ -154,14 +154,22 @@ Eigen::VectorXd least_squares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b
 
 FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
                         FitMethod method, const FitOptions& options) {
+    return fit_reduced(model, {model.core_gram, projection, target_energy, model.shape_scale()}, method, options);
+}
+
+FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options) {
+    const Eigen::VectorXd& projection = target.projection;
+    const double target_energy = target.energy;
     const Eigen::MatrixXd& U2 = model.hosvd.person_basis;
     const Eigen::MatrixXd& U3 = model.hosvd.expression_basis;
-    const ReducedProblem problem{model.core_gram, projection, target_energy, U2.cols(), U3.cols()};
+    if (target.gram.rows() != U2.cols() * U3.cols() || target.gram.cols() != target.gram.rows())
+        throw Error("fit: Gram matrix size does not match the model");
+    const ReducedProblem problem{target.gram, projection, target_energy, U2.cols(), U3.cols()};
     if (projection.size() != U2.cols() * U3.cols()) throw Error("fit: projection size does not match the model");
     if (method == FitMethod::prop2 && model.pursuit.axes.size() == 0)
         throw InputError("prop2 needs the apathy-centred basis, which this model lacks (no emotion levels)");
 
-    const double scale = model.shape_scale();
+    const double scale = target.prior_scale;
     const Lambdas& l = model.lambdas;
     const bool regularised = method != FitMethod::baseline;
     const WeightPrior person_prior(U2, regularised ? l.person_tikhonov * scale : 0, regularised ? l.person_sum * scale : 0);

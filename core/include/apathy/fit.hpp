@@ -45,4 +45,16 @@ FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod 
 FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
                         FitMethod method, const FitOptions& options = {});
 
+/// A fit's data term in the core space: |B k - y|^2 = k^T H k - 2 g^T k + |y|^2 for k = u3 (x) u2,
+/// for any linear observation B of the mean-corrected shape (B = M for a dense shape; a camera
+/// times M's landmark rows for 2D points). The priors are weighted by lambda * prior_scale, the
+/// data term's size for a typical training shape (Model::shape_scale() for dense shapes).
+struct ReducedTarget {
+    const Eigen::MatrixXd& gram;         ///< H = B^T B (L2*L3 square)
+    const Eigen::VectorXd& projection;   ///< g = B^T y
+    double energy;                       ///< |y|^2
+    double prior_scale;
+};
+FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options = {});
+
 }  // namespace apathy

@@ -1,0 +1,296 @@
+#include "apathy/landmark_fit.hpp"
+
+#include "apathy/atomic_file.hpp"
+#include "apathy/error.hpp"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace apathy {
+namespace {
+
+constexpr double kDegrees = 180.0 / 3.141592653589793;
+constexpr int kContourPoints = 17;  // iBUG 0-16
+
+// W0 and M restricted to a list of vertices: 3 rows each, so any vertex's position for
+// coefficients k = u3 (x) u2 costs 3 x L2*L3.
+struct VertexRows {
+    std::vector<int> vertices;
+    std::vector<int> slot_of;  // vertex -> row block, -1 when absent
+    Eigen::MatrixXd basis;     // 3n x r
+    Eigen::VectorXd mean;      // 3n
+
+    VertexRows(const Model& m, std::vector<int> list) : vertices(std::move(list)), slot_of(static_cast<size_t>(m.vertex_count()), -1) {
+        const Eigen::Index n = static_cast<Eigen::Index>(vertices.size());
+        basis.resize(3 * n, m.hosvd.projected.cols());
+        mean.resize(3 * n);
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const int v = vertices[static_cast<size_t>(i)];
+            slot_of[static_cast<size_t>(v)] = static_cast<int>(i);
+            basis.middleRows(3 * i, 3) = m.hosvd.projected.middleRows(3 * static_cast<Eigen::Index>(v), 3);
+            mean.segment(3 * i, 3) = m.hosvd.mean_shape.segment(3 * static_cast<Eigen::Index>(v), 3);
+        }
+    }
+    /// Every listed vertex's position for coefficients k (3n), in one product.
+    Eigen::VectorXd positions(const Eigen::VectorXd& k) const { return mean + basis * k; }
+    Eigen::Vector3d position(int vertex, const Eigen::VectorXd& all) const {
+        return all.segment<3>(3 * slot_of[static_cast<size_t>(vertex)]);
+    }
+};
+
+Eigen::VectorXd kron(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) {
+    Eigen::VectorXd k(u2.size() * u3.size());
+    for (Eigen::Index a = 0; a < u3.size(); ++a) k.segment(a * u2.size(), u2.size()) = u2 * u3[a];
+    return k;
+}
+
+// The 2 x 3 linear part of the camera.
+Eigen::Matrix<double, 2, 3> linear_part(const OrthoCamera& c) {
+    Eigen::Matrix<double, 2, 3> P;
+    P.row(0) = c.scale * c.rotation.row(0);
+    P.row(1) = -c.scale * c.rotation.row(1);
+    return P;
+}
+
+template <class Position>
+std::vector<int> choose_visible(Position&& position, const std::vector<int>& landmarks, const std::vector<std::vector<int>>& candidates,
+                                const OrthoCamera& camera) {
+    std::vector<int> chosen = landmarks;
+    if (candidates.empty()) return chosen;
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (size_t i = kContourPoints; i < landmarks.size(); ++i) centre += camera.project(position(landmarks[i]));
+    centre /= static_cast<double>(landmarks.size() - kContourPoints);
+    for (size_t i = 0; i < candidates.size(); ++i) {
+        const Eigen::Vector2d outward = (camera.project(position(landmarks[i])) - centre).normalized();
+        double best = -std::numeric_limits<double>::infinity();
+        for (int v : candidates[i]) {
+            const double reach = (camera.project(position(v)) - centre).dot(outward);
+            if (reach > best) best = reach, chosen[i] = v;
+        }
+    }
+    return chosen;
+}
+
+}  // namespace
+
+Eigen::Vector2d OrthoCamera::project(const Eigen::Vector3d& x) const { return linear_part(*this) * x + translation; }
+
+OrthoCamera OrthoCamera::from_angles(double yaw, double pitch, double roll, double scale, Eigen::Vector2d translation) {
+    OrthoCamera c;
+    c.rotation = (Eigen::AngleAxisd(roll / kDegrees, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch / kDegrees, Eigen::Vector3d::UnitX()) *
+                  Eigen::AngleAxisd(yaw / kDegrees, Eigen::Vector3d::UnitY()))
+                     .toRotationMatrix();
+    c.scale = scale;
+    c.translation = translation;
+    return c;
+}
+
+Eigen::Vector3d OrthoCamera::yaw_pitch_roll() const {
+    const Eigen::Matrix3d& R = rotation;
+    // Row 2 of Rz Rx Ry is that of Rx Ry: (-cos p sin y, sin p, cos p cos y).
+    const double pitch = std::asin(std::clamp(R(2, 1), -1.0, 1.0));
+    const double yaw = std::atan2(-R(2, 0), R(2, 2));
+    const double roll = std::atan2(-R(0, 1), R(1, 1));
+    return Eigen::Vector3d(yaw, pitch, roll) * kDegrees;
+}
+
+OrthoCamera estimate_camera(const Eigen::Matrix3Xd& X, const Eigen::Matrix2Xd& x) {
+    const Eigen::Index n = X.cols();
+    if (n < 4 || x.cols() != n) throw Error("camera estimation needs 4 or more matching points");
+    // Affine camera x = A X + b by least squares, both image rows at once.
+    Eigen::MatrixXd design(n, 4);
+    design.leftCols(3) = X.transpose();
+    design.col(3).setOnes();
+    const Eigen::MatrixXd solution = design.colPivHouseholderQr().solve(x.transpose());  // 4 x 2
+    Eigen::Matrix<double, 2, 3> A = solution.topRows(3).transpose();
+    A.row(1) *= -1;  // undo the image's downward y: A = s R2
+    // Nearest scaled pair of orthonormal rows: A = U S V^T -> R2 = U V^T, s = mean of S.
+    Eigen::JacobiSVD<Eigen::Matrix<double, 2, 3>> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::Matrix<double, 2, 3> R2 = svd.matrixU() * svd.matrixV().leftCols<2>().transpose();
+    OrthoCamera c;
+    c.rotation.row(0) = R2.row(0);
+    c.rotation.row(1) = R2.row(1);
+    c.rotation.row(2) = R2.row(0).cross(R2.row(1));
+    c.scale = svd.singularValues().mean();
+    c.translation = (x - linear_part(c) * X).rowwise().mean();
+    return c;
+}
+
+std::vector<std::vector<int>> contour_candidates(const Model& m, const std::vector<int>& landmarks) {
+    if (landmarks.size() != 68) return {};
+    const auto position = [&](int v) { return Eigen::Vector3d(m.hosvd.mean_shape.segment<3>(3 * static_cast<Eigen::Index>(v))); };
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (int v : landmarks) {
+        centre += position(v).head<2>();
+        low = std::min(low, position(v).y()), high = std::max(high, position(v).y());
+    }
+    centre /= static_cast<double>(landmarks.size());
+    const double height = std::max(high - low, 1e-12);
+    const double wedge = 3.0 / kDegrees;  // a quarter of the spacing of the 17 contour points
+    // Every vertex's angle and distance about the centre in front view, once for all 17 wedges.
+    const Eigen::Index N = m.vertex_count();
+    Eigen::ArrayXd angle(N), radius(N), depth(N);
+    for (Eigen::Index v = 0; v < N; ++v) {
+        const Eigen::Vector3d p = position(static_cast<int>(v));
+        angle[v] = std::atan2(p.y() - centre.y(), p.x() - centre.x());
+        radius[v] = (p.head<2>() - centre).norm();
+        depth[v] = p.z();
+    }
+    std::vector<std::vector<int>> out(kContourPoints);
+    for (int i = 0; i < kContourPoints; ++i) {
+        const int l = landmarks[static_cast<size_t>(i)];
+        out[static_cast<size_t>(i)].push_back(l);
+        for (Eigen::Index v = 0; v < N; ++v) {
+            double difference = std::abs(angle[v] - angle[l]);
+            difference = std::min(difference, 2 * 3.141592653589793 - difference);
+            if (difference < wedge && radius[v] >= radius[l] - 0.01 * height && depth[v] >= depth[l] - 0.5 * height && v != l)
+                out[static_cast<size_t>(i)].push_back(static_cast<int>(v));
+        }
+    }
+    return out;
+}
+
+std::vector<int> visible_landmark_vertices(const Eigen::VectorXd& shape, const std::vector<int>& landmarks,
+                                           const std::vector<std::vector<int>>& candidates, const OrthoCamera& camera) {
+    return choose_visible([&](int v) { return Eigen::Vector3d(shape.segment<3>(3 * static_cast<Eigen::Index>(v))); }, landmarks,
+                          candidates, camera);
+}
+
+LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const LandmarkFitOptions& o) {
+    const auto set = m.landmarks.find(o.landmark_set);
+    if (set == m.landmarks.end()) throw InputError("the model has no '" + o.landmark_set + "' landmarks to fit to");
+    const std::vector<int>& landmarks = set->second;
+    if (points.cols() != static_cast<Eigen::Index>(landmarks.size()))
+        throw InputError(std::to_string(points.cols()) + " points given, the model's " + o.landmark_set + " set has " +
+                         std::to_string(landmarks.size()));
+    if (!points.allFinite()) throw InputError("a landmark has a non-finite coordinate");
+    const std::vector<std::vector<int>> candidates = o.slide_contour ? contour_candidates(m, landmarks) : std::vector<std::vector<int>>{};
+    std::vector<int> active = landmarks;
+    for (const auto& list : candidates) active.insert(active.end(), list.begin(), list.end());
+    std::sort(active.begin(), active.end());
+    active.erase(std::unique(active.begin(), active.end()), active.end());
+    const VertexRows rows(m, active);
+
+    const Eigen::Index n = points.cols(), r = m.hosvd.projected.cols();
+    const double training_shapes = static_cast<double>(std::max(1, m.person_count() * m.expression_count()));
+    LandmarkFit fit;
+    Eigen::VectorXd k = Eigen::VectorXd::Zero(r);  // the mean shape to begin with
+    Eigen::VectorXd current = rows.positions(k);
+    fit.vertices = landmarks;
+    auto landmark_positions = [&](const std::vector<int>& vertices) {
+        Eigen::Matrix3Xd X(3, n);
+        for (Eigen::Index i = 0; i < n; ++i) X.col(i) = rows.position(vertices[static_cast<size_t>(i)], current);
+        return X;
+    };
+    auto rms_error = [&]() {
+        const Eigen::Matrix3Xd X = landmark_positions(fit.vertices);
+        double sum = 0;
+        for (Eigen::Index i = 0; i < n; ++i) sum += (fit.camera.project(X.col(i)) - points.col(i)).squaredNorm();
+        return std::sqrt(sum / static_cast<double>(n));
+    };
+    auto update_camera = [&]() {
+        fit.camera = estimate_camera(landmark_positions(fit.vertices), points);
+        if (candidates.empty()) return;
+        fit.vertices = choose_visible([&](int v) { return rows.position(v, current); }, landmarks, candidates, fit.camera);
+        fit.camera = estimate_camera(landmark_positions(fit.vertices), points);
+    };
+
+    Eigen::MatrixXd B(2 * n, r), H(r, r);
+    Eigen::VectorXd y(2 * n);
+    // The contour points' switching between vertices makes the error not quite monotone: keep
+    // the best iterate. Alternation gains most in its first steps and then crawls along the
+    // camera-shape valley (0.2% an iteration on the cohort), so it stops below a 1% gain.
+    LandmarkFit best;
+    best.reprojection_error_px = std::numeric_limits<double>::infinity();
+    update_camera();
+    for (fit.iterations = 1; fit.iterations <= o.max_iterations; ++fit.iterations) {
+        // With the camera fixed the projected landmarks are linear in k: B k + (P W0 + t).
+        Eigen::MatrixXd P(2, 3);  // dynamic, element by element: GCC 12 misreads a fixed 2x3's AVX-512 copy
+        for (int j = 0; j < 3; ++j)
+            P(0, j) = fit.camera.scale * fit.camera.rotation(0, j), P(1, j) = -fit.camera.scale * fit.camera.rotation(1, j);
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const Eigen::Index s = 3 * rows.slot_of[static_cast<size_t>(fit.vertices[static_cast<size_t>(i)])];
+            B.middleRows(2 * i, 2).noalias() = P * rows.basis.middleRows(s, 3);
+            y.segment<2>(2 * i) = points.col(i) - P * rows.mean.segment<3>(s) - fit.camera.translation;
+        }
+        H.setZero();
+        H.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
+        H = H.selfadjointView<Eigen::Lower>();
+        const Eigen::VectorXd g = B.transpose() * y;
+        // A typical training shape's data term: the mean of |B k|^2 over the training rows,
+        // trace(H) / (P E) since those k are orthonormal; the priors scale with it as in a dense
+        // fit, times prior_weight for the detector's noise.
+        fit.shape = fit_reduced(m, {H, g, y.squaredNorm(), std::max(o.prior_weight * H.trace() / training_shapes, 1e-300)}, o.method);
+        k = kron(fit.shape.u2, fit.shape.u3);
+        current = rows.positions(k);
+        update_camera();  // this shape's best camera (and contour) can only lower the error
+        fit.reprojection_error_px = rms_error();
+        const double gain = best.reprojection_error_px - fit.reprojection_error_px;
+        if (gain > 0) best = fit;
+        if (gain < 1e-2 * fit.reprojection_error_px) break;
+    }
+    best.iterations = std::min(fit.iterations, o.max_iterations);
+    return best;
+}
+
+std::string landmark_fit_json(const Model& m, const LandmarkFit& fit) {
+    auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+    nlohmann::json j;
+    std::vector<std::vector<double>> rotation(3, std::vector<double>(3));
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) rotation[static_cast<size_t>(a)][static_cast<size_t>(b)] = fit.camera.rotation(a, b);
+    const Eigen::Vector3d angles = fit.camera.yaw_pitch_roll();
+    j["camera"] = {{"model", "scaled orthographic: image = scale * [1 0 0; 0 -1 0] * rotation * X + translation"},
+                   {"rotation", rotation},
+                   {"yaw_pitch_roll_degrees", {angles[0], angles[1], angles[2]}},
+                   {"scale", fit.camera.scale},
+                   {"translation", {fit.camera.translation[0], fit.camera.translation[1]}}};
+    j["method"] = fit_method_name(fit.shape.method);
+    j["person_coefficients"] = vec(fit.shape.u2);
+    j["expression_coefficients"] = vec(fit.shape.u3);
+    if (fit.shape.p2.size()) j["person_weights"] = vec(fit.shape.p2);
+    j["reprojection_error_px"] = fit.reprojection_error_px;
+    j["iterations"] = fit.iterations;
+    j["landmark_vertices"] = fit.vertices;
+    if (m.star.available && fit.shape.reading.line >= 0) {
+        j["emotion"] = m.star.lines[static_cast<size_t>(fit.shape.reading.line)].emotion;
+        j["strength"] = fit.shape.reading.strength;
+    }
+    return j.dump(2) + "\n";
+}
+
+LandmarkFitFile parse_landmark_fit(const std::string& text, const std::string& source) {
+    LandmarkFitFile out;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(text);
+        auto vec = [](const nlohmann::json& a) {
+            const std::vector<double> v = a.get<std::vector<double>>();
+            return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+        };
+        out.u2 = vec(j.at("person_coefficients"));
+        out.u3 = vec(j.at("expression_coefficients"));
+        const auto& c = j.at("camera");
+        const auto rotation = c.at("rotation").get<std::vector<std::vector<double>>>();
+        if (rotation.size() != 3) throw InputError(source, "camera.rotation is not 3 x 3");
+        for (int a = 0; a < 3; ++a) {
+            if (rotation[static_cast<size_t>(a)].size() != 3) throw InputError(source, "camera.rotation is not 3 x 3");
+            for (int b = 0; b < 3; ++b) out.camera.rotation(a, b) = rotation[static_cast<size_t>(a)][static_cast<size_t>(b)];
+        }
+        out.camera.scale = c.at("scale").get<double>();
+        const auto t = c.at("translation").get<std::vector<double>>();
+        if (t.size() != 2) throw InputError(source, "camera.translation needs 2 numbers");
+        out.camera.translation = {t[0], t[1]};
+        out.reprojection_error_px = j.value("reprojection_error_px", 0.0);
+        out.emotion = j.value("emotion", std::string());
+        out.strength = j.value("strength", 0.0);
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(source, std::string("not a fit-landmarks result: ") + e.what());
+    }
+    return out;
+}
+
+LandmarkFitFile read_landmark_fit(const std::string& path) { return parse_landmark_fit(read_file(path), path); }
+
+}  // namespace apathy
