@@ -10,6 +10,7 @@
 #include "ui.hpp"
 
 #include "apathy/cohort.hpp"
+#include "apathy/face_detection.hpp"
 #include "apathy/morph.hpp"
 
 #include <GL/gl.h>
@@ -74,5 +75,23 @@ void BM_headless_snapshot_1024x768(benchmark::State& state) {
 BENCHMARK(BM_headless_snapshot_1024x768)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace
+
+// Issue "fit to a photo": face and 68-landmark detection (dlib) on a 640x480 photo, reported.
+// The photo is a headless render of a cohort face; the 100 MB shape predictor is read before
+// the measurement (once per process, as the viewer and the CLI do).
+void BM_detect_face_640x480(benchmark::State& state) {
+    if (!apathy::face_detection_available()) {
+        state.SkipWithError("this build has no dlib");
+        return;
+    }
+    AppState s = make_state(cohort_model(), "builtin");
+    const Image photo = render_state(s, 640, 480);
+    apathy::detect_face_landmarks(photo, "render");
+    for (auto _ : state) {
+        apathy::DetectedFace face = apathy::detect_face_landmarks(photo, "render");
+        benchmark::DoNotOptimize(face.landmarks.data());
+    }
+}
+BENCHMARK(BM_detect_face_640x480)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 BENCHMARK_MAIN();

@@ -15,5 +15,6 @@ void register_synth(CLI::App& app, Action& run);
 void register_fit(CLI::App& app, Action& run);
 void register_demo_data(CLI::App& app, Action& run);
 void register_evaluate(CLI::App& app, Action& run);
+void register_fit_landmarks(CLI::App& app, Action& run);
 
 }  // namespace apathy::cli

@@ -6,6 +6,7 @@ add_library(apathy_core
   src/cohort_face.cpp
   src/cohort_landmarks.cpp
   src/dataset_io.cpp
+  src/face_detection.cpp
   src/experiments.cpp
   src/figures.cpp
   src/fit.cpp
@@ -29,3 +30,16 @@ target_include_directories(apathy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(apathy_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::STB)
+
+# Face and landmark detection in photos (apathy fit-landmarks --image, the viewer's photo fit).
+option(APATHY_WITH_DLIB "Detect faces and landmarks in photos with dlib, when it is installed" ON)
+if(APATHY_WITH_DLIB)
+  find_package(dlib CONFIG QUIET)
+  if(dlib_FOUND AND EXISTS /usr/share/dlib/shape_predictor_68_face_landmarks.dat)
+    target_link_libraries(apathy_core PRIVATE dlib::dlib)
+    target_compile_definitions(apathy_core PRIVATE APATHY_HAVE_DLIB)
+    message(STATUS "apathy: face detection with dlib ${dlib_VERSION}")
+  else()
+    message(STATUS "apathy: no dlib (libdlib-dev, libdlib-data): --image says so")
+  endif()
+endif()

@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libcli11-dev
   doctest-dev libbenchmark-dev python3-numpy
   libglfw3-dev libimgui-dev libglm-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libstb-dev
+  libdlib-dev libdlib-data
   xvfb xauth
 )
 

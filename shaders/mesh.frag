@@ -9,6 +9,7 @@ uniform int mode;           // 0 shaded surface, 1 heat map, 2 flat colour
 uniform vec3 base_color;
 uniform vec3 flat_color;
 uniform float heat_max;     // heat value shown as the top of the colour scale
+uniform float opacity;      // below 1 over a photo, so the photo shows through
 
 out vec4 fragment;
 
@@ -28,7 +29,7 @@ vec3 heat_color(float t) {
 
 void main() {
     if (mode == 2) {
-        fragment = vec4(flat_color, 1.0);
+        fragment = vec4(flat_color, opacity);
         return;
     }
     vec3 n = normalize(view_normal);
@@ -40,5 +41,5 @@ void main() {
     float diffuse = 0.80 * max(dot(n, key), 0.0) + 0.30 * max(dot(n, fill), 0.0);
     float specular = 0.18 * pow(max(dot(n, normalize(key + eye)), 0.0), 40.0);
     vec3 color = albedo * (0.16 + diffuse) + vec3(specular);
-    fragment = vec4(pow(color, vec3(1.0 / 1.15)), 1.0);
+    fragment = vec4(pow(color, vec3(1.0 / 1.15)), opacity);
 }

@@ -54,6 +54,14 @@ if(APATHY_BUILD_VIEWER)
                                                      APATHY_VIEWER="$<TARGET_FILE:apathy-viewer>")
   add_dependencies(test_render_cli apathy-render apathy-viewer)
   doctest_discover_tests(test_render_cli PROPERTIES LABELS render)
+
+  # The photo fit end to end: apathy-render's photo, apathy fit-landmarks (dlib), the viewer.
+  add_executable(test_photo_fit test_main.cpp render/test_photo_fit.cpp)
+  target_link_libraries(test_photo_fit PRIVATE apathy_headless doctest::doctest nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_photo_fit PRIVATE APATHY_RENDER="$<TARGET_FILE:apathy-render>"
+                                                    APATHY_VIEWER="$<TARGET_FILE:apathy-viewer>" APATHY_CLI="$<TARGET_FILE:apathy>")
+  add_dependencies(test_photo_fit apathy-render apathy-viewer apathy)
+  doctest_discover_tests(test_photo_fit PROPERTIES LABELS render)
 endif()
 
 # doctest_discover_tests passes case names through CMake lists: a ';' in a name would register a

@@ -10,7 +10,8 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 
 # Shaders are embedded into the binary at build time.
-set(APATHY_SHADERS ${PROJECT_SOURCE_DIR}/shaders/mesh.vert ${PROJECT_SOURCE_DIR}/shaders/mesh.frag)
+set(APATHY_SHADERS ${PROJECT_SOURCE_DIR}/shaders/mesh.vert ${PROJECT_SOURCE_DIR}/shaders/mesh.frag
+                    ${PROJECT_SOURCE_DIR}/shaders/photo.vert ${PROJECT_SOURCE_DIR}/shaders/photo.frag)
 string(REPLACE ";" "|" APATHY_SHADER_LIST "${APATHY_SHADERS}")  # one argument on the command line
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp

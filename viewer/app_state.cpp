@@ -1,11 +1,13 @@
 #include "app_state.hpp"
 
 #include "apathy/error.hpp"
+#include "apathy/face_detection.hpp"
 #include "apathy/random.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace apathy::viewer {
 namespace {
@@ -181,5 +183,49 @@ void set_plot_point(AppState& s, int dim_x, int dim_y, double x, double y) {
 StarReading current_reading(const AppState& s) { return read_star(model_of(s).star, s.expression); }
 
 Eigen::VectorXd current_shape(const AppState& s) { return model_of(s).synthesize(s.person, s.expression); }
+
+void open_photo(AppState& s, const std::string& image_path, const std::string& pts_path) {
+    try {
+        PhotoFit photo;
+        photo.path = image_path;
+        photo.image = read_png(image_path);
+        if (!pts_path.empty()) {
+            photo.points = read_pts(pts_path);
+            photo.points_from = pts_path;
+        } else {
+            photo.points = detect_face_landmarks(photo.image, image_path).landmarks;
+            photo.points_from = "dlib";
+        }
+        photo.generation = s.photo.generation + 1;
+        s.photo = std::move(photo);
+        s.status = "opened " + image_path + " (" + std::to_string(s.photo.points.cols()) + " landmarks from " + s.photo.points_from + ")";
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
+
+void fit_photo(AppState& s) {
+    if (s.photo.points.cols() == 0) {
+        s.error = "open a photo first";
+        return;
+    }
+    try {
+        const LandmarkFit fit = fit_landmarks(*s.model, s.photo.points);
+        s.photo.camera = fit.camera;
+        s.photo.reprojection_error_px = fit.reprojection_error_px;
+        s.photo.fitted = s.photo.shown = true;
+        s.person = fit.shape.u2;
+        s.person_weights = fit.shape.p2;
+        s.expression = fit.shape.u3;
+        s.person_dirty = s.expression_dirty = true;
+        char line[160];
+        std::snprintf(line, sizeof line, "fitted: reprojection error %.2f px", fit.reprojection_error_px);
+        s.status = line;
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
+
+void hide_photo(AppState& s) { s.photo.shown = false; }
 
 }  // namespace apathy::viewer

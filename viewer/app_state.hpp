@@ -3,6 +3,8 @@
 // No GL and no ImGui here: every click and drag is a function that tests can call.
 #include "camera.hpp"
 
+#include "apathy/image.hpp"
+#include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/morph.hpp"
 #include "apathy/star.hpp"
@@ -20,6 +22,19 @@ struct DisplayOptions {
     bool heat_map = false;       ///< colour by distance from the person's apathy shape
     float heat_max_mm = 6;       ///< top of the heat-map scale
     bool show_ui = true;
+};
+
+/// The "Fit photo" panel's state: a photo, its 68 landmarks, and the camera fitted to them.
+/// While `shown`, the mesh is drawn over the photo through that camera.
+struct PhotoFit {
+    std::string path;
+    Image image;
+    Eigen::Matrix2Xd points;       ///< 2 x 68, pixels (from a .pts file or dlib)
+    std::string points_from;
+    bool fitted = false, shown = false;
+    OrthoCamera camera;
+    double reprojection_error_px = 0;
+    uint64_t generation = 0;       ///< changes with the image, so the renderer re-uploads it
 };
 
 struct AppState {
@@ -40,6 +55,7 @@ struct AppState {
 
     DisplayOptions display;
     Camera camera;
+    PhotoFit photo;
     std::string error;               ///< shown in the window; the state stays as it was
     std::string status;
 
@@ -73,6 +89,15 @@ void set_neutral(AppState& s);
 void set_plot_point(AppState& s, int dim_x, int dim_y, double x, double y);
 /// Where the current expression sits: nearest emotion line and strength.
 StarReading current_reading(const AppState& s);
+
+// Photo actions: errors go to s.error and leave the state as it was.
+/// Loads a photo and its landmarks: from `pts_path` when given, else found with dlib.
+void open_photo(AppState& s, const std::string& image_path, const std::string& pts_path = "");
+/// Fits camera, person and expression to the photo's landmarks (prop1), shows the mesh over the
+/// photo, and sets the person and expression so the sliders go on from the fitted face.
+void fit_photo(AppState& s);
+/// Back to the orbit camera (the fitted person and expression stay).
+void hide_photo(AppState& s);
 
 /// Shape (3N) of the current state, and the person's apathy shape (for the heat map).
 Eigen::VectorXd current_shape(const AppState& s);

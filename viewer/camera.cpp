@@ -57,4 +57,21 @@ void Camera::three_quarter() {
     pitch = glm::radians(8.0f);
 }
 
+void photo_view(const OrthoCamera& c, int photo_width, int photo_height, float scene_radius, glm::mat4& view, glm::mat4& projection) {
+    const float distance = 10 * scene_radius, depth = 2 * scene_radius;
+    view = glm::mat4(1.0f);
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) view[k][r] = static_cast<float>(c.rotation(r, k));  // glm is column-major
+    view[3][2] = -distance;
+    // Pixels u = s x + tx, v = -s y + ty in camera coordinates, to NDC x = 2u/W - 1, y = 1 - 2v/H.
+    const float W = static_cast<float>(photo_width), H = static_cast<float>(photo_height), s = static_cast<float>(c.scale);
+    projection = glm::mat4(1.0f);
+    projection[0][0] = 2 * s / W;
+    projection[3][0] = 2 * static_cast<float>(c.translation.x()) / W - 1;
+    projection[1][1] = 2 * s / H;
+    projection[3][1] = 1 - 2 * static_cast<float>(c.translation.y()) / H;
+    projection[2][2] = -1 / depth;
+    projection[3][2] = -distance / depth;
+}
+
 }  // namespace apathy::viewer

@@ -1,6 +1,8 @@
 #pragma once
 // An orbit camera around a target: yaw and pitch about the target, a distance, a pan offset.
 // Plain math (glm); no GL, so the viewer's input handling is testable without a window.
+#include "apathy/landmark_fit.hpp"
+
 #include <glm/glm.hpp>
 
 namespace apathy::viewer {
@@ -27,5 +29,11 @@ struct Camera {
     void side();
     void three_quarter();
 };
+
+/// View and projection that show the model as a fitted scaled-orthographic camera saw it in a
+/// photo of photo_width x photo_height pixels (the viewport must have the photo's aspect).
+/// The view puts the face far down -z so the shader's eye direction is the camera's.
+void photo_view(const OrthoCamera& camera, int photo_width, int photo_height, float scene_radius, glm::mat4& view,
+                glm::mat4& projection);
 
 }  // namespace apathy::viewer

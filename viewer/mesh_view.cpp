@@ -1,5 +1,7 @@
 #include "mesh_view.hpp"
 
+#include <algorithm>
+
 namespace apathy::viewer {
 
 MeshView::MeshView() = default;
@@ -40,7 +42,28 @@ void MeshView::sync(AppState& s) {
 }
 
 void MeshView::draw(const AppState& s, int x, int y, int width, int height, bool clear) {
-    renderer_.draw(s.camera, s.display, x, y, width, height, clear);
+    if (!s.photo.shown || s.photo.image.width == 0) {
+        renderer_.draw(s.camera, s.display, x, y, width, height, clear);
+        return;
+    }
+    if (photo_generation_ != s.photo.generation) {
+        renderer_.set_photo(s.photo.image);
+        photo_generation_ = s.photo.generation;
+    }
+    int px, py, pw, ph;
+    photo_viewport(s, x, y, width, height, px, py, pw, ph);
+    glm::mat4 view, projection;
+    photo_view(s.photo.camera, s.photo.image.width, s.photo.image.height, s.camera.scene_radius, view, projection);
+    renderer_.draw_photo(px, py, pw, ph);
+    renderer_.draw(view, projection, s.display, px, py, pw, ph, false, 0.6f);
+}
+
+void photo_viewport(const AppState& s, int x, int y, int width, int height, int& px, int& py, int& pw, int& ph) {
+    const double scale = std::min(static_cast<double>(width) / s.photo.image.width, static_cast<double>(height) / s.photo.image.height);
+    pw = std::max(1, static_cast<int>(s.photo.image.width * scale));
+    ph = std::max(1, static_cast<int>(s.photo.image.height * scale));
+    px = x + (width - pw) / 2;
+    py = y + (height - ph) / 2;
 }
 
 }  // namespace apathy::viewer

@@ -15,6 +15,8 @@ public:
     MeshView();
     /// Brings the GPU mesh up to date with the state and clears its dirty flags.
     void sync(AppState& state);
+    /// Draws the mesh with the orbit camera, or over the photo through its fitted camera
+    /// (letterboxed to the photo's aspect inside the viewport).
     void draw(const AppState& state, int x, int y, int width, int height, bool clear = true);
     Renderer& renderer() { return renderer_; }
 
@@ -25,6 +27,10 @@ private:
     Eigen::VectorXd apathy_shape_;  // the current person's, for the heat map
     Eigen::VectorXf heat_;
     bool heat_was_on_ = false;
+    uint64_t photo_generation_ = 0;
 };
+
+/// Where the photo goes inside a viewport (x, y from the lower left): its aspect, centred.
+void photo_viewport(const AppState& state, int x, int y, int width, int height, int& px, int& py, int& pw, int& ph);
 
 }  // namespace apathy::viewer

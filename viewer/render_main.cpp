@@ -8,6 +8,8 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
+#include <sstream>
 #include <iostream>
 #include <memory>
 
@@ -23,7 +25,8 @@ void parse_size(const std::string& text, int& w, int& h) {
 
 int main(int argc, char** argv) {
     CLI::App app{"apathy-render: render a face model to PNG without a display (OSMesa)", "apathy-render"};
-    std::string model_path, data, scene_path, out, size, grid, view = "front";
+    std::string model_path, data, scene_path, out, size, grid, view = "front", fit_path, photo_path, morph_to;
+    int frames = 10;
     ShapeRequest request;
     bool wireframe = false, landmarks = false, heat_map = false;
     app.add_option("--model", model_path, "Model file");
@@ -37,7 +40,11 @@ int main(int argc, char** argv) {
     app.add_flag("--apathy", request.apathy, "The point of apathy");
     app.add_option("--axes", request.axes, "Apathy-centred axis coordinates c1,c2,...");
     app.add_option("--grid", grid, "Figure grid: axes (Fig. 3) or emotions (Fig. 4)")->check(CLI::IsMember({"axes", "emotions"}));
-    app.add_option("--out", out, "PNG file to write")->required();
+    app.add_option("--fit", fit_path, "RESULT.json of apathy fit-landmarks: its person and expression (and camera, with --photo)");
+    app.add_option("--photo", photo_path, "With --fit: draw the mesh over this photo through the fitted camera");
+    app.add_option("--morph-to", morph_to, "With --fit: training expressions to morph to, e.g. happiness_4,sadness_4 (--out is a folder)");
+    app.add_option("--frames", frames, "Frames per morph (default 10)")->check(CLI::Range(2, 1000));
+    app.add_option("--out", out, "PNG file to write (a folder with --morph-to)")->required();
     app.add_option("--size", size, "WIDTHxHEIGHT of the image (default 1024x768), or of each cell with --grid (default 200x240)");
     app.add_option("--view", view, "Camera preset: front, side or three-quarter")->check(CLI::IsMember({"front", "side", "three-quarter"}));
     app.add_flag("--wireframe", wireframe, "Wireframe overlay");
@@ -59,6 +66,23 @@ int main(int argc, char** argv) {
         auto model = std::make_shared<const Model>(load_source(source));
         AppState state = make_state(model, source);
         if (has_scene) apply_scene(state, scene);
+        LandmarkFitFile fit;
+        if (!fit_path.empty()) {
+            fit = read_landmark_fit(fit_path);
+            if (fit.u2.size() != model->person_rank() || fit.u3.size() != model->expression_rank())
+                throw InputError(fit_path, "coefficients do not match the model (fitted with another model?)");
+            state.person = fit.u2;
+            state.person_weights.resize(0);
+            state.expression = fit.u3;
+        } else if (!photo_path.empty() || !morph_to.empty()) {
+            throw InputError("--photo and --morph-to need --fit RESULT.json");
+        }
+        if (!photo_path.empty()) {
+            state.photo.image = read_png(photo_path);
+            state.photo.camera = fit.camera;
+            state.photo.shown = state.photo.fitted = true;
+            state.photo.generation = 1;
+        }
         state.person = requested_person(*model, request, state.person);
         state.expression = requested_expression(*model, request, state.expression);
         if (!has_scene) {
@@ -69,7 +93,31 @@ int main(int argc, char** argv) {
         state.display.landmarks |= landmarks;
         state.display.heat_map |= heat_map;
         int w = grid.empty() ? 1024 : 200, h = grid.empty() ? 768 : 240;
+        if (state.photo.shown) w = state.photo.image.width, h = state.photo.image.height;
         if (!size.empty()) parse_size(size, w, h);
+        if (!morph_to.empty()) {  // Fig. 7: from the fitted expression to each target, linearly
+            std::error_code ec;
+            std::filesystem::create_directories(out, ec);
+            if (ec) throw InputError(out, "cannot create folder: " + ec.message());
+            const Eigen::VectorXd start = state.expression;
+            std::vector<std::pair<std::string, Eigen::VectorXd>> targets;
+            for (std::stringstream list(morph_to); list.good();) {
+                std::string name;
+                std::getline(list, name, ',');
+                targets.push_back({name, model->expression_coefficients(model->expression_index(name))});
+            }
+            for (const auto& [name, target] : targets)
+                for (int k = 0; k < frames; ++k) {
+                    const double t = static_cast<double>(k) / (frames - 1);
+                    state.expression = (1 - t) * start + t * target;
+                    state.expression_dirty = true;
+                    char file[96];
+                    std::snprintf(file, sizeof file, "/%s_%03d.png", name.c_str(), k);
+                    write_png(render_state(state, w, h), out + file);
+                }
+            std::cout << "wrote " << targets.size() * static_cast<size_t>(frames) << " frames to " << out << "\n";
+            return 0;
+        }
         const Image image = grid.empty() ? render_state(state, w, h) : render_grid(state, parse_grid(grid), w, h);
         write_png(image, out);
         std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ")\n";

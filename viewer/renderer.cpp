@@ -29,22 +29,30 @@ unsigned compile(GLenum type, const char* source, const char* name) {
 
 int uniform(unsigned program, const char* name) { return glGetUniformLocation(program, name); }
 
+unsigned link(const char* vertex, const char* fragment, const char* name) {
+    const unsigned vs = compile(GL_VERTEX_SHADER, vertex, name);
+    const unsigned fs = compile(GL_FRAGMENT_SHADER, fragment, name);
+    const unsigned program = glCreateProgram();
+    glAttachShader(program, vs);
+    glAttachShader(program, fs);
+    glLinkProgram(program);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) throw Error(std::string("shader program ") + name + " does not link");
+    return program;
+}
+
 }  // namespace
 
 Renderer::Renderer() {
     if (!glGetString(GL_VERSION)) throw Error("no current OpenGL context");
-    const unsigned vs = compile(GL_VERTEX_SHADER, k_mesh_vert, "mesh.vert");
-    const unsigned fs = compile(GL_FRAGMENT_SHADER, k_mesh_frag, "mesh.frag");
-    program_ = glCreateProgram();
-    glAttachShader(program_, vs);
-    glAttachShader(program_, fs);
-    glLinkProgram(program_);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(program_, GL_LINK_STATUS, &ok);
-    if (!ok) throw Error("shader program does not link");
+    program_ = link(k_mesh_vert, k_mesh_frag, "mesh");
+    photo_program_ = link(k_photo_vert, k_photo_frag, "photo");
     glGenVertexArrays(1, &vao_);
+    glGenVertexArrays(1, &empty_vao_);
+    glGenTextures(1, &photo_texture_);
     glGenBuffers(1, &position_buffer_);
     glGenBuffers(1, &normal_buffer_);
     glGenBuffers(1, &heat_buffer_);
@@ -56,7 +64,10 @@ Renderer::~Renderer() {
     const unsigned buffers[] = {position_buffer_, normal_buffer_, heat_buffer_, triangle_buffer_, landmark_buffer_};
     glDeleteBuffers(5, buffers);
     glDeleteVertexArrays(1, &vao_);
+    glDeleteVertexArrays(1, &empty_vao_);
+    glDeleteTextures(1, &photo_texture_);
     glDeleteProgram(program_);
+    glDeleteProgram(photo_program_);
 }
 
 std::string Renderer::gl_version() const { return reinterpret_cast<const char*>(glGetString(GL_VERSION)); }
@@ -96,7 +107,37 @@ void Renderer::update_vertices(const Eigen::VectorXf& positions, const Eigen::Ve
     glBindVertexArray(0);
 }
 
+void Renderer::set_photo(const Image& image) {
+    glBindTexture(GL_TEXTURE_2D, photo_texture_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+void Renderer::draw_photo(int x, int y, int width, int height) {
+    glViewport(x, y, width, height);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(photo_program_);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, photo_texture_);
+    glUniform1i(uniform(photo_program_, "photo"), 0);
+    glBindVertexArray(empty_vao_);
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    glBindVertexArray(0);
+    glBindTexture(GL_TEXTURE_2D, 0);
+    glUseProgram(0);
+}
+
 void Renderer::draw(const Camera& camera, const DisplayOptions& display, int x, int y, int width, int height, bool clear) {
+    draw(camera.view(), camera.projection(static_cast<float>(width) / std::max(height, 1)), display, x, y, width, height, clear, 1.0f);
+}
+
+void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const DisplayOptions& display, int x, int y, int width,
+                    int height, bool clear, float opacity) {
     if (clear) {
         glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -106,8 +147,13 @@ void Renderer::draw(const Camera& camera, const DisplayOptions& display, int x, 
     glDepthFunc(GL_LEQUAL);
     glDisable(GL_CULL_FACE);
     glEnable(GL_PROGRAM_POINT_SIZE);
+    if (opacity < 1) {  // over a photo
+        glClear(GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_BLEND);
+        glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    }
     glUseProgram(program_);
-    const glm::mat4 view = camera.view(), projection = camera.projection(static_cast<float>(width) / std::max(height, 1));
+    glUniform1f(uniform(program_, "opacity"), opacity);
     glUniformMatrix4fv(uniform(program_, "model_view"), 1, GL_FALSE, glm::value_ptr(view));
     glUniformMatrix4fv(uniform(program_, "projection"), 1, GL_FALSE, glm::value_ptr(projection));
     glUniform3f(uniform(program_, "base_color"), 0.86f, 0.70f, 0.60f);
@@ -145,6 +191,7 @@ void Renderer::draw(const Camera& camera, const DisplayOptions& display, int x, 
     }
     glBindVertexArray(0);
     glUseProgram(0);
+    glDisable(GL_BLEND);
 }
 
 }  // namespace apathy::viewer

@@ -3,6 +3,7 @@
 // current, a GLFW window or an OSMesa buffer. It never calls GLFW or OSMesa itself.
 #include "app_state.hpp"
 #include "camera.hpp"
+#include "image.hpp"
 
 #include <Eigen/Core>
 #include <string>
@@ -25,12 +26,20 @@ public:
     /// Draws the mesh with the camera into the viewport (x, y from the lower left, pixels);
     /// `clear` clears the whole framebuffer first (grids draw several viewports into one).
     void draw(const Camera& camera, const DisplayOptions& display, int x, int y, int width, int height, bool clear = true);
+    /// The same with explicit matrices (the photo fit's camera); opacity below 1 blends over
+    /// what is already drawn.
+    void draw(const glm::mat4& view, const glm::mat4& projection, const DisplayOptions& display, int x, int y, int width,
+              int height, bool clear, float opacity);
+    /// Uploads a photo (RGBA, top row first) and draws it over a viewport.
+    void set_photo(const Image& image);
+    void draw_photo(int x, int y, int width, int height);
     /// The GL_VERSION string of the context the renderer was made in.
     std::string gl_version() const;
 
 private:
     unsigned program_ = 0, vao_ = 0, position_buffer_ = 0, normal_buffer_ = 0, heat_buffer_ = 0;
     unsigned triangle_buffer_ = 0, landmark_buffer_ = 0;
+    unsigned photo_program_ = 0, photo_texture_ = 0, empty_vao_ = 0;
     int triangle_index_count_ = 0, landmark_count_ = 0, vertex_count_ = 0;
 };
 

@@ -1,5 +1,7 @@
 #include "ui.hpp"
 
+#include "apathy/face_detection.hpp"
+
 #include "apathy/error.hpp"
 
 #include <imgui.h>
@@ -213,6 +215,41 @@ void export_panel(AppState& s, UiContext& ui) {
     if (!s.status.empty()) ImGui::TextWrapped("%s", s.status.c_str());
 }
 
+void photo_panel(AppState& s, UiContext& ui) {
+    if (!ImGui::CollapsingHeader("Fit photo", s.photo.points.cols() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return;
+    auto path_field = [](const char* label, std::string& path) {
+        char buffer[512];
+        std::snprintf(buffer, sizeof buffer, "%s", path.c_str());
+        if (ImGui::InputText(label, buffer, sizeof buffer)) path = buffer;
+    };
+    path_field("photo", ui.photo_path);
+    path_field(".pts", ui.photo_points_path);
+    if (ui.photo_points_path.empty() && !face_detection_available()) ImGui::TextDisabled("no dlib in this build: give a .pts file");
+    if (ImGui::Button("open photo")) open_photo(s, ui.photo_path, ui.photo_points_path);
+    if (s.photo.points.cols() == 0) return;
+    ImGui::SameLine();
+    if (ImGui::Button("fit")) fit_photo(s);
+    ImGui::Text("%d landmarks (%s)", static_cast<int>(s.photo.points.cols()), s.photo.points_from.c_str());
+    if (!s.photo.fitted) return;
+    ImGui::Checkbox("show over the photo", &s.photo.shown);
+    const Eigen::Vector3d angles = s.photo.camera.yaw_pitch_roll();
+    ImGui::Text("yaw %.1f  pitch %.1f  roll %.1f deg", angles[0], angles[1], angles[2]);
+    ImGui::Text("reprojection error %.2f px", s.photo.reprojection_error_px);
+    ImGui::TextWrapped("The sliders go on from the fitted face.");
+}
+
+// The photo's landmarks (green) over the view, where the photo is letterboxed into it.
+void draw_photo_landmarks(const AppState& s, const UiContext& ui) {
+    if (!s.photo.shown || s.photo.image.width == 0 || ui.view_width <= 0) return;
+    const float scale = std::min(ui.view_width / s.photo.image.width, ui.view_height / s.photo.image.height);
+    const float left = ui.view_x + (ui.view_width - s.photo.image.width * scale) / 2;
+    const float top = ui.view_y + (ui.view_height - s.photo.image.height * scale) / 2;
+    ImDrawList* list = ImGui::GetBackgroundDrawList();
+    for (Eigen::Index i = 0; i < s.photo.points.cols(); ++i)
+        list->AddCircleFilled(ImVec2(left + static_cast<float>(s.photo.points(0, i)) * scale, top + static_cast<float>(s.photo.points(1, i)) * scale),
+                              2.5f, IM_COL32(40, 220, 60, 255));
+}
+
 }  // namespace
 
 unsigned emotion_color(const std::string& emotion) {
@@ -257,8 +294,10 @@ void draw_ui(AppState& s, UiContext& ui) {
     ImGui::Begin("view & export", nullptr, fixed);
     plot_panel(s, ui);
     view_panel(s, ui);
+    photo_panel(s, ui);
     export_panel(s, ui);
     ImGui::End();
+    draw_photo_landmarks(s, ui);
 
     if (s.display.heat_map) draw_heat_legend(s.display.heat_max_mm, display.x - kRightWidth, display.y);
     if (!s.error.empty()) ImGui::OpenPopup("error");

@@ -26,6 +26,8 @@ struct UiContext {
     int plot_x = 1, plot_y = 2;  ///< expression coordinates shown in the Fig. 1 plot
     uint64_t random_seed = 1;
     float fps = 0;
+    std::string photo_path, photo_points_path;  ///< the "Fit photo" panel's fields
+    float view_x = 0, view_y = 0, view_width = 0, view_height = 0;  ///< the 3D view, window pixels from the top left
 };
 
 /// Emotion colours of the paper's Fig. 1 (neutral grey, anger dark blue, disgust orange, fear

@@ -53,13 +53,17 @@ void view_rect(const AppState& s, int width, int height, int& x, int& w) {
 
 int main(int argc, char** argv) {
     CLI::App app{"apathy-viewer: explore a star-shaped tensor face model live", "apathy-viewer"};
-    std::string model_path, data, scene_path, screenshot;
+    std::string model_path, data, scene_path, screenshot, photo, photo_points;
+    bool fit_photo_now = false;
     int frames = 3;
     app.add_option("--model", model_path, "Model file");
     app.add_option("--data", data, "Dataset folder or 'builtin' (the default: the built-in cohort)");
     app.add_option("--scene", scene_path, "Scene JSON to restore (saved from the Export panel)");
     app.add_option("--screenshot", screenshot, "Render the full window with its UI to this PNG and exit");
     app.add_option("--frames", frames, "Frames to render before --screenshot (default 3)")->check(CLI::Range(1, 1000));
+    app.add_option("--photo", photo, "Open a photo in the Fit photo panel (its landmarks found with dlib)");
+    app.add_option("--photo-landmarks", photo_points, "The photo's 68 landmarks as a .pts file instead");
+    app.add_flag("--fit-photo", fit_photo_now, "Fit the photo at start");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -76,6 +80,12 @@ int main(int argc, char** argv) {
         const std::string source = pick_source(model_path, data, scene.model_source);
         state = make_state(load_shared(source), source);
         if (!scene_path.empty()) apply_scene(state, scene);
+        if (!photo.empty()) {
+            open_photo(state, photo, photo_points);
+            if (!state.error.empty()) throw InputError(state.error);
+            if (fit_photo_now) fit_photo(state);
+            if (!state.error.empty()) throw InputError(state.error);
+        }
     } catch (const Error& e) {
         std::cerr << "apathy-viewer: " << e.what() << "\n";
         return e.exit_code();
@@ -144,6 +154,12 @@ int main(int argc, char** argv) {
             if (!io.WantTextInput && ImGui::IsKeyPressed(GLFW_KEY_S)) ui.requests.screenshot = true;
             if (!io.WantTextInput && ImGui::IsKeyPressed(GLFW_KEY_H)) state.display.show_ui = !state.display.show_ui;
 
+            {
+                int vx, vw;
+                view_rect(state, win_w, win_h, vx, vw);
+                ui.view_x = static_cast<float>(vx), ui.view_y = 0;
+                ui.view_width = static_cast<float>(vw), ui.view_height = static_cast<float>(win_h);
+            }
             if (state.display.show_ui) draw_ui(state, ui);
             else if (state.display.heat_map) draw_heat_legend(state.display.heat_max_mm, io.DisplaySize.x, io.DisplaySize.y);
             ImGui::Render();

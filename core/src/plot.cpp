@@ -140,9 +140,17 @@ std::string Figure::svg() const {
     return s.str();
 }
 
-Image Figure::raster() const {
+Image Figure::raster() const { return raster(Image{}); }
+
+Image Figure::raster(const Image& background) const {
     const double k = kSupersample;
     Canvas c(width_ * kSupersample, height_ * kSupersample);
+    if (background.width == width_ && background.height == height_)
+        for (int y = 0; y < c.h; ++y)
+            for (int x = 0; x < c.w; ++x)
+                for (int ch = 0; ch < 3; ++ch)
+                    c.rgb[(static_cast<size_t>(y) * c.w + x) * 3 + ch] =
+                        background.rgba[(static_cast<size_t>(y / kSupersample) * width_ + x / kSupersample) * 4 + ch] / 255.0f;
     for (const Item& it : items_) {
         switch (it.kind) {
         case Kind::line: {

@@ -1,6 +1,8 @@
 // The `apathy` program end to end on generated data: train, info, synth, fit, and its errors.
+#include "apathy/cohort.hpp"
 #include "apathy/dataset.hpp"
 #include "apathy/image.hpp"
+#include "apathy/landmark_fit.hpp"
 #include "apathy/mesh_io.hpp"
 #include "apathy/planted.hpp"
 
@@ -209,4 +211,73 @@ TEST_CASE("--help on every command, exit code 0") {
         CHECK(r.code == 0);
         CHECK(r.out.find("--help") != std::string::npos);
     }
+}
+
+TEST_CASE("fit-landmarks: a built-in cohort face seen by a known camera, and every bad input a one-line error") {
+    Workspace w;
+    const std::string model = w.at("cohort.npz");
+    REQUIRE(run("train --data builtin --out " + model).code == 0);
+    const Cohort cohort = make_cohort();
+    const Eigen::VectorXd truth = cohort.data.shape(11, 4 * 4);  // expression 16 is happiness_4 (neutral, then 4 levels each)
+    REQUIRE(cohort.data.expressions[16].name() == "happiness_4");
+    const OrthoCamera camera = OrthoCamera::from_angles(-25, 5, 3, 1.8, {300, 250});
+    Eigen::Matrix2Xd points(2, 68);
+    const auto& landmarks = cohort.data.landmarks.at("ibug68");
+    // As a detector marks them: the jaw points where the silhouette is (core's contour rule, on
+    // the cohort's own mean shape), and, for --fixed-contour, the landmark vertices themselves.
+    const Model cohort_model = train_model(cohort.data);
+    const std::vector<int> seen =
+        visible_landmark_vertices(truth, landmarks, contour_candidates(cohort_model, landmarks), camera);
+    Eigen::Matrix2Xd fixed(2, 68);
+    for (int i = 0; i < 68; ++i) {
+        points.col(i) = camera.project(truth.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)])));
+        fixed.col(i) = camera.project(truth.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)])));
+    }
+    std::ofstream(w.at("face.pts")) << pts_text(points);
+    std::ofstream(w.at("fixed.pts")) << pts_text(fixed);
+
+    const Run fit = run("fit-landmarks --model " + model + " --landmarks " + w.at("face.pts") + " --out " + w.at("r.json") + " --mesh " +
+                        w.at("fit.obj") + " --overlay " + w.at("overlay.png") + " --morph-to sadness_4,neutral_0 --frames 4");
+    CAPTURE(fit.err);
+    REQUIRE(fit.code == 0);
+    std::ifstream in(w.at("r.json"));
+    const auto r = nlohmann::json::parse(in);
+    MESSAGE("yaw " << r["camera"]["yaw_pitch_roll_degrees"][0].get<double>() << " (true -25), reprojection "
+                   << r["reprojection_error_px"].get<double>() << " px, " << r["emotion"].get<std::string>() << " at "
+                   << r["strength"].get<double>());
+    CHECK(std::abs(r["camera"]["yaw_pitch_roll_degrees"][0].get<double>() + 25) < 4);
+    CHECK(std::abs(r["camera"]["yaw_pitch_roll_degrees"][1].get<double>() - 5) < 4);
+    CHECK(r["emotion"] == "happiness");
+    CHECK(r["reprojection_error_px"].get<double>() < 2);
+    CHECK(r["person_coefficients"].size() > 0);
+    CHECK(r["morph"].size() == 2);
+    CHECK(r["morph"][0]["frames"].size() == 4);
+    CHECK(read_obj(w.at("fit.obj")).vertex_count() == 7342);
+    CHECK(read_obj(r["morph"][1]["frames"][3].get<std::string>()).vertex_count() == 7342);
+    const Image overlay = read_png(w.at("overlay.png"));  // no photo: a white canvas holding the points
+    CHECK(overlay.width >= static_cast<int>(points.row(0).maxCoeff()));
+
+    REQUIRE(run("fit-landmarks --model " + model + " --landmarks " + w.at("fixed.pts") + " --fixed-contour --out " + w.at("f.json")).code == 0);
+    std::ifstream fixed_in(w.at("f.json"));
+    const auto f = nlohmann::json::parse(fixed_in);
+    CHECK(std::abs(f["camera"]["yaw_pitch_roll_degrees"][0].get<double>() + 25) < 4);
+    CHECK(f["emotion"] == "happiness");
+    CHECK(f["landmark_vertices"].get<std::vector<int>>() == landmarks);
+
+    auto expect_bad = [](const Run& r, const std::string& fragment) {
+        CAPTURE(r.err);
+        CHECK(r.code == 2);
+        CHECK(line_count(r.err) == 1);
+        CHECK(r.err.find(fragment) != std::string::npos);
+    };
+    std::ofstream(w.at("bad.pts")) << "version: 1\nn_points: 68\n{\n1 2\n3 oops\n";
+    expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("bad.pts") + " --out " + w.at("x.json")), w.at("bad.pts") + ":5:");
+    std::ofstream(w.at("few.pts")) << "version: 1\nn_points: 2\n{\n1 2\n3 4\n}\n";
+    expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("few.pts") + " --out " + w.at("x.json")),
+               w.at("few.pts") + ": 2 points, the model's ibug68 set has 68");
+    expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("face.pts") + " --out " + w.at("x.json") + " --morph-to joy_9"),
+               "joy_9");
+    expect_bad(run("fit-landmarks --model " + model + " --out " + w.at("x.json")), "--landmarks");
+    expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("none.pts") + " --out " + w.at("x.json")), w.at("none.pts"));
+    CHECK(!fs::exists(w.at("x.json")));
 }

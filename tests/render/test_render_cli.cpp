@@ -1,5 +1,6 @@
 // apathy-render and apathy-viewer --screenshot as a user runs them.
 #include "image.hpp"
+#include "run_command.hpp"
 
 #include <doctest/doctest.h>
 
@@ -13,19 +14,10 @@
 
 using namespace apathy::viewer;
 namespace fs = std::filesystem;
+using apathy::test::run;
+using apathy::test::Run;
 
 namespace {
-struct Run {
-    int code;
-    std::string err;
-};
-Run run(const std::string& command) {
-    const fs::path err_file = fs::temp_directory_path() / ("apathy_render_err_" + std::to_string(::getpid()));
-    const int status = std::system((command + " >/dev/null 2>" + err_file.string()).c_str());
-    std::ifstream in(err_file);
-    std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, err};
-}
 std::string slurp(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -2,13 +2,18 @@
 #include "app_state.hpp"
 #include "scene.hpp"
 
+#include "apathy/cohort.hpp"
 #include "apathy/error.hpp"
 #include "apathy/planted.hpp"
 
 #include <doctest/doctest.h>
+#include <unistd.h>
+#include <fstream>
+#include <filesystem>
 
 using namespace apathy;
 using namespace apathy::viewer;
+namespace fs = std::filesystem;
 
 namespace {
 std::shared_ptr<const Model> small_model() {
@@ -159,4 +164,49 @@ TEST_CASE("camera: orbit, clamped pitch and zoom, presets") {
     const glm::vec3 before = c.target;
     c.pan(10, 0, 720);
     CHECK(c.target.x < before.x);  // dragging right moves the face right: the target goes left
+}
+
+TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders go on from it; bad files keep the state") {
+    CohortSpec spec;
+    spec.persons = 12;
+    const Cohort cohort = make_cohort(spec);
+    AppState s = make_state(std::make_shared<const Model>(train_model(cohort.data)), "cohort");
+    const fs::path dir = fs::temp_directory_path() / ("apathy_photo_panel_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    write_png(Image{320, 240, std::vector<uint8_t>(320 * 240 * 4, 128)}, (dir / "photo.png").string());
+    const OrthoCamera camera = OrthoCamera::from_angles(15, 0, 0, 1.2, {160, 130});
+    const Eigen::VectorXd truth = cohort.data.shape(5, s.model->expression_index("surprise_4"));
+    const auto& landmarks = s.model->landmarks.at("ibug68");
+    const auto seen = visible_landmark_vertices(truth, landmarks, contour_candidates(*s.model, landmarks), camera);
+    Eigen::Matrix2Xd points(2, 68);
+    for (int i = 0; i < 68; ++i) points.col(i) = camera.project(truth.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)])));
+    std::ofstream(dir / "photo.pts") << pts_text(points);
+
+    open_photo(s, (dir / "nowhere.png").string(), (dir / "photo.pts").string());
+    CHECK(s.error.find("nowhere.png") != std::string::npos);
+    CHECK(s.photo.image.width == 0);
+    s.error.clear();
+    fit_photo(s);
+    CHECK(s.error == "open a photo first");
+    s.error.clear();
+
+    open_photo(s, (dir / "photo.png").string(), (dir / "photo.pts").string());
+    REQUIRE(s.error.empty());
+    CHECK(s.photo.points.cols() == 68);
+    const uint64_t generation = s.photo.generation;
+    fit_photo(s);
+    REQUIRE(s.error.empty());
+    CHECK(s.photo.shown);
+    CHECK(std::abs(s.photo.camera.yaw_pitch_roll()[0] - 15) < 4);
+    CHECK(s.photo.reprojection_error_px < 2);
+    CHECK(s.person_dirty);
+    CHECK(current_reading(s).line == s.model->star.line_of("surprise"));
+    // The sliders go on from the fitted expression.
+    const Eigen::VectorXd fitted = s.expression;
+    set_emotion_strength(s, s.model->star.line_of("happiness"), 2);
+    CHECK((s.expression - fitted).norm() > 0);
+    hide_photo(s);
+    CHECK_FALSE(s.photo.shown);
+    CHECK(s.photo.generation == generation);
+    fs::remove_all(dir);
 }

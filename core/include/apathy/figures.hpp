@@ -3,6 +3,7 @@
 // its lines and the point of apathy (paper Fig. 1), the mode spectra with the chosen ranks, the
 // error distributions of Fig. 5, the classification confusion matrices and the lambda curve.
 #include "apathy/experiments.hpp"
+#include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/plot.hpp"
 
@@ -31,6 +32,11 @@ Figure error_distributions_figure(const std::map<std::string, TransferErrors>& t
 Figure confusion_figure(const std::map<std::string, Classification>& classification);
 /// Mean expression-transfer error over the lambda grid (log scale), the chosen value marked.
 Figure lambda_curve_figure(const LambdaCurve& curve);
+
+/// A landmark fit over its photo (width x height): the camera-facing triangles' edges of the
+/// fitted mesh projected through the fitted camera, the given points (green) and the fitted
+/// landmarks (red). Rasterise with Figure::raster(photo).
+Figure landmark_fit_overlay(const Model& model, const LandmarkFit& fit, const Eigen::Matrix2Xd& points, int width, int height);
 
 /// Projection of expression coordinates for Fig. 1's right panel: the plane through the point
 /// of apathy spanned by the two leading principal directions of the points about it.

@@ -32,6 +32,8 @@ public:
 
     std::string svg() const;
     Image raster() const;
+    /// Drawn over a photo of the figure's size (overlays: landmarks, a projected mesh).
+    Image raster(const Image& background) const;
     /// Writes `stem`.svg and `stem`.png, each atomically.
     void write(const std::string& stem) const;
 
