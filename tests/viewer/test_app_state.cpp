@@ -166,7 +166,7 @@ TEST_CASE("camera: orbit, clamped pitch and zoom, presets") {
     CHECK(c.target.x < before.x);  // dragging right moves the face right: the target goes left
 }
 
-TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders go on from it; bad files keep the state") {
+TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders go on from it, bad files keep the state") {
     CohortSpec spec;
     spec.persons = 12;
     const Cohort cohort = make_cohort(spec);
