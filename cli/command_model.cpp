@@ -17,9 +17,12 @@ void register_train(CLI::App& app, Action& run) {
         std::string data, out;
         int person_rank = 0, expression_rank = 0;
         std::string lambdas = "default";
+        bool impute = false, no_cache = false;
     };
     auto o = std::make_shared<Options>();
     cmd->add_option("--data", o->data, "Dataset folder (manifest.csv + OBJ files) or 'builtin'")->required();
+    cmd->add_flag("--impute", o->impute, "Complete missing (person, expression) shapes by low-rank imputation instead of refusing");
+    cmd->add_flag("--no-cache", o->no_cache, "Neither read nor write the dataset's binary cache (.apathy-cache.npz)");
     cmd->add_option("--out", o->out, "Model file to write (.npz; written atomically)")->required();
     cmd->add_option("--person-rank", o->person_rank, "Person rank L2 (default: smallest rank holding 99.9% of the mode-2 energy)")
         ->check(CLI::PositiveNumber);
@@ -34,7 +37,14 @@ void register_train(CLI::App& app, Action& run) {
             TrainOptions options;
             options.ranks.person_rank = o->person_rank;
             options.ranks.expression_rank = o->expression_rank;
-            const Dataset data = load_data(o->data);
+            DatasetReadOptions read;
+            read.impute = o->impute;
+            read.use_cache = !o->no_cache;
+            DatasetReadInfo info;
+            const Dataset data = load_data(o->data, read, &info);
+            if (info.from_cache) std::printf("read %s from its cache\n", o->data.c_str());
+            else if (!info.cache_note.empty()) std::printf("rebuilt the cache of %s: %s\n", o->data.c_str(), info.cache_note.c_str());
+            if (!info.imputed.empty()) std::printf("imputed %zu missing shapes\n", info.imputed.size());
             if (o->lambdas == "cv") {
                 const LambdaCurve curve = cross_validate_lambdas(data, options);
                 options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = curve.best;

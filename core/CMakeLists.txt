@@ -5,6 +5,7 @@ add_library(apathy_core
   src/cohort_expressions.cpp
   src/cohort_face.cpp
   src/cohort_landmarks.cpp
+  src/dataset_cache.cpp
   src/dataset_io.cpp
   src/face_detection.cpp
   src/experiments.cpp
@@ -12,6 +13,7 @@ add_library(apathy_core
   src/fit.cpp
   src/hosvd.cpp
   src/image.cpp
+  src/impute.cpp
   src/landmark_fit.cpp
   src/memory.cpp
   src/mesh_io.cpp

@@ -3,6 +3,7 @@
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
 #include "apathy/mesh_io.hpp"
+#include "dataset_cache.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -141,7 +142,10 @@ void validate_dataset(const Dataset& data, const std::string& source) {
             if (i < 0 || i >= data.vertex_count()) throw InputError(source, "landmark '" + name + "' out of range");
 }
 
-Dataset read_dataset(const std::string& folder) {
+Dataset read_dataset(const std::string& folder, const DatasetReadOptions& options, DatasetReadInfo* info) {
+    DatasetReadInfo local_info;
+    DatasetReadInfo& report = info ? *info : local_info;
+    report = {};
     if (!fs::is_directory(folder)) throw InputError(folder, "dataset folder not found");
     const std::string manifest_path = (fs::path(folder) / "manifest.csv").string();
     std::vector<ManifestRow> rows = read_manifest(manifest_path);
@@ -161,11 +165,34 @@ Dataset read_dataset(const std::string& folder) {
     Dataset data;
     data.persons.assign(person_set.begin(), person_set.end());
     data.expressions = labels;
-    for (const auto& person : data.persons)
-        for (const auto& label : labels)
-            if (!seen.count({person, label.name()}))
-                throw InputError(manifest_path, "person " + person + " has no " + label.name() +
-                                                    " (every person needs every expression)");
+    const int P = data.person_count(), E = data.expression_count();
+    std::vector<char> missing(static_cast<size_t>(P) * E, 0);
+    std::vector<std::string> missing_names;
+    for (int e = 0; e < E; ++e)
+        for (int p = 0; p < P; ++p)
+            if (!seen.count({data.persons[static_cast<size_t>(p)], labels[static_cast<size_t>(e)].name()})) {
+                missing[static_cast<size_t>(data.column(p, e))] = 1;
+                missing_names.push_back(data.persons[static_cast<size_t>(p)] + " " + labels[static_cast<size_t>(e)].name());
+            }
+    if (!missing_names.empty() && !options.impute) {
+        std::string list;
+        for (size_t i = 0; i < missing_names.size() && i < 12; ++i) list += (i ? ", " : "") + missing_names[i];
+        if (missing_names.size() > 12) list += ", ... (" + std::to_string(missing_names.size() - 12) + " more)";
+        throw InputError(manifest_path, std::to_string(missing_names.size()) + " of " + std::to_string(P * E) +
+                                            " shapes missing: " + list + " (complete them, or pass --impute)");
+    }
+
+    // The cache, when every source is as it was.
+    std::vector<std::string> sources = {"manifest.csv", "landmarks.json"};
+    for (const auto& row : rows) sources.push_back(row.file);
+    const std::string signature = source_signature(folder, sources);
+    const bool cacheable = options.use_cache && missing_names.empty();
+    if (cacheable) {
+        if (std::optional<Dataset> cached = read_dataset_cache(folder, signature, report.cache_note)) {
+            report.from_cache = true;
+            return std::move(*cached);
+        }
+    }
 
     auto index_of_person = [&](const std::string& id) {
         return static_cast<int>(std::lower_bound(data.persons.begin(), data.persons.end(), id) - data.persons.begin());
@@ -174,12 +201,14 @@ Dataset read_dataset(const std::string& folder) {
         return static_cast<int>(std::find(labels.begin(), labels.end(), l) - labels.begin());
     };
 
-    // The first row fixes topology and vertex count; the rest load in parallel.
+    // The first row fixes topology and vertex count; the rest, positions only, load in parallel
+    // with their face lines' hash checked against the first's.
     const std::string first_path = (fs::path(folder) / rows[0].file).string();
     Mesh first = read_obj(first_path);
+    const uint64_t topology = read_obj_positions(first_path).face_hash;
     data.faces = first.faces;
     const Eigen::Index rows3n = first.positions.size();
-    data.shapes.resize(rows3n, static_cast<Eigen::Index>(rows.size()));
+    data.shapes.setZero(rows3n, static_cast<Eigen::Index>(P) * E);
     data.shapes.col(data.column(index_of_person(rows[0].person), index_of_expression(rows[0].expression))) =
         first.positions;
 
@@ -192,12 +221,12 @@ Dataset read_dataset(const std::string& folder) {
             const std::string path = (fs::path(folder) / row.file).string();
             if (!fs::exists(path))
                 throw InputError(path, "file not found (listed in manifest.csv line " + std::to_string(row.line) + ")");
-            Mesh mesh = read_obj(path);
+            ObjPositions mesh = read_obj_positions(path);
             if (mesh.positions.size() != rows3n)
-                throw InputError(path, std::to_string(mesh.vertex_count()) + " vertices, expected " +
+                throw InputError(path, std::to_string(mesh.positions.size() / 3) + " vertices, expected " +
                                            std::to_string(rows3n / 3) + " as in " + rows[0].file);
-            data.shapes.col(data.column(index_of_person(row.person), index_of_expression(row.expression))) =
-                mesh.positions;
+            if (mesh.face_hash != topology) throw InputError(path, "faces differ from those of " + rows[0].file + " (another topology)");
+            data.shapes.col(data.column(index_of_person(row.person), index_of_expression(row.expression))) = mesh.positions;
         } catch (...) {
 #pragma omp critical
             if (failed_row < 0 || r < failed_row) {  // report the first bad row, whatever the thread order
@@ -210,7 +239,14 @@ Dataset read_dataset(const std::string& folder) {
 
     const std::string landmarks_path = (fs::path(folder) / "landmarks.json").string();
     if (fs::exists(landmarks_path)) data.landmarks = read_landmarks_json(landmarks_path, data.vertex_count());
+    if (!missing_names.empty()) {
+        impute_missing(data, missing);
+        for (int e = 0; e < E; ++e)
+            for (int p = 0; p < P; ++p)
+                if (missing[static_cast<size_t>(data.column(p, e))]) report.imputed.push_back({p, e});
+    }
     validate_dataset(data, folder);
+    if (cacheable) report.cache_written = write_dataset_cache(folder, data, signature);
     return data;
 }
 

@@ -112,7 +112,7 @@ TEST_CASE("every bad dataset input is one clear error naming the file (and line)
 
     fresh();
     write_text(manifest, "file,person,emotion,level\np000_neutral_0.obj,p000,neutral,0\np001_anger_1.obj,p001,anger,1\n");
-    CHECK(error_of(t.str()) == manifest + ": person p000 has no anger_1 (every person needs every expression)");
+    CHECK(error_of(t.str()) == manifest + ": 2 of 4 shapes missing: p001 neutral_0, p000 anger_1 (complete them, or pass --impute)");
 
     fresh();
     write_text(manifest, "file,person,emotion,level\n");
@@ -163,4 +163,94 @@ TEST_CASE("atomic writes leave no temporary file and report unwritable folders")
     struct stat info {};
     REQUIRE(::stat("/dev/null", &info) == 0);
     CHECK(S_ISCHR(info.st_mode));
+}
+
+TEST_CASE("binary cache: written on the first read, reused while the sources are unchanged, rebuilt when stale or corrupt") {
+    TempFolder t("cache");
+    const Dataset data = small();
+    write_dataset(data, t.str());
+    DatasetReadInfo info;
+    const Dataset first = read_dataset(t.str(), {}, &info);
+    CHECK_FALSE(info.from_cache);
+    CHECK(info.cache_written);
+    CHECK(fs::exists(t.path / ".apathy-cache.npz"));
+    const Dataset second = read_dataset(t.str(), {}, &info);
+    CHECK(info.from_cache);
+    CHECK(second.shapes == first.shapes);  // bit for bit
+    CHECK(second.faces == first.faces);
+    CHECK(second.persons == first.persons);
+    CHECK(second.expressions == first.expressions);
+
+    // A changed source (new contents, another size) makes the cache stale.
+    Eigen::VectorXd moved = data.shape(1, 2);
+    moved[0] += 1.5;
+    write_obj((t.path / "p001_anger_2.obj").string(), moved, data.faces);
+    const Dataset third = read_dataset(t.str(), {}, &info);
+    CHECK_FALSE(info.from_cache);
+    CHECK(info.cache_note == "sources changed since the cache was written");
+    CHECK(third.shape(1, data.expressions.size() > 2 ? 2 : 0)[0] == doctest::Approx(moved[0]));
+    CHECK(read_dataset(t.str(), {}, &info).shapes == third.shapes);
+    CHECK(info.from_cache);
+
+    // A corrupt cache is rebuilt, not trusted.
+    write_text(t.path / ".apathy-cache.npz", "PK garbage");
+    const Dataset fourth = read_dataset(t.str(), {}, &info);
+    CHECK_FALSE(info.from_cache);
+    CHECK(info.cache_note.find("cache unreadable") == 0);
+    CHECK(fourth.shapes == third.shapes);
+    CHECK(info.cache_written);
+
+    DatasetReadOptions no_cache;
+    no_cache.use_cache = false;
+    read_dataset(t.str(), no_cache, &info);
+    CHECK_FALSE(info.from_cache);
+    CHECK_FALSE(info.cache_written);
+}
+
+TEST_CASE("a file with another topology is refused by name, though its vertex count matches") {
+    TempFolder t("topology");
+    const Dataset data = small();
+    write_dataset(data, t.str());
+    Eigen::Matrix3Xi other = data.faces;
+    std::swap(other(1, 0), other(2, 0));  // one triangle wound the other way
+    write_obj((t.path / "p002_neutral_0.obj").string(), data.shape(2, 0), other);
+    DatasetReadOptions no_cache;
+    no_cache.use_cache = false;
+    CHECK_THROWS_WITH(read_dataset(t.str(), no_cache), doctest::Contains("p002_neutral_0.obj: faces differ from those of"));
+}
+
+TEST_CASE("imputation recovers planted shapes removed from a dataset") {
+    PlantedSpec spec;
+    spec.persons = 12;
+    spec.grid = 8;
+    spec.noise = 0.0;
+    const Dataset truth = make_planted_dataset(spec).data;
+    TempFolder t("impute");
+    write_dataset(truth, t.str());
+    // Remove five shapes from the manifest (and their files).
+    const std::vector<std::pair<int, int>> removed = {{0, 3}, {4, 10}, {7, 0}, {11, 24}, {5, 17}};
+    std::ifstream in(t.path / "manifest.csv");
+    std::string line, kept;
+    while (std::getline(in, line)) {
+        bool drop = false;
+        for (auto [p, e] : removed)
+            drop |= line.rfind(truth.persons[static_cast<size_t>(p)] + "_" + truth.expressions[static_cast<size_t>(e)].name() + ".obj,", 0) == 0;
+        if (!drop) kept += line + "\n";
+    }
+    in.close();
+    write_text(t.path / "manifest.csv", kept);
+    CHECK_THROWS_WITH(read_dataset(t.str()), doctest::Contains("5 of 300 shapes missing"));
+    DatasetReadOptions impute;
+    impute.impute = true;
+    DatasetReadInfo info;
+    const Dataset completed = read_dataset(t.str(), impute, &info);
+    REQUIRE(info.imputed.size() == 5);
+    CHECK_FALSE(info.cache_written);  // the cache only holds complete data
+    const double scale = std::sqrt((truth.shapes.colwise() - truth.shapes.rowwise().mean()).squaredNorm() / truth.shapes.cols());
+    for (auto [p, e] : removed) {
+        const double error = (completed.shape(p, e) - truth.shape(p, e)).norm() / std::sqrt(truth.shapes.rows() / 3.0);
+        MESSAGE("imputed " << truth.persons[static_cast<size_t>(p)] << " " << truth.expressions[static_cast<size_t>(e)].name()
+                           << ": RMS error " << error << " mm per vertex (shape spread " << scale / std::sqrt(truth.shapes.rows() / 3.0) << ")");
+        CHECK(error < 0.01 * scale / std::sqrt(truth.shapes.rows() / 3.0));
+    }
 }

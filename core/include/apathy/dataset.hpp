@@ -48,10 +48,32 @@ struct Dataset {
 /// Canonical expression order: neutral first, then emotions alphabetically, levels ascending.
 bool expression_order(const ExpressionLabel& a, const ExpressionLabel& b);
 
+struct DatasetReadOptions {
+    bool use_cache = true;  ///< read and write the binary cache (see docs/DATASET.md)
+    bool impute = false;    ///< complete missing shapes by low-rank imputation instead of refusing
+};
+struct DatasetReadInfo {
+    bool from_cache = false;                ///< the shapes came from a valid cache
+    bool cache_written = false;
+    std::string cache_note;                 ///< why an existing cache was not used, if it was not
+    std::vector<std::pair<int, int>> imputed;  ///< (person, expression) completed by imputation
+};
+
 /// Reads a dataset folder: manifest.csv (header `file,person,emotion,level`) and the
 /// OBJ files it names, plus an optional landmarks.json ({"ibug68": [indices...]}).
-/// Every defect is an InputError naming the file and, where there is one, the line.
-Dataset read_dataset(const std::string& folder);
+/// Every defect is an InputError naming the file and, where there is one, the line; missing
+/// shapes are listed (or imputed, with options.impute). The first read writes
+/// `.apathy-cache.npz` beside the manifest, reused while every source keeps its size and
+/// modification time; a stale or corrupt cache is rebuilt.
+Dataset read_dataset(const std::string& folder, const DatasetReadOptions& options = {}, DatasetReadInfo* info = nullptr);
+
+/// Fills the shapes whose `missing` entry (P x E, person fastest) is true by iterative
+/// low-rank reconstruction: start from person mean + expression mean - overall mean, then
+/// alternate HOSVD (ranks from the first guess at 99.9% energy in both modes, then fixed) and
+/// replacing the missing shapes with the model's reconstruction until they change by less
+/// than 1e-6 of the shapes' size.
+/// Returns the iterations used.
+int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iterations = 100);
 
 /// Checks shape/label consistency (counts, finite values, landmark range); throws InputError
 /// naming `source` when something is off. read_dataset calls it; generators should too.

@@ -3,6 +3,7 @@
 // checks every `v` line so that NaN/Inf or malformed numbers are reported with their
 // line (tinyobjloader silently reads them as 0).
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 
 namespace apathy {
@@ -16,6 +17,14 @@ struct Mesh {
 /// Reads an OBJ file (polygons are triangulated). Throws InputError naming the file
 /// (and line) when it is missing, unreadable, or holds a non-finite coordinate.
 Mesh read_obj(const std::string& path);
+
+/// Vertex positions only (faces are not parsed) and a hash of the face lines: what a dataset
+/// needs from its second and later files, whose topology must match the first's.
+struct ObjPositions {
+    Eigen::VectorXd positions;
+    uint64_t face_hash = 0;
+};
+ObjPositions read_obj_positions(const std::string& path);
 
 /// Serialises positions (and faces, when non-empty) as OBJ text; coordinates are written in
 /// the shortest form that reads back exactly.

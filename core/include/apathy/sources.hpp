@@ -9,7 +9,7 @@
 namespace apathy {
 
 /// `builtin` is the embedded default dataset (made in memory); anything else is a folder.
-Dataset load_data(const std::string& data);
+Dataset load_data(const std::string& data, const DatasetReadOptions& options = {}, DatasetReadInfo* info = nullptr);
 /// A model file, or (when `data` is set instead) a model trained in memory on that data.
 Model load_or_train(const std::string& model_path, const std::string& data, const TrainOptions& options = {});
 /// One string for either: `builtin` or a folder is a dataset to train on, anything else a model file.

@@ -1,0 +1,20 @@
+#pragma once
+// Internal: the binary cache of a dataset folder (see dataset_cache.cpp).
+#include "apathy/dataset.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace apathy {
+
+std::string cache_path(const std::string& folder);
+/// The files' names, sizes and modification times, as the JSON the cache records.
+std::string source_signature(const std::string& folder, const std::vector<std::string>& files);
+/// The cached dataset when the cache exists, is intact and matches `signature`; else nullopt
+/// with `note` saying why (empty when there was no cache).
+std::optional<Dataset> read_dataset_cache(const std::string& folder, const std::string& signature, std::string& note);
+/// Writes the cache atomically; false (and nothing written) when the folder is not writable.
+bool write_dataset_cache(const std::string& folder, const Dataset& data, const std::string& signature);
+
+}  // namespace apathy
