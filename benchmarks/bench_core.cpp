@@ -2,6 +2,7 @@
 // <= 0.5 s with peak memory <= 2x the tensor; prop1 fit of one shape <= 2 ms; synth <= 1 ms.
 // Run: build/benchmarks/apathy_bench   (results recorded in docs/BENCHMARKS.md)
 #include "apathy/cohort.hpp"
+#include "apathy/dataset.hpp"
 #include "apathy/experiments.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/landmark_fit.hpp"
@@ -10,6 +11,7 @@
 
 #include <benchmark/benchmark.h>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -148,6 +150,51 @@ void BM_fit_landmarks(benchmark::State& state) {
     state.counters["alternations"] = iterations;
 }
 BENCHMARK(BM_fit_landmarks)->Unit(benchmark::kMillisecond);
+
+// Issue "real data": loading 2,500 OBJ files of 9,409 vertices (about 1.5 GB of text) <= 5 s on
+// 2 cores, and a second `apathy train` (from the cache) >= 5x faster than the first. The planted
+// tensor above is written once to $APATHY_BENCH_DATASET (default /tmp/apathy_bench_dataset).
+std::string bench_dataset_folder() {
+    const char* env = std::getenv("APATHY_BENCH_DATASET");
+    const std::string folder = env ? env : "/tmp/apathy_bench_dataset";
+    if (!std::filesystem::exists(std::filesystem::path(folder) / "manifest.csv")) apathy::write_dataset(paper_sized().data, folder);
+    return folder;
+}
+
+void BM_load_2500_objs(benchmark::State& state) {
+    const std::string folder = bench_dataset_folder();
+    apathy::DatasetReadOptions options;
+    options.use_cache = false;
+    for (auto _ : state) {
+        apathy::Dataset data = apathy::read_dataset(folder, options);
+        benchmark::DoNotOptimize(data.shapes.data());
+    }
+    state.counters["files"] = 2500;
+}
+BENCHMARK(BM_load_2500_objs)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// `apathy train`'s work: read the dataset, train. First from the OBJ files, then from the cache.
+void BM_train_first_from_objs(benchmark::State& state) {
+    const std::string folder = bench_dataset_folder();
+    for (auto _ : state) {
+        std::filesystem::remove(std::filesystem::path(folder) / ".apathy-cache.npz");
+        apathy::Model model = apathy::train_model(apathy::read_dataset(folder));  // writes the cache
+        benchmark::DoNotOptimize(model.hosvd.projected.data());
+    }
+}
+BENCHMARK(BM_train_first_from_objs)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_train_second_from_cache(benchmark::State& state) {
+    const std::string folder = bench_dataset_folder();
+    apathy::read_dataset(folder);  // makes sure the cache exists
+    for (auto _ : state) {
+        apathy::DatasetReadInfo info;
+        apathy::Model model = apathy::train_model(apathy::read_dataset(folder, {}, &info));
+        if (!info.from_cache) state.SkipWithError("the cache was not used");
+        benchmark::DoNotOptimize(model.hosvd.projected.data());
+    }
+}
+BENCHMARK(BM_train_second_from_cache)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 

@@ -16,5 +16,6 @@ void register_fit(CLI::App& app, Action& run);
 void register_demo_data(CLI::App& app, Action& run);
 void register_evaluate(CLI::App& app, Action& run);
 void register_fit_landmarks(CLI::App& app, Action& run);
+void register_import(CLI::App& app, Action& run);
 
 }  // namespace apathy::cli

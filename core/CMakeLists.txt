@@ -12,6 +12,7 @@ add_library(apathy_core
   src/figures.cpp
   src/fit.cpp
   src/hosvd.cpp
+  src/ict_import.cpp
   src/image.cpp
   src/impute.cpp
   src/landmark_fit.cpp
@@ -28,10 +29,15 @@ add_library(apathy_core
   src/sources.cpp
   src/star.cpp
 )
+# The default emotion recipe of `apathy import ict`, built in so it needs no install path.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/recipes/ict-bu3dfe.json)
+file(READ ${PROJECT_SOURCE_DIR}/assets/recipes/ict-bu3dfe.json APATHY_DEFAULT_RECIPE)
+configure_file(src/default_recipe.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_recipe.cpp @ONLY)
+target_sources(apathy_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_recipe.cpp)
 target_include_directories(apathy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(apathy_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::STB)
+  PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::STB ZLIB::ZLIB)
 
 # Face and landmark detection in photos (apathy fit-landmarks --image, the viewer's photo fit).
 option(APATHY_WITH_DLIB "Detect faces and landmarks in photos with dlib, when it is installed" ON)

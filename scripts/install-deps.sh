@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   cmake ninja-build g++ pkg-config
-  libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   doctest-dev libbenchmark-dev python3-numpy
   libglfw3-dev libimgui-dev libglm-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libstb-dev
   libdlib-dev libdlib-data

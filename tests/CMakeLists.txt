@@ -10,6 +10,7 @@ add_executable(test_core
   core/test_figures.cpp
   core/test_fit.cpp
   core/test_hosvd.cpp
+  core/test_ict_import.cpp
   core/test_landmark_fit.cpp
   core/test_model_file.cpp
   core/test_morph.cpp

@@ -66,8 +66,21 @@ void write_file_atomically(const std::string& path, const std::string& bytes) {
 }
 
 std::string read_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw InputError(path, "cannot open file");
+    // One allocation of the file's size (a stream buffer grown by doubling copied a 500 MB
+    // cache seven times); devices and pipes, which have no size, are read in pieces.
+    const std::streamoff size = in.tellg();
+    std::string bytes;
+    if (size > 0) {
+        bytes.resize(static_cast<size_t>(size));
+        in.seekg(0);
+        in.read(bytes.data(), size);
+        if (in.gcount() != size) throw InputError(path, "read failed");
+        return bytes;
+    }
+    in.clear();
+    in.seekg(0);
     std::ostringstream buffer;
     buffer << in.rdbuf();
     if (in.bad()) throw InputError(path, "read failed");

@@ -2,6 +2,7 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
+#include "apathy/memory.hpp"
 #include "apathy/mesh_io.hpp"
 #include "dataset_cache.hpp"
 
@@ -208,7 +209,9 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
     const uint64_t topology = read_obj_positions(first_path).face_hash;
     data.faces = first.faces;
     const Eigen::Index rows3n = first.positions.size();
-    data.shapes.setZero(rows3n, static_cast<Eigen::Index>(P) * E);
+    data.shapes.resize(rows3n, static_cast<Eigen::Index>(P) * E);
+    advise_huge_pages(data.shapes.data(), static_cast<size_t>(data.shapes.size()) * sizeof(double));
+    data.shapes.setZero();
     data.shapes.col(data.column(index_of_person(rows[0].person), index_of_expression(rows[0].expression))) =
         first.positions;
 

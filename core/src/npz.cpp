@@ -2,7 +2,8 @@
 
 #include "apathy/error.hpp"
 
-#include <array>
+#include <algorithm>
+#include <zlib.h>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -10,19 +11,15 @@
 namespace apathy {
 namespace {
 
+// zlib's CRC-32 (the ZIP checksum), several times faster than a byte table on 500 MB caches.
 uint32_t crc32(const std::string& data) {
-    static const std::array<uint32_t, 256> table = [] {
-        std::array<uint32_t, 256> t{};
-        for (uint32_t i = 0; i < 256; ++i) {
-            uint32_t c = i;
-            for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-            t[i] = c;
-        }
-        return t;
-    }();
-    uint32_t c = 0xFFFFFFFFu;
-    for (unsigned char byte : data) c = table[(c ^ byte) & 0xFF] ^ (c >> 8);
-    return c ^ 0xFFFFFFFFu;
+    uLong c = ::crc32(0L, Z_NULL, 0);
+    for (size_t at = 0; at < data.size();) {  // zlib takes 32-bit lengths
+        const size_t piece = std::min<size_t>(data.size() - at, 1u << 30);
+        c = ::crc32(c, reinterpret_cast<const Bytef*>(data.data() + at), static_cast<uInt>(piece));
+        at += piece;
+    }
+    return static_cast<uint32_t>(c);
 }
 
 void put16(std::string& out, uint32_t v) {

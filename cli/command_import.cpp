@@ -1,0 +1,46 @@
+// `apathy import ict`: a person x expression cohort from a user's ICT-FaceKit checkout.
+#include "commands.hpp"
+
+#include "apathy/atomic_file.hpp"
+#include "apathy/error.hpp"
+#include "apathy/ict_import.hpp"
+
+#include <cstdio>
+
+namespace apathy::cli {
+
+void register_import(CLI::App& app, Action& run) {
+    auto* cmd = app.add_subcommand("import", "Build a dataset from a public face model");
+    cmd->require_subcommand(1);
+    auto* ict = cmd->add_subcommand("ict", "A cohort from an ICT-FaceKit checkout: random identities, the 25 BU-3DFE expressions by an emotion recipe");
+    struct Options {
+        std::string facekit, out, region = "face", recipe;
+        int persons = 20;
+        uint64_t seed = 1;
+    };
+    auto o = std::make_shared<Options>();
+    ict->add_option("--facekit", o->facekit, "The ICT-FaceKit checkout (the folder holding FaceXModel/)")->required();
+    ict->add_option("--out", o->out, "Dataset folder to write (manifest.csv, OBJ files, landmarks.json, truth/)")->required();
+    ict->add_option("--persons", o->persons, "Persons to draw (default 20)")->check(CLI::Range(1, 100000));
+    ict->add_option("--seed", o->seed, "Random seed (default 1); the same seed gives the same files");
+    ict->add_option("--region", o->region, "face (9,409 vertices, default), narrow (6,706) or full (the whole head)")
+        ->check(CLI::IsMember({"face", "narrow", "full"}));
+    ict->add_option("--recipe", o->recipe, "Emotion recipe JSON (default: the built-in ict-bu3dfe, assets/recipes/ict-bu3dfe.json)");
+    ict->callback([&run, o] {
+        run = [o] {
+            IctImportOptions options;
+            options.persons = o->persons;
+            options.seed = o->seed;
+            options.region = parse_ict_region(o->region);
+            if (!o->recipe.empty()) options.recipe = parse_recipe(read_file(o->recipe), o->recipe);
+            const IctCohort cohort = import_ict(o->facekit, options);
+            write_ict_cohort(cohort, options, o->out);
+            std::printf("wrote %s: %d persons x %d expressions, %d vertices, %d identity modes, recipe %s\n", o->out.c_str(),
+                        cohort.data.person_count(), cohort.data.expression_count(), cohort.data.vertex_count(), cohort.identity_modes,
+                        options.recipe.name.c_str());
+            return 0;
+        };
+    });
+}
+
+}  // namespace apathy::cli
