@@ -16,6 +16,7 @@ add_library(apathy_core
   src/image.cpp
   src/impute.cpp
   src/landmark_fit.cpp
+  src/layouts.cpp
   src/memory.cpp
   src/mesh_io.cpp
   src/model.cpp

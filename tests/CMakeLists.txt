@@ -12,6 +12,7 @@ add_executable(test_core
   core/test_hosvd.cpp
   core/test_ict_import.cpp
   core/test_landmark_fit.cpp
+  core/test_layouts.cpp
   core/test_model_file.cpp
   core/test_morph.cpp
   core/test_pursuit.cpp

@@ -175,8 +175,9 @@ void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const Di
             glDrawElements(GL_TRIANGLES, triangle_index_count_, GL_UNSIGNED_INT, nullptr);
             glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
         }
-    } else {  // a point set: every vertex as a point
-        glUniform1i(uniform(program_, "mode"), display.heat_map ? 1 : 0);
+    } else {  // a point set: every vertex as a point, flat (points have no normals to shade by)
+        glUniform1i(uniform(program_, "mode"), display.heat_map ? 1 : 2);
+        glUniform3f(uniform(program_, "flat_color"), 0.86f, 0.70f, 0.60f);
         glUniform1f(uniform(program_, "depth_bias"), 0.0f);
         glUniform1f(uniform(program_, "point_size"), 4.0f);
         glDrawArrays(GL_POINTS, 0, vertex_count_);

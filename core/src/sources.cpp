@@ -1,6 +1,7 @@
 #include "apathy/sources.hpp"
 
 #include "apathy/error.hpp"
+#include "apathy/layouts.hpp"
 #include "apathy/model_file.hpp"
 #include "apathy/cohort.hpp"
 
@@ -15,7 +16,7 @@ namespace apathy {
 Dataset load_data(const std::string& data, const DatasetReadOptions& options, DatasetReadInfo* info) {
     // The built-in demo cohort, made in memory: 100 persons x 25 expressions, 7,342 vertices.
     if (data == "builtin") return make_cohort().data;
-    return read_dataset(data, options, info);
+    return read_any_dataset(data, options, info);
 }
 
 Model load_source(const std::string& source, const TrainOptions& options) {
