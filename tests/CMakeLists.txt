@@ -34,6 +34,10 @@ if(APATHY_SYSTEM_PYTHON)
            COMMAND ${APATHY_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/numpy_reads_model.py
                    $<TARGET_FILE:apathy> ${CMAKE_CURRENT_BINARY_DIR}/numpy_reads_model)
   set_tests_properties(numpy_reads_model PROPERTIES LABELS cli)
+  add_test(NAME numpy_reads_cache
+           COMMAND ${APATHY_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/numpy_reads_cache.py
+                   $<TARGET_FILE:apathy> ${CMAKE_CURRENT_BINARY_DIR}/numpy_reads_cache)
+  set_tests_properties(numpy_reads_cache PROPERTIES LABELS cli)
 endif()
 
 if(APATHY_BUILD_VIEWER)

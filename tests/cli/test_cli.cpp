@@ -281,3 +281,36 @@ TEST_CASE("fit-landmarks: a built-in cohort face seen by a known camera, and eve
     expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("none.pts") + " --out " + w.at("x.json")), w.at("none.pts"));
     CHECK(!fs::exists(w.at("x.json")));
 }
+
+TEST_CASE("import ict: a folder that is not a kit and a recipe naming a missing shape exit 2 with one line, a kit imports and trains twice") {
+    Workspace w;
+    const Run not_kit = run("import ict --facekit " + w.at("nowhere") + " --out " + w.at("ict"));
+    CHECK(not_kit.code == 2);
+    CHECK(line_count(not_kit.err) == 1);
+    CHECK(not_kit.err.find(w.at("nowhere") + ": not an ICT-FaceKit checkout") != std::string::npos);
+    const char* kit = std::getenv("ICT_FACEKIT_DIR");
+    if (!kit || !*kit) {
+        MESSAGE("skipped the kit part: set ICT_FACEKIT_DIR to an ICT-FaceKit checkout");
+        return;
+    }
+    std::ofstream(w.at("recipe.json")) << R"({"units": {"AU12": {"mouthGrin_L": 1}}, "emotions": {"anger": {"AU12": 1}, "disgust": {"AU12": 1},
+        "fear": {"AU12": 1}, "happiness": {"AU12": 1}, "sadness": {"AU12": 1}, "surprise": {"AU12": 1}}})";
+    const Run bad = run(std::string("import ict --facekit ") + kit + " --out " + w.at("ict") + " --persons 2 --recipe " + w.at("recipe.json"));
+    CHECK(bad.code == 2);
+    CHECK(line_count(bad.err) == 1);
+    CHECK(bad.err.find(w.at("recipe.json") + ": names shape 'mouthGrin_L'") != std::string::npos);
+    CHECK(!fs::exists(w.at("ict")));
+
+    REQUIRE(run(std::string("import ict --facekit ") + kit + " --out " + w.at("ict") + " --persons 5").code == 0);
+    CHECK(fs::exists(w.at("ict/truth/truth.json")));
+    CHECK(fs::exists(w.at("ict/truth/apathy_p004.obj")));
+    const Run first = run("train --data " + w.at("ict") + " --out " + w.at("ict.npz"));
+    REQUIRE(first.code == 0);
+    CHECK(first.out.find("5 persons x 25 expressions, 9409 vertices") != std::string::npos);
+    CHECK(first.out.find("from its cache") == std::string::npos);
+    const Run second = run("train --data " + w.at("ict") + " --out " + w.at("ict2.npz"));
+    REQUIRE(second.code == 0);
+    CHECK(second.out.find("read " + w.at("ict") + " from its cache") != std::string::npos);
+    const auto info = nlohmann::json::parse(run("info --json --model " + w.at("ict2.npz")).out);
+    CHECK(info["landmarks"]["ibug68"].size() == 68);
+}

@@ -6,6 +6,7 @@
 #include "image.hpp"
 
 #include "apathy/cohort.hpp"
+#include "apathy/planted.hpp"
 
 #include <doctest/doctest.h>
 
@@ -131,4 +132,23 @@ TEST_CASE("headless renders are byte-identical for the same state") {
     set_emotion_strength(a, 2, 2.5f);
     set_emotion_strength(b, 2, 2.5f);
     CHECK(png_bytes(render_state(a, 160, 120)) == png_bytes(render_state(b, 160, 120)));
+}
+
+TEST_CASE("a points-only dataset (BU-3DFE feature points) renders as points in the skin tone") {
+    apathy::PlantedSpec spec;
+    spec.persons = 4;
+    spec.grid = 9;
+    apathy::Dataset points = apathy::make_planted_dataset(spec).data;
+    points.faces.resize(3, 0);
+    AppState s = make_state(std::make_shared<const apathy::Model>(apathy::train_model(points)), "points");
+    const Image image = render_state(s, 320, 240);
+    int skin = 0, lit = 0;
+    for (size_t i = 0; i < image.rgba.size(); i += 4) {
+        const int r = image.rgba[i], g = image.rgba[i + 1], b = image.rgba[i + 2];
+        skin += std::abs(r - 219) <= 2 && std::abs(g - 178) <= 2 && std::abs(b - 153) <= 2;
+        lit += r > 90;
+    }
+    MESSAGE(skin << " skin-tone pixels of " << lit << " bright ones");
+    CHECK(skin > 81 * 4);       // 81 points of several pixels each
+    CHECK(skin >= lit * 9 / 10);  // and nothing else bright: flat points, no shaded surface
 }
