@@ -120,6 +120,8 @@ int main(int argc, char** argv) {
     {
         MeshView view;
         UiContext ui;
+        ui.photo_path = photo;  // the panel shows what --photo opened
+        ui.photo_points_path = photo_points;
         double last_x = 0, last_y = 0;
         glfwGetCursorPos(window, &last_x, &last_y);
         int frames_left = frames, redraws = 3;
