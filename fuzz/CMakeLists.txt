@@ -1,0 +1,10 @@
+# libFuzzer targets (clang only): cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DAPATHY_FUZZ=ON
+set(APATHY_FUZZ_TARGETS pts recipe model obj bnd fit_result)
+set(index 1)
+foreach(target ${APATHY_FUZZ_TARGETS})
+  add_executable(fuzz_${target} fuzz_readers.cpp)
+  target_compile_definitions(fuzz_${target} PRIVATE APATHY_FUZZ_TARGET=${index})
+  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_${target} PRIVATE apathy_core -fsanitize=fuzzer)
+  math(EXPR index "${index} + 1")
+endforeach()
