@@ -143,6 +143,14 @@ void validate_dataset(const Dataset& data, const std::string& source) {
             if (i < 0 || i >= data.vertex_count()) throw InputError(source, "landmark '" + name + "' out of range");
 }
 
+InputError missing_shapes_error(const std::string& source, const std::vector<std::string>& missing, int total) {
+    std::string list;
+    for (size_t i = 0; i < missing.size() && i < 12; ++i) list += (i ? ", " : "") + missing[i];
+    if (missing.size() > 12) list += ", ... (" + std::to_string(missing.size() - 12) + " more)";
+    return InputError(source, std::to_string(missing.size()) + " of " + std::to_string(total) + " shapes missing: " + list +
+                                  " (complete them, or pass --impute)");
+}
+
 Dataset read_dataset(const std::string& folder, const DatasetReadOptions& options, DatasetReadInfo* info) {
     DatasetReadInfo local_info;
     DatasetReadInfo& report = info ? *info : local_info;
@@ -175,13 +183,7 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
                 missing[static_cast<size_t>(data.column(p, e))] = 1;
                 missing_names.push_back(data.persons[static_cast<size_t>(p)] + " " + labels[static_cast<size_t>(e)].name());
             }
-    if (!missing_names.empty() && !options.impute) {
-        std::string list;
-        for (size_t i = 0; i < missing_names.size() && i < 12; ++i) list += (i ? ", " : "") + missing_names[i];
-        if (missing_names.size() > 12) list += ", ... (" + std::to_string(missing_names.size() - 12) + " more)";
-        throw InputError(manifest_path, std::to_string(missing_names.size()) + " of " + std::to_string(P * E) +
-                                            " shapes missing: " + list + " (complete them, or pass --impute)");
-    }
+    if (!missing_names.empty() && !options.impute) throw missing_shapes_error(manifest_path, missing_names, P * E);
 
     // The cache, when every source is as it was.
     std::vector<std::string> sources = {"manifest.csv", "landmarks.json"};

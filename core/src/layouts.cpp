@@ -3,6 +3,7 @@
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
 #include "apathy/mesh_io.hpp"
+#include "dataset_cache.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -47,13 +48,7 @@ Dataset assemble(const std::string& folder, std::map<std::pair<std::string, std:
             data.shapes.col(data.column(p, e)) = it->second;
         }
     if (!missing_names.empty()) {
-        if (!options.impute) {
-            std::string list;
-            for (size_t i = 0; i < missing_names.size() && i < 12; ++i) list += (i ? ", " : "") + missing_names[i];
-            if (missing_names.size() > 12) list += ", ... (" + std::to_string(missing_names.size() - 12) + " more)";
-            throw InputError(folder, std::to_string(missing_names.size()) + " of " + std::to_string(P * E) + " shapes missing: " + list +
-                                         " (complete them, or pass --impute)");
-        }
+        if (!options.impute) throw missing_shapes_error(folder, missing_names, P * E);
         impute_missing(data, missing);
     }
     return data;
