@@ -16,7 +16,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 namespace apathy::cli {
 
@@ -49,12 +48,7 @@ void register_fit_landmarks(CLI::App& app, Action& run) {
             if (o->landmarks.empty() && o->image.empty()) throw InputError("fit-landmarks needs --landmarks FILE.pts or --image PHOTO");
             Model model = load_or_train(o->model, o->data);
             // Check the morph targets before any work, so a typo costs nothing.
-            std::vector<std::pair<std::string, Eigen::VectorXd>> targets;
-            for (std::stringstream list(o->morph_to); !o->morph_to.empty() && list.good();) {
-                std::string name;
-                std::getline(list, name, ',');
-                targets.push_back({name, model.expression_coefficients(model.expression_index(name))});
-            }
+            const auto targets = named_expressions(model, o->morph_to);
             Image photo;
             if (!o->image.empty()) photo = read_png(o->image);
             Eigen::Matrix2Xd points;

@@ -9,7 +9,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 #include <iostream>
 #include <memory>
 
@@ -100,12 +99,7 @@ int main(int argc, char** argv) {
             std::filesystem::create_directories(out, ec);
             if (ec) throw InputError(out, "cannot create folder: " + ec.message());
             const Eigen::VectorXd start = state.expression;
-            std::vector<std::pair<std::string, Eigen::VectorXd>> targets;
-            for (std::stringstream list(morph_to); list.good();) {
-                std::string name;
-                std::getline(list, name, ',');
-                targets.push_back({name, model->expression_coefficients(model->expression_index(name))});
-            }
+            const auto targets = named_expressions(*model, morph_to);
             for (const auto& [name, target] : targets)
                 for (int k = 0; k < frames; ++k) {
                     const double t = static_cast<double>(k) / (frames - 1);

@@ -194,14 +194,16 @@ void view_panel(AppState& s, UiContext& ui) {
     ImGui::TextDisabled("%.0f fps; left drag orbit, right drag pan, wheel zoom", ui.fps);
 }
 
+// A text field bound to a path string.
+void path_field(const char* label, std::string& path) {
+    char buffer[512];
+    std::snprintf(buffer, sizeof buffer, "%s", path.c_str());
+    if (ImGui::InputText(label, buffer, sizeof buffer)) path = buffer;
+}
+
 void export_panel(AppState& s, UiContext& ui) {
     (void)s;
     if (!ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    auto path_field = [](const char* label, std::string& path) {
-        char buffer[512];
-        std::snprintf(buffer, sizeof buffer, "%s", path.c_str());
-        if (ImGui::InputText(label, buffer, sizeof buffer)) path = buffer;
-    };
     path_field("png", ui.paths.screenshot);
     if (ImGui::Button("screenshot (S)")) ui.requests.screenshot = true;
     ImGui::SameLine();
@@ -217,11 +219,6 @@ void export_panel(AppState& s, UiContext& ui) {
 
 void photo_panel(AppState& s, UiContext& ui) {
     if (!ImGui::CollapsingHeader("Fit photo", s.photo.points.cols() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return;
-    auto path_field = [](const char* label, std::string& path) {
-        char buffer[512];
-        std::snprintf(buffer, sizeof buffer, "%s", path.c_str());
-        if (ImGui::InputText(label, buffer, sizeof buffer)) path = buffer;
-    };
     path_field("photo", ui.photo_path);
     path_field(".pts", ui.photo_points_path);
     if (ui.photo_points_path.empty() && !face_detection_available()) ImGui::TextDisabled("no dlib in this build: give a .pts file");

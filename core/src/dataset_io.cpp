@@ -208,7 +208,7 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
     // with their face lines' hash checked against the first's.
     const std::string first_path = (fs::path(folder) / rows[0].file).string();
     Mesh first = read_obj(first_path);
-    const uint64_t topology = read_obj_positions(first_path).face_hash;
+    const uint64_t topology = first.face_hash;
     data.faces = first.faces;
     const Eigen::Index rows3n = first.positions.size();
     data.shapes.resize(rows3n, static_cast<Eigen::Index>(P) * E);

@@ -125,7 +125,7 @@ IctCohort import_ict(const std::string& facekit_dir, const IctImportOptions& o) 
 
     const std::string neutral_path = (kit / "generic_neutral_mesh.obj").string();
     const Mesh neutral = read_obj(neutral_path);
-    const uint64_t topology = read_obj_positions(neutral_path).face_hash;
+    const uint64_t topology = neutral.face_hash;
     auto delta_of = [&](const std::string& path) {
         ObjPositions shape = read_obj_positions(path);
         if (shape.positions.size() != neutral.positions.size())

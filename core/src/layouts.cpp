@@ -158,7 +158,7 @@ Dataset read_facewarehouse(const std::string& folder, const DatasetReadOptions& 
             const Mesh mesh = read_obj(file.string());
             faces = mesh.faces;
             positions = mesh.positions;
-            topology = read_obj_positions(file.string()).face_hash;
+            topology = mesh.face_hash;
             first = file.string();
         } else {
             ObjPositions mesh = read_obj_positions(file.string());

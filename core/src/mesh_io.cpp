@@ -81,7 +81,8 @@ ObjPositions read_obj_positions(const std::string& path) {
 Mesh read_obj(const std::string& path) {
     check_regular_file(path);
     std::string text = read_file(path);
-    const Eigen::VectorXd positions = scan_obj(path, text).positions;
+    const ObjPositions scanned = scan_obj(path, text);
+    const Eigen::VectorXd& positions = scanned.positions;
 
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
@@ -100,6 +101,7 @@ Mesh read_obj(const std::string& path) {
 
     Mesh mesh;
     mesh.positions = positions;
+    mesh.face_hash = scanned.face_hash;
 
     size_t triangle_count = 0;
     for (const auto& shape : reader.GetShapes()) triangle_count += shape.mesh.num_face_vertices.size();

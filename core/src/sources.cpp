@@ -92,4 +92,14 @@ Eigen::VectorXd requested_expression(const Model& model, const ShapeRequest& r, 
     return fallback;
 }
 
+std::vector<std::pair<std::string, Eigen::VectorXd>> named_expressions(const Model& model, const std::string& list_text) {
+    std::vector<std::pair<std::string, Eigen::VectorXd>> out;
+    for (std::stringstream list(list_text); !list_text.empty() && list.good();) {
+        std::string name;
+        std::getline(list, name, ',');
+        out.push_back({name, model.expression_coefficients(model.expression_index(name))});
+    }
+    return out;
+}
+
 }  // namespace apathy

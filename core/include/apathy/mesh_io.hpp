@@ -11,6 +11,7 @@ namespace apathy {
 struct Mesh {
     Eigen::VectorXd positions;  ///< 3N, x,y,z interleaved
     Eigen::Matrix3Xi faces;     ///< triangles, 0-based; empty for a point set
+    uint64_t face_hash = 0;     ///< of the face lines' text, as ObjPositions::face_hash
     int vertex_count() const { return static_cast<int>(positions.size() / 3); }
 };
 

@@ -5,6 +5,8 @@
 #include "apathy/model.hpp"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace apathy {
 
@@ -17,6 +19,11 @@ Model load_source(const std::string& source, const TrainOptions& options = {});
 /// The source named by --model or --data (InputError for both), else `fallback` (e.g. a scene's
 /// model), else `builtin`.
 std::string pick_source(const std::string& model_path, const std::string& data, const std::string& fallback = "");
+
+/// Training expressions named in a comma-separated list ("happiness_4,sadness_4"), with their
+/// u3, in the list's order: the targets of a morph (Fig. 7). Empty text gives none; an
+/// unknown name is an InputError listing the valid ones.
+std::vector<std::pair<std::string, Eigen::VectorXd>> named_expressions(const Model& model, const std::string& list);
 
 }  // namespace apathy
 
@@ -37,5 +44,10 @@ struct ShapeRequest {
 Eigen::VectorXd requested_person(const Model& model, const ShapeRequest& request, const Eigen::VectorXd& fallback = {});
 /// u3 for the request, or `fallback` when it names no expression (empty fallback: InputError).
 Eigen::VectorXd requested_expression(const Model& model, const ShapeRequest& request, const Eigen::VectorXd& fallback = {});
+
+/// Training expressions named in a comma-separated list ("happiness_4,sadness_4"), with their
+/// u3, in the list's order: the targets of a morph (Fig. 7). Empty text gives none; an
+/// unknown name is an InputError listing the valid ones.
+std::vector<std::pair<std::string, Eigen::VectorXd>> named_expressions(const Model& model, const std::string& list);
 
 }  // namespace apathy
