@@ -1,10 +1,50 @@
-# libFuzzer targets (clang only): cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DAPATHY_FUZZ=ON
-set(APATHY_FUZZ_TARGETS pts recipe model obj bnd fit_result)
-set(index 1)
-foreach(target ${APATHY_FUZZ_TARGETS})
-  add_executable(fuzz_${target} fuzz_readers.cpp)
-  target_compile_definitions(fuzz_${target} PRIVATE APATHY_FUZZ_TARGET=${index})
-  target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${target} PRIVATE apathy_core -fsanitize=fuzzer)
-  math(EXPR index "${index} + 1")
+# Fuzz targets: targets/<name>.cpp each define fuzz_one (fuzz_target.hpp).
+# Every build makes fuzz_replay_<name>, which runs the committed corpus/<name> and
+# regressions/<name> inputs as the ctest fuzz_corpus_<name>. With APATHY_FUZZ (clang) each target
+# is also a libFuzzer binary fuzz_<name>, and a 10-second run of it is the ctest fuzz_run_<name>.
+set(APATHY_FUZZ_TARGETS pts recipe model obj bnd fit_result manifest cache)
+if(APATHY_BUILD_VIEWER)
+  list(APPEND APATHY_FUZZ_TARGETS scene)  # the scene reader lives in the viewer's logic library
+endif()
+
+add_library(apathy_fuzz_support STATIC fuzz_support.cpp)
+target_include_directories(apathy_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(apathy_fuzz_support PUBLIC apathy_core)
+add_library(apathy_fuzz_replay_main OBJECT replay_main.cpp)
+target_link_libraries(apathy_fuzz_replay_main PRIVATE apathy_core)
+
+add_executable(fuzz_cache_seeds targets/cache_seeds.cpp)
+target_link_libraries(fuzz_cache_seeds PRIVATE apathy_core)
+
+foreach(name ${APATHY_FUZZ_TARGETS})
+  set(links apathy_fuzz_support)
+  if(name STREQUAL "scene")
+    list(APPEND links apathy_viewer_logic)
+  endif()
+  set(inputs ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  endif()
+
+  add_executable(fuzz_replay_${name} targets/${name}.cpp $<TARGET_OBJECTS:apathy_fuzz_replay_main>)
+  target_link_libraries(fuzz_replay_${name} PRIVATE ${links})
+  if(APATHY_BUILD_TESTS)
+    add_test(NAME fuzz_corpus_${name} COMMAND fuzz_replay_${name} ${inputs})
+    set_tests_properties(fuzz_corpus_${name} PROPERTIES LABELS fuzz)
+  endif()
+
+  if(APATHY_FUZZ)
+    add_executable(fuzz_${name} fuzz_entry.cpp targets/${name}.cpp)
+    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(fuzz_${name} PRIVATE ${links} -fsanitize=fuzzer)
+    if(APATHY_BUILD_TESTS)
+      # New inputs go to a scratch corpus in the build tree; the committed one is only read.
+      set(scratch ${CMAKE_CURRENT_BINARY_DIR}/scratch_corpus/${name})
+      file(MAKE_DIRECTORY ${scratch} ${CMAKE_CURRENT_BINARY_DIR}/findings)
+      add_test(NAME fuzz_run_${name}
+               COMMAND fuzz_${name} -max_total_time=10 -timeout=20 -rss_limit_mb=2048 -print_final_stats=1
+                       -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/findings/${name}- ${scratch} ${inputs})
+      set_tests_properties(fuzz_run_${name} PROPERTIES LABELS fuzz TIMEOUT 120)
+    endif()
+  endif()
 endforeach()

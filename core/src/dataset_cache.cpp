@@ -3,6 +3,8 @@
 // sizes and modification times). Reused while the sources are unchanged; never trusted blindly.
 #include "dataset_cache.hpp"
 
+#include "checksums.hpp"
+
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
 #include "apathy/npz.hpp"
@@ -61,7 +63,7 @@ public:
         const Entry& e = entry(name);
         std::string bytes(e.size, '\0');
         read_data(e, bytes.data(), 0, e.size);
-        if (static_cast<uint32_t>(::crc32(0, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()))) != e.crc)
+        if (!detail::checksum_matches(static_cast<uint32_t>(::crc32(0, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()))), e.crc))
             throw InputError(path_, "checksum of " + name);
         return bytes;
     }
@@ -88,7 +90,7 @@ public:
             crc = ::crc32(crc, reinterpret_cast<const Bytef*>(data + at), static_cast<uInt>(piece));
             at += piece;
         }
-        if (static_cast<uint32_t>(crc) != e.crc) throw InputError(path_, "checksum of " + name);
+        if (!detail::checksum_matches(static_cast<uint32_t>(crc), e.crc)) throw InputError(path_, "checksum of " + name);
     }
 
 private:
@@ -188,7 +190,8 @@ bool write_dataset_cache(const std::string& folder, const Dataset& data, const s
         npz.add("shapes", data.shapes);
         if (data.faces.cols() > 0) npz.add_triangles("faces", data.faces);
         npz.add_raw("header.json", header.dump());
-        write_file_atomically(cache_path(folder), npz.finish());
+        // The cache is apathy's own derived file, rebuilt whenever stale: replacing it loses nothing.
+        write_file_atomically(cache_path(folder), npz.finish(), Existing::replace);
         return true;
     } catch (const Error&) {
         return false;  // a read-only dataset folder: no cache, and no failure

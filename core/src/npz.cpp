@@ -1,6 +1,7 @@
 #include "apathy/npz.hpp"
 
 #include "apathy/error.hpp"
+#include "checksums.hpp"
 
 #include <algorithm>
 #include <zlib.h>
@@ -137,7 +138,7 @@ NpzReader::NpzReader(const std::string& bytes, std::string source) : source_(std
         const size_t data_at = local + 30 + get16(bytes, local + 26) + get16(bytes, local + 28);
         if (data_at + size > bytes.size()) throw InputError(source_, "truncated model file (entry '" + name + "')");
         std::string data = bytes.substr(data_at, size);
-        if (crc32(data) != crc) throw InputError(source_, "corrupt model file (checksum of '" + name + "')");
+        if (!detail::checksum_matches(crc32(data), crc)) throw InputError(source_, "corrupt model file (checksum of '" + name + "')");
         entries_[name] = std::move(data);
         at += 46 + name_length + extra + comment;
     }

@@ -1,0 +1,6 @@
+// Model files (.npz), from the ZIP directory to the arrays' shapes and the star's consistency.
+#include "../fuzz_target.hpp"
+
+#include "apathy/model_file.hpp"
+
+void fuzz_one(const std::string& bytes) { apathy::model_from_bytes(bytes, "fuzz.npz"); }

@@ -1,0 +1,6 @@
+// .pts landmark files (fit-landmarks --landmarks, the viewer's photo panel).
+#include "../fuzz_target.hpp"
+
+#include "apathy/landmark_fit.hpp"
+
+void fuzz_one(const std::string& bytes) { apathy::parse_pts(bytes, "fuzz.pts"); }

@@ -1,0 +1,6 @@
+// The ICT import recipe (import ict --recipe FILE.json).
+#include "../fuzz_target.hpp"
+
+#include "apathy/ict_import.hpp"
+
+void fuzz_one(const std::string& bytes) { apathy::parse_recipe(bytes, "fuzz.json"); }
