@@ -158,6 +158,21 @@ std::string markdown(const Evaluation& ev, const std::string& source, double sec
     return md.str();
 }
 
+// Every file a report of these experiments consists of.
+std::vector<std::string> report_files(const std::string& folder, const std::set<std::string>& chosen) {
+    std::vector<std::string> stems;
+    if (chosen.count("space")) stems = {"fig1_expression_space", "fig_mode_spectra"};
+    if (chosen.count("transfer")) stems.push_back("fig5_errors");
+    if (chosen.count("classify")) stems.push_back("fig_confusion");
+    if (chosen.count("lambda")) stems.push_back("fig_lambda");
+    std::vector<std::string> files = {folder + "/report.json", folder + "/report.md"};
+    for (const std::string& stem : stems) {
+        files.push_back(folder + "/" + stem + ".svg");
+        files.push_back(folder + "/" + stem + ".png");
+    }
+    return files;
+}
+
 }  // namespace
 
 void register_evaluate(CLI::App& app, Action& run) {
@@ -165,15 +180,19 @@ void register_evaluate(CLI::App& app, Action& run) {
     struct Options {
         std::string data, out, experiments = "transfer,classify,lambda,space";
         int jobs = 0;
+        bool force = false;
     };
     auto o = std::make_shared<Options>();
     cmd->add_option("--data", o->data, "Dataset folder or 'builtin'")->required();
     cmd->add_option("--out", o->out, "Report folder (report.json, report.md, figures as SVG and PNG)")->required();
     cmd->add_option("--experiments", o->experiments, "Comma-separated: transfer, classify, lambda, space (default all)");
     cmd->add_option("--jobs", o->jobs, "Threads to use (default: every core)");
+    add_force_flag(cmd, o->force);
     cmd->callback([&run, o] {
         run = [o] {
             const std::set<std::string> chosen = parse_experiments(o->experiments);
+            const Existing existing = existing_policy(o->force);
+            refuse_existing(report_files(o->out, chosen), existing);  // before minutes of folds
             if (o->jobs < 0) throw InputError("--jobs must be 1 or more");
             if (o->jobs > 0) omp_set_num_threads(o->jobs);
             EvaluationOptions options;
@@ -228,7 +247,7 @@ void register_evaluate(CLI::App& app, Action& run) {
             const std::string folder = o->out + "/";
             std::vector<std::string> figures;
             auto figure = [&](const Figure& f, const std::string& stem) {
-                f.write(folder + stem);
+                f.write(folder + stem, existing);
                 figures.push_back(stem);
             };
             if (full) {
@@ -241,8 +260,8 @@ void register_evaluate(CLI::App& app, Action& run) {
             report["figures"] = figures;
             std::string md = markdown(ev, o->data, seconds);
             if (full) md += "\n" + space_markdown(*full) + "![Fig. 1](fig1_expression_space.svg)\n\n![mode spectra](fig_mode_spectra.svg)\n";
-            write_file_atomically(folder + "report.json", report.dump(2) + "\n");
-            write_file_atomically(folder + "report.md", md);
+            write_file_atomically(folder + "report.json", report.dump(2) + "\n", existing);
+            write_file_atomically(folder + "report.md", md, existing);
             std::cout << md;
             return 0;
         };

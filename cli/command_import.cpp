@@ -17,6 +17,7 @@ void register_import(CLI::App& app, Action& run) {
         std::string facekit, out, region = "face", recipe;
         int persons = 20;
         uint64_t seed = 1;
+        bool force = false;
     };
     auto o = std::make_shared<Options>();
     ict->add_option("--facekit", o->facekit, "The ICT-FaceKit checkout (the folder holding FaceXModel/)")->required();
@@ -26,6 +27,7 @@ void register_import(CLI::App& app, Action& run) {
     ict->add_option("--region", o->region, "face (9,409 vertices, default), narrow (6,706) or full (the whole head)")
         ->check(CLI::IsMember({"face", "narrow", "full"}));
     ict->add_option("--recipe", o->recipe, "Emotion recipe JSON (default: the built-in ict-bu3dfe, assets/recipes/ict-bu3dfe.json)");
+    add_force_flag(ict, o->force);
     ict->callback([&run, o] {
         run = [o] {
             IctImportOptions options;
@@ -34,7 +36,7 @@ void register_import(CLI::App& app, Action& run) {
             options.region = parse_ict_region(o->region);
             if (!o->recipe.empty()) options.recipe = parse_recipe(read_file(o->recipe), o->recipe);
             const IctCohort cohort = import_ict(o->facekit, options);
-            write_ict_cohort(cohort, options, o->out);
+            write_ict_cohort(cohort, options, o->out, existing_policy(o->force));
             std::printf("wrote %s: %d persons x %d expressions, %d vertices, %d identity modes, recipe %s\n", o->out.c_str(),
                         cohort.data.person_count(), cohort.data.expression_count(), cohort.data.vertex_count(), cohort.identity_modes,
                         options.recipe.name.c_str());

@@ -17,13 +17,14 @@ void register_train(CLI::App& app, Action& run) {
         std::string data, out;
         int person_rank = 0, expression_rank = 0;
         std::string lambdas = "default";
-        bool impute = false, no_cache = false;
+        bool impute = false, no_cache = false, force = false;
     };
     auto o = std::make_shared<Options>();
     cmd->add_option("--data", o->data, "Dataset folder (manifest.csv + OBJ files) or 'builtin'")->required();
     cmd->add_flag("--impute", o->impute, "Complete missing (person, expression) shapes by low-rank imputation instead of refusing");
     cmd->add_flag("--no-cache", o->no_cache, "Neither read nor write the dataset's binary cache (.apathy-cache.npz)");
     cmd->add_option("--out", o->out, "Model file to write (.npz; written atomically)")->required();
+    add_force_flag(cmd, o->force);
     cmd->add_option("--person-rank", o->person_rank, "Person rank L2 (default: smallest rank holding 99.9% of the mode-2 energy)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--expression-rank", o->expression_rank,
@@ -34,6 +35,7 @@ void register_train(CLI::App& app, Action& run) {
         ->check(CLI::IsMember({"default", "cv"}));
     cmd->callback([&run, o] {
         run = [o] {
+            refuse_existing({o->out}, existing_policy(o->force));  // before the training, not after
             TrainOptions options;
             options.ranks.person_rank = o->person_rank;
             options.ranks.expression_rank = o->expression_rank;
@@ -51,7 +53,7 @@ void register_train(CLI::App& app, Action& run) {
                 std::printf("lambdas by cross-validation over %d held-out persons: Tikhonov %g (relative)\n", curve.folds, curve.best);
             }
             Model model = train_model(data, options);
-            save_model(model, o->out);
+            save_model(model, o->out, existing_policy(o->force));
             std::cout << model_summary_text(model) << "wrote " << o->out << "\n";
             return 0;
         };

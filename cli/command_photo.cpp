@@ -24,7 +24,7 @@ void register_fit_landmarks(CLI::App& app, Action& run) {
     struct Options {
         std::string model, data, landmarks, image, method = "prop1", out, mesh, overlay, morph_to, frames_out;
         int frames = 10;
-        bool fixed_contour = false;
+        bool fixed_contour = false, force = false;
     };
     auto o = std::make_shared<Options>();
     cmd->add_option("--model", o->model, "Model file");
@@ -43,12 +43,28 @@ void register_fit_landmarks(CLI::App& app, Action& run) {
     cmd->add_option("--morph-to", o->morph_to, "Training expressions to morph to from the fit, e.g. happiness_4,sadness_4");
     cmd->add_option("--frames", o->frames, "Frames per morph, the fit and the target included (default 10)")->check(CLI::Range(2, 1000));
     cmd->add_option("--frames-out", o->frames_out, "Folder for the morph meshes (default: RESULT's name + _frames)");
+    add_force_flag(cmd, o->force);
     cmd->callback([&run, o] {
         run = [o] {
+            const Existing existing = existing_policy(o->force);
             if (o->landmarks.empty() && o->image.empty()) throw InputError("fit-landmarks needs --landmarks FILE.pts or --image PHOTO");
             Model model = load_or_train(o->model, o->data);
             // Check the morph targets before any work, so a typo costs nothing.
             const auto targets = named_expressions(model, o->morph_to);
+            std::string frames_folder = o->frames_out;
+            if (frames_folder.empty())
+                frames_folder = (std::filesystem::path(o->out).parent_path() / std::filesystem::path(o->out).stem()).string() + "_frames";
+            auto frame_file = [&](const std::string& target, int k) {
+                char file[64];
+                std::snprintf(file, sizeof file, "/%s_%03d.obj", target.c_str(), k);
+                return frames_folder + file;
+            };
+            std::vector<std::string> outputs = {o->out};
+            if (!o->mesh.empty()) outputs.push_back(o->mesh);
+            if (!o->overlay.empty()) outputs.push_back(o->overlay);
+            for (const auto& target : targets)
+                for (int k = 0; k < o->frames; ++k) outputs.push_back(frame_file(target.first, k));
+            refuse_existing(outputs, existing);
             Image photo;
             if (!o->image.empty()) photo = read_png(o->image);
             Eigen::Matrix2Xd points;
@@ -72,34 +88,31 @@ void register_fit_landmarks(CLI::App& app, Action& run) {
             nlohmann::json result = nlohmann::json::parse(landmark_fit_json(model, fit));
             result["landmarks_from"] = points_source;
             if (!o->image.empty()) result["image"] = {{"path", o->image}, {"width", photo.width}, {"height", photo.height}};
-            if (!o->mesh.empty()) write_obj(o->mesh, model.synthesize(fit.shape.u2, fit.shape.u3), model.faces);
+            if (!o->mesh.empty()) write_obj(o->mesh, model.synthesize(fit.shape.u2, fit.shape.u3), model.faces, existing);
             if (!o->overlay.empty()) {
                 int width = photo.width, height = photo.height;
                 if (photo.width == 0) {  // no photo: a white canvas that holds the points
                     width = static_cast<int>(std::ceil(points.row(0).maxCoeff() + 20));
                     height = static_cast<int>(std::ceil(points.row(1).maxCoeff() + 20));
                 }
-                write_png(landmark_fit_overlay(model, fit, points, width, height).raster(photo), o->overlay);
+                write_png(landmark_fit_overlay(model, fit, points, width, height).raster(photo), o->overlay, existing);
             }
             if (!targets.empty()) {
-                std::string folder = o->frames_out;
-                if (folder.empty()) folder = (std::filesystem::path(o->out).parent_path() / std::filesystem::path(o->out).stem()).string() + "_frames";
                 std::error_code ec;
-                std::filesystem::create_directories(folder, ec);
-                if (ec) throw InputError(folder, "cannot create folder: " + ec.message());
+                std::filesystem::create_directories(frames_folder, ec);
+                if (ec) throw InputError(frames_folder, "cannot create folder: " + ec.message());
                 for (const auto& [name, target] : targets) {
                     std::vector<std::string> files;
                     for (int k = 0; k < o->frames; ++k) {
                         const double t = static_cast<double>(k) / (o->frames - 1);
-                        char file[64];
-                        std::snprintf(file, sizeof file, "/%s_%03d.obj", name.c_str(), k);
-                        write_obj(folder + file, model.synthesize(fit.shape.u2, (1 - t) * fit.shape.u3 + t * target), model.faces);
-                        files.push_back(folder + file);
+                        const std::string file = frame_file(name, k);
+                        write_obj(file, model.synthesize(fit.shape.u2, (1 - t) * fit.shape.u3 + t * target), model.faces, existing);
+                        files.push_back(file);
                     }
                     result["morph"].push_back({{"to", name}, {"frames", files}});
                 }
             }
-            write_file_atomically(o->out, result.dump(2) + "\n");
+            write_file_atomically(o->out, result.dump(2) + "\n", existing);
             const Eigen::Vector3d angles = fit.camera.yaw_pitch_roll();
             std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit\n", angles[0], angles[1], angles[2],
                         fit.camera.scale);

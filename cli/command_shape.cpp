@@ -18,6 +18,7 @@ void register_synth(CLI::App& app, Action& run) {
     struct Options {
         std::string model, data, out;
         ShapeRequest request;
+        bool force = false;
     };
     auto o = std::make_shared<Options>();
     cmd->add_option("--model", o->model, "Model file");
@@ -37,12 +38,14 @@ void register_synth(CLI::App& app, Action& run) {
     emotion->excludes(apathy)->excludes(axes);
     apathy->excludes(axes);
     cmd->add_option("--out", o->out, "OBJ file to write")->required();
+    add_force_flag(cmd, o->force);
     cmd->callback([&run, o] {
         run = [o] {
+            refuse_existing({o->out}, existing_policy(o->force));
             Model model = load_or_train(o->model, o->data);
             const Eigen::VectorXd u2 = requested_person(model, o->request);
             const Eigen::VectorXd u3 = requested_expression(model, o->request);
-            write_obj(o->out, model.synthesize(u2, u3), model.faces);
+            write_obj(o->out, model.synthesize(u2, u3), model.faces, existing_policy(o->force));
             std::cout << "wrote " << o->out << " (" << model.vertex_count() << " vertices)\n";
             return 0;
         };

@@ -1,5 +1,7 @@
 #pragma once
 // The `apathy` command-line program: one function per subcommand, registered on a CLI11 app.
+#include "apathy/atomic_file.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <functional>
@@ -17,5 +19,12 @@ void register_demo_data(CLI::App& app, Action& run);
 void register_evaluate(CLI::App& app, Action& run);
 void register_fit_landmarks(CLI::App& app, Action& run);
 void register_import(CLI::App& app, Action& run);
+
+/// Every command that writes files takes --force; without it an existing output is an error,
+/// found before any work is done, and nothing is written.
+inline void add_force_flag(CLI::App* cmd, bool& force) {
+    cmd->add_flag("--force", force, "Replace output files that already exist (without it they are an error, and nothing is written)");
+}
+inline Existing existing_policy(bool force) { return force ? Existing::replace : Existing::keep; }
 
 }  // namespace apathy::cli

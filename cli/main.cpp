@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
     }
     try {
         return run ? run() : 2;
+    } catch (const apathy::FileExistsError& e) {
+        std::cerr << "apathy: " << e.what() << " (--force replaces it)\n";
+        return e.exit_code();
     } catch (const apathy::Error& e) {
         std::cerr << "apathy: " << e.what() << "\n";
         return e.exit_code();

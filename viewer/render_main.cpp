@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     std::string model_path, data, scene_path, out, size, grid, view = "front", fit_path, photo_path, morph_to;
     int frames = 10;
     ShapeRequest request;
-    bool wireframe = false, landmarks = false, heat_map = false;
+    bool wireframe = false, landmarks = false, heat_map = false, force = false;
     app.add_option("--model", model_path, "Model file");
     app.add_option("--data", data, "Dataset folder or 'builtin' (the default when neither is given)");
     app.add_option("--scene", scene_path, "Scene JSON saved by the viewer (model, state, camera, display)");
@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
     app.add_flag("--wireframe", wireframe, "Wireframe overlay");
     app.add_flag("--landmarks", landmarks, "Show the landmark points");
     app.add_flag("--heat-map", heat_map, "Colour by distance from the person's apathy shape");
+    app.add_flag("--force", force, "Replace PNG files that already exist (without it they are an error, and nothing is written)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -57,7 +58,9 @@ int main(int argc, char** argv) {
         std::cerr << "apathy-render: " << e.what() << " (see apathy-render --help)\n";
         return 2;
     }
+    const Existing existing = force ? Existing::replace : Existing::keep;
     try {
+        if (morph_to.empty()) refuse_existing({out}, existing);  // before loading or training anything
         Scene scene;
         const bool has_scene = !scene_path.empty();
         if (has_scene) scene = load_scene(scene_path);
@@ -100,22 +103,32 @@ int main(int argc, char** argv) {
             if (ec) throw InputError(out, "cannot create folder: " + ec.message());
             const Eigen::VectorXd start = state.expression;
             const auto targets = named_expressions(*model, morph_to);
+            auto frame_file = [&](const std::string& name, int k) {
+                char file[96];
+                std::snprintf(file, sizeof file, "/%s_%03d.png", name.c_str(), k);
+                return out + file;
+            };
+            std::vector<std::string> files;
+            for (const auto& target : targets)
+                for (int k = 0; k < frames; ++k) files.push_back(frame_file(target.first, k));
+            refuse_existing(files, existing);
             for (const auto& [name, target] : targets)
                 for (int k = 0; k < frames; ++k) {
                     const double t = static_cast<double>(k) / (frames - 1);
                     state.expression = (1 - t) * start + t * target;
                     state.expression_dirty = true;
-                    char file[96];
-                    std::snprintf(file, sizeof file, "/%s_%03d.png", name.c_str(), k);
-                    write_png(render_state(state, w, h), out + file);
+                    write_png(render_state(state, w, h), frame_file(name, k), existing);
                 }
             std::cout << "wrote " << targets.size() * static_cast<size_t>(frames) << " frames to " << out << "\n";
             return 0;
         }
         const Image image = grid.empty() ? render_state(state, w, h) : render_grid(state, parse_grid(grid), w, h);
-        write_png(image, out);
+        write_png(image, out, existing);
         std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ")\n";
         return 0;
+    } catch (const FileExistsError& e) {
+        std::cerr << "apathy-render: " << e.what() << " (--force replaces it)\n";
+        return e.exit_code();
     } catch (const Error& e) {
         std::cerr << "apathy-render: " << e.what() << "\n";
         return e.exit_code();

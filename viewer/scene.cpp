@@ -32,7 +32,9 @@ std::string scene_json(const AppState& s) {
     return j.dump(2) + "\n";
 }
 
-void save_scene(const AppState& state, const std::string& path) { write_file_atomically(path, scene_json(state)); }
+void save_scene(const AppState& state, const std::string& path, Existing existing) {
+    write_file_atomically(path, scene_json(state), existing);
+}
 
 Scene parse_scene(const std::string& text, const std::string& source) {
     json j;

@@ -11,7 +11,7 @@ constexpr int kSceneVersion = 1;
 /// Serialises model source, person and expression coefficients, camera and display options.
 std::string scene_json(const AppState& state);
 /// Writes atomically; InputError naming the path when it cannot.
-void save_scene(const AppState& state, const std::string& path);
+void save_scene(const AppState& state, const std::string& path, Existing existing = Existing::keep);
 
 struct Scene {
     std::string model_source;

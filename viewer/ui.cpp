@@ -214,6 +214,7 @@ void export_panel(AppState& s, UiContext& ui) {
     if (ImGui::Button("save scene")) ui.requests.save_scene = true;
     path_field("open", ui.paths.load);
     if (ImGui::Button("open model / scene")) ui.requests.load = true;
+    ImGui::Checkbox("replace existing files", &ui.paths.replace_existing);
     if (!s.status.empty()) ImGui::TextWrapped("%s", s.status.c_str());
 }
 

@@ -18,6 +18,8 @@ struct UiRequests {
 
 struct UiPaths {
     std::string screenshot = "apathy.png", mesh = "apathy.obj", scene = "apathy-scene.json", load = "";
+    bool replace_existing = false;  ///< the Export panel's "replace existing files" box (the CLI's --force)
+    Existing existing() const { return replace_existing ? Existing::replace : Existing::keep; }
 };
 
 struct UiContext {

@@ -54,7 +54,7 @@ void view_rect(const AppState& s, int width, int height, int& x, int& w) {
 int main(int argc, char** argv) {
     CLI::App app{"apathy-viewer: explore a star-shaped tensor face model live", "apathy-viewer"};
     std::string model_path, data, scene_path, screenshot, photo, photo_points;
-    bool fit_photo_now = false;
+    bool fit_photo_now = false, force = false;
     int frames = 3;
     app.add_option("--model", model_path, "Model file");
     app.add_option("--data", data, "Dataset folder or 'builtin' (the default: the built-in cohort)");
@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
     app.add_option("--photo", photo, "Open a photo in the Fit photo panel (its landmarks found with dlib)");
     app.add_option("--photo-landmarks", photo_points, "The photo's 68 landmarks as a .pts file instead");
     app.add_flag("--fit-photo", fit_photo_now, "Fit the photo at start");
+    app.add_flag("--force", force, "With --screenshot: replace the PNG if it exists (without it that is an error)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
 
     AppState state;
     try {
+        if (!screenshot.empty()) refuse_existing({screenshot}, force ? Existing::replace : Existing::keep);
         Scene scene;
         if (!scene_path.empty()) scene = load_scene(scene_path);
         const std::string source = pick_source(model_path, data, scene.model_source);
@@ -181,8 +183,10 @@ int main(int argc, char** argv) {
             const bool screenshot_without_ui = ui.requests.screenshot && !ui.requests.screenshot_with_ui;
             if (screenshot_without_ui) {
                 try {
-                    write_png(read_framebuffer(fb_w, fb_h), ui.paths.screenshot);
+                    write_png(read_framebuffer(fb_w, fb_h), ui.paths.screenshot, ui.paths.existing());
                     state.status = "saved " + ui.paths.screenshot;
+                } catch (const FileExistsError& e) {
+                    state.error = std::string(e.what()) + " (tick 'replace existing files' in Export to replace it)";
                 } catch (const Error& e) {
                     state.error = e.what();
                 }
@@ -192,18 +196,20 @@ int main(int argc, char** argv) {
 
             try {
                 if (ui.requests.screenshot) {
-                    write_png(read_framebuffer(fb_w, fb_h), ui.paths.screenshot);
+                    write_png(read_framebuffer(fb_w, fb_h), ui.paths.screenshot, ui.paths.existing());
                     state.status = "saved " + ui.paths.screenshot;
                 }
                 if (ui.requests.export_obj) {
-                    write_obj(ui.paths.mesh, current_shape(state), state.model->faces);
+                    write_obj(ui.paths.mesh, current_shape(state), state.model->faces, ui.paths.existing());
                     state.status = "wrote " + ui.paths.mesh;
                 }
                 if (ui.requests.save_scene) {
-                    save_scene(state, ui.paths.scene);
+                    save_scene(state, ui.paths.scene, ui.paths.existing());
                     state.status = "saved " + ui.paths.scene;
                 }
                 if (ui.requests.load) open_path(state, ui.paths.load);
+            } catch (const FileExistsError& e) {
+                state.error = std::string(e.what()) + " (tick 'replace existing files' in Export to replace it)";
             } catch (const std::exception& e) {
                 state.error = e.what();  // the state stays as it was
             }
@@ -211,7 +217,7 @@ int main(int argc, char** argv) {
 
             if (!screenshot.empty() && --frames_left <= 0) {
                 try {
-                    write_png(read_framebuffer(fb_w, fb_h), screenshot);
+                    write_png(read_framebuffer(fb_w, fb_h), screenshot, force ? Existing::replace : Existing::keep);
                     std::cout << "wrote " << screenshot << " (" << fb_w << "x" << fb_h << ")\n";
                 } catch (const Error& e) {
                     std::cerr << "apathy-viewer: " << e.what() << "\n";

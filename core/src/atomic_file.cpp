@@ -26,43 +26,97 @@ void write_in_place(const std::string& path, const std::string& bytes) {
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     if (!out) throw InputError(path, "cannot write");
 }
-}  // namespace
 
-void write_file_atomically(const std::string& path, const std::string& bytes) {
-    if (is_special_file(path)) return write_in_place(path, bytes);
+bool exists(const std::string& path) {
     struct stat info {};
-    if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) throw InputError(path, "is a folder, not a file");
-    // mkstemp in the target's folder keeps the rename on one file system (atomic).
-    std::string temp = path + ".tmp-XXXXXX";
-    int fd = ::mkstemp(temp.data());
-    if (fd < 0) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
+    return ::lstat(path.c_str(), &info) == 0;
+}
+
+std::string folder_of(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    if (slash == std::string::npos) return ".";
+    return slash == 0 ? "/" : path.substr(0, slash);
+}
+
+void write_all(int fd, const std::string& path, const std::string& bytes) {
     const char* data = bytes.data();
     size_t left = bytes.size();
     while (left > 0) {
-        ssize_t n = ::write(fd, data, left);
+        const ssize_t n = ::write(fd, data, left);
         if (n < 0) {
             if (errno == EINTR) continue;
-            int err = errno;
-            ::close(fd);
-            ::unlink(temp.c_str());
-            throw InputError(path, std::string("cannot write: ") + std::strerror(err));
+            throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
         }
         data += n;
         left -= static_cast<size_t>(n);
     }
-    // mkstemp creates 0600; published files get the usual 0644 (less umask).
-    mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::fchmod(fd, 0666 & ~mask);
-    if (::fsync(fd) != 0 || ::close(fd) != 0) {
-        ::unlink(temp.c_str());
-        throw InputError(path, "cannot flush to disk");
+    if (::fsync(fd) != 0) throw InputError(path, "cannot flush to disk");
+}
+
+// Gives the finished temporary `from` the name `path`: link() refuses an existing name
+// atomically (keep), rename() replaces it atomically (replace).
+void publish(const std::string& from, bool follow_symlink, const std::string& path, Existing existing) {
+    const int flags = follow_symlink ? AT_SYMLINK_FOLLOW : 0;
+    if (existing == Existing::keep) {
+        if (::linkat(AT_FDCWD, from.c_str(), AT_FDCWD, path.c_str(), flags) == 0) return;
+        if (errno == EEXIST) throw FileExistsError(path);
+        throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
     }
-    if (std::rename(temp.c_str(), path.c_str()) != 0) {
-        int err = errno;
-        ::unlink(temp.c_str());
+    // An unnamed file cannot be renamed: it gets a temporary name first, for a moment.
+    std::string named = from;
+    if (follow_symlink) {
+        named = path + ".tmp-" + std::to_string(::getpid());
+        ::unlink(named.c_str());
+        if (::linkat(AT_FDCWD, from.c_str(), AT_FDCWD, named.c_str(), flags) != 0)
+            throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
+    }
+    if (std::rename(named.c_str(), path.c_str()) != 0) {
+        const int err = errno;
+        ::unlink(named.c_str());
         throw InputError(path, std::string("cannot replace: ") + std::strerror(err));
     }
+}
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::string& bytes, Existing existing) {
+    if (is_special_file(path)) return write_in_place(path, bytes);
+    struct stat info {};
+    if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) throw InputError(path, "is a folder, not a file");
+    if (existing == Existing::keep && exists(path)) throw FileExistsError(path);  // before any work
+
+    mode_t mask = ::umask(0);
+    ::umask(mask);
+    // An unnamed file in the target's folder (same file system, so publishing is atomic).
+    int fd = ::open(folder_of(path).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666 & ~mask);
+    std::string temp;
+    if (fd < 0) {
+        if (errno != EOPNOTSUPP && errno != EISDIR && errno != EINVAL)
+            throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
+        // A file system without O_TMPFILE: a named temporary (left behind if killed mid-write).
+        temp = path + ".tmp-XXXXXX";
+        fd = ::mkstemp(temp.data());
+        if (fd < 0) throw InputError(path, std::string("cannot write: ") + std::strerror(errno));
+        ::fchmod(fd, 0666 & ~mask);  // mkstemp creates 0600
+    }
+    try {
+        write_all(fd, path, bytes);
+        if (temp.empty())
+            publish("/proc/self/fd/" + std::to_string(fd), true, path, existing);
+        else
+            publish(temp, false, path, existing);
+    } catch (...) {
+        ::close(fd);
+        if (!temp.empty()) ::unlink(temp.c_str());
+        throw;
+    }
+    ::close(fd);
+    if (!temp.empty()) ::unlink(temp.c_str());  // after link(); rename() already consumed it
+}
+
+void refuse_existing(const std::vector<std::string>& paths, Existing existing) {
+    if (existing == Existing::replace) return;
+    for (const std::string& path : paths)
+        if (exists(path)) throw FileExistsError(path);
 }
 
 std::string read_file(const std::string& path) {

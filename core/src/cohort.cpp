@@ -159,26 +159,10 @@ nlohmann::json truth_json(const Cohort& c) {
 
 }  // namespace
 
-void write_cohort(const Cohort& c, const std::string& folder) {
-    namespace fs = std::filesystem;
-    write_dataset(c.data, folder);
-    const fs::path truth = fs::path(folder) / "truth";
-    std::error_code ec;
-    fs::create_directories(truth, ec);
-    if (ec) throw InputError(truth.string(), "cannot create folder: " + ec.message());
-    std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 4)
-    for (int p = 0; p < c.data.person_count(); ++p) {
-        try {
-            write_obj((truth / ("apathy_" + c.data.persons[static_cast<size_t>(p)] + ".obj")).string(), c.apathy_shapes.col(p),
-                      c.data.faces);
-        } catch (...) {
-#pragma omp critical
-            if (!failure) failure = std::current_exception();
-        }
-    }
-    if (failure) std::rethrow_exception(failure);
-    write_file_atomically((truth / "truth.json").string(), truth_json(c).dump(1) + "\n");
+void write_cohort(const Cohort& c, const std::string& folder, Existing existing) {
+    refuse_existing(truth_paths(folder, c.data.persons), existing);  // before the dataset, so all or nothing
+    write_dataset(c.data, folder, existing);
+    write_truth(folder, c.data.persons, c.apathy_shapes, c.data.faces, truth_json(c).dump(1) + "\n", existing);
 }
 
 }  // namespace apathy

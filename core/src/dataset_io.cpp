@@ -255,28 +255,31 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
     return data;
 }
 
-void write_dataset(const Dataset& data, const std::string& folder) {
+void write_dataset(const Dataset& data, const std::string& folder, Existing existing) {
     validate_dataset(data, folder);
-    std::error_code ec;
-    fs::create_directories(folder, ec);
-    if (ec) throw InputError(folder, "cannot create folder: " + ec.message());
     std::string manifest = "file,person,emotion,level\n";
     std::vector<std::pair<std::string, Eigen::Index>> jobs;
+    std::vector<std::string> paths = {(fs::path(folder) / "manifest.csv").string(), (fs::path(folder) / "landmarks.json").string()};
     for (int p = 0; p < data.person_count(); ++p)
         for (int e = 0; e < data.expression_count(); ++e) {
             const auto& label = data.expressions[static_cast<size_t>(e)];
             std::string file = data.persons[static_cast<size_t>(p)] + "_" + label.name() + ".obj";
             manifest += file + "," + data.persons[static_cast<size_t>(p)] + "," + label.emotion + "," +
                         std::to_string(label.level) + "\n";
+            paths.push_back((fs::path(folder) / file).string());
             jobs.emplace_back(file, data.column(p, e));
         }
+    refuse_existing(paths, existing);  // all or nothing: never half a dataset over another
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec) throw InputError(folder, "cannot create folder: " + ec.message());
     // Faces are written to every file so each OBJ opens on its own in other tools.
     std::exception_ptr failure;
 #pragma omp parallel for schedule(dynamic, 8)
     for (long j = 0; j < static_cast<long>(jobs.size()); ++j) {
         try {
             const auto& [file, column] = jobs[static_cast<size_t>(j)];
-            write_obj((fs::path(folder) / file).string(), data.shapes.col(column), data.faces);
+            write_obj((fs::path(folder) / file).string(), data.shapes.col(column), data.faces, existing);
         } catch (...) {
 #pragma omp critical
             if (!failure) failure = std::current_exception();
@@ -286,10 +289,39 @@ void write_dataset(const Dataset& data, const std::string& folder) {
     if (!data.landmarks.empty()) {
         nlohmann::json document = nlohmann::json::object();
         for (const auto& [name, indices] : data.landmarks) document[name] = indices;
-        write_file_atomically((fs::path(folder) / "landmarks.json").string(), document.dump(1) + "\n");
+        write_file_atomically((fs::path(folder) / "landmarks.json").string(), document.dump(1) + "\n", existing);
     }
     // The manifest goes last: a folder with a manifest is a complete dataset.
-    write_file_atomically((fs::path(folder) / "manifest.csv").string(), manifest);
+    write_file_atomically((fs::path(folder) / "manifest.csv").string(), manifest, existing);
+}
+
+std::vector<std::string> truth_paths(const std::string& folder, const std::vector<std::string>& persons) {
+    const fs::path truth = fs::path(folder) / "truth";
+    std::vector<std::string> paths;
+    for (const std::string& person : persons) paths.push_back((truth / ("apathy_" + person + ".obj")).string());
+    paths.push_back((truth / "truth.json").string());
+    return paths;
+}
+
+void write_truth(const std::string& folder, const std::vector<std::string>& persons, const Eigen::MatrixXd& apathy_shapes,
+                 const Eigen::Matrix3Xi& faces, const std::string& truth_json, Existing existing) {
+    const std::vector<std::string> paths = truth_paths(folder, persons);
+    refuse_existing(paths, existing);
+    std::error_code ec;
+    fs::create_directories(fs::path(folder) / "truth", ec);
+    if (ec) throw InputError((fs::path(folder) / "truth").string(), "cannot create folder: " + ec.message());
+    std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic, 4)
+    for (long p = 0; p < static_cast<long>(persons.size()); ++p) {
+        try {
+            write_obj(paths[static_cast<size_t>(p)], apathy_shapes.col(p), faces, existing);
+        } catch (...) {
+#pragma omp critical
+            if (!failure) failure = std::current_exception();
+        }
+    }
+    if (failure) std::rethrow_exception(failure);
+    write_file_atomically(paths.back(), truth_json, existing);  // last: the record of a complete truth folder
 }
 
 }  // namespace apathy

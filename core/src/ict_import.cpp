@@ -227,12 +227,11 @@ IctCohort import_ict(const std::string& facekit_dir, const IctImportOptions& o) 
     return out;
 }
 
-void write_ict_cohort(const IctCohort& cohort, const IctImportOptions& options, const std::string& folder) {
-    write_dataset(cohort.data, folder);
-    const fs::path truth = fs::path(folder) / "truth";
-    std::error_code ec;
-    fs::create_directories(truth, ec);
-    if (ec) throw InputError(truth.string(), "cannot create folder: " + ec.message());
+void write_ict_cohort(const IctCohort& cohort, const IctImportOptions& options, const std::string& folder, Existing existing) {
+    std::vector<std::string> ids;  // the truth's column order, which is the people's
+    for (const IctPerson& person : cohort.people) ids.push_back(person.id);
+    refuse_existing(truth_paths(folder, ids), existing);  // before the dataset, so all or nothing
+    write_dataset(cohort.data, folder, existing);
     nlohmann::json j;
     j["source"] = "ICT-FaceKit";
     j["recipe"] = options.recipe.name;
@@ -240,14 +239,11 @@ void write_ict_cohort(const IctCohort& cohort, const IctImportOptions& options, 
     j["identity_modes"] = cohort.identity_modes;
     j["units"] = "millimetres (the kit's centimetres x 10)";
     j["strength"] = "activation of unit u for emotion k at level l: recipe[k][u] * mix[k][u] * intensity[k] * (l / 4)^curve_exponent";
-    for (size_t p = 0; p < cohort.people.size(); ++p) {
-        const IctPerson& person = cohort.people[p];
+    for (const IctPerson& person : cohort.people)
         j["persons"].push_back({{"id", person.id}, {"identity", person.identity}, {"curve_exponent", person.curve_exponent},
                                 {"intensity", person.intensity}, {"mix", person.mix}, {"neutral", person.neutral},
                                 {"apathy", "truth/apathy_" + person.id + ".obj"}});
-        write_obj((truth / ("apathy_" + person.id + ".obj")).string(), cohort.apathy_shapes.col(static_cast<Eigen::Index>(p)), cohort.data.faces);
-    }
-    write_file_atomically((truth / "truth.json").string(), j.dump(2) + "\n");
+    write_truth(folder, ids, cohort.apathy_shapes, cohort.data.faces, j.dump(2) + "\n", existing);
 }
 
 }  // namespace apathy

@@ -16,7 +16,9 @@ std::string png_bytes(const Image& image) {
     return out;
 }
 
-void write_png(const Image& image, const std::string& path) { write_file_atomically(path, png_bytes(image)); }
+void write_png(const Image& image, const std::string& path, Existing existing) {
+    write_file_atomically(path, png_bytes(image), existing);
+}
 
 Image read_png(const std::string& path) {
     int w = 0, h = 0, channels = 0;

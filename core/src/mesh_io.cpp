@@ -147,8 +147,8 @@ std::string obj_text(const Eigen::Ref<const Eigen::VectorXd>& positions, const E
 }
 
 void write_obj(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& positions,
-               const Eigen::Matrix3Xi& faces) {
-    write_file_atomically(path, obj_text(positions, faces));
+               const Eigen::Matrix3Xi& faces, Existing existing) {
+    write_file_atomically(path, obj_text(positions, faces), existing);
 }
 
 }  // namespace apathy

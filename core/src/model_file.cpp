@@ -151,7 +151,9 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
     return model;
 }
 
-void save_model(const Model& model, const std::string& path) { write_file_atomically(path, model_bytes(model)); }
+void save_model(const Model& model, const std::string& path, Existing existing) {
+    write_file_atomically(path, model_bytes(model), existing);
+}
 
 Model load_model(const std::string& path) { return model_from_bytes(read_file(path), path); }
 

@@ -215,9 +215,10 @@ Image Figure::raster(const Image& background) const {
     return image;
 }
 
-void Figure::write(const std::string& stem) const {
-    write_file_atomically(stem + ".svg", svg());
-    write_png(raster(), stem + ".png");
+void Figure::write(const std::string& stem, Existing existing) const {
+    refuse_existing({stem + ".svg", stem + ".png"}, existing);
+    write_file_atomically(stem + ".svg", svg(), existing);
+    write_png(raster(), stem + ".png", existing);
 }
 
 std::vector<double> nice_ticks(double lo, double hi, int count) {

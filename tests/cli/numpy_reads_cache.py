@@ -7,6 +7,7 @@ then reads one shape from the cache with numpy and compares it with its OBJ file
 import csv
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -14,7 +15,8 @@ import numpy as np
 
 cli, work = sys.argv[1], sys.argv[2]
 data = os.path.join(work, "data")
-os.makedirs(work, exist_ok=True)
+shutil.rmtree(work, ignore_errors=True)  # a fresh folder: apathy never replaces files
+os.makedirs(work)
 subprocess.run([cli, "demo-data", "--out", data, "--persons", "3"], check=True, stdout=subprocess.DEVNULL)
 subprocess.run([cli, "train", "--data", data, "--out", os.path.join(work, "m.npz")], check=True, stdout=subprocess.DEVNULL)
 

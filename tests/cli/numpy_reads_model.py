@@ -6,13 +6,15 @@ with numpy only (w = W0 + M x2 u2 x3 u3) and compares it with `apathy synth`.
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
 
 import numpy as np
 
 cli, work = sys.argv[1], sys.argv[2]
-os.makedirs(work, exist_ok=True)
+shutil.rmtree(work, ignore_errors=True)  # a fresh folder: apathy never replaces files
+os.makedirs(work)
 model_path = os.path.join(work, "model.npz")
 obj_path = os.path.join(work, "synth.obj")
 subprocess.run([cli, "train", "--data", "builtin", "--out", model_path], check=True, stdout=subprocess.DEVNULL)

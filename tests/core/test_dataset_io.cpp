@@ -147,12 +147,18 @@ TEST_CASE("OBJ reader: polygons are triangulated, points-only files have no face
     CHECK(points.positions[5] == 3);
 }
 
-TEST_CASE("atomic writes leave no temporary file and report unwritable folders") {
+TEST_CASE("atomic writes leave no temporary file, never replace a file unless asked, and report unwritable folders") {
     TempFolder t("atomic");
     const std::string path = (t.path / "out.txt").string();
     write_file_atomically(path, "first");
-    write_file_atomically(path, "second");
+    CHECK_THROWS_WITH_AS(write_file_atomically(path, "second"), doctest::Contains("out.txt: already exists, not replaced"),
+                         FileExistsError);
+    CHECK(read_file(path) == "first");
+    write_file_atomically(path, "second", Existing::replace);
     CHECK(read_file(path) == "second");
+    // Several outputs: one existing file stops them all before anything is written.
+    CHECK_THROWS_AS(refuse_existing({(t.path / "new.txt").string(), path}, Existing::keep), FileExistsError);
+    refuse_existing({path}, Existing::replace);
     int files = 0;
     for (const auto& entry : fs::directory_iterator(t.path)) files += entry.is_regular_file();
     CHECK(files == 1);
@@ -184,7 +190,7 @@ TEST_CASE("binary cache: written on the first read, reused while the sources are
     // A changed source (new contents, another size) makes the cache stale.
     Eigen::VectorXd moved = data.shape(1, 2);
     moved[0] += 1.5;
-    write_obj((t.path / "p001_anger_2.obj").string(), moved, data.faces);
+    write_obj((t.path / "p001_anger_2.obj").string(), moved, data.faces, Existing::replace);
     const Dataset third = read_dataset(t.str(), {}, &info);
     CHECK_FALSE(info.from_cache);
     CHECK(info.cache_note == "sources changed since the cache was written");
@@ -193,7 +199,7 @@ TEST_CASE("binary cache: written on the first read, reused while the sources are
     CHECK(info.from_cache);
 
     // A corrupt cache is rebuilt, not trusted.
-    write_text(t.path / ".apathy-cache.npz", "PK garbage");
+    write_text(t.path / ".apathy-cache.npz", "PK garbage");  // (the cache is apathy's own: replaced when rebuilt)
     const Dataset fourth = read_dataset(t.str(), {}, &info);
     CHECK_FALSE(info.from_cache);
     CHECK(info.cache_note.find("cache unreadable") == 0);
@@ -213,7 +219,7 @@ TEST_CASE("a file with another topology is refused by name, though its vertex co
     write_dataset(data, t.str());
     Eigen::Matrix3Xi other = data.faces;
     std::swap(other(1, 0), other(2, 0));  // one triangle wound the other way
-    write_obj((t.path / "p002_neutral_0.obj").string(), data.shape(2, 0), other);
+    write_obj((t.path / "p002_neutral_0.obj").string(), data.shape(2, 0), other, Existing::replace);
     DatasetReadOptions no_cache;
     no_cache.use_cache = false;
     CHECK_THROWS_WITH(read_dataset(t.str(), no_cache), doctest::Contains("p002_neutral_0.obj: faces differ from those of"));

@@ -144,6 +144,6 @@ TEST_CASE("FaceWarehouse: Tester_*/Blendshape/shape_k.obj read with their own la
     Eigen::Matrix3Xi other = planted.faces;
     std::swap(other(1, 0), other(2, 0));
     const fs::path odd = f.path / "Tester_2" / "Blendshape" / "shape_3.obj";
-    write_obj(odd.string(), planted.shape(1, 3), other);
+    write_obj(odd.string(), planted.shape(1, 3), other, Existing::replace);
     CHECK_THROWS_WITH_AS(read_any_dataset(f.path.string()), doctest::Contains((odd.string() + ": faces differ").c_str()), InputError);
 }

@@ -69,7 +69,7 @@ Cohort make_cohort(const CohortSpec& spec = {});
 
 /// Writes the dataset (manifest.csv + OBJ + landmarks.json) and truth/apathy_<person>.obj plus
 /// truth/truth.json. Output bytes depend only on the spec.
-void write_cohort(const Cohort& cohort, const std::string& folder);
+void write_cohort(const Cohort& cohort, const std::string& folder, Existing existing = Existing::keep);
 
 /// The six emotions' EMFACS-style prototypes: activation of each action unit at full strength.
 const std::map<std::string, Activations>& emotion_prototypes();

@@ -1,6 +1,8 @@
 #pragma once
 // The person x expression shape collection every part of apathy trains on,
 // and the interchange format it is read from (see docs/DATASET.md).
+#include "apathy/atomic_file.hpp"
+
 #include <Eigen/Core>
 #include <map>
 #include <string>
@@ -79,7 +81,15 @@ int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iter
 /// naming `source` when something is off. read_dataset calls it; generators should too.
 void validate_dataset(const Dataset& data, const std::string& source);
 
-/// Writes a dataset folder in the interchange format, atomically per file.
-void write_dataset(const Dataset& data, const std::string& folder);
+/// Writes a dataset folder in the interchange format, atomically per file, manifest last. With
+/// Existing::keep nothing is written when any of the files exists (FileExistsError).
+void write_dataset(const Dataset& data, const std::string& folder, Existing existing = Existing::keep);
+
+/// Writes `folder`/truth: apathy_<person>.obj for each column of `apathy_shapes`, then truth.json
+/// (the generators' recorded parameters). Checks for existing files first, as write_dataset.
+void write_truth(const std::string& folder, const std::vector<std::string>& persons, const Eigen::MatrixXd& apathy_shapes,
+                 const Eigen::Matrix3Xi& faces, const std::string& truth_json, Existing existing = Existing::keep);
+/// The paths write_truth would write.
+std::vector<std::string> truth_paths(const std::string& folder, const std::vector<std::string>& persons);
 
 }  // namespace apathy

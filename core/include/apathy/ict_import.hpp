@@ -57,7 +57,8 @@ struct IctCohort {
 IctCohort import_ict(const std::string& facekit_dir, const IctImportOptions& options);
 
 /// Writes the dataset, truth/apathy_<person>.obj and truth/truth.json (atomically per file).
-void write_ict_cohort(const IctCohort& cohort, const IctImportOptions& options, const std::string& folder);
+void write_ict_cohort(const IctCohort& cohort, const IctImportOptions& options, const std::string& folder,
+                      Existing existing = Existing::keep);
 
 /// The kit README's Multi-PIE 68 landmark vertex indices.
 std::vector<int> read_ict_landmarks(const std::string& readme_path);

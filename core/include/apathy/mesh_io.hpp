@@ -2,6 +2,8 @@
 // Wavefront OBJ in and out. Reading goes through tinyobjloader; a line scan first
 // checks every `v` line so that NaN/Inf or malformed numbers are reported with their
 // line (tinyobjloader silently reads them as 0).
+#include "apathy/atomic_file.hpp"
+
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -31,8 +33,8 @@ ObjPositions read_obj_positions(const std::string& path);
 /// the shortest form that reads back exactly.
 std::string obj_text(const Eigen::Ref<const Eigen::VectorXd>& positions, const Eigen::Matrix3Xi& faces);
 
-/// Writes an OBJ file atomically (temporary file, then rename).
+/// Writes an OBJ file atomically (see write_file_atomically).
 void write_obj(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& positions,
-               const Eigen::Matrix3Xi& faces);
+               const Eigen::Matrix3Xi& faces, Existing existing = Existing::keep);
 
 }  // namespace apathy

@@ -1,6 +1,7 @@
 #pragma once
 // The model file: a NumPy .npz archive (uncompressed ZIP of .npy arrays) with a JSON header
 // entry. Documented in docs/MODEL_FORMAT.md; readable with numpy alone.
+#include "apathy/atomic_file.hpp"
 #include "apathy/model.hpp"
 
 #include <string>
@@ -16,7 +17,7 @@ std::string model_bytes(const Model& model);
 Model model_from_bytes(const std::string& bytes, const std::string& source);
 
 /// Writes atomically (temporary file, then rename).
-void save_model(const Model& model, const std::string& path);
+void save_model(const Model& model, const std::string& path, Existing existing = Existing::keep);
 Model load_model(const std::string& path);
 
 }  // namespace apathy

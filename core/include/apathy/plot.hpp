@@ -35,7 +35,7 @@ public:
     /// Drawn over a photo of the figure's size (overlays: landmarks, a projected mesh).
     Image raster(const Image& background) const;
     /// Writes `stem`.svg and `stem`.png, each atomically.
-    void write(const std::string& stem) const;
+    void write(const std::string& stem, Existing existing = Existing::keep) const;
 
 private:
     enum class Kind { line, rectangle, frame, circle, text };
