@@ -136,6 +136,7 @@ void validate_dataset(const Dataset& data, const std::string& source) {
     if (data.shapes.cols() != expected || data.shapes.rows() % 3 != 0 || data.shapes.rows() == 0)
         throw InputError(source, "shape matrix does not match the person and expression counts");
     if (!data.shapes.allFinite()) throw InputError(source, "non-finite coordinate");
+    if (data.shapes.cwiseAbs().maxCoeff() > kMaxCoordinate) throw InputError(source, "coordinate out of range (|x| <= 1e7)");
     if (data.faces.size() > 0 && (data.faces.minCoeff() < 0 || data.faces.maxCoeff() >= data.vertex_count()))
         throw InputError(source, "face index out of range");
     for (const auto& [name, indices] : data.landmarks)

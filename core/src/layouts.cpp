@@ -82,7 +82,7 @@ Eigen::VectorXd read_bnd(const std::string& path) {
         if (numbers.empty()) continue;
         if (numbers.size() != 3 && numbers.size() != 4) throw InputError(path, number, "expected 'x y z' or 'index x y z'");
         for (size_t k = numbers.size() - 3; k < numbers.size(); ++k) {
-            if (!std::isfinite(numbers[k]) || std::abs(numbers[k]) > 1e7) throw InputError(path, number, "coordinate out of range");
+            if (!std::isfinite(numbers[k]) || std::abs(numbers[k]) > kMaxCoordinate) throw InputError(path, number, "coordinate out of range");
             values.push_back(numbers[k]);
         }
     }

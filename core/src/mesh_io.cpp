@@ -49,6 +49,8 @@ ObjPositions scan_obj(const std::string& path, const std::string& text) {
                     throw InputError(path, line_number, "vertex coordinate is out of range");
                 if (error != std::errc() || after == cursor) throw InputError(path, line_number, "vertex needs three numbers");
                 if (!std::isfinite(value)) throw InputError(path, line_number, "vertex coordinate is not finite");
+                if (std::abs(value) > kMaxCoordinate)
+                    throw InputError(path, line_number, "vertex coordinate is out of range (|x| <= 1e7)");
                 positions.push_back(value);
                 cursor = after;
             }

@@ -1,6 +1,7 @@
 #include "apathy/model.hpp"
 
 #include "apathy/error.hpp"
+#include "apathy/mesh_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -82,7 +83,11 @@ Eigen::VectorXd Model::expression_to_axes(const Eigen::VectorXd& u3) const {
 Eigen::VectorXd Model::synthesize(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
     if (u2.size() != person_rank() || u3.size() != expression_rank())
         throw InputError("coefficient sizes do not match the model's ranks");
-    return hosvd.mean_shape + contract(hosvd.projected, u2, u3);
+    Eigen::VectorXd shape = hosvd.mean_shape + contract(hosvd.projected, u2, u3);
+    // Far-out coefficients (a strength of 1e300, say) would give a shape no reader accepts.
+    if (!shape.allFinite() || shape.cwiseAbs().maxCoeff() > kMaxCoordinate)
+        throw InputError("the shape is out of range (|x| <= 1e7 mm): the coefficients are too large");
+    return shape;
 }
 
 void Model::prepare() {

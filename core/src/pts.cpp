@@ -3,7 +3,9 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
+#include "apathy/mesh_io.hpp"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -35,8 +37,10 @@ Eigen::Matrix2Xd parse_pts(const std::string& text, const std::string& source) {
             if (t.rfind("n_points:", 0) == 0) {
                 char* end = nullptr;
                 const std::string value = trimmed(t.substr(9));
+                errno = 0;
                 count = std::strtol(value.c_str(), &end, 10);
-                if (value.empty() || *end != '\0' || count <= 0) throw InputError(source, number, "n_points is not a positive whole number");
+                if (value.empty() || *end != '\0' || count <= 0 || errno == ERANGE)
+                    throw InputError(source, number, "n_points is not a positive whole number");
                 continue;
             }
             if (t == "{") {
@@ -55,6 +59,8 @@ Eigen::Matrix2Xd parse_pts(const std::string& text, const std::string& source) {
         std::string rest;
         // operator>> refuses nan and inf, so every accepted point is finite.
         if (!(fields >> x >> y) || (fields >> rest)) throw InputError(source, number, "expected two numbers 'x y'");
+        if (std::abs(x) > kMaxCoordinate || std::abs(y) > kMaxCoordinate)
+            throw InputError(source, number, "point out of range (|x| <= 1e7 pixels)");
         points.emplace_back(x, y);
     }
     if (count < 0) throw InputError(source, "not a .pts file (no n_points line)");

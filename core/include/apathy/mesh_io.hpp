@@ -10,6 +10,11 @@
 
 namespace apathy {
 
+/// The largest coordinate magnitude any reader accepts (millimetres, or pixels for landmarks),
+/// and any synthesised shape may have: far beyond a face or a photo, and small enough that sums
+/// of squares over billions of coordinates stay finite. Beyond it is a clear error, not overflow.
+constexpr double kMaxCoordinate = 1e7;
+
 struct Mesh {
     Eigen::VectorXd positions;  ///< 3N, x,y,z interleaved
     Eigen::Matrix3Xi faces;     ///< triangles, 0-based; empty for a point set
