@@ -30,8 +30,11 @@ if(APATHY_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-march=native)
 endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  # -Wno-(maybe-)uninitialized: GCC 12 reports false positives inside its own AVX-512 headers.
-  add_compile_options(-Wall -Wextra -Wno-maybe-uninitialized -Wno-uninitialized)
+  add_compile_options(-Wall -Wextra)
+endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports false positives inside its own AVX-512 headers.
+  add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian packages apathy needs, only those missing (sudo when not root).
+# --sanitizers adds what the clang sanitizer and fuzzing build needs.
 set -euo pipefail
 
 packages=(
@@ -10,6 +11,10 @@ packages=(
   libdlib-dev libdlib-data
   xvfb xauth
 )
+# scripts/test-sanitizers.sh builds with clang: its sanitizer and libFuzzer runtimes, and OpenMP.
+if [ "${1:-}" = "--sanitizers" ]; then
+  packages+=(clang libclang-rt-14-dev libomp-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

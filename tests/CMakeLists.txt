@@ -6,6 +6,7 @@ add_executable(test_core
   test_main.cpp
   core/test_cohort.cpp
   core/test_dataset_io.cpp
+  core/test_degenerate.cpp
   core/test_experiments.cpp
   core/test_figures.cpp
   core/test_fit.cpp
@@ -21,7 +22,7 @@ add_executable(test_core
 target_link_libraries(test_core PRIVATE apathy_core doctest::doctest)
 doctest_discover_tests(test_core PROPERTIES LABELS core)
 
-add_executable(test_cli test_main.cpp cli/test_cli.cpp)
+add_executable(test_cli test_main.cpp cli/test_cli.cpp cli/test_no_data_loss.cpp)
 target_link_libraries(test_cli PRIVATE apathy_core doctest::doctest)
 target_compile_definitions(test_cli PRIVATE APATHY_CLI="$<TARGET_FILE:apathy>")
 add_dependencies(test_cli apathy)

@@ -49,6 +49,12 @@ void view_rect(const AppState& s, int width, int height, int& x, int& w) {
     (void)height;
 }
 
+// An export's error as the window shows it: a refused replacement says how to allow it.
+std::string export_error(const Error& e) {
+    if (dynamic_cast<const FileExistsError*>(&e)) return std::string(e.what()) + " (tick 'replace existing files' in Export)";
+    return e.what();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,6 +94,9 @@ int main(int argc, char** argv) {
             if (fit_photo_now) fit_photo(state);
             if (!state.error.empty()) throw InputError(state.error);
         }
+    } catch (const FileExistsError& e) {
+        std::cerr << "apathy-viewer: " << e.what() << " (--force replaces it)\n";
+        return e.exit_code();
     } catch (const Error& e) {
         std::cerr << "apathy-viewer: " << e.what() << "\n";
         return e.exit_code();
@@ -185,10 +194,8 @@ int main(int argc, char** argv) {
                 try {
                     write_png(read_framebuffer(fb_w, fb_h), ui.paths.screenshot, ui.paths.existing());
                     state.status = "saved " + ui.paths.screenshot;
-                } catch (const FileExistsError& e) {
-                    state.error = std::string(e.what()) + " (tick 'replace existing files' in Export to replace it)";
                 } catch (const Error& e) {
-                    state.error = e.what();
+                    state.error = export_error(e);
                 }
                 ui.requests.screenshot = false;
             }
@@ -208,10 +215,10 @@ int main(int argc, char** argv) {
                     state.status = "saved " + ui.paths.scene;
                 }
                 if (ui.requests.load) open_path(state, ui.paths.load);
-            } catch (const FileExistsError& e) {
-                state.error = std::string(e.what()) + " (tick 'replace existing files' in Export to replace it)";
+            } catch (const Error& e) {
+                state.error = export_error(e);  // the state stays as it was
             } catch (const std::exception& e) {
-                state.error = e.what();  // the state stays as it was
+                state.error = e.what();
             }
             ui.requests = UiRequests{false, ui.requests.screenshot_with_ui};
 

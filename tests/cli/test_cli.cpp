@@ -1,4 +1,6 @@
 // The `apathy` program end to end on generated data: train, info, synth, fit, and its errors.
+#include "cli_run.hpp"
+
 #include "apathy/cohort.hpp"
 #include "apathy/dataset.hpp"
 #include "apathy/image.hpp"
@@ -9,56 +11,8 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
-#include <unistd.h>
-
-using namespace apathy;
-namespace fs = std::filesystem;
-
-namespace {
-struct Run {
-    int code;
-    std::string out, err;
-};
-// ctest runs cases in parallel processes: every path carries the process ID.
-std::string unique(const std::string& name) { return name + "_" + std::to_string(::getpid()); }
-
-Run run(const std::string& arguments) {
-    const fs::path err_file = fs::temp_directory_path() / unique("apathy_cli_stderr.txt");
-    const std::string command = std::string(APATHY_CLI) + " " + arguments + " 2>" + err_file.string();
-    FILE* pipe = popen(command.c_str(), "r");
-    REQUIRE(pipe != nullptr);
-    std::string out;
-    std::array<char, 4096> buffer{};
-    size_t n;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    std::ifstream in(err_file);
-    std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
-}
-int line_count(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
-struct Workspace {
-    fs::path root = fs::temp_directory_path() / unique("apathy_cli_test");
-    PlantedDataset planted;
-    Workspace() {
-        fs::remove_all(root);
-        fs::create_directories(root);
-        PlantedSpec spec;
-        spec.persons = 10;
-        spec.grid = 8;
-        planted = make_planted_dataset(spec);
-        write_dataset(planted.data, (root / "data").string());
-    }
-    ~Workspace() { fs::remove_all(root); }
-    std::string at(const std::string& name) const { return (root / name).string(); }
-};
-}  // namespace
 
 TEST_CASE("train, info, synth and fit end to end") {
     Workspace w;

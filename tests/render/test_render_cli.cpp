@@ -24,6 +24,7 @@ std::string slurp(const fs::path& p) {
 }
 fs::path workdir() {
     const fs::path d = fs::temp_directory_path() / ("apathy_render_cli_" + std::to_string(::getpid()));
+    fs::remove_all(d);  // apathy never replaces a file, so start from nothing
     fs::create_directories(d);
     return d;
 }
@@ -62,6 +63,24 @@ TEST_CASE("apathy-render: bad input is one line and exit code 2") {
     r = run(render + " --apathy --size 10x --out " + (d / "x.png").string());
     CHECK(r.code == 2);
     CHECK(!fs::exists(d / "x.png"));
+    fs::remove_all(d);
+}
+
+TEST_CASE("apathy-render and apathy-viewer --screenshot never replace a PNG without --force") {
+    const fs::path d = workdir();
+    const std::string png = (d / "kept.png").string();
+    std::ofstream(png) << "keep me";
+    for (const std::string& program : {std::string(APATHY_RENDER) + " --apathy", std::string(APATHY_VIEWER)}) {
+        const std::string option = program == APATHY_VIEWER ? " --screenshot " : " --out ";
+        CAPTURE(program);
+        const Run r = run(program + option + png);  // refused before any window or model
+        CHECK(r.code == 2);
+        CHECK(r.err.find(png + ": already exists, not replaced") != std::string::npos);
+        CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+        CHECK(slurp(png) == "keep me");
+    }
+    REQUIRE(run(std::string(APATHY_RENDER) + " --apathy --size 64x48 --force --out " + png).code == 0);
+    CHECK(apathy::read_png(png).width == 64);
     fs::remove_all(d);
 }
 
