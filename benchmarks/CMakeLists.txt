@@ -1,7 +1,12 @@
-add_executable(apathy_bench bench_core.cpp)
-target_link_libraries(apathy_bench PRIVATE apathy_core benchmark::benchmark)
-
+# One benchmark program for every speed and memory target of the issues (docs/BENCHMARKS.md):
+# the core (load, train, fit, synth, landmark fit, evaluate, the large tensor) and, when the
+# viewer is built, its slider update, frame, snapshot and face detection.
+set(APATHY_BENCH_SOURCES bench_core.cpp bench_large.cpp)
 if(TARGET apathy_headless)
-  add_executable(apathy_bench_viewer bench_viewer.cpp)
-  target_link_libraries(apathy_bench_viewer PRIVATE apathy_headless benchmark::benchmark)
+  list(APPEND APATHY_BENCH_SOURCES bench_viewer.cpp)
+endif()
+add_executable(apathy_bench ${APATHY_BENCH_SOURCES})
+target_link_libraries(apathy_bench PRIVATE apathy_core benchmark::benchmark)
+if(TARGET apathy_headless)
+  target_link_libraries(apathy_bench PRIVATE apathy_headless)
 endif()

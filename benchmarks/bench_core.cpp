@@ -1,6 +1,8 @@
 // Speed targets of the core (issue "Core") and the built-in cohort: train a 100 x 25 x 9,409-vertex tensor in memory
 // <= 0.5 s with peak memory <= 2x the tensor; prop1 fit of one shape <= 2 ms; synth <= 1 ms.
-// Run: build/benchmarks/apathy_bench   (results recorded in docs/BENCHMARKS.md)
+// Run: build/benchmarks/apathy_bench   (one program for every target; results in docs/BENCHMARKS.md)
+#include "bench_memory.hpp"
+
 #include "apathy/cohort.hpp"
 #include "apathy/dataset.hpp"
 #include "apathy/experiments.hpp"
@@ -35,28 +37,17 @@ const apathy::Model& paper_model() {
     return model;
 }
 
-// Resident-set figures from /proc/self/status (kB): VmHWM is the peak, VmRSS the current.
-long status_kib(const char* key) {
-    std::ifstream status("/proc/self/status");
-    std::string line;
-    while (std::getline(status, line))
-        if (line.rfind(key, 0) == 0) return std::stol(line.substr(std::strlen(key)));
-    return -1;
-}
-// Writing 5 to clear_refs resets VmHWM (Linux >= 4.0), so the peak seen after it is training's.
-void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
-
 void BM_train(benchmark::State& state) {
     const auto& data = paper_sized().data;
     paper_model();  // built outside the measurement
-    reset_peak_rss();
-    const long resident_before = status_kib("VmRSS:");
+    apathy::bench::reset_peak_rss();
+    const long resident_before = apathy::bench::status_kib("VmRSS:");
     for (auto _ : state) {
         apathy::Model model = apathy::train_model(data);
         benchmark::DoNotOptimize(model.hosvd.projected.data());
     }
     const double tensor_mib = static_cast<double>(data.shapes.size()) * sizeof(double) / (1024.0 * 1024.0);
-    const double peak_mib = static_cast<double>(status_kib("VmHWM:")) / 1024.0;
+    const double peak_mib = static_cast<double>(apathy::bench::status_kib("VmHWM:")) / 1024.0;
     state.counters["tensor_MiB"] = tensor_mib;
     // Everything resident at the peak of training (tensor, generator's ground truth, model)
     // over the tensor's own size.

@@ -94,4 +94,3 @@ void BM_detect_face_640x480(benchmark::State& state) {
 }
 BENCHMARK(BM_detect_face_640x480)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-BENCHMARK_MAIN();
