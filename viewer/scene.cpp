@@ -42,6 +42,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
         j = json::parse(text);
     } catch (const json::parse_error& e) {
         throw InputError(source, "not valid JSON (byte " + std::to_string(e.byte) + ")");
+    } catch (const json::exception& e) {  // e.g. a number beyond double's range (found by fuzzing)
+        throw InputError(source, std::string("not valid JSON: ") + e.what());
     }
     if (!j.is_object() || j.value("format", "") != "apathy-scene") throw InputError(source, "not an apathy scene file");
     if (j.value("version", -1) != kSceneVersion)

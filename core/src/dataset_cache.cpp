@@ -53,6 +53,9 @@ public:
             const uint32_t name_length = le(e + 28, 2);
             if (le(e + 10, 2) != 0 || at + 46 + name_length > directory.size()) throw InputError(path, "bad ZIP entry");
             Entry entry{le(e + 16, 4), le(e + 20, 4), le(e + 42, 4)};
+            // An entry must lie inside the file, or its size would be allocated before the read
+            // fails (a mutated size asked for 4 GB; found by fuzzing).
+            if (static_cast<off_t>(entry.local) + 30 + static_cast<off_t>(entry.size) > size) throw InputError(path, "bad ZIP entry");
             entries_[std::string(reinterpret_cast<const char*>(e + 46), name_length)] = entry;
             at += 46 + name_length + le(e + 30, 2) + le(e + 32, 2);
         }
@@ -79,7 +82,10 @@ public:
         if (!std::regex_search(header, match, std::regex("'descr': '<f8', 'fortran_order': True, 'shape': \\(([0-9]+), ([0-9]+)\\)")))
             throw InputError(path_, name + " is not a float64 Fortran-order matrix");
         const Eigen::Index rows = std::stol(match[1]), cols = std::stol(match[2]);
-        if (header_end + static_cast<size_t>(rows * cols) * sizeof(double) != e.size) throw InputError(path_, name + " has the wrong size");
+        const size_t capacity = (e.size - std::min<size_t>(e.size, header_end)) / sizeof(double);
+        if ((cols > 0 && static_cast<size_t>(rows) > capacity / static_cast<size_t>(cols)) ||  // no overflowing product
+            header_end + static_cast<size_t>(rows * cols) * sizeof(double) != e.size)
+            throw InputError(path_, name + " has the wrong size");
         m.resize(rows, cols);
         advise_huge_pages(m.data(), static_cast<size_t>(m.size()) * sizeof(double));
         read_data(e, reinterpret_cast<char*>(m.data()), header_end, e.size - header_end);
@@ -122,6 +128,18 @@ private:
 };
 
 }  // namespace
+
+bool is_valid_utf8(const std::string& text) {
+    for (size_t i = 0; i < text.size();) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        const int length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+        if (length == 0 || i + static_cast<size_t>(length) > text.size()) return false;
+        for (int k = 1; k < length; ++k)
+            if ((static_cast<unsigned char>(text[i + static_cast<size_t>(k)]) >> 6) != 0x2) return false;
+        i += static_cast<size_t>(length);
+    }
+    return true;
+}
 
 std::string cache_path(const std::string& folder) { return (fs::path(folder) / ".apathy-cache.npz").string(); }
 

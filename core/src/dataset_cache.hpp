@@ -16,6 +16,10 @@ std::string source_signature(const std::string& folder, const std::vector<std::s
 /// The cached dataset when the cache exists, is intact and matches `signature`; else nullopt
 /// with `note` saying why (empty when there was no cache).
 std::optional<Dataset> read_dataset_cache(const std::string& folder, const std::string& signature, std::string& note);
+/// Whether `text` is valid UTF-8. Labels, IDs and file names go into JSON (cache, model header,
+/// reports), which must be UTF-8, so the readers refuse anything else where they meet it.
+bool is_valid_utf8(const std::string& text);
+
 /// The error for a dataset with missing shapes: how many, the first twelve, and what to do.
 InputError missing_shapes_error(const std::string& source, const std::vector<std::string>& missing, int total);
 

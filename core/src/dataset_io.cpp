@@ -72,6 +72,7 @@ std::vector<ManifestRow> read_manifest(const std::string& manifest_path) {
     while (std::getline(text, line)) {
         ++line_number;
         if (trim(line).empty()) continue;
+        if (!is_valid_utf8(line)) throw InputError(manifest_path, line_number, "not UTF-8 text");
         auto fields = split_csv_line(line);
         if (!header_seen) {
             if (fields != std::vector<std::string>{"file", "person", "emotion", "level"})

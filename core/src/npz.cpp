@@ -4,6 +4,7 @@
 #include "checksums.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <zlib.h>
 #include <cstring>
 #include <limits>
@@ -172,13 +173,27 @@ NpyArray NpzReader::array(const std::string& name) const {
     shape = shape.substr(shape.find('(') + 1, shape.find(')') - shape.find('(') - 1);
     std::stringstream dims(shape);
     std::string dim;
-    while (std::getline(dims, dim, ','))
-        if (dim.find_first_not_of(' ') != std::string::npos) a.shape.push_back(std::stoll(dim));
     const size_t element_size = a.dtype == "<f8" ? 8 : a.dtype == "<i4" ? 4 : 0;
     if (element_size == 0) throw InputError(source_, where + " has unsupported dtype " + a.dtype);
+    const size_t payload = data.size() - 10 - header_length;
+    size_t elements = 1;
+    while (std::getline(dims, dim, ',')) {
+        const size_t first = dim.find_first_not_of(' ');
+        if (first == std::string::npos) continue;
+        const size_t last = dim.find_last_not_of(' ');
+        long long value = -1;
+        const auto [end, error] = std::from_chars(dim.data() + first, dim.data() + last + 1, value);
+        // Every dimension a whole number, and their product no more than the bytes present
+        // (checked as it grows, so a mutated shape cannot overflow it; found by fuzzing).
+        if (error != std::errc() || end != dim.data() + last + 1 || value < 0)
+            throw InputError(source_, where + " has a malformed shape");
+        if (value > 0 && elements > payload / element_size / static_cast<size_t>(value))
+            throw InputError(source_, where + " size does not match its shape");
+        elements *= static_cast<size_t>(value);
+        a.shape.push_back(value);
+    }
     a.bytes = data.substr(10 + header_length);
-    if (a.bytes.size() != static_cast<size_t>(a.element_count()) * element_size)
-        throw InputError(source_, where + " size does not match its shape");
+    if (a.bytes.size() != elements * element_size) throw InputError(source_, where + " size does not match its shape");
     return a;
 }
 
