@@ -57,6 +57,13 @@ std::string export_error(const Error& e) {
 
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__) || (defined(__has_feature) && __has_feature(address_sanitizer))
+// The sanitizer build (scripts/test-sanitizers.sh): Mesa's GLX driver, which GLFW loads, is
+// unloaded before LeakSanitizer reports at exit, so its allocations can be neither attributed nor
+// suppressed. Leaks are checked for the same renderer and state code through OSMesa instead.
+extern "C" int __lsan_is_turned_off() { return 1; }
+#endif
+
 int main(int argc, char** argv) {
     CLI::App app{"apathy-viewer: explore a star-shaped tensor face model live", "apathy-viewer"};
     std::string model_path, data, scene_path, screenshot, photo, photo_points;

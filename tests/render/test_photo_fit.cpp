@@ -44,7 +44,9 @@ TEST_CASE("photo fit: a rendered cohort face is found, fitted with the view's ya
     REQUIRE(run(kRender + " --person p004 --expression happiness_3 --size 640x480 --out " + (d / "front.png").string()).code == 0);
     REQUIRE(run(kRender + " --person p004 --expression happiness_3 --view three-quarter --size 640x480 --out " +
                 (d / "turned.png").string()).code == 0);
-    for (const auto& [name, yaw] : {std::pair<std::string, double>{"front", 0.0}, {"turned", -40.0}}) {
+    for (const auto& view : {std::pair<std::string, double>{"front", 0.0}, {"turned", -40.0}}) {
+        const std::string& name = view.first;  // (a structured binding cannot be captured in C++17)
+        const double yaw = view.second;
         CAPTURE(name);
         const fs::path result = d / (name + ".json");
         const Run fit = run(kCli + " fit-landmarks --data builtin --image " + (d / (name + ".png")).string() + " --out " +
