@@ -5,11 +5,20 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 namespace apathy::viewer {
 using nlohmann::json;
 
 namespace {
 json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+// A camera or display number: finite and within float's range (a double beyond it would make the
+// conversion undefined), else a clear error.
+float scene_float(const json& j, const std::string& source) {
+    const double value = j.get<double>();
+    if (!std::isfinite(value) || std::abs(value) > 1e30) throw InputError(source, "scene holds non-finite or invalid numbers");
+    return static_cast<float>(value);
+}
 Eigen::VectorXd json_vector(const json& j) {
     const auto values = j.get<std::vector<double>>();
     return Eigen::Map<const Eigen::VectorXd>(values.data(), static_cast<Eigen::Index>(values.size()));
@@ -45,30 +54,30 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     } catch (const json::exception& e) {  // e.g. a number beyond double's range (found by fuzzing)
         throw InputError(source, std::string("not valid JSON: ") + e.what());
     }
-    if (!j.is_object() || j.value("format", "") != "apathy-scene") throw InputError(source, "not an apathy scene file");
-    if (j.value("version", -1) != kSceneVersion)
-        throw InputError(source, "scene version " + std::to_string(j.value("version", -1)) + "; this build reads " +
-                                     std::to_string(kSceneVersion));
     Scene scene;
-    try {
+    try {  // every access: a field of the wrong type is json::type_error
+        if (!j.is_object() || j.value("format", "") != "apathy-scene") throw InputError(source, "not an apathy scene file");
+        if (j.value("version", -1) != kSceneVersion)
+            throw InputError(source, "scene version " + std::to_string(j.value("version", -1)) + "; this build reads " +
+                                         std::to_string(kSceneVersion));
         scene.model_source = j.at("model").get<std::string>();
         scene.person = json_vector(j.at("person").at("u2"));
         scene.person_weights = json_vector(j.at("person").at("weights"));
         scene.expression = json_vector(j.at("expression").at("u3"));
         const json& c = j.at("camera");
-        const auto target = c.at("target").get<std::vector<float>>();
-        if (target.size() != 3) throw InputError(source, "camera target needs 3 numbers");
-        scene.camera.target = {target[0], target[1], target[2]};
-        scene.camera.distance = c.at("distance").get<float>();
-        scene.camera.yaw = c.at("yaw").get<float>();
-        scene.camera.pitch = c.at("pitch").get<float>();
-        scene.camera.fov_degrees = c.at("fov_degrees").get<float>();
-        scene.camera.scene_radius = c.at("scene_radius").get<float>();
+        const json& target = c.at("target");
+        if (!target.is_array() || target.size() != 3) throw InputError(source, "camera target needs 3 numbers");
+        scene.camera.target = {scene_float(target[0], source), scene_float(target[1], source), scene_float(target[2], source)};
+        scene.camera.distance = scene_float(c.at("distance"), source);
+        scene.camera.yaw = scene_float(c.at("yaw"), source);
+        scene.camera.pitch = scene_float(c.at("pitch"), source);
+        scene.camera.fov_degrees = scene_float(c.at("fov_degrees"), source);
+        scene.camera.scene_radius = scene_float(c.at("scene_radius"), source);
         const json& d = j.at("display");
         scene.display.wireframe = d.at("wireframe").get<bool>();
         scene.display.landmarks = d.at("landmarks").get<bool>();
         scene.display.heat_map = d.at("heat_map").get<bool>();
-        scene.display.heat_max_mm = d.at("heat_max_mm").get<float>();
+        scene.display.heat_max_mm = scene_float(d.at("heat_max_mm"), source);
         scene.display.show_ui = d.value("show_ui", true);
     } catch (const json::exception& e) {
         throw InputError(source, std::string("malformed scene: ") + e.what());

@@ -45,6 +45,7 @@ public:
         unsigned char end[22];
         if (size < 22 || !read_at(end, 22, size - 22) || le(end, 4) != 0x06054b50) throw InputError(path, "not a stored ZIP");
         const uint32_t count = le(end + 10, 2), directory_size = le(end + 12, 4), directory_at = le(end + 16, 4);
+        if (static_cast<off_t>(directory_at) + static_cast<off_t>(directory_size) > size) throw InputError(path, "bad ZIP directory");
         std::vector<unsigned char> directory(directory_size);
         if (!read_at(directory.data(), directory_size, directory_at)) throw InputError(path, "truncated ZIP directory");
         for (size_t at = 0, i = 0; i < count; ++i) {
@@ -130,12 +131,21 @@ private:
 }  // namespace
 
 bool is_valid_utf8(const std::string& text) {
+    // RFC 3629's table: no overlong forms, no surrogates, nothing beyond U+10FFFF (a looser test
+    // let 0xF6 through, which JSON refuses; found by fuzzing).
+    auto byte = [&](size_t i) { return i < text.size() ? static_cast<unsigned char>(text[i]) : 0u; };
     for (size_t i = 0; i < text.size();) {
-        const unsigned char c = static_cast<unsigned char>(text[i]);
-        const int length = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-        if (length == 0 || i + static_cast<size_t>(length) > text.size()) return false;
-        for (int k = 1; k < length; ++k)
-            if ((static_cast<unsigned char>(text[i + static_cast<size_t>(k)]) >> 6) != 0x2) return false;
+        const unsigned c = byte(i);
+        int length = 0;
+        unsigned second_lo = 0x80, second_hi = 0xBF;
+        if (c < 0x80) length = 1;
+        else if (c >= 0xC2 && c <= 0xDF) length = 2;
+        else if (c >= 0xE0 && c <= 0xEF) length = 3, second_lo = c == 0xE0 ? 0xA0 : 0x80, second_hi = c == 0xED ? 0x9F : 0xBF;
+        else if (c >= 0xF0 && c <= 0xF4) length = 4, second_lo = c == 0xF0 ? 0x90 : 0x80, second_hi = c == 0xF4 ? 0x8F : 0xBF;
+        else return false;
+        if (length > 1 && (byte(i + 1) < second_lo || byte(i + 1) > second_hi)) return false;
+        for (int k = 2; k < length; ++k)
+            if (byte(i + static_cast<size_t>(k)) < 0x80 || byte(i + static_cast<size_t>(k)) > 0xBF) return false;
         i += static_cast<size_t>(length);
     }
     return true;

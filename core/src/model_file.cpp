@@ -79,18 +79,20 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
     } catch (const json::exception&) {
         throw InputError(source, "corrupt model header (not JSON)");
     }
-    if (!header.is_object() || header.value("format", "") != "apathy-model")
-        throw InputError(source, "not an apathy model (header format is not 'apathy-model')");
-    const int version = header.value("version", -1);
-    if (version != kModelFormatVersion)
-        throw InputError(source, "model format version " + std::to_string(version) + "; this build reads version " +
-                                     std::to_string(kModelFormatVersion));
     Model model;
-    try {
+    try {  // every header access: a field of the wrong type is json::type_error (found by fuzzing)
+        if (!header.is_object() || header.value("format", "") != "apathy-model")
+            throw InputError(source, "not an apathy model (header format is not 'apathy-model')");
+        const int version = header.value("version", -1);
+        if (version != kModelFormatVersion)
+            throw InputError(source, "model format version " + std::to_string(version) + "; this build reads version " +
+                                         std::to_string(kModelFormatVersion));
         model.persons = header.at("persons").get<std::vector<std::string>>();
         for (const auto& e : header.at("expressions")) model.expressions.push_back(parse_expression_label(e.get<std::string>()));
         const Eigen::Index P = model.person_count(), E = model.expression_count();
-        const Eigen::Index n3 = 3 * header.at("vertex_count").get<Eigen::Index>();
+        const Eigen::Index vertices = header.at("vertex_count").get<Eigen::Index>();
+        if (vertices < 1 || vertices > 1'000'000'000) throw InputError(source, "corrupt model header: vertex_count out of range");
+        const Eigen::Index n3 = 3 * vertices;
         const Eigen::Index L2 = header.at("person_rank").get<Eigen::Index>();
         const Eigen::Index L3 = header.at("expression_rank").get<Eigen::Index>();
         Hosvd& h = model.hosvd;
