@@ -37,9 +37,23 @@ uint32_t le(const unsigned char* p, int bytes) {
 // into the matrix that keeps it, in one read and one CRC pass. (Reading the file into a string
 // and copying entries out cost three fresh 500 MB buffers, and on this machine page faults
 // cost more than the copies: eight seconds, slower than parsing the OBJ files.)
+// Closes its descriptor however the owner's constructor ends: a StoredZip whose constructor
+// throws never runs its destructor (a corrupt cache leaked one descriptor a read until the
+// process ran out; found by fuzzing).
+struct FileDescriptor {
+    int fd;
+    explicit FileDescriptor(int fd) : fd(fd) {}
+    FileDescriptor(const FileDescriptor&) = delete;
+    FileDescriptor& operator=(const FileDescriptor&) = delete;
+    ~FileDescriptor() {
+        if (fd >= 0) ::close(fd);
+    }
+    operator int() const { return fd; }
+};
+
 class StoredZip {
 public:
-    explicit StoredZip(const std::string& path) : path_(path), fd_(::open(path.c_str(), O_RDONLY)) {
+    explicit StoredZip(const std::string& path) : path_(path), fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
         if (fd_ < 0) throw InputError(path, "cannot open");
         const off_t size = ::lseek(fd_, 0, SEEK_END);
         unsigned char end[22];
@@ -61,7 +75,6 @@ public:
             at += 46 + name_length + le(e + 30, 2) + le(e + 32, 2);
         }
     }
-    ~StoredZip() { ::close(fd_); }
     bool has(const std::string& name) const { return entries_.count(name) > 0; }
     std::string read(const std::string& name) {
         const Entry& e = entry(name);
@@ -124,7 +137,7 @@ private:
         if (!read_at(dest, size, data_at + static_cast<off_t>(offset))) throw InputError(path_, "truncated entry");
     }
     std::string path_;
-    int fd_;
+    FileDescriptor fd_;
     std::map<std::string, Entry> entries_;
 };
 

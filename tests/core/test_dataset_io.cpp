@@ -206,6 +206,16 @@ TEST_CASE("binary cache: written on the first read, reused while the sources are
     CHECK(fourth.shapes == third.shapes);
     CHECK(info.cache_written);
 
+    // Unreadable caches close what they open: reading one many times leaves no descriptor behind.
+    auto open_descriptors = [] { return std::distance(fs::directory_iterator("/proc/self/fd"), fs::directory_iterator{}); };
+    const auto descriptors_before = open_descriptors();
+    for (int i = 0; i < 50; ++i) {
+        write_text(t.path / ".apathy-cache.npz", "PK\x05\x06 not a directory");
+        read_dataset(t.str(), {}, &info);
+        CHECK_FALSE(info.from_cache);
+    }
+    CHECK(open_descriptors() == descriptors_before);
+
     DatasetReadOptions no_cache;
     no_cache.use_cache = false;
     read_dataset(t.str(), no_cache, &info);
