@@ -115,9 +115,10 @@ TEST_CASE("cohort: no degenerate or flipped triangles in any sample") {
     const auto& face = cohort::face_template();
     const Eigen::VectorXd base = Eigen::Map<const Eigen::VectorXd>(face.base.data(), face.base.size());
     for (int p = 0; p < 100; ++p) {
+        const Eigen::VectorXd apathy = c.apathy_shapes.col(p);  // once: a column passed as VectorXd is a copy per call
         int inward = 0;
         for (Eigen::Index f = 0; f < faces.cols(); ++f)
-            inward += normal_of(c.apathy_shapes.col(p), faces.col(f)).dot(normal_of(base, faces.col(f))) <= 0;
+            inward += normal_of(apathy, faces.col(f)).dot(normal_of(base, faces.col(f))) <= 0;
         CHECK(inward == 0);
     }
 }
