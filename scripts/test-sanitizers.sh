@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite again, built with clang under AddressSanitizer + UndefinedBehaviorSanitizer
 # (undefined behaviour aborts, leaks fail), plus a 10-second libFuzzer run of every reader
-# (ctest label fuzz). CI runs it after scripts/test.sh. Takes about ten minutes on two cores.
+# (ctest label fuzz). CI runs it after scripts/test.sh. Takes about a quarter of an hour on two cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh --sanitizers
