@@ -87,9 +87,10 @@ int main(int argc, char** argv) {
         return 2;
     }
 
+    const Existing screenshot_existing = force ? Existing::replace : Existing::keep;
     AppState state;
     try {
-        if (!screenshot.empty()) refuse_existing({screenshot}, force ? Existing::replace : Existing::keep);
+        if (!screenshot.empty()) refuse_existing({screenshot}, screenshot_existing);
         Scene scene;
         if (!scene_path.empty()) scene = load_scene(scene_path);
         const std::string source = pick_source(model_path, data, scene.model_source);
@@ -231,7 +232,7 @@ int main(int argc, char** argv) {
 
             if (!screenshot.empty() && --frames_left <= 0) {
                 try {
-                    write_png(read_framebuffer(fb_w, fb_h), screenshot, force ? Existing::replace : Existing::keep);
+                    write_png(read_framebuffer(fb_w, fb_h), screenshot, screenshot_existing);
                     std::cout << "wrote " << screenshot << " (" << fb_w << "x" << fb_h << ")\n";
                 } catch (const Error& e) {
                     std::cerr << "apathy-viewer: " << e.what() << "\n";
