@@ -58,7 +58,50 @@ std::string npy_bytes(const std::string& dtype, const std::vector<int64_t>& shap
     return out;
 }
 
+// Raw deflate (no zlib header), as ZIP's method 8 wants.
+std::string deflate_bytes(const std::string& data, const std::string& name) {
+    z_stream z{};
+    if (deflateInit2(&z, 9, Z_DEFLATED, -15, 9, Z_DEFAULT_STRATEGY) != Z_OK) throw Error("zlib: cannot start deflate");
+    std::string out(deflateBound(&z, static_cast<uLong>(data.size())), '\0');
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+    z.avail_in = static_cast<uInt>(data.size());
+    z.next_out = reinterpret_cast<Bytef*>(out.data());
+    z.avail_out = static_cast<uInt>(out.size());
+    const int status = deflate(&z, Z_FINISH);
+    out.resize(z.total_out);
+    deflateEnd(&z);
+    if (status != Z_STREAM_END) throw Error("zlib: cannot compress entry '" + name + "'");
+    return out;
+}
+
+std::string inflate_bytes(const std::string& packed, size_t size, const std::string& source, const std::string& name) {
+    // Deflate expands at most about 1032:1, so a larger recorded size is a corrupt directory;
+    // checking it first keeps a mutated size from allocating gigabytes.
+    if (size > 1032 * packed.size() + 64) throw InputError(source, "corrupt archive (entry '" + name + "' claims an impossible size)");
+    std::string out(size, '\0');
+    z_stream z{};
+    if (inflateInit2(&z, -15) != Z_OK) throw Error("zlib: cannot start inflate");
+    z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(packed.data()));
+    z.avail_in = static_cast<uInt>(packed.size());
+    z.next_out = reinterpret_cast<Bytef*>(out.data());
+    z.avail_out = static_cast<uInt>(out.size());
+    const int status = inflate(&z, Z_FINISH);
+    const size_t produced = z.total_out;
+    inflateEnd(&z);
+    if (status != Z_STREAM_END || produced != size)
+        throw InputError(source, "corrupt archive (entry '" + name + "' does not inflate to its recorded size)");
+    return out;
+}
+
 }  // namespace
+
+size_t NpyArray::element_size(const std::string& dtype) {
+    if (dtype == "<f8") return 8;
+    if (dtype == "<f4" || dtype == "<i4") return 4;
+    if (dtype == "<i2") return 2;
+    if (dtype == "|u1") return 1;
+    return 0;
+}
 
 int64_t NpyArray::element_count() const {
     int64_t n = 1;
@@ -78,6 +121,13 @@ void NpzWriter::add_triangles(const std::string& name, const Eigen::Matrix3Xi& f
                                                    static_cast<size_t>(faces.size()) * sizeof(int)));
 }
 
+void NpzWriter::add(const std::string& name, const NpyArray& a) {
+    const size_t size = NpyArray::element_size(a.dtype);
+    if (size == 0 || a.bytes.size() != static_cast<size_t>(a.element_count()) * size)
+        throw Error("npz: array '" + name + "' does not match its dtype and shape");
+    entries_.emplace_back(name + ".npy", npy_bytes(a.dtype, a.shape, a.fortran_order, a.bytes.data(), a.bytes.size()));
+}
+
 void NpzWriter::add_raw(const std::string& name, const std::string& bytes) { entries_.emplace_back(name, bytes); }
 
 std::string NpzWriter::finish() const {
@@ -87,17 +137,21 @@ std::string NpzWriter::finish() const {
             throw Error("model archive entry '" + name + "' exceeds 4 GB (ZIP64 is not supported)");
         const uint32_t crc = crc32(data), offset = static_cast<uint32_t>(out.size());
         const auto size = static_cast<uint32_t>(data.size());
-        // Local file header: stored (method 0), no data descriptor, fixed 1980-01-01 timestamp
-        // so that the same model gives the same bytes.
-        put32(out, 0x04034b50); put16(out, 20); put16(out, 0); put16(out, 0);
+        const std::string packed = deflate_ ? deflate_bytes(data, name) : std::string();
+        const std::string& body = deflate_ ? packed : data;
+        const auto packed_size = static_cast<uint32_t>(body.size());
+        const uint32_t method = deflate_ ? 8 : 0;
+        // Local file header: stored (0) or deflated (8), no data descriptor, fixed 1980-01-01
+        // timestamp so that the same model gives the same bytes.
+        put32(out, 0x04034b50); put16(out, 20); put16(out, 0); put16(out, method);
         put16(out, 0); put16(out, 0x21);
-        put32(out, crc); put32(out, size); put32(out, size);
+        put32(out, crc); put32(out, packed_size); put32(out, size);
         put16(out, static_cast<uint32_t>(name.size())); put16(out, 0);
         out += name;
-        out += data;
+        out += body;
         put32(directory, 0x02014b50); put16(directory, 20); put16(directory, 20); put16(directory, 0);
-        put16(directory, 0); put16(directory, 0); put16(directory, 0x21);
-        put32(directory, crc); put32(directory, size); put32(directory, size);
+        put16(directory, method); put16(directory, 0); put16(directory, 0x21);
+        put32(directory, crc); put32(directory, packed_size); put32(directory, size);
         put16(directory, static_cast<uint32_t>(name.size())); put16(directory, 0); put16(directory, 0);
         put16(directory, 0); put16(directory, 0); put32(directory, 0); put32(directory, offset);
         directory += name;
@@ -128,17 +182,21 @@ NpzReader::NpzReader(const std::string& bytes, std::string source) : source_(std
         if (at + 46 > bytes.size() || get32(bytes, at) != 0x02014b50)
             throw InputError(source_, "corrupt model file (bad ZIP directory)");
         const uint32_t method = get16(bytes, at + 10), crc = get32(bytes, at + 16);
-        const uint32_t size = get32(bytes, at + 20), name_length = get16(bytes, at + 28);
+        const uint32_t packed_size = get32(bytes, at + 20), size = get32(bytes, at + 24);
+        const uint32_t name_length = get16(bytes, at + 28);
         const uint32_t extra = get16(bytes, at + 30), comment = get16(bytes, at + 32);
         const size_t local = get32(bytes, at + 42);
         if (at + 46 + name_length > bytes.size()) throw InputError(source_, "corrupt model file (bad ZIP directory)");
         const std::string name = bytes.substr(at + 46, name_length);
-        if (method != 0) throw InputError(source_, "entry '" + name + "' is compressed; apathy writes stored entries only");
+        if (method != 0 && method != 8)
+            throw InputError(source_, "entry '" + name + "' uses ZIP method " + std::to_string(method) + " (only stored and deflated are read)");
+        if (method == 0 && packed_size != size) throw InputError(source_, "corrupt model file (bad ZIP directory)");
         if (local + 30 > bytes.size() || get32(bytes, local) != 0x04034b50)
             throw InputError(source_, "corrupt model file (bad entry header)");
         const size_t data_at = local + 30 + get16(bytes, local + 26) + get16(bytes, local + 28);
-        if (data_at + size > bytes.size()) throw InputError(source_, "truncated model file (entry '" + name + "')");
-        std::string data = bytes.substr(data_at, size);
+        if (data_at + packed_size > bytes.size()) throw InputError(source_, "truncated model file (entry '" + name + "')");
+        std::string data = bytes.substr(data_at, packed_size);
+        if (method == 8) data = inflate_bytes(data, size, source_, name);
         if (!detail::checksum_matches(crc32(data), crc)) throw InputError(source_, "corrupt model file (checksum of '" + name + "')");
         entries_[name] = std::move(data);
         at += 46 + name_length + extra + comment;
@@ -173,7 +231,7 @@ NpyArray NpzReader::array(const std::string& name) const {
     shape = shape.substr(shape.find('(') + 1, shape.find(')') - shape.find('(') - 1);
     std::stringstream dims(shape);
     std::string dim;
-    const size_t element_size = a.dtype == "<f8" ? 8 : a.dtype == "<i4" ? 4 : 0;
+    const size_t element_size = NpyArray::element_size(a.dtype);
     if (element_size == 0) throw InputError(source_, where + " has unsupported dtype " + a.dtype);
     const size_t payload = data.size() - 10 - header_length;
     size_t elements = 1;

@@ -1,6 +1,7 @@
 #pragma once
-// A minimal NumPy .npz archive: an uncompressed ZIP of .npy arrays (plus raw entries such as
-// a JSON header), so that `numpy.load(path)` opens what apathy writes without this project.
+// A minimal NumPy .npz archive: a ZIP of .npy arrays (plus raw entries such as a JSON header),
+// stored or deflated (as numpy.savez_compressed writes), so that `numpy.load(path)` opens what
+// apathy writes without this project.
 #include <Eigen/Core>
 #include <cstdint>
 #include <map>
@@ -9,29 +10,37 @@
 
 namespace apathy {
 
-/// One array as stored: little-endian float64 or int32, with its shape and memory order.
+/// One array as stored: little-endian, with its shape and memory order.
 struct NpyArray {
-    std::string dtype;            ///< "<f8" or "<i4"
+    std::string dtype;            ///< "<f8", "<f4", "<i4", "<i2" or "|u1"
     std::vector<int64_t> shape;
     bool fortran_order = true;
     std::string bytes;            ///< raw element data
     int64_t element_count() const;
+    /// Bytes per element of `dtype`, 0 for a dtype apathy does not read.
+    static size_t element_size(const std::string& dtype);
 };
 
 class NpzWriter {
 public:
+    /// `deflate`: compress every entry (ZIP method 8, zlib level 9; the same input gives the same
+    /// bytes with the same zlib). Stored entries (the default) let a reader skip inflating.
+    explicit NpzWriter(bool deflate = false) : deflate_(deflate) {}
     /// Doubles as a Fortran-order array of the given shape (product must equal data size).
     void add(const std::string& name, const double* data, std::vector<int64_t> shape);
     void add(const std::string& name, const Eigen::MatrixXd& m) { add(name, m.data(), {m.rows(), m.cols()}); }
     void add(const std::string& name, const Eigen::VectorXd& v) { add(name, v.data(), {v.size()}); }
     /// int32 rows of a 3 x T index matrix as a C-order (T, 3) array.
     void add_triangles(const std::string& name, const Eigen::Matrix3Xi& faces);
+    /// Any array as given (its bytes must hold shape's product of dtype elements).
+    void add(const std::string& name, const NpyArray& array);
     /// A raw entry (not an array), e.g. "header.json".
     void add_raw(const std::string& name, const std::string& bytes);
     /// The archive's bytes.
     std::string finish() const;
 
 private:
+    bool deflate_ = false;
     std::vector<std::pair<std::string, std::string>> entries_;
 };
 
