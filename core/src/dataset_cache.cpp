@@ -208,6 +208,7 @@ std::optional<Dataset> read_dataset_cache(const std::string& folder, const std::
             faces_only.add_raw("faces.npy", zip.read("faces.npy"));
             data.faces = NpzReader(faces_only.finish(), path).triangles("faces");
         }
+        if (header.contains("parts")) data.parts = parts_from_json(header.at("parts").dump(), data.vertex_count(), path);
         validate_dataset(data, path);
         return data;
     } catch (const std::exception& e) {  // corrupt or foreign: rebuild it
@@ -227,6 +228,7 @@ bool write_dataset_cache(const std::string& folder, const Dataset& data, const s
         for (const auto& e : data.expressions) labels.push_back(e.name());
         header["expressions"] = labels;
         header["landmarks"] = data.landmarks;
+        if (!data.parts.empty()) header["parts"] = nlohmann::json::parse(parts_to_json(data.parts));
         NpzWriter npz;
         npz.add("shapes", data.shapes);
         if (data.faces.cols() > 0) npz.add_triangles("faces", data.faces);

@@ -143,6 +143,51 @@ void validate_dataset(const Dataset& data, const std::string& source) {
     for (const auto& [name, indices] : data.landmarks)
         for (int i : indices)
             if (i < 0 || i >= data.vertex_count()) throw InputError(source, "landmark '" + name + "' out of range");
+    if (!data.parts.empty() && static_cast<int>(data.parts.of_vertex.size()) != data.vertex_count())
+        throw InputError(source, "parts cover " + std::to_string(data.parts.of_vertex.size()) + " vertices, the shapes have " +
+                                     std::to_string(data.vertex_count()));
+}
+
+std::vector<int> VertexParts::vertices_of(const std::string& name) const {
+    std::vector<int> out;
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) return out;
+    const int part = static_cast<int>(it - names.begin());
+    for (size_t v = 0; v < of_vertex.size(); ++v)
+        if (of_vertex[v] == part) out.push_back(static_cast<int>(v));
+    return out;
+}
+
+std::string parts_to_json(const VertexParts& parts) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (size_t v = 0; v < parts.of_vertex.size();) {
+        size_t end = v;
+        while (end < parts.of_vertex.size() && parts.of_vertex[end] == parts.of_vertex[v]) ++end;
+        runs.push_back({parts.of_vertex[v], v, end - v});
+        v = end;
+    }
+    return nlohmann::json{{"names", parts.names}, {"runs", runs}}.dump();
+}
+
+VertexParts parts_from_json(const std::string& text, int vertex_count, const std::string& source) {
+    VertexParts parts;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(text);
+        parts.names = j.at("names").get<std::vector<std::string>>();
+        parts.of_vertex.assign(static_cast<size_t>(vertex_count), -1);
+        for (const auto& run : j.at("runs")) {
+            const long long part = run.at(0).get<long long>(), first = run.at(1).get<long long>(), count = run.at(2).get<long long>();
+            if (part < 0 || part >= static_cast<long long>(parts.names.size()) || first < 0 || count < 0 || first + count > vertex_count)
+                throw InputError(source, "parts: run [" + std::to_string(part) + ", " + std::to_string(first) + ", " +
+                                             std::to_string(count) + "] is out of range");
+            std::fill_n(parts.of_vertex.begin() + first, count, static_cast<int>(part));
+        }
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(source, std::string("parts: not valid parts JSON: ") + e.what());
+    }
+    if (std::find(parts.of_vertex.begin(), parts.of_vertex.end(), -1) != parts.of_vertex.end())
+        throw InputError(source, "parts: not every vertex has a part");
+    return parts;
 }
 
 InputError missing_shapes_error(const std::string& source, const std::vector<std::string>& missing, int total) {
@@ -188,7 +233,7 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
     if (!missing_names.empty() && !options.impute) throw missing_shapes_error(manifest_path, missing_names, P * E);
 
     // The cache, when every source is as it was.
-    std::vector<std::string> sources = {"manifest.csv", "landmarks.json"};
+    std::vector<std::string> sources = {"manifest.csv", "landmarks.json", "parts.json"};
     for (const auto& row : rows) sources.push_back(row.file);
     const std::string signature = source_signature(folder, sources);
     const bool cacheable = options.use_cache && missing_names.empty();
@@ -246,6 +291,8 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
 
     const std::string landmarks_path = (fs::path(folder) / "landmarks.json").string();
     if (fs::exists(landmarks_path)) data.landmarks = read_landmarks_json(landmarks_path, data.vertex_count());
+    const std::string parts_path = (fs::path(folder) / "parts.json").string();
+    if (fs::exists(parts_path)) data.parts = parts_from_json(read_file(parts_path), data.vertex_count(), parts_path);
     if (!missing_names.empty()) {
         impute_missing(data, missing);
         for (int e = 0; e < E; ++e)
@@ -257,11 +304,15 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
     return data;
 }
 
-void write_dataset(const Dataset& data, const std::string& folder, Existing existing) {
-    validate_dataset(data, folder);
+namespace {
+
+// Writes the files of a dataset whose shapes `shape_of(column)` gives (labels from `data`).
+template <class ShapeOf>
+void write_dataset_files(const Dataset& data, const ShapeOf& shape_of, const std::string& folder, Existing existing) {
     std::string manifest = "file,person,emotion,level\n";
     std::vector<std::pair<std::string, Eigen::Index>> jobs;
-    std::vector<std::string> paths = {(fs::path(folder) / "manifest.csv").string(), (fs::path(folder) / "landmarks.json").string()};
+    std::vector<std::string> paths = {(fs::path(folder) / "manifest.csv").string(), (fs::path(folder) / "landmarks.json").string(),
+                                      (fs::path(folder) / "parts.json").string()};
     for (int p = 0; p < data.person_count(); ++p)
         for (int e = 0; e < data.expression_count(); ++e) {
             const auto& label = data.expressions[static_cast<size_t>(e)];
@@ -281,7 +332,7 @@ void write_dataset(const Dataset& data, const std::string& folder, Existing exis
     for (long j = 0; j < static_cast<long>(jobs.size()); ++j) {
         try {
             const auto& [file, column] = jobs[static_cast<size_t>(j)];
-            write_obj((fs::path(folder) / file).string(), data.shapes.col(column), data.faces, existing);
+            write_obj((fs::path(folder) / file).string(), shape_of(column), data.faces, existing);
         } catch (...) {
 #pragma omp critical
             if (!failure) failure = std::current_exception();
@@ -293,8 +344,45 @@ void write_dataset(const Dataset& data, const std::string& folder, Existing exis
         for (const auto& [name, indices] : data.landmarks) document[name] = indices;
         write_file_atomically((fs::path(folder) / "landmarks.json").string(), document.dump(1) + "\n", existing);
     }
+    if (!data.parts.empty()) write_file_atomically((fs::path(folder) / "parts.json").string(), parts_to_json(data.parts) + "\n", existing);
     // The manifest goes last: a folder with a manifest is a complete dataset.
     write_file_atomically((fs::path(folder) / "manifest.csv").string(), manifest, existing);
+}
+
+}  // namespace
+
+void write_dataset(const Dataset& data, const std::string& folder, Existing existing) {
+    validate_dataset(data, folder);
+    write_dataset_files(data, [&](Eigen::Index column) { return data.shapes.col(column); }, folder, existing);
+}
+
+void write_dataset(const FactoredDataset& data, const std::string& folder, Existing existing) {
+    validate_dataset(data, folder);
+    write_dataset_files(data.labels, [&](Eigen::Index column) { return data.shape(column); }, folder, existing);
+}
+
+void validate_dataset(const FactoredDataset& data, const std::string& source) {
+    const Dataset& l = data.labels;
+    const Eigen::Index columns = static_cast<Eigen::Index>(l.person_count()) * l.expression_count();
+    if (l.person_count() == 0 || l.expression_count() == 0) throw InputError(source, "no shapes");
+    if (data.offset.size() == 0 || data.offset.size() % 3 != 0 || data.basis.rows() != data.offset.size() ||
+        data.coefficients.rows() != data.basis.cols() || data.coefficients.cols() != columns)
+        throw InputError(source, "factored shapes do not match the person and expression counts");
+    if (!data.offset.allFinite() || !data.basis.allFinite() || !data.coefficients.allFinite())
+        throw InputError(source, "non-finite coordinate or coefficient");
+    Dataset sizes = l;  // labels, faces, landmarks and parts checked against a one-column stand-in
+    sizes.persons = {"p"};
+    sizes.expressions = {l.expressions.front()};
+    sizes.shapes = data.offset;
+    validate_dataset(sizes, source);
+}
+
+Dataset FactoredDataset::dense() const {
+    validate_dataset(*this, "factored dataset");
+    Dataset out = labels;
+    out.shapes = basis * coefficients;
+    out.shapes.colwise() += offset;
+    return out;
 }
 
 std::vector<std::string> truth_paths(const std::string& folder, const std::vector<std::string>& persons) {

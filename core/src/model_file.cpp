@@ -29,6 +29,7 @@ std::string model_bytes(const Model& model) {
     json landmarks = json::object();
     for (const auto& [name, indices] : model.landmarks) landmarks[name] = indices;
     header["landmarks"] = landmarks;
+    if (!model.parts.empty()) header["parts"] = json::parse(parts_to_json(model.parts));
     json star;
     star["available"] = model.star.available;
     star["iterations"] = model.star.iterations;
@@ -115,6 +116,7 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
                 if (i < 0 || i >= n3 / 3) throw InputError(source, "landmark index out of range");
             model.landmarks[it.key()] = indices;
         }
+        if (header.contains("parts")) model.parts = parts_from_json(header.at("parts").dump(), static_cast<int>(n3 / 3), source);
         const json& star = header.at("star");
         model.star.available = star.at("available").get<bool>();
         model.star.iterations = star.at("iterations").get<int>();

@@ -26,6 +26,20 @@ ExpressionLabel parse_expression_label(const std::string& text);
 /// Named sets of landmark vertex indices, e.g. "ibug68", "bu3dfe83".
 using LandmarkSets = std::map<std::string, std::vector<int>>;
 
+/// Which part of the head each vertex belongs to (skin, lips, sclera, iris, teeth, ...), so a
+/// renderer can give each its own material. Empty when a dataset does not say.
+struct VertexParts {
+    std::vector<std::string> names;  ///< part names, e.g. "skin", "teeth"
+    std::vector<int> of_vertex;      ///< per vertex, an index into names
+    bool empty() const { return of_vertex.empty(); }
+    /// The vertices of one part (none when the part is absent).
+    std::vector<int> vertices_of(const std::string& name) const;
+};
+/// {"names": [...], "runs": [[part, first vertex, count], ...]}: compact, as parts are contiguous.
+std::string parts_to_json(const VertexParts& parts);
+/// The inverse; InputError naming `source` when malformed or not covering `vertex_count` vertices.
+VertexParts parts_from_json(const std::string& text, int vertex_count, const std::string& source);
+
 /// A complete 3N x P x E shape tensor with its labels.
 ///
 /// Shapes are stored as the columns of a 3N x (P*E) matrix, x,y,z interleaved,
@@ -37,6 +51,7 @@ struct Dataset {
     Eigen::MatrixXd shapes;                    ///< 3N x (P*E), millimetres
     Eigen::Matrix3Xi faces;                    ///< triangles (0-based), empty for point sets
     LandmarkSets landmarks;                    ///< optional, carried into the model
+    VertexParts parts;                         ///< optional, carried into the model
 
     int person_count() const { return static_cast<int>(persons.size()); }
     int expression_count() const { return static_cast<int>(expressions.size()); }
@@ -45,6 +60,24 @@ struct Dataset {
         return person + static_cast<Eigen::Index>(person_count()) * expression;
     }
     auto shape(int person, int expression) const { return shapes.col(column(person, expression)); }
+};
+
+/// A dataset whose every shape is offset + basis * coefficients.col(p + P*e): what a linear face
+/// model (the ICT-FaceKit, the built-in face) generates. It trains without ever forming the
+/// 3N x (P*E) shape matrix (train_model), and writes one shape at a time.
+struct FactoredDataset {
+    Dataset labels;                ///< persons, expressions, faces, landmarks, parts; `shapes` empty
+    Eigen::VectorXd offset;        ///< 3N, millimetres
+    Eigen::MatrixXd basis;         ///< 3N x K, millimetres per unit coefficient
+    Eigen::MatrixXd coefficients;  ///< K x (P*E), in Dataset::column order
+
+    int person_count() const { return labels.person_count(); }
+    int expression_count() const { return labels.expression_count(); }
+    int vertex_count() const { return static_cast<int>(offset.size() / 3); }
+    Eigen::VectorXd shape(Eigen::Index column) const { return offset + basis * coefficients.col(column); }
+    Eigen::VectorXd shape(int person, int expression) const { return shape(labels.column(person, expression)); }
+    /// The shapes as a dense dataset (3N x P*E doubles: for small cohorts and dense-only code).
+    Dataset dense() const;
 };
 
 /// Canonical expression order: neutral first, then emotions alphabetically, levels ascending.
@@ -62,7 +95,8 @@ struct DatasetReadInfo {
 };
 
 /// Reads a dataset folder: manifest.csv (header `file,person,emotion,level`) and the
-/// OBJ files it names, plus an optional landmarks.json ({"ibug68": [indices...]}).
+/// OBJ files it names, plus an optional landmarks.json ({"ibug68": [indices...]}) and
+/// parts.json (parts_to_json).
 /// Every defect is an InputError naming the file and, where there is one, the line; missing
 /// shapes are listed (or imputed, with options.impute). The first read writes
 /// `.apathy-cache.npz` beside the manifest, reused while every source keeps its size and
@@ -81,9 +115,14 @@ int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iter
 /// naming `source` when something is off. read_dataset calls it; generators should too.
 void validate_dataset(const Dataset& data, const std::string& source);
 
+/// Checks a factored dataset's sizes and values as validate_dataset does a dense one.
+void validate_dataset(const FactoredDataset& data, const std::string& source);
+
 /// Writes a dataset folder in the interchange format, atomically per file, manifest last. With
 /// Existing::keep nothing is written when any of the files exists (FileExistsError).
 void write_dataset(const Dataset& data, const std::string& folder, Existing existing = Existing::keep);
+/// The same, forming one shape at a time.
+void write_dataset(const FactoredDataset& data, const std::string& folder, Existing existing = Existing::keep);
 
 /// Writes `folder`/truth: apathy_<person>.obj for each column of `apathy_shapes`, then truth.json
 /// (the generators' recorded parameters). Checks for existing files first, as write_dataset.

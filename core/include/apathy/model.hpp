@@ -33,6 +33,7 @@ struct Model {
     Hosvd hosvd;
     Eigen::Matrix3Xi faces;
     LandmarkSets landmarks;
+    VertexParts parts;     ///< the head's parts, for materials (empty when the data had none)
     StarStructure star;
     PursuitBasis pursuit;  ///< empty (0 x 0) when the star is unavailable
     Lambdas lambdas;
@@ -80,5 +81,8 @@ struct Model {
 /// Trains the model on a dataset: HOSVD (Eq. 1), pencil of lines (Sec. III-A) and
 /// projection pursuit about apathy (Sec. IV, Eq. 6).
 Model train_model(const Dataset& data, const TrainOptions& options = {});
+/// The same for shapes given in factored form (a linear face kit's cohort), without forming them:
+/// equal to training on data.dense() up to rounding.
+Model train_model(const FactoredDataset& data, const TrainOptions& options = {});
 
 }  // namespace apathy
