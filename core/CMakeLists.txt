@@ -9,6 +9,8 @@ add_library(apathy_core
   src/dataset_io.cpp
   src/face_detection.cpp
   src/experiments.cpp
+  src/face_asset.cpp
+  src/face_kit.cpp
   src/figures.cpp
   src/fit.cpp
   src/hosvd.cpp
@@ -35,6 +37,16 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 file(READ ${PROJECT_SOURCE_DIR}/assets/recipes/ict-bu3dfe.json APATHY_DEFAULT_RECIPE)
 configure_file(src/default_recipe.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_recipe.cpp @ONLY)
 target_sources(apathy_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_recipe.cpp)
+# The built-in face (assets/ict/face.npz, a compact ICT-FaceKit derivative), embedded with .incbin;
+# OBJECT_DEPENDS rebuilds the embedding when the asset changes (the assembler's include is not a
+# header the compiler's dependency scan sees).
+set(APATHY_FACE_ASSET ${PROJECT_SOURCE_DIR}/assets/ict/face.npz)
+if(NOT EXISTS ${APATHY_FACE_ASSET})
+  message(FATAL_ERROR "assets/ict/face.npz is missing (scripts/make-face-asset.sh rebuilds it from an ICT-FaceKit checkout)")
+endif()
+configure_file(src/face_asset_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/face_asset_data.cpp @ONLY)
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/face_asset_data.cpp PROPERTIES OBJECT_DEPENDS ${APATHY_FACE_ASSET})
+target_sources(apathy_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/face_asset_data.cpp)
 target_include_directories(apathy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(apathy_core
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
