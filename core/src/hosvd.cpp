@@ -144,6 +144,39 @@ Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int P, int E, const RankChoic
     return h;
 }
 
+Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients,
+                             int P, int E, const RankChoice& ranks) {
+    if (P < 1 || E < 1 || coefficients.cols() != static_cast<Eigen::Index>(P) * E || coefficients.rows() != basis.cols() ||
+        basis.rows() != offset.size())
+        throw Error("HOSVD: factored shapes do not have P*E columns");
+    // Centred shapes are basis * X. With the basis Gram B^T B = V L V^T, Z = L^(1/2) V^T X has the
+    // same inner products between columns as the shapes themselves (Z^T Z = X^T B^T B X), so the
+    // mode-2 and mode-3 Grams, their eigenvectors and the energies come from the K x (P*E)
+    // matrix Z; and M = basis * (X x2 U2^T x3 U3^T), a K x (L2*L3) product mapped out once.
+    const Eigen::VectorXd mean_coefficients = coefficients.rowwise().mean();
+    const Eigen::MatrixXd centred = coefficients.colwise() - mean_coefficients;
+    Eigen::MatrixXd basis_gram = Eigen::MatrixXd::Zero(basis.cols(), basis.cols());
+    basis_gram.selfadjointView<Eigen::Lower>().rankUpdate(basis.transpose());
+    basis_gram = basis_gram.selfadjointView<Eigen::Lower>();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(basis_gram);
+    if (solver.info() != Eigen::Success) throw Error("HOSVD: eigen-decomposition of the basis Gram did not converge");
+    const Eigen::VectorXd root = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    const Eigen::MatrixXd isometric = root.asDiagonal() * (solver.eigenvectors().transpose() * centred);
+
+    Hosvd h = compute_hosvd(isometric, P, E, ranks);  // its mean is zero: Z is centred already
+    h.mean_shape = offset + basis * mean_coefficients;
+    const Eigen::Index L2 = h.person_rank(), L3 = h.expression_rank();
+    Eigen::MatrixXd projected_coefficients(centred.rows(), L2 * L3);
+    const Eigen::Map<const Eigen::MatrixXd> by_expression(centred.data(), centred.rows() * P, E);
+    const Eigen::MatrixXd by_level3 = by_expression * h.expression_basis;  // (K*P) x L3
+    for (Eigen::Index l3 = 0; l3 < L3; ++l3) {
+        const Eigen::Map<const Eigen::MatrixXd> slice(by_level3.col(l3).data(), centred.rows(), P);
+        projected_coefficients.middleCols(l3 * L2, L2).noalias() = slice * h.person_basis;
+    }
+    h.projected.noalias() = basis * projected_coefficients;
+    return h;
+}
+
 Eigen::VectorXd contract(const Eigen::MatrixXd& projected, const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) {
     const Eigen::Index L2 = u2.size(), L3 = u3.size();
     if (projected.cols() != L2 * L3) throw Error("contract: coefficient sizes do not match the model");

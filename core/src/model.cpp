@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 
 namespace apathy {
@@ -97,28 +98,50 @@ void Model::prepare() {
     core_gram = core_gram.selfadjointView<Eigen::Lower>();
 }
 
-Model train_model(const Dataset& data, const TrainOptions& options) {
-    validate_dataset(data, "dataset");
+namespace {
+
+// Everything of a model after the HOSVD: labels, the star and the pursuit basis about apathy.
+Model model_from_hosvd(const Dataset& labels, const std::function<Hosvd(const RankChoice&)>& hosvd, const TrainOptions& options) {
     Model model;
-    model.persons = data.persons;
-    model.expressions = data.expressions;
-    model.faces = data.faces;
-    model.landmarks = data.landmarks;
+    model.persons = labels.persons;
+    model.expressions = labels.expressions;
+    model.faces = labels.faces;
+    model.landmarks = labels.landmarks;
+    model.parts = labels.parts;
     model.lambdas = options.lambdas;
 
     RankChoice ranks = options.ranks;
     std::set<std::string> emotions;
-    for (const auto& e : data.expressions)
+    for (const auto& e : labels.expressions)
         if (!e.is_neutral()) emotions.insert(e.emotion);
     if (ranks.expression_rank_cap == 0 && !emotions.empty())
         ranks.expression_rank_cap = static_cast<int>(emotions.size()) + 1;
-    model.hosvd = compute_hosvd(data.shapes, data.person_count(), data.expression_count(), ranks);
+    model.hosvd = hosvd(ranks);
 
     model.star = fit_pencil_of_lines(model.hosvd.expression_basis, model.expressions);
     if (model.star.available && model.expression_count() >= 2)
         model.pursuit = projection_pursuit(model.hosvd.expression_basis, model.star.apathy);
     model.prepare();
     return model;
+}
+
+}  // namespace
+
+Model train_model(const Dataset& data, const TrainOptions& options) {
+    validate_dataset(data, "dataset");
+    return model_from_hosvd(
+        data, [&](const RankChoice& ranks) { return compute_hosvd(data.shapes, data.person_count(), data.expression_count(), ranks); },
+        options);
+}
+
+Model train_model(const FactoredDataset& data, const TrainOptions& options) {
+    validate_dataset(data, "dataset");
+    return model_from_hosvd(
+        data.labels,
+        [&](const RankChoice& ranks) {
+            return compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks);
+        },
+        options);
 }
 
 }  // namespace apathy

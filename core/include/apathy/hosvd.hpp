@@ -48,6 +48,12 @@ int rank_for_energy(const Eigen::VectorXd& descending_eigenvalues, double fracti
 Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int person_count, int expression_count,
                     const RankChoice& ranks);
 
+/// The same HOSVD of shapes given as offset + basis * coefficients (3N, 3N x K, K x P*E), with
+/// work and memory of O(3N * K * L2 * L3) beyond the basis: the 3N x (P*E) shapes are never formed.
+/// Equal to compute_hosvd of the formed shapes up to rounding.
+Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients,
+                             int person_count, int expression_count, const RankChoice& ranks);
+
 /// The mean-corrected shape for coefficient vectors u2 (L2) and u3 (L3), paper Eq. 2:
 /// M x2 u2^T x3 u3^T (add mean_shape for the shape itself).
 Eigen::VectorXd contract(const Eigen::MatrixXd& projected, const Eigen::VectorXd& u2, const Eigen::VectorXd& u3);
