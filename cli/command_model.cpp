@@ -43,16 +43,22 @@ void register_train(CLI::App& app, Action& run) {
             read.impute = o->impute;
             read.use_cache = !o->no_cache;
             DatasetReadInfo info;
-            const Dataset data = load_data(o->data, read, &info);
-            if (info.from_cache) std::printf("read %s from its cache\n", o->data.c_str());
-            else if (!info.cache_note.empty()) std::printf("rebuilt the cache of %s: %s\n", o->data.c_str(), info.cache_note.c_str());
-            if (!info.imputed.empty()) std::printf("imputed %zu missing shapes\n", info.imputed.size());
+            // Cross-validation retrains on the formed shapes; plain training needs none of them
+            // for the built-in real face (it trains in factored form).
+            Model model;
+            if (o->data == "builtin") options = builtin_train_options(options);
             if (o->lambdas == "cv") {
+                const Dataset data = load_data(o->data, read, &info);
                 const LambdaCurve curve = cross_validate_lambdas(data, options);
                 options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = curve.best;
                 std::printf("lambdas by cross-validation over %d held-out persons: Tikhonov %g (relative)\n", curve.folds, curve.best);
+                model = train_model(data, options);
+            } else {
+                model = train_on_data(o->data, options, read, &info);
             }
-            Model model = train_model(data, options);
+            if (info.from_cache) std::printf("read %s from its cache\n", o->data.c_str());
+            else if (!info.cache_note.empty()) std::printf("rebuilt the cache of %s: %s\n", o->data.c_str(), info.cache_note.c_str());
+            if (!info.imputed.empty()) std::printf("imputed %zu missing shapes\n", info.imputed.size());
             save_model(model, o->out, existing_policy(o->force));
             std::cout << model_summary_text(model) << "wrote " << o->out << "\n";
             return 0;

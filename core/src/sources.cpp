@@ -4,6 +4,7 @@
 #include "apathy/layouts.hpp"
 #include "apathy/model_file.hpp"
 #include "apathy/cohort.hpp"
+#include "apathy/ict_import.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -13,15 +14,31 @@
 
 namespace apathy {
 
+TrainOptions builtin_train_options(TrainOptions options) {
+    // On the real head the energy rule keeps L3 = 4 (99.35%): the jaw's motion, with the teeth
+    // and the mouth socket it moves, outweighs anger's and sadness's small ones, which then fold
+    // into the others and barely show at level 4. L3 = emotions + 1 is the dimension a pure star
+    // of six lines and a neutral point spans, and shows all six (docs/COHORT.md).
+    if (options.ranks.expression_rank == 0) options.ranks.expression_rank = 7;
+    return options;
+}
+
+bool is_builtin_data(const std::string& data) { return data == "builtin" || data == "procedural"; }
+
 Dataset load_data(const std::string& data, const DatasetReadOptions& options, DatasetReadInfo* info) {
-    // The built-in demo cohort, made in memory: 100 persons x 25 expressions, 7,342 vertices.
-    if (data == "builtin") return make_cohort().data;
+    if (data == "builtin") return builtin_cohort().data.dense();
+    if (data == "procedural") return make_cohort().data;  // 100 x 25, 7,342 vertices
     return read_any_dataset(data, options, info);
 }
 
+Model train_on_data(const std::string& data, const TrainOptions& options, const DatasetReadOptions& read, DatasetReadInfo* info) {
+    if (data == "builtin") return train_model(builtin_cohort().data, builtin_train_options(options));
+    return train_model(load_data(data, read, info), options);
+}
+
 Model load_source(const std::string& source, const TrainOptions& options) {
-    const bool dataset = source == "builtin" || std::filesystem::is_directory(source);
-    return dataset ? train_model(load_data(source), options) : load_model(source);
+    const bool dataset = is_builtin_data(source) || std::filesystem::is_directory(source);
+    return dataset ? train_on_data(source, options) : load_model(source);
 }
 
 std::string pick_source(const std::string& model_path, const std::string& data, const std::string& fallback) {
@@ -34,7 +51,7 @@ std::string pick_source(const std::string& model_path, const std::string& data, 
 Model load_or_train(const std::string& model_path, const std::string& data, const TrainOptions& options) {
     if (!model_path.empty() && !data.empty()) throw InputError("give either --model or --data, not both");
     if (!model_path.empty()) return load_model(model_path);
-    if (!data.empty()) return train_model(load_data(data), options);
+    if (!data.empty()) return train_on_data(data, options);
     throw InputError("one of --model MODEL or --data DIR|builtin is required");
 }
 

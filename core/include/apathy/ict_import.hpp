@@ -4,6 +4,7 @@
 // present, the 25 BU-3DFE expressions from an emotion recipe (emotions -> FACS units -> the
 // kit's expression shapes), ground truth in the built-in cohort's layout. See docs/DATASET.md.
 #include "apathy/dataset.hpp"
+#include "apathy/face_kit.hpp"
 
 #include <cstdint>
 #include <map>
@@ -25,9 +26,6 @@ struct EmotionRecipe {
 EmotionRecipe parse_recipe(const std::string& text, const std::string& source);
 EmotionRecipe default_recipe();
 
-enum class IctRegion { face, narrow, full };  ///< vertices [0:9408], [0:6705], all
-IctRegion parse_ict_region(const std::string& name);
-
 struct IctImportOptions {
     int persons = 20;
     uint64_t seed = 1;
@@ -46,21 +44,30 @@ struct IctPerson {
 };
 
 struct IctCohort {
-    Dataset data;                      ///< millimetres (the kit's centimetres x 10), landmarks "ibug68"
+    /// Millimetres (the kit's centimetres x 10), landmarks "ibug68", the kit's parts. Every shape
+    /// is the kit's neutral plus the kit's identity modes and expression shapes (the basis, in
+    /// that order) times the drawn coefficients.
+    FactoredDataset data;
     Eigen::MatrixXd apathy_shapes;     ///< 3N x P: identity only, every unit at zero
     std::vector<IctPerson> people;
     int identity_modes = 0;            ///< found in the kit
 };
 
-/// Reads the kit in `facekit_dir` (holding FaceXModel/) and builds the cohort. InputError naming
+/// Draws the cohort from a face kit (options.region is the kit's own: it is not cut again).
+/// InputError naming the recipe for a shape the kit does not have.
+IctCohort draw_face_cohort(const FaceKit& kit, const IctImportOptions& options);
+
+/// Reads the kit in `facekit_dir` (holding FaceXModel/) and draws the cohort. InputError naming
 /// the file for a missing or malformed kit file, or a recipe shape the kit does not have.
 IctCohort import_ict(const std::string& facekit_dir, const IctImportOptions& options);
+
+/// The built-in cohort: `persons` persons x the 25 BU-3DFE expressions drawn from the built-in face
+/// (builtin_face(), every part of the head) with the default recipe.
+IctCohort builtin_cohort(int persons = 100, uint64_t seed = 1);
+IctImportOptions builtin_cohort_options(int persons = 100, uint64_t seed = 1);
 
 /// Writes the dataset, truth/apathy_<person>.obj and truth/truth.json (atomically per file).
 void write_ict_cohort(const IctCohort& cohort, const IctImportOptions& options, const std::string& folder,
                       Existing existing = Existing::keep);
-
-/// The kit README's Multi-PIE 68 landmark vertex indices.
-std::vector<int> read_ict_landmarks(const std::string& readme_path);
 
 }  // namespace apathy

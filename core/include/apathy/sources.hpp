@@ -10,11 +10,23 @@
 
 namespace apathy {
 
-/// `builtin` is the embedded default dataset (made in memory); anything else is a folder.
+/// Whether a --data value names a built-in cohort (made in memory) rather than a folder:
+/// `builtin` (the real face: 100 persons drawn from the built-in ICT-FaceKit derivative) or
+/// `procedural` (the procedural face of cohort.hpp).
+bool is_builtin_data(const std::string& data);
+/// A dataset with its shapes formed: a built-in cohort or a folder. (The built-in real face is
+/// 100 x 25 x 24,591 vertices, 1.5 GB dense: train_on_data trains on it without forming it.)
 Dataset load_data(const std::string& data, const DatasetReadOptions& options = {}, DatasetReadInfo* info = nullptr);
+/// The built-in real face's training options: the expression rank L3 = 7 (the dimension of a star
+/// of six lines and a neutral point) unless one is given.
+TrainOptions builtin_train_options(TrainOptions options);
+/// Trains on a dataset named as load_data's; the built-in real face trains in factored form,
+/// with builtin_train_options.
+Model train_on_data(const std::string& data, const TrainOptions& options = {}, const DatasetReadOptions& read = {},
+                    DatasetReadInfo* info = nullptr);
 /// A model file, or (when `data` is set instead) a model trained in memory on that data.
 Model load_or_train(const std::string& model_path, const std::string& data, const TrainOptions& options = {});
-/// One string for either: `builtin` or a folder is a dataset to train on, anything else a model file.
+/// One string for either: a built-in cohort or a folder is a dataset to train on, anything else a model file.
 Model load_source(const std::string& source, const TrainOptions& options = {});
 /// The source named by --model or --data (InputError for both), else `fallback` (e.g. a scene's
 /// model), else `builtin`.
