@@ -1,12 +1,14 @@
 #version 330 core
-// Surface: two-light Blinn-Phong (key and fill) on a skin tone or a heat-map colour.
+// Surface: two-light Blinn-Phong (key and fill) on each part's material, or on a heat-map colour
+// where the part shows the heat map (skin and lips).
 // Lines and points: a flat colour.
 in vec3 view_normal;
 in vec3 view_position;
 in float heat;
+in vec4 material;   // rgb albedo, w heat-map weight
+in vec2 highlight;  // specular strength, exponent
 
 uniform int mode;           // 0 shaded surface, 1 heat map, 2 flat colour
-uniform vec3 base_color;
 uniform vec3 flat_color;
 uniform float heat_max;     // heat value shown as the top of the colour scale
 uniform float opacity;      // below 1 over a photo, so the photo shows through
@@ -37,9 +39,10 @@ void main() {
     vec3 eye = normalize(-view_position);
     vec3 key = normalize(vec3(0.45, 0.55, 0.70));
     vec3 fill = normalize(vec3(-0.60, -0.10, 0.55));
-    vec3 albedo = mode == 1 ? heat_color(heat / max(heat_max, 1e-6)) : base_color;
+    vec3 albedo = material.rgb;
+    if (mode == 1) albedo = mix(albedo, heat_color(heat / max(heat_max, 1e-6)), material.w);
     float diffuse = 0.80 * max(dot(n, key), 0.0) + 0.30 * max(dot(n, fill), 0.0);
-    float specular = 0.18 * pow(max(dot(n, normalize(key + eye)), 0.0), 40.0);
+    float specular = highlight.x * pow(max(dot(n, normalize(key + eye)), 0.0), highlight.y);
     vec3 color = albedo * (0.16 + diffuse) + vec3(specular);
     fragment = vec4(pow(color, vec3(1.0 / 1.15)), opacity);
 }

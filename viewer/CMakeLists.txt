@@ -21,7 +21,7 @@ add_custom_command(
   DEPENDS ${APATHY_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
   COMMENT "Embedding shaders")
 
-add_library(apathy_viewer_logic STATIC app_state.cpp camera.cpp scene.cpp)
+add_library(apathy_viewer_logic STATIC app_state.cpp camera.cpp materials.cpp scene.cpp)
 target_include_directories(apathy_viewer_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(apathy_viewer_logic PUBLIC apathy_core glm::glm PRIVATE nlohmann_json::nlohmann_json)
 

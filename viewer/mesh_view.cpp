@@ -16,6 +16,7 @@ void MeshView::sync(AppState& s) {
         if (it == m.landmarks.end() && !m.landmarks.empty()) it = m.landmarks.begin();
         if (it != m.landmarks.end()) landmarks = it->second;
         renderer_.set_topology(m.faces, m.vertex_count(), landmarks);
+        renderer_.set_materials(vertex_materials(m.parts, m.vertex_count()));
         s.person_dirty = s.expression_dirty = true;
     }
     if (!s.person_dirty && !s.expression_dirty && heat_was_on_ == s.display.heat_map) return;

@@ -44,6 +44,14 @@ unsigned link(const char* vertex, const char* fragment, const char* name) {
     return program;
 }
 
+// Fills a vertex buffer and points attribute `location` of the bound vertex array at it.
+void upload_attribute(unsigned buffer, GLuint location, int size, const float* data, Eigen::Index count, GLenum usage) {
+    glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(count * sizeof(float)), data, usage);
+    glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(location);
+}
+
 }  // namespace
 
 Renderer::Renderer() {
@@ -58,11 +66,13 @@ Renderer::Renderer() {
     glGenBuffers(1, &heat_buffer_);
     glGenBuffers(1, &triangle_buffer_);
     glGenBuffers(1, &landmark_buffer_);
+    glGenBuffers(1, &albedo_buffer_);
+    glGenBuffers(1, &specular_buffer_);
 }
 
 Renderer::~Renderer() {
-    const unsigned buffers[] = {position_buffer_, normal_buffer_, heat_buffer_, triangle_buffer_, landmark_buffer_};
-    glDeleteBuffers(5, buffers);
+    const unsigned buffers[] = {position_buffer_, normal_buffer_, heat_buffer_, triangle_buffer_, landmark_buffer_, albedo_buffer_, specular_buffer_};
+    glDeleteBuffers(7, buffers);
     glDeleteVertexArrays(1, &vao_);
     glDeleteVertexArrays(1, &empty_vao_);
     glDeleteTextures(1, &photo_texture_);
@@ -86,20 +96,22 @@ void Renderer::set_topology(const Eigen::Matrix3Xi& faces, int vertex_count, con
     landmark_count_ = static_cast<int>(landmarks.size());
     const Eigen::VectorXf zeros = Eigen::VectorXf::Zero(3 * vertex_count);
     update_vertices(zeros, zeros, nullptr);
+    set_materials(vertex_materials({}, vertex_count));
+}
+
+void Renderer::set_materials(const VertexMaterials& materials) {
+    glBindVertexArray(vao_);
+    upload_attribute(albedo_buffer_, 3, 4, materials.albedo_heat.data(), materials.albedo_heat.size(), GL_STATIC_DRAW);
+    upload_attribute(specular_buffer_, 4, 2, materials.specular.data(), materials.specular.size(), GL_STATIC_DRAW);
+    glBindVertexArray(0);
 }
 
 void Renderer::update_vertices(const Eigen::VectorXf& positions, const Eigen::VectorXf& normals, const Eigen::VectorXf* heat) {
     glBindVertexArray(vao_);
-    auto upload = [](unsigned buffer, GLuint location, int size, const float* data, Eigen::Index count) {
-        glBindBuffer(GL_ARRAY_BUFFER, buffer);
-        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(count * sizeof(float)), data, GL_DYNAMIC_DRAW);
-        glVertexAttribPointer(location, size, GL_FLOAT, GL_FALSE, 0, nullptr);
-        glEnableVertexAttribArray(location);
-    };
-    upload(position_buffer_, 0, 3, positions.data(), positions.size());
-    upload(normal_buffer_, 1, 3, normals.data(), normals.size());
+    upload_attribute(position_buffer_, 0, 3, positions.data(), positions.size(), GL_DYNAMIC_DRAW);
+    upload_attribute(normal_buffer_, 1, 3, normals.data(), normals.size(), GL_DYNAMIC_DRAW);
     if (heat) {
-        upload(heat_buffer_, 2, 1, heat->data(), heat->size());
+        upload_attribute(heat_buffer_, 2, 1, heat->data(), heat->size(), GL_DYNAMIC_DRAW);
     } else {
         glDisableVertexAttribArray(2);
         glVertexAttrib1f(2, 0.0f);
@@ -156,7 +168,6 @@ void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const Di
     glUniform1f(uniform(program_, "opacity"), opacity);
     glUniformMatrix4fv(uniform(program_, "model_view"), 1, GL_FALSE, glm::value_ptr(view));
     glUniformMatrix4fv(uniform(program_, "projection"), 1, GL_FALSE, glm::value_ptr(projection));
-    glUniform3f(uniform(program_, "base_color"), 0.86f, 0.70f, 0.60f);
     glUniform1f(uniform(program_, "heat_max"), display.heat_max_mm);
     glUniform1f(uniform(program_, "point_size"), 7.0f);
     glBindVertexArray(vao_);

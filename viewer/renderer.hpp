@@ -4,6 +4,7 @@
 #include "app_state.hpp"
 #include "camera.hpp"
 #include "image.hpp"
+#include "materials.hpp"
 
 #include <Eigen/Core>
 #include <string>
@@ -21,6 +22,8 @@ public:
 
     /// Triangles (may be empty: point sets are drawn as points) and landmark vertex indices.
     void set_topology(const Eigen::Matrix3Xi& faces, int vertex_count, const std::vector<int>& landmarks);
+    /// Per-vertex materials (set_topology resets every vertex to skin).
+    void set_materials(const VertexMaterials& materials);
     /// New positions and normals (3N floats each), and optionally per-vertex heat values (N).
     void update_vertices(const Eigen::VectorXf& positions, const Eigen::VectorXf& normals, const Eigen::VectorXf* heat);
     /// Draws the mesh with the camera into the viewport (x, y from the lower left, pixels);
@@ -38,7 +41,7 @@ public:
 
 private:
     unsigned program_ = 0, vao_ = 0, position_buffer_ = 0, normal_buffer_ = 0, heat_buffer_ = 0;
-    unsigned triangle_buffer_ = 0, landmark_buffer_ = 0;
+    unsigned triangle_buffer_ = 0, landmark_buffer_ = 0, albedo_buffer_ = 0, specular_buffer_ = 0;
     unsigned photo_program_ = 0, photo_texture_ = 0, empty_vao_ = 0;
     int triangle_index_count_ = 0, landmark_count_ = 0, vertex_count_ = 0;
 };
