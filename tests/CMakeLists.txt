@@ -4,6 +4,7 @@ include(doctest)
 # One executable per layer keeps link times short; doctest_discover_tests registers each case.
 add_executable(test_core
   test_main.cpp
+  core/test_builtin_face.cpp
   core/test_cohort.cpp
   core/test_dataset_io.cpp
   core/test_degenerate.cpp

@@ -3,9 +3,12 @@
 
 #include "apathy/cohort.hpp"
 #include "apathy/dataset.hpp"
+#include "apathy/face_kit.hpp"
+#include "apathy/ict_import.hpp"
 #include "apathy/image.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/mesh_io.hpp"
+#include "apathy/model_file.hpp"
 #include "apathy/planted.hpp"
 
 #include <doctest/doctest.h>
@@ -167,10 +170,10 @@ TEST_CASE("--help on every command, exit code 0") {
     }
 }
 
-TEST_CASE("fit-landmarks: a built-in cohort face seen by a known camera, and every bad input a one-line error") {
+TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and every bad input a one-line error") {
     Workspace w;
     const std::string model = w.at("cohort.npz");
-    REQUIRE(run("train --data builtin --out " + model).code == 0);
+    REQUIRE(run("train --data procedural --out " + model).code == 0);
     const Cohort cohort = make_cohort();
     const Eigen::VectorXd truth = cohort.data.shape(11, 4 * 4);  // expression 16 is happiness_4 (neutral, then 4 levels each)
     REQUIRE(cohort.data.expressions[16].name() == "happiness_4");
@@ -267,4 +270,37 @@ TEST_CASE("import ict: a folder that is not a kit and a recipe naming a missing 
     CHECK(second.out.find("read " + w.at("ict") + " from its cache") != std::string::npos);
     const auto info = nlohmann::json::parse(run("info --json --model " + w.at("ict2.npz")).out);
     CHECK(info["landmarks"]["ibug68"].size() == 68);
+}
+
+TEST_CASE("demo-data writes the real face with its parts and truth, and a model trained on the files keeps the parts") {
+    Workspace w;
+    const std::string folder = w.at("real");
+    const Run demo = run("demo-data --persons 3 --out " + folder);
+    CAPTURE(demo.err);
+    REQUIRE(demo.code == 0);
+    CHECK(demo.out.find("3 persons x 25 expressions (24591 vertices)") != std::string::npos);
+    const apathy::Dataset data = apathy::read_dataset(folder);
+    const apathy::IctCohort expected = apathy::builtin_cohort(3);
+    CHECK(data.vertex_count() == 24591);
+    CHECK((data.shapes - expected.data.dense().shapes).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(data.landmarks.at("ibug68") == apathy::builtin_face().landmarks);
+    CHECK(data.parts.of_vertex == apathy::builtin_face().parts.of_vertex);
+    CHECK(data.parts.names == apathy::builtin_face().parts.names);
+    const apathy::Mesh truth = apathy::read_obj(folder + "/truth/apathy_p002.obj");
+    CHECK((truth.positions - expected.apathy_shapes.col(2)).cwiseAbs().maxCoeff() < 1e-9);
+    std::ifstream in(folder + "/truth/truth.json");
+    const auto j = nlohmann::json::parse(in);
+    CHECK(j["persons"].size() == 3);
+    CHECK(j["region"] == "head");
+    CHECK(j["persons"][0]["identity"].size() == 20);
+
+    const Run train = run("train --data " + folder + " --out " + w.at("real.npz"));
+    REQUIRE(train.code == 0);
+    const Run info = run("info --model " + w.at("real.npz") + " --json");
+    REQUIRE(info.code == 0);
+    CHECK(nlohmann::json::parse(info.out)["vertex_count"] == 24591);
+    CHECK(apathy::load_model(w.at("real.npz")).parts.of_vertex == apathy::builtin_face().parts.of_vertex);
+    const Run procedural = run("demo-data --procedural --persons 2 --out " + w.at("procedural"));
+    REQUIRE(procedural.code == 0);
+    CHECK(apathy::read_dataset(w.at("procedural")).vertex_count() == apathy::make_cohort().data.vertex_count());
 }

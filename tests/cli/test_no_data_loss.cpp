@@ -82,7 +82,7 @@ TEST_CASE("a run killed at any moment leaves only complete files and never a man
     for (int attempt = 0, delay_ms = 20; attempt < 40; ++attempt, delay_ms += 40) {
         const fs::path folder = w.at("killed_" + std::to_string(attempt));
         const std::string cli = APATHY_CLI, out = folder.string();
-        const char* argv[] = {cli.c_str(), "demo-data", "--persons", "4", "--out", out.c_str(), nullptr};
+        const char* argv[] = {cli.c_str(), "demo-data", "--procedural", "--persons", "4", "--out", out.c_str(), nullptr};
         pid_t pid = 0;
         REQUIRE(posix_spawn(&pid, cli.c_str(), nullptr, nullptr, const_cast<char**>(argv), environ) == 0);
         std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));

@@ -30,8 +30,8 @@ TEST_CASE("ICT-FaceKit import: 25 BU-3DFE expressions per person, the kit's 68 l
     CHECK(a.data.expression_count() == 25);
     CHECK(a.data.vertex_count() == 9409);
     CHECK(a.identity_modes >= 1);
-    CHECK(a.data.faces.cols() > 15000);
-    const std::vector<int>& landmarks = a.data.landmarks.at("ibug68");
+    CHECK(a.data.labels.faces.cols() > 15000);
+    const std::vector<int>& landmarks = a.data.labels.landmarks.at("ibug68");
     REQUIRE(landmarks.size() == 68);
     CHECK(std::set<int>(landmarks.begin(), landmarks.end()).size() == 68);
     // The nose tip (iBUG 30) is the landmark nearest the viewer, the chin (8) below the eyes.
@@ -45,9 +45,10 @@ TEST_CASE("ICT-FaceKit import: 25 BU-3DFE expressions per person, the kit's 68 l
     CHECK(y(19) - y(8) > 60);
     CHECK(y(19) - y(8) < 250);
     const IctCohort b = import_ict(facekit(), options);
-    CHECK(a.data.shapes == b.data.shapes);
+    CHECK(a.data.coefficients == b.data.coefficients);
+    CHECK(a.data.basis == b.data.basis);
     options.seed = 2;
-    CHECK(import_ict(facekit(), options).data.shapes != a.data.shapes);
+    CHECK(import_ict(facekit(), options).data.coefficients != a.data.coefficients);
     options.region = IctRegion::narrow;
     CHECK(import_ict(facekit(), options).data.vertex_count() == 6706);
 }

@@ -5,8 +5,8 @@
 #include "headless.hpp"
 #include "image.hpp"
 
-#include "apathy/cohort.hpp"
 #include "apathy/planted.hpp"
+#include "apathy/sources.hpp"
 
 #include <doctest/doctest.h>
 
@@ -22,7 +22,7 @@ namespace {
 constexpr int kWidth = 320, kHeight = 240;
 
 std::shared_ptr<const Model> cohort_model() {
-    static const auto model = std::make_shared<const Model>(train_model(make_cohort().data));
+    static const auto model = std::make_shared<const Model>(train_on_data("builtin"));  // the real face
     return model;
 }
 
@@ -125,6 +125,39 @@ TEST_CASE("snapshot: a person-morph midpoint, wireframe and heat-map modes, anot
     side.camera.three_quarter();
     set_emotion_strength(side, cohort_model()->star.line_of("fear"), 3);
     check_snapshot("three_quarter_fear_3", side);
+}
+
+// The share of a region's pixels (fractions of the image, from the top left) with a colour near
+// a material's lit albedo: bright and nearly grey for teeth, dark red for the mouth.
+double share_of(const Image& image, double x0, double x1, double y0, double y1, bool (*is)(int r, int g, int b)) {
+    int hits = 0, total = 0;
+    for (int y = static_cast<int>(y0 * image.height); y < static_cast<int>(y1 * image.height); ++y)
+        for (int x = static_cast<int>(x0 * image.width); x < static_cast<int>(x1 * image.width); ++x) {
+            const size_t i = 4 * (static_cast<size_t>(y) * static_cast<size_t>(image.width) + static_cast<size_t>(x));
+            hits += is(image.rgba[i], image.rgba[i + 1], image.rgba[i + 2]);
+            ++total;
+        }
+    return static_cast<double>(hits) / std::max(total, 1);
+}
+
+TEST_CASE("snapshot: an open mouth shows teeth in a dark mouth, and closed lips hide them") {
+    AppState open = base_state();
+    set_emotion_strength(open, cohort_model()->star.line_of("surprise"), 5);
+    open.camera.zoom(4);
+    check_snapshot("open_mouth_teeth", open);
+    AppState closed = base_state();
+    closed.camera.zoom(4);
+    auto teeth = [](int r, int g, int b) { return r > 170 && g > 165 && b > 140 && r - b < 45; };
+    auto mouth = [](int r, int g, int b) { return r < 110 && r > g + 25 && g < 70; };
+    const Image o = render_state(open, kWidth, kHeight), c = render_state(closed, kWidth, kHeight);
+    // The mouth's box in this view: found by eye on the baseline, below the nose, between the corners.
+    const double open_teeth = share_of(o, 0.40, 0.60, 0.55, 0.85, teeth), closed_teeth = share_of(c, 0.40, 0.60, 0.55, 0.85, teeth);
+    const double open_dark = share_of(o, 0.40, 0.60, 0.55, 0.85, mouth);
+    MESSAGE("teeth share open " << open_teeth << ", closed " << closed_teeth << "; dark mouth share open " << open_dark);
+    CHECK(open_teeth > 0.008);
+    CHECK(closed_teeth < 0.004);
+    CHECK(open_teeth > 3 * closed_teeth);
+    CHECK(open_dark > 0.01);
 }
 
 TEST_CASE("headless renders are byte-identical for the same state") {
