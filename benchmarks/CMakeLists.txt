@@ -3,10 +3,13 @@
 # viewer is built, its slider update, frame, snapshot and face detection.
 set(APATHY_BENCH_SOURCES bench_core.cpp bench_large.cpp)
 if(TARGET apathy_headless)
-  list(APPEND APATHY_BENCH_SOURCES bench_viewer.cpp)
+  list(APPEND APATHY_BENCH_SOURCES bench_viewer.cpp bench_start.cpp)
 endif()
 add_executable(apathy_bench ${APATHY_BENCH_SOURCES})
 target_link_libraries(apathy_bench PRIVATE apathy_core benchmark::benchmark)
 if(TARGET apathy_headless)
   target_link_libraries(apathy_bench PRIVATE apathy_headless)
+  # The start-up benchmarks launch the real programs, as a user does.
+  target_compile_definitions(apathy_bench PRIVATE APATHY_VIEWER_PATH="$<TARGET_FILE:apathy-viewer>" APATHY_CLI_PATH="$<TARGET_FILE:apathy>")
+  add_dependencies(apathy_bench apathy-viewer apathy)
 endif()

@@ -1,5 +1,6 @@
-// Speed targets of the viewer (issue "The viewer"), on the built-in cohort's mesh (7,342
-// vertices, 14,280 triangles) under Mesa's llvmpipe through OSMesa:
+// Speed targets of the viewer (issue "The viewer"), on the built-in real face (24,591 vertices,
+// 48,836 triangles; 7,342 and 14,280 on the procedural face of the earlier runs) under Mesa's
+// llvmpipe through OSMesa:
 //   a slider change to updated positions and normals <= 1 ms;
 //   a frame at 1280x720 <= 33 ms; a headless 1024x768 snapshot, PNG written, <= 150 ms.
 #include "headless.hpp"
@@ -9,7 +10,7 @@
 #include "offscreen.hpp"
 #include "ui.hpp"
 
-#include "apathy/cohort.hpp"
+#include "apathy/sources.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/morph.hpp"
 
@@ -24,7 +25,7 @@ using namespace apathy::viewer;
 namespace {
 
 std::shared_ptr<const Model> cohort_model() {
-    static const auto model = std::make_shared<const Model>(train_model(make_cohort().data));
+    static const auto model = std::make_shared<const Model>(train_on_data("builtin"));
     return model;
 }
 

@@ -2,6 +2,7 @@
 // assets/ict/README.md for the layout), and its reader.
 #include "apathy/error.hpp"
 #include "apathy/face_kit.hpp"
+#include "apathy/memory.hpp"
 #include "apathy/npz.hpp"
 
 #include <nlohmann/json.hpp>
@@ -41,19 +42,20 @@ NpyArray int32_rows(const Eigen::Matrix3Xi& m) {
     return a;
 }
 
+// Checks an integer array's type and size, and gives its element i.
 template <class Integer>
-std::vector<double> dequantised(const NpyArray& a, const char* dtype, int64_t count, double step, const std::string& source,
-                                const char* name) {
-    if (a.dtype != dtype || a.fortran_order || a.element_count() != count)
-        throw InputError(source, std::string("face asset: array '") + name + "' has the wrong type or shape");
-    std::vector<double> out(static_cast<size_t>(count));
-    for (int64_t i = 0; i < count; ++i) {
-        Integer v;
-        std::memcpy(&v, &a.bytes[static_cast<size_t>(i) * sizeof(Integer)], sizeof v);
-        out[static_cast<size_t>(i)] = step * v;
+struct IntegerArray {
+    IntegerArray(const NpyArray& a, const char* dtype, int64_t count, const std::string& source, const char* name) : array(a) {
+        if (a.dtype != dtype || a.fortran_order || a.element_count() != count)
+            throw InputError(source, std::string("face asset: array '") + name + "' has the wrong type or shape");
     }
-    return out;
-}
+    Integer operator[](int64_t i) const {
+        Integer v;
+        std::memcpy(&v, &array.bytes[static_cast<size_t>(i) * sizeof(Integer)], sizeof v);
+        return v;
+    }
+    const NpyArray& array;
+};
 
 Eigen::Matrix3Xi int32_triangles(const NpyArray& a, Eigen::Index bound, const std::string& source, const char* name) {
     if (a.dtype != "<i4" || a.fortran_order || a.shape.size() != 2 || a.shape[1] != 3)
@@ -115,18 +117,19 @@ FaceKit read_face_asset(const std::string& bytes, const std::string& source) {
         const NpyArray neutral = npz.array("neutral");
         if (neutral.shape.size() != 2 || neutral.shape[1] != 3) throw InputError(source, "face asset: 'neutral' is not (N, 3)");
         const int64_t N = neutral.shape[0];
-        const std::vector<double> positions = dequantised<int32_t>(neutral, "<i4", 3 * N, kAssetNeutralMm, source, "neutral");
-        kit.neutral = Eigen::Map<const Eigen::VectorXd>(positions.data(), 3 * N);
+        const IntegerArray<int32_t> positions(neutral, "<i4", 3 * N, source, "neutral");
+        kit.neutral.resize(3 * N);
+        for (int64_t i = 0; i < 3 * N; ++i) kit.neutral[i] = kAssetNeutralMm * positions[i];
         const auto I = static_cast<Eigen::Index>(kit.identity_names.size()), S = static_cast<Eigen::Index>(kit.shape_names.size());
-        const std::vector<double> planar =
-            dequantised<int16_t>(npz.array("displacements"), "<i2", (I + S) * 3 * N, kAssetDisplacementMm, source, "displacements");
+        const NpyArray displacements_array = npz.array("displacements");
+        const IntegerArray<int16_t> planar(displacements_array, "<i2", (I + S) * 3 * N, source, "displacements");
         kit.identity.resize(3 * N, I);
         kit.shapes.resize(3 * N, S);
+        for (Eigen::MatrixXd* m : {&kit.identity, &kit.shapes}) advise_huge_pages(m->data(), static_cast<size_t>(m->size()) * sizeof(double));
         for (Eigen::Index k = 0; k < I + S; ++k) {
-            auto column = k < I ? kit.identity.col(k) : kit.shapes.col(k - I);
-            for (int axis = 0; axis < 3; ++axis)
-                Eigen::Map<Eigen::VectorXd, 0, Eigen::InnerStride<3>>(column.data() + axis, N) =
-                    Eigen::Map<const Eigen::VectorXd>(planar.data() + (3 * k + axis) * N, N);
+            double* column = k < I ? kit.identity.col(k).data() : kit.shapes.col(k - I).data();
+            for (int64_t v = 0; v < N; ++v)
+                for (int axis = 0; axis < 3; ++axis) column[3 * v + axis] = kAssetDisplacementMm * planar[(3 * k + axis) * N + v];
         }
         const NpyArray uv = npz.array("uv");
         if (uv.dtype != "<f4" || uv.fortran_order || uv.shape.size() != 2 || uv.shape[1] != 2)

@@ -1,6 +1,7 @@
 #include "apathy/hosvd.hpp"
 
 #include "apathy/error.hpp"
+#include "apathy/memory.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -173,6 +174,8 @@ Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixX
         const Eigen::Map<const Eigen::MatrixXd> slice(by_level3.col(l3).data(), centred.rows(), P);
         projected_coefficients.middleCols(l3 * L2, L2).noalias() = slice * h.person_basis;
     }
+    h.projected.resize(basis.rows(), L2 * L3);
+    advise_huge_pages(h.projected.data(), static_cast<size_t>(h.projected.size()) * sizeof(double));
     h.projected.noalias() = basis * projected_coefficients;
     return h;
 }

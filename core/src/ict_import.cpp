@@ -2,6 +2,7 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
+#include "apathy/memory.hpp"
 #include "apathy/mesh_io.hpp"
 #include "apathy/random.hpp"
 
@@ -120,10 +121,10 @@ IctCohort draw_face_cohort(const FaceKit& kit, const IctImportOptions& o) {
     labels.parts = kit.parts;
     data.offset = kit.neutral;
     data.basis.resize(kit.neutral.size(), I + kit.shapes.cols());
+    advise_huge_pages(data.basis.data(), static_cast<size_t>(data.basis.size()) * sizeof(double));
     data.basis << kit.identity, kit.shapes;
     const int P = o.persons, E = labels.expression_count();
     data.coefficients = Eigen::MatrixXd::Zero(data.basis.cols(), static_cast<Eigen::Index>(P) * E);
-    out.apathy_shapes.resize(kit.neutral.size(), P);
 
     Random rng(o.seed);
     for (int p = 0; p < P; ++p) {
@@ -140,7 +141,6 @@ IctCohort draw_face_cohort(const FaceKit& kit, const IctImportOptions& o) {
             for (const auto& [unit, activation] : units) person.mix[emotion][unit] = std::max(0.0, 1 + rng.normal(0, recipe.mix_sd));
         }
         for (const auto& [unit, range] : recipe.neutral) person.neutral[unit] = rng.uniform(range.first, range.second);
-        out.apathy_shapes.col(p) = kit.neutral + kit.identity * identity;
         for (int e = 0; e < E; ++e) {
             const ExpressionLabel& label = labels.expressions[static_cast<size_t>(e)];
             Eigen::VectorXd expression = Eigen::VectorXd::Zero(kit.shapes.cols());
@@ -158,6 +158,17 @@ IctCohort draw_face_cohort(const FaceKit& kit, const IctImportOptions& o) {
         out.people.push_back(person);
     }
     return out;
+}
+
+Eigen::VectorXd IctCohort::apathy_shape(int person) const {
+    const auto I = static_cast<Eigen::Index>(identity_modes);
+    return data.offset + data.basis.leftCols(I) * data.coefficients.col(data.labels.column(person, 0)).head(I);
+}
+
+Eigen::MatrixXd IctCohort::apathy_shapes() const {
+    Eigen::MatrixXd shapes(data.offset.size(), data.person_count());
+    for (int p = 0; p < data.person_count(); ++p) shapes.col(p) = apathy_shape(p);
+    return shapes;
 }
 
 IctImportOptions builtin_cohort_options(int persons, uint64_t seed) {
@@ -188,7 +199,7 @@ void write_ict_cohort(const IctCohort& cohort, const IctImportOptions& options, 
         j["persons"].push_back({{"id", person.id}, {"identity", person.identity}, {"curve_exponent", person.curve_exponent},
                                 {"intensity", person.intensity}, {"mix", person.mix}, {"neutral", person.neutral},
                                 {"apathy", "truth/apathy_" + person.id + ".obj"}});
-    write_truth(folder, ids, cohort.apathy_shapes, cohort.data.labels.faces, j.dump(2) + "\n", existing);
+    write_truth(folder, ids, cohort.apathy_shapes(), cohort.data.labels.faces, j.dump(2) + "\n", existing);
 }
 
 }  // namespace apathy

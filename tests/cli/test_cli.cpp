@@ -287,7 +287,7 @@ TEST_CASE("demo-data writes the real face with its parts and truth, and a model 
     CHECK(data.parts.of_vertex == apathy::builtin_face().parts.of_vertex);
     CHECK(data.parts.names == apathy::builtin_face().parts.names);
     const apathy::Mesh truth = apathy::read_obj(folder + "/truth/apathy_p002.obj");
-    CHECK((truth.positions - expected.apathy_shapes.col(2)).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK((truth.positions - expected.apathy_shape(2)).cwiseAbs().maxCoeff() < 1e-9);
     std::ifstream in(folder + "/truth/truth.json");
     const auto j = nlohmann::json::parse(in);
     CHECK(j["persons"].size() == 3);

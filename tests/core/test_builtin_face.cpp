@@ -140,8 +140,8 @@ TEST_CASE("builtin cohort: 100 x 25 real-face shapes, and the trained model find
     int closer = 0;
     for (int p = 0; p < cohort.data.person_count(); ++p) {
         const Eigen::VectorXd recovered = model.synthesize(model.person_coefficients(p), model.star.apathy);
-        const double error = (recovered - cohort.apathy_shapes.col(p)).norm();
-        const double neutral = (cohort.data.shape(p, 0) - cohort.apathy_shapes.col(p)).norm();
+        const double error = (recovered - cohort.apathy_shape(p)).norm();
+        const double neutral = (cohort.data.shape(p, 0) - cohort.apathy_shape(p)).norm();
         REQUIRE(neutral > 0);  // the neutral is not apathy
         ratio_sum += error / neutral;
         worst = std::max(worst, error / neutral);

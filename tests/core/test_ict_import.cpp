@@ -35,7 +35,7 @@ TEST_CASE("ICT-FaceKit import: 25 BU-3DFE expressions per person, the kit's 68 l
     REQUIRE(landmarks.size() == 68);
     CHECK(std::set<int>(landmarks.begin(), landmarks.end()).size() == 68);
     // The nose tip (iBUG 30) is the landmark nearest the viewer, the chin (8) below the eyes.
-    const Eigen::VectorXd& neutral = a.apathy_shapes.col(0);
+    const Eigen::VectorXd neutral = a.apathy_shape(0);
     auto z = [&](int i) { return neutral[3 * landmarks[static_cast<size_t>(i)] + 2]; };
     auto y = [&](int i) { return neutral[3 * landmarks[static_cast<size_t>(i)] + 1]; };
     for (int i = 0; i < 68; ++i)
@@ -67,8 +67,8 @@ TEST_CASE("ICT-FaceKit cohort: the star holds and the model recovers each person
     int closer = 0;
     for (int p = 0; p < cohort.data.person_count(); ++p) {
         const Eigen::VectorXd recovered = model.synthesize(model.person_coefficients(p), model.star.apathy);
-        const double error = (recovered - cohort.apathy_shapes.col(p)).norm();
-        const double neutral = (cohort.data.shape(p, 0) - cohort.apathy_shapes.col(p)).norm();
+        const double error = (recovered - cohort.apathy_shape(p)).norm();
+        const double neutral = (cohort.data.shape(p, 0) - cohort.apathy_shape(p)).norm();
         ratio_sum += error / neutral;
         closer += error < neutral;
     }

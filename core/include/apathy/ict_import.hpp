@@ -48,9 +48,13 @@ struct IctCohort {
     /// is the kit's neutral plus the kit's identity modes and expression shapes (the basis, in
     /// that order) times the drawn coefficients.
     FactoredDataset data;
-    Eigen::MatrixXd apathy_shapes;     ///< 3N x P: identity only, every unit at zero
     std::vector<IctPerson> people;
-    int identity_modes = 0;            ///< found in the kit
+    int identity_modes = 0;            ///< found in the kit (the basis's first columns)
+
+    /// A person's true apathy shape (3N): identity only, every unit at zero.
+    Eigen::VectorXd apathy_shape(int person) const;
+    /// All of them, 3N x P.
+    Eigen::MatrixXd apathy_shapes() const;
 };
 
 /// Draws the cohort from a face kit (options.region is the kit's own: it is not cut again).

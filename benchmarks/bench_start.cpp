@@ -1,0 +1,107 @@
+// Start-up targets of the built-in real face (issue "A real human face out of the box"), timed as
+// a user meets them, by launching the real programs:
+//   the viewer, launched on the default data, to its first frame (drawn, read back, written as
+//   a PNG, and the process gone: an upper bound) <= 2 s, with a peak resident set <= 500 MB;
+//   `apathy info --data builtin` <= 1.5 s.
+// The viewer runs in an Xvfb display the benchmark starts once (Debian's xvfb).
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <string>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+struct Finished {
+    double seconds = 0;
+    long peak_kib = 0;  ///< the child's peak resident set (ru_maxrss)
+    int status = -1;
+};
+
+// Runs a program to its end with stdout and stderr discarded.
+Finished run_program(std::vector<std::string> argv, const std::vector<std::string>& environment = {}) {
+    const auto start = std::chrono::steady_clock::now();
+    const pid_t child = fork();
+    if (child == 0) {
+        for (const std::string& e : environment) putenv(const_cast<char*>(e.c_str()));
+        freopen("/dev/null", "w", stdout);
+        freopen("/dev/null", "w", stderr);
+        std::vector<char*> args;
+        for (std::string& a : argv) args.push_back(a.data());
+        args.push_back(nullptr);
+        execvp(args[0], args.data());
+        _exit(127);
+    }
+    Finished f;
+    rusage usage{};
+    wait4(child, &f.status, 0, &usage);
+    f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    f.peak_kib = usage.ru_maxrss;
+    return f;
+}
+
+// One Xvfb for the whole run, on a display number of its own.
+class VirtualDisplay {
+public:
+    VirtualDisplay() {
+        display_ = ":" + std::to_string(90 + getpid() % 100);
+        pid_ = fork();
+        if (pid_ == 0) {
+            freopen("/dev/null", "w", stderr);
+            execlp("Xvfb", "Xvfb", display_.c_str(), "-screen", "0", "1280x720x24", "-nolisten", "tcp", static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        const std::string socket = "/tmp/.X11-unix/X" + display_.substr(1);
+        for (int i = 0; i < 100 && !std::filesystem::exists(socket); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        ready_ = std::filesystem::exists(socket);
+    }
+    ~VirtualDisplay() {
+        kill(pid_, SIGTERM);
+        waitpid(pid_, nullptr, 0);
+    }
+    bool ready() const { return ready_; }
+    std::string environment() const { return "DISPLAY=" + display_; }
+
+private:
+    pid_t pid_ = -1;
+    std::string display_;
+    bool ready_ = false;
+};
+
+void report(benchmark::State& state, const Finished& f, double& peak_mib) {
+    state.SetIterationTime(f.seconds);
+    peak_mib = std::max(peak_mib, static_cast<double>(f.peak_kib) / 1024.0);
+    if (!WIFEXITED(f.status) || WEXITSTATUS(f.status) != 0) state.SkipWithError("the program failed");
+}
+
+void BM_viewer_launch_to_first_frame(benchmark::State& state) {
+    static VirtualDisplay display;
+    if (!display.ready()) {
+        state.SkipWithError("Xvfb did not start");
+        return;
+    }
+    const std::string shot = std::filesystem::temp_directory_path() / ("apathy_bench_first_frame_" + std::to_string(getpid()) + ".png");
+    double peak_mib = 0;
+    for (auto _ : state) {
+        std::filesystem::remove(shot);
+        report(state, run_program({APATHY_VIEWER_PATH, "--screenshot", shot, "--frames", "1"}, {display.environment()}), peak_mib);
+    }
+    std::filesystem::remove(shot);
+    state.counters["peak_MiB"] = peak_mib;
+}
+BENCHMARK(BM_viewer_launch_to_first_frame)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
+
+void BM_info_builtin(benchmark::State& state) {
+    double peak_mib = 0;
+    for (auto _ : state) report(state, run_program({APATHY_CLI_PATH, "info", "--data", "builtin"}), peak_mib);
+    state.counters["peak_MiB"] = peak_mib;
+}
+BENCHMARK(BM_info_builtin)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
+
+}  // namespace
