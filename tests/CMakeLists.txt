@@ -44,7 +44,7 @@ endif()
 
 if(APATHY_BUILD_VIEWER)
   # The panels' actions and the scene file, without a window.
-  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp)
+  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_materials.cpp)
   target_link_libraries(test_viewer PRIVATE apathy_viewer_logic doctest::doctest)
   doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
 
