@@ -11,7 +11,7 @@
 using namespace apathy;
 using namespace apathy::viewer;
 
-TEST_CASE("materials: each part of the real face its own colour, the heat map on skin and lips only") {
+TEST_CASE("materials: each part of the real face its own colour, the heat map on the skin and lips only") {
     const FaceKit& face = builtin_face();
     const VertexMaterials m = vertex_materials(face.parts, face.vertex_count());
     REQUIRE(m.albedo_heat.cols() == face.vertex_count());
@@ -20,11 +20,12 @@ TEST_CASE("materials: each part of the real face its own colour, the heat map on
         const Material material = material_of_part(part);
         colours.insert({material.red, material.green, material.blue});
         for (int v : face.parts.vertices_of(part)) {
-            CHECK(m.albedo_heat(3, v) == ((part == "skin" || part == "lips") ? 1.0f : 0.0f));
+            CHECK(m.albedo_heat(3, v) == ((part == "skin" || part == "lips" || part == "head") ? 1.0f : 0.0f));
             CHECK(m.albedo_heat(0, v) == material.red);
         }
     }
-    CHECK(colours.size() == face.parts.names.size());  // no two parts alike
+    CHECK(colours.size() == face.parts.names.size() - 1);  // no two parts alike, but the scalp and neck are skin
+    CHECK(material_of_part("head").red == material_of_part("skin").red);
     // Teeth are light and the mouth dark; the pupil darkest of all.
     CHECK(material_of_part("teeth").red > 0.85f);
     CHECK(material_of_part("mouth").red < 0.4f);
