@@ -104,13 +104,14 @@ bool inside_polygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Ve
 }
 
 // The parts a renderer gives materials to. The kit's materials name skin, gums and tongue, teeth,
-// sclera and iris; its README's vertex ranges name the mouth and eye sockets (inside the
-// back-head material); the lips are the face vertices inside the outer lip contour (landmarks
+// sclera and iris; its README's vertex ranges split the skin into the face area ("skin") and the
+// rest of the head and neck ("head", the same material), and name the mouth and eye sockets
+// (inside the back-head material); the lips are the face vertices inside the outer lip contour (landmarks
 // 48-59, widened by 1.5 mm: the contour runs along the lip's border) seen from the front; the
 // eyes' iris and pupil are found below.
 VertexParts kit_parts(const std::vector<std::string>& material, const Eigen::VectorXd& neutral, const std::vector<int>& landmarks) {
     VertexParts parts;
-    parts.names = {"skin", "lips", "mouth", "eye_socket", "gums", "teeth", "sclera", "iris", "pupil", "other"};
+    parts.names = {"skin", "lips", "head", "mouth", "eye_socket", "gums", "teeth", "sclera", "iris", "pupil", "other"};
     auto id = [&](const char* name) { return static_cast<int>(std::find(parts.names.begin(), parts.names.end(), name) - parts.names.begin()); };
     const int n = static_cast<int>(material.size());
     parts.of_vertex.assign(static_cast<size_t>(n), id("other"));
@@ -118,7 +119,7 @@ VertexParts kit_parts(const std::vector<std::string>& material, const Eigen::Vec
     for (int v = 0; v < n; ++v) {
         const std::string& m = material[static_cast<size_t>(v)];
         int part = id("other");
-        if (m == "M_Face" || m == "M_BackHead") part = id("skin");
+        if (m == "M_Face" || m == "M_BackHead") part = v < 9409 ? id("skin") : id("head");  // the face area, and the rest
         if (m == "M_GumsTongue") part = id("gums");
         if (m == "M_Teeth") part = id("teeth");
         if (m.rfind("M_Sclera", 0) == 0) part = id("sclera");

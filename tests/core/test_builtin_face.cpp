@@ -41,8 +41,8 @@ double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 TEST_CASE("built-in face asset: the committed bytes, as recorded in assets/ict/README.md") {
     const std::string bytes = builtin_face_asset_bytes();
     MESSAGE("assets/ict/face.npz: " << bytes.size() << " bytes, FNV-1a 64 " << std::hex << fnv1a(bytes));
-    CHECK(bytes.size() == 2692749);
-    CHECK(fnv1a(bytes) == 503362888119584546ull);
+    CHECK(bytes.size() == 2692766);
+    CHECK(fnv1a(bytes) == 2264486184317246743ull);
 }
 
 TEST_CASE("built-in face asset: the head's parts, the kit's shapes and landmarks") {
