@@ -138,11 +138,21 @@ std::vector<std::vector<int>> contour_candidates(const Model& m, const std::vect
         radius[v] = (p.head<2>() - centre).norm();
         depth[v] = p.z();
     }
+    // On a whole head the wedges would reach the neck below the chin and the ears beside the
+    // jaw, which project further out than any jaw point: where the model names its parts, the
+    // contour slides over the face's own skin only.
+    std::vector<char> on_face(static_cast<size_t>(N), 1);
+    if (!m.parts.empty())
+        for (Eigen::Index v = 0; v < N; ++v) {
+            const std::string& part = m.parts.names[static_cast<size_t>(m.parts.of_vertex[static_cast<size_t>(v)])];
+            on_face[static_cast<size_t>(v)] = part == "skin" || part == "lips";
+        }
     std::vector<std::vector<int>> out(kContourPoints);
     for (int i = 0; i < kContourPoints; ++i) {
         const int l = landmarks[static_cast<size_t>(i)];
         out[static_cast<size_t>(i)].push_back(l);
         for (Eigen::Index v = 0; v < N; ++v) {
+            if (!on_face[static_cast<size_t>(v)]) continue;
             double difference = std::abs(angle[v] - angle[l]);
             difference = std::min(difference, 2 * 3.141592653589793 - difference);
             if (difference < wedge && radius[v] >= radius[l] - 0.01 * height && depth[v] >= depth[l] - 0.5 * height && v != l)
@@ -261,10 +271,15 @@ std::string landmark_fit_json(const Model& m, const LandmarkFit& fit) {
     return j.dump(2) + "\n";
 }
 
-LandmarkFitFile parse_landmark_fit(const std::string& text, const std::string& source) {
+LandmarkFitFile parse_landmark_fit(const std::string& text, const std::string& source, int face) {
     LandmarkFitFile out;
     try {
-        const nlohmann::json j = nlohmann::json::parse(text);
+        const nlohmann::json all = nlohmann::json::parse(text);
+        // `fit-landmarks --face all` writes a list, most confident first.
+        if (all.is_array() && (face < 0 || face >= static_cast<int>(all.size())))
+            throw InputError(source, "holds " + std::to_string(all.size()) + " face(s); there is no face " + std::to_string(face));
+        if (!all.is_array() && face != 0) throw InputError(source, "holds one face's fit; there is no face " + std::to_string(face));
+        const nlohmann::json& j = all.is_array() ? all[static_cast<size_t>(face)] : all;
         auto vec = [](const nlohmann::json& a) {
             const std::vector<double> v = a.get<std::vector<double>>();
             return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
@@ -291,6 +306,6 @@ LandmarkFitFile parse_landmark_fit(const std::string& text, const std::string& s
     return out;
 }
 
-LandmarkFitFile read_landmark_fit(const std::string& path) { return parse_landmark_fit(read_file(path), path); }
+LandmarkFitFile read_landmark_fit(const std::string& path, int face) { return parse_landmark_fit(read_file(path), path, face); }
 
 }  // namespace apathy

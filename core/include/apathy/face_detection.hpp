@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 namespace apathy {
 
@@ -15,14 +16,31 @@ bool face_detection_available();
 /// /usr/share/dlib/shape_predictor_68_face_landmarks.dat.
 std::string shape_predictor_path();
 
+/// A face the detector found: its box (pixels) and the detector's confidence (the HOG
+/// detector's score; above 0 is a detection, real faces typically score 0.5-2, false ones
+/// near 0).
+struct FaceBox {
+    int left = 0, top = 0, width = 0, height = 0;
+    double confidence = 0;
+};
+
+/// Every face in the image, most confident first (images up to 1200 x 900 are searched at twice
+/// their size, so faces down to about 40 pixels are found). Empty when there is none. InputError naming `source`
+/// when this build has no dlib.
+std::vector<FaceBox> detect_faces(const Image& image, const std::string& source);
+
 struct DetectedFace {
     Eigen::Matrix2Xd landmarks;  ///< 2 x 68, pixels, iBUG order
-    int left = 0, top = 0, width = 0, height = 0;  ///< the detector's box
+    FaceBox box;                 ///< the detector's box and confidence
+    int index = 0;               ///< in detect_faces's order (0 = most confident)
     int faces_found = 0;
 };
 
-/// The largest face in the image (upsampling small images once when none is found at first).
-/// InputError naming `source` when no face is found, or when this build has no dlib.
-DetectedFace detect_face_landmarks(const Image& image, const std::string& source);
+/// The 68 points of face `index` of `faces` (detect_faces's list for this image).
+DetectedFace face_landmarks(const Image& image, const std::vector<FaceBox>& faces, int index, const std::string& source);
+
+/// The most confident face's 68 points (or face `index`'s). InputError naming `source` when no
+/// face is found, when there are not that many, or when this build has no dlib.
+DetectedFace detect_face_landmarks(const Image& image, const std::string& source, int index = 0);
 
 }  // namespace apathy

@@ -74,7 +74,8 @@ struct LandmarkFitFile {
     std::string emotion;
     double strength = 0;
 };
-LandmarkFitFile parse_landmark_fit(const std::string& text, const std::string& source);
-LandmarkFitFile read_landmark_fit(const std::string& path);
+/// `face`: which of a `--face all` list (0 = most confident); a single fit is face 0.
+LandmarkFitFile parse_landmark_fit(const std::string& text, const std::string& source, int face = 0);
+LandmarkFitFile read_landmark_fit(const std::string& path, int face = 0);
 
 }  // namespace apathy
