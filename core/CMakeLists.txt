@@ -19,12 +19,14 @@ add_library(apathy_core
   src/impute.cpp
   src/landmark_fit.cpp
   src/layouts.cpp
+  src/materials.cpp
   src/memory.cpp
   src/mesh_io.cpp
   src/model.cpp
   src/model_file.cpp
   src/morph.cpp
   src/npz.cpp
+  src/photo_texture.cpp
   src/planted.cpp
   src/plot.cpp
   src/pts.cpp

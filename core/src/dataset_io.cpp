@@ -143,6 +143,9 @@ void validate_dataset(const Dataset& data, const std::string& source) {
     for (const auto& [name, indices] : data.landmarks)
         for (int i : indices)
             if (i < 0 || i >= data.vertex_count()) throw InputError(source, "landmark '" + name + "' out of range");
+    if (!data.texture.empty() && (data.texture.face_uv.cols() != data.faces.cols() || data.texture.face_uv.minCoeff() < 0 ||
+                                  data.texture.face_uv.maxCoeff() >= data.texture.uv.cols()))
+        throw InputError(source, "texture coordinates do not match the faces");
     if (!data.parts.empty() && static_cast<int>(data.parts.of_vertex.size()) != data.vertex_count())
         throw InputError(source, "parts cover " + std::to_string(data.parts.of_vertex.size()) + " vertices, the shapes have " +
                                      std::to_string(data.vertex_count()));

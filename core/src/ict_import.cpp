@@ -119,6 +119,7 @@ IctCohort draw_face_cohort(const FaceKit& kit, const IctImportOptions& o) {
     labels.faces = kit.faces;
     labels.landmarks["ibug68"] = kit.landmarks;
     labels.parts = kit.parts;
+    labels.texture = {kit.uv, kit.face_uv};
     data.offset = kit.neutral;
     data.basis.resize(kit.neutral.size(), I + kit.shapes.cols());
     advise_huge_pages(data.basis.data(), static_cast<size_t>(data.basis.size()) * sizeof(double));

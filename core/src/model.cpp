@@ -108,6 +108,7 @@ Model model_from_hosvd(const Dataset& labels, const std::function<Hosvd(const Ra
     model.faces = labels.faces;
     model.landmarks = labels.landmarks;
     model.parts = labels.parts;
+    model.texture = labels.texture;
     model.lambdas = options.lambdas;
 
     RankChoice ranks = options.ranks;

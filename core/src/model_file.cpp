@@ -55,6 +55,10 @@ std::string model_bytes(const Model& model) {
     npz.add("person_spectrum", h.person_spectrum);
     npz.add("expression_spectrum", h.expression_spectrum);
     npz.add_triangles("faces", model.faces);
+    if (!model.texture.empty()) {
+        npz.add("uv", Eigen::MatrixXd(model.texture.uv));
+        npz.add_triangles("face_uv", model.texture.face_uv);
+    }
     if (model.star.available) {
         npz.add("apathy", model.star.apathy);
         Eigen::MatrixXd directions(static_cast<Eigen::Index>(model.star.lines.size()), model.expression_rank());
@@ -115,6 +119,15 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
             for (int i : indices)
                 if (i < 0 || i >= n3 / 3) throw InputError(source, "landmark index out of range");
             model.landmarks[it.key()] = indices;
+        }
+        if (npz.has("face_uv.npy")) {
+            model.texture.uv = npz.matrix("uv", 2);
+            model.texture.face_uv = npz.triangles("face_uv");
+            if (model.texture.face_uv.cols() != model.faces.cols() ||
+                (model.texture.face_uv.size() > 0 &&
+                 (model.texture.face_uv.minCoeff() < 0 || model.texture.face_uv.maxCoeff() >= model.texture.uv.cols())))
+                throw InputError(source, "face_uv does not match the faces and uv");
+            if (!model.texture.uv.allFinite()) throw InputError(source, "uv holds non-finite numbers");
         }
         if (header.contains("parts")) model.parts = parts_from_json(header.at("parts").dump(), static_cast<int>(n3 / 3), source);
         const json& star = header.at("star");

@@ -35,6 +35,14 @@ struct VertexParts {
     /// The vertices of one part (none when the part is absent).
     std::vector<int> vertices_of(const std::string& name) const;
 };
+/// A texture layout: UVs per triangle corner (seams need more UVs than vertices). Empty when a
+/// dataset has none.
+struct TextureLayout {
+    Eigen::Matrix2Xd uv;       ///< texture coordinates, [0, 1] per tile (u may span several tiles)
+    Eigen::Matrix3Xi face_uv;  ///< per triangle, its corners' indices into uv
+    bool empty() const { return face_uv.cols() == 0; }
+};
+
 /// {"names": [...], "runs": [[part, first vertex, count], ...]}: compact, as parts are contiguous.
 std::string parts_to_json(const VertexParts& parts);
 /// The inverse; InputError naming `source` when malformed or not covering `vertex_count` vertices.
@@ -52,6 +60,7 @@ struct Dataset {
     Eigen::Matrix3Xi faces;                    ///< triangles (0-based), empty for point sets
     LandmarkSets landmarks;                    ///< optional, carried into the model
     VertexParts parts;                         ///< optional, carried into the model
+    TextureLayout texture;                     ///< optional (the built-in face's), carried into the model
 
     int person_count() const { return static_cast<int>(persons.size()); }
     int expression_count() const { return static_cast<int>(expressions.size()); }

@@ -34,6 +34,7 @@ struct Model {
     Eigen::Matrix3Xi faces;
     LandmarkSets landmarks;
     VertexParts parts;     ///< the head's parts, for materials (empty when the data had none)
+    TextureLayout texture; ///< UVs for photo textures (empty when the data had none)
     StarStructure star;
     PursuitBasis pursuit;  ///< empty (0 x 0) when the star is unavailable
     Lambdas lambdas;
