@@ -1,6 +1,8 @@
 // `apathy fit-landmarks`: 68 points on a photo (a .pts file, or found by dlib) to camera,
-// person and expression (paper Sec. VI), then optionally the mesh, an overlay and morph frames
-// from the fitted expression towards training expressions (Fig. 7).
+// person and expression (paper Sec. VI), then optionally the mesh, the mesh textured from the
+// photo (Fig. 6b), an overlay and morph frames from the fitted expression towards training
+// expressions (Fig. 7). With dlib, faces are ranked by the detector's confidence; --face picks
+// one, or all of them.
 #include "commands.hpp"
 
 #include "apathy/atomic_file.hpp"
@@ -9,6 +11,7 @@
 #include "apathy/figures.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/mesh_io.hpp"
+#include "apathy/photo_texture.hpp"
 #include "apathy/sources.hpp"
 
 #include <nlohmann/json.hpp>
@@ -18,112 +21,205 @@
 #include <iostream>
 
 namespace apathy::cli {
+namespace {
+namespace fs = std::filesystem;
+
+struct Options {
+    std::string model, data, landmarks, image, method = "prop1", out, mesh, textured_mesh, overlay, morph_to, frames_out, face = "0";
+    int frames = 10;
+    bool fixed_contour = false, force = false, list_faces = false, json = false;
+};
+
+// With several faces, each face's own files get "_face<k>" before the extension.
+std::string for_face(const std::string& path, int face, bool several) {
+    if (!several || path.empty()) return path;
+    const fs::path p(path);
+    return (p.parent_path() / (p.stem().string() + "_face" + std::to_string(face) + p.extension().string())).string();
+}
+
+nlohmann::json box_json(const FaceBox& b) {
+    return {{"left", b.left}, {"top", b.top}, {"width", b.width}, {"height", b.height}, {"confidence", b.confidence}};
+}
+
+int list_faces(const Options& o) {
+    if (o.image.empty()) throw InputError("--list-faces needs --image PHOTO");
+    const Image photo = read_image(o.image);
+    const std::vector<FaceBox> faces = detect_faces(photo, o.image);
+    if (o.json) {
+        nlohmann::json list = nlohmann::json::array();
+        for (size_t i = 0; i < faces.size(); ++i) {
+            nlohmann::json face = box_json(faces[i]);
+            face["face"] = i;
+            list.push_back(face);
+        }
+        std::cout << nlohmann::json{{"image", o.image}, {"faces", list}}.dump(2) << "\n";
+    } else {
+        std::printf("%s: %zu face(s), most confident first\n", o.image.c_str(), faces.size());
+        for (size_t i = 0; i < faces.size(); ++i)
+            std::printf("  face %zu: box %d,%d %dx%d, confidence %.3f\n", i, faces[i].left, faces[i].top, faces[i].width, faces[i].height,
+                        faces[i].confidence);
+    }
+    return 0;
+}
+
+// The faces to fit: their 68 points and where they came from.
+struct FaceToFit {
+    Eigen::Matrix2Xd points;
+    std::string points_from;
+    bool detected = false;
+    DetectedFace face;
+};
+
+std::vector<FaceToFit> faces_to_fit(const Options& o, const Model& model, const Image& photo) {
+    if (!o.landmarks.empty()) {
+        if (o.face != "0") throw InputError("--face picks among detected faces; --landmarks gives one face's points");
+        FaceToFit f{read_pts(o.landmarks), o.landmarks};
+        const auto set = model.landmarks.find("ibug68");
+        if (set != model.landmarks.end() && f.points.cols() != static_cast<Eigen::Index>(set->second.size()))
+            throw InputError(o.landmarks, std::to_string(f.points.cols()) + " points, the model's ibug68 set has " +
+                                              std::to_string(set->second.size()));
+        return {f};
+    }
+    const std::vector<FaceBox> boxes = detect_faces(photo, o.image);
+    std::vector<int> chosen;
+    if (o.face == "all") {
+        if (boxes.empty()) throw InputError(o.image, "no face found");
+        for (int i = 0; i < static_cast<int>(boxes.size()); ++i) chosen.push_back(i);
+    } else {
+        char* end = nullptr;
+        const long index = std::strtol(o.face.c_str(), &end, 10);
+        if (o.face.empty() || *end != '\0' || index < 0) throw InputError("--face must be a face number (0 = most confident) or 'all', not '" + o.face + "'");
+        chosen.push_back(static_cast<int>(index));
+    }
+    std::vector<FaceToFit> out;
+    for (int i : chosen) {
+        FaceToFit f;
+        f.face = face_landmarks(photo, boxes, i, o.image);
+        f.points = f.face.landmarks;
+        f.points_from = "dlib on " + o.image;
+        f.detected = true;
+        out.push_back(f);
+    }
+    return out;
+}
+
+int fit_photo(const Options& o) {
+    const Existing existing = existing_policy(o.force);
+    if (o.out.empty()) throw InputError("fit-landmarks needs --out RESULT.json (or --list-faces)");
+    if (o.landmarks.empty() && o.image.empty()) throw InputError("fit-landmarks needs --landmarks FILE.pts or --image PHOTO");
+    if (!o.textured_mesh.empty() && o.image.empty()) throw InputError("--textured-mesh needs --image PHOTO (the texture's source)");
+    Model model = load_or_train(o.model, o.data);
+    const auto targets = named_expressions(model, o.morph_to);  // checked before any work, so a typo costs nothing
+    Image photo;
+    if (!o.image.empty()) photo = read_image(o.image);
+    const std::vector<FaceToFit> faces = faces_to_fit(o, model, photo);
+    const bool several = faces.size() > 1;
+
+    std::string frames_folder = o.frames_out;
+    if (frames_folder.empty()) frames_folder = (fs::path(o.out).parent_path() / fs::path(o.out).stem()).string() + "_frames";
+    auto frame_file = [&](int face, const std::string& target, int k) {
+        char file[96];
+        std::snprintf(file, sizeof file, "/%s%s_%03d.obj", several ? ("face" + std::to_string(face) + "_").c_str() : "", target.c_str(), k);
+        return frames_folder + file;
+    };
+    std::vector<std::string> outputs = {o.out};
+    if (!o.overlay.empty()) outputs.push_back(o.overlay);
+    for (int k = 0; k < static_cast<int>(faces.size()); ++k) {
+        if (!o.mesh.empty()) outputs.push_back(for_face(o.mesh, k, several));
+        if (!o.textured_mesh.empty())
+            for (const std::string& p : textured_obj_paths(for_face(o.textured_mesh, k, several), !model.texture.empty())) outputs.push_back(p);
+        for (const auto& target : targets)
+            for (int f = 0; f < o.frames; ++f) outputs.push_back(frame_file(k, target.first, f));
+    }
+    refuse_existing(outputs, existing);
+
+    LandmarkFitOptions options;
+    options.method = parse_fit_method(o.method);
+    options.slide_contour = !o.fixed_contour;
+    nlohmann::json results = nlohmann::json::array();
+    Image overlay = photo;
+    if (!o.overlay.empty() && photo.width == 0) {  // no photo: a white canvas that holds the points
+        overlay.width = static_cast<int>(std::ceil(faces[0].points.row(0).maxCoeff() + 20));
+        overlay.height = static_cast<int>(std::ceil(faces[0].points.row(1).maxCoeff() + 20));
+        overlay.rgba.assign(static_cast<size_t>(overlay.width) * overlay.height * 4, 255);
+    }
+    for (int k = 0; k < static_cast<int>(faces.size()); ++k) {
+        const FaceToFit& face = faces[static_cast<size_t>(k)];
+        const LandmarkFit fit = fit_landmarks(model, face.points, options);
+        const Eigen::VectorXd shape = model.synthesize(fit.shape.u2, fit.shape.u3);
+        nlohmann::json result = nlohmann::json::parse(landmark_fit_json(model, fit));
+        result["landmarks_from"] = face.points_from;
+        if (face.detected)
+            result["face"] = {{"index", face.face.index}, {"faces_found", face.face.faces_found}, {"box", box_json(face.face.box)},
+                              {"confidence", face.face.box.confidence}};
+        if (!o.image.empty()) result["image"] = {{"path", o.image}, {"width", photo.width}, {"height", photo.height}};
+        if (!o.mesh.empty()) write_obj(for_face(o.mesh, k, several), shape, model.faces, existing);
+        if (!o.textured_mesh.empty()) {
+            const FaceTexture texture = extract_texture(model, shape, fit.camera, photo);
+            write_textured_obj(for_face(o.textured_mesh, k, several), shape, model.faces, texture, existing);
+            result["textured_mesh"] = {{"path", for_face(o.textured_mesh, k, several)}, {"vertices_seen", texture.seen_count()}};
+        }
+        if (!o.overlay.empty()) overlay = landmark_fit_overlay(model, fit, face.points, overlay.width, overlay.height).raster(overlay);
+        if (!targets.empty()) {
+            std::error_code ec;
+            fs::create_directories(frames_folder, ec);
+            if (ec) throw InputError(frames_folder, "cannot create folder: " + ec.message());
+            for (const auto& [name, target] : targets) {
+                std::vector<std::string> files;
+                for (int f = 0; f < o.frames; ++f) {
+                    const double t = static_cast<double>(f) / (o.frames - 1);
+                    files.push_back(frame_file(k, name, f));
+                    write_obj(files.back(), model.synthesize(fit.shape.u2, (1 - t) * fit.shape.u3 + t * target), model.faces, existing);
+                }
+                result["morph"].push_back({{"to", name}, {"frames", files}});
+            }
+        }
+        const Eigen::Vector3d angles = fit.camera.yaw_pitch_roll();
+        if (face.detected)
+            std::printf("face %d of %d: box %d,%d %dx%d, confidence %.3f\n", face.face.index, face.face.faces_found, face.face.box.left,
+                        face.face.box.top, face.face.box.width, face.face.box.height, face.face.box.confidence);
+        std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit\n", angles[0], angles[1], angles[2], fit.camera.scale);
+        std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
+                    static_cast<int>(face.points.cols()), fit.iterations);
+        if (result.contains("emotion"))
+            std::printf("nearest emotion %s at strength %.3f\n", result["emotion"].get<std::string>().c_str(), fit.shape.reading.strength);
+        results.push_back(result);
+    }
+    if (!o.overlay.empty()) write_png(overlay, o.overlay, existing);
+    // One face: RESULT.json is its result; --face all: the list, most confident first.
+    write_file_atomically(o.out, (o.face == "all" ? results : results[0]).dump(2) + "\n", existing);
+    std::printf("wrote %s\n", o.out.c_str());
+    return 0;
+}
+
+}  // namespace
 
 void register_fit_landmarks(CLI::App& app, Action& run) {
     auto* cmd = app.add_subcommand("fit-landmarks", "Fit camera, person and expression to 68 landmarks on a photo (Sec. VI)");
-    struct Options {
-        std::string model, data, landmarks, image, method = "prop1", out, mesh, overlay, morph_to, frames_out;
-        int frames = 10;
-        bool fixed_contour = false, force = false;
-    };
     auto o = std::make_shared<Options>();
     cmd->add_option("--model", o->model, "Model file");
     cmd->add_option("--data", o->data, "Train in memory on a dataset folder or 'builtin' instead");
     cmd->add_option("--landmarks", o->landmarks, "68 points in the iBUG .pts format (pixels)");
     cmd->add_option("--image", o->image,
                     std::string("Photo (PNG, JPEG): ") +
-                        (face_detection_available() ? "its face and 68 points are found with dlib, unless --landmarks gives them; the overlay's background"
-                                                    : "this build has no dlib, so give --landmarks; the overlay's background"));
+                        (face_detection_available() ? "its faces and their 68 points are found with dlib, unless --landmarks gives them; the texture's and overlay's source"
+                                                    : "this build has no dlib, so give --landmarks; the texture's and overlay's source"));
+    cmd->add_option("--face", o->face, "Which detected face: 0 = most confident (default), 1, ..., or 'all' (RESULT.json then holds a list)");
+    cmd->add_flag("--list-faces", o->list_faces, "Print the detected faces' boxes and confidences, most confident first, and exit");
+    cmd->add_flag("--json", o->json, "With --list-faces: print JSON");
     cmd->add_option("--method", o->method, "prop1 (Eq. 5) or prop2 (on the apathy-centred axes)")->check(CLI::IsMember({"prop1", "prop2"}));
-    cmd->add_option("--out", o->out, "RESULT.json: camera, coefficients, reprojection_error_px, emotion, strength")->required();
+    cmd->add_option("--out", o->out, "RESULT.json: camera, coefficients, reprojection_error_px, emotion, strength, the face's box and confidence");
     cmd->add_flag("--fixed-contour", o->fixed_contour,
                   "Keep the jaw points (0-16) on their vertices instead of sliding them to the silhouette (for points that are projected model vertices, not a detector's)");
     cmd->add_option("--mesh", o->mesh, "Write the fitted mesh as OBJ");
+    cmd->add_option("--textured-mesh", o->textured_mesh,
+                    "Write the fitted mesh coloured from the photo where it is seen (Fig. 6b): OBJ + .mtl + PNG texture in the model's UV layout (per-vertex colours without one)");
     cmd->add_option("--overlay", o->overlay, "Write a PNG of the landmarks and the projected fitted mesh over the photo");
     cmd->add_option("--morph-to", o->morph_to, "Training expressions to morph to from the fit, e.g. happiness_4,sadness_4");
     cmd->add_option("--frames", o->frames, "Frames per morph, the fit and the target included (default 10)")->check(CLI::Range(2, 1000));
     cmd->add_option("--frames-out", o->frames_out, "Folder for the morph meshes (default: RESULT's name + _frames)");
     add_force_flag(cmd, o->force);
-    cmd->callback([&run, o] {
-        run = [o] {
-            const Existing existing = existing_policy(o->force);
-            if (o->landmarks.empty() && o->image.empty()) throw InputError("fit-landmarks needs --landmarks FILE.pts or --image PHOTO");
-            Model model = load_or_train(o->model, o->data);
-            // Check the morph targets before any work, so a typo costs nothing.
-            const auto targets = named_expressions(model, o->morph_to);
-            std::string frames_folder = o->frames_out;
-            if (frames_folder.empty())
-                frames_folder = (std::filesystem::path(o->out).parent_path() / std::filesystem::path(o->out).stem()).string() + "_frames";
-            auto frame_file = [&](const std::string& target, int k) {
-                char file[64];
-                std::snprintf(file, sizeof file, "/%s_%03d.obj", target.c_str(), k);
-                return frames_folder + file;
-            };
-            std::vector<std::string> outputs = {o->out};
-            if (!o->mesh.empty()) outputs.push_back(o->mesh);
-            if (!o->overlay.empty()) outputs.push_back(o->overlay);
-            for (const auto& target : targets)
-                for (int k = 0; k < o->frames; ++k) outputs.push_back(frame_file(target.first, k));
-            refuse_existing(outputs, existing);
-            Image photo;
-            if (!o->image.empty()) photo = read_png(o->image);
-            Eigen::Matrix2Xd points;
-            std::string points_source;
-            if (!o->landmarks.empty()) {
-                points = read_pts(o->landmarks);
-                points_source = o->landmarks;
-                const auto set = model.landmarks.find("ibug68");
-                if (set != model.landmarks.end() && points.cols() != static_cast<Eigen::Index>(set->second.size()))
-                    throw InputError(o->landmarks, std::to_string(points.cols()) + " points, the model's ibug68 set has " +
-                                                       std::to_string(set->second.size()));
-            } else {
-                points = detect_face_landmarks(photo, o->image).landmarks;
-                points_source = "dlib on " + o->image;
-            }
-            LandmarkFitOptions options;
-            options.method = parse_fit_method(o->method);
-            options.slide_contour = !o->fixed_contour;
-            const LandmarkFit fit = fit_landmarks(model, points, options);
-
-            nlohmann::json result = nlohmann::json::parse(landmark_fit_json(model, fit));
-            result["landmarks_from"] = points_source;
-            if (!o->image.empty()) result["image"] = {{"path", o->image}, {"width", photo.width}, {"height", photo.height}};
-            if (!o->mesh.empty()) write_obj(o->mesh, model.synthesize(fit.shape.u2, fit.shape.u3), model.faces, existing);
-            if (!o->overlay.empty()) {
-                int width = photo.width, height = photo.height;
-                if (photo.width == 0) {  // no photo: a white canvas that holds the points
-                    width = static_cast<int>(std::ceil(points.row(0).maxCoeff() + 20));
-                    height = static_cast<int>(std::ceil(points.row(1).maxCoeff() + 20));
-                }
-                write_png(landmark_fit_overlay(model, fit, points, width, height).raster(photo), o->overlay, existing);
-            }
-            if (!targets.empty()) {
-                std::error_code ec;
-                std::filesystem::create_directories(frames_folder, ec);
-                if (ec) throw InputError(frames_folder, "cannot create folder: " + ec.message());
-                for (const auto& [name, target] : targets) {
-                    std::vector<std::string> files;
-                    for (int k = 0; k < o->frames; ++k) {
-                        const double t = static_cast<double>(k) / (o->frames - 1);
-                        const std::string file = frame_file(name, k);
-                        write_obj(file, model.synthesize(fit.shape.u2, (1 - t) * fit.shape.u3 + t * target), model.faces, existing);
-                        files.push_back(file);
-                    }
-                    result["morph"].push_back({{"to", name}, {"frames", files}});
-                }
-            }
-            write_file_atomically(o->out, result.dump(2) + "\n", existing);
-            const Eigen::Vector3d angles = fit.camera.yaw_pitch_roll();
-            std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit\n", angles[0], angles[1], angles[2],
-                        fit.camera.scale);
-            std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
-                        static_cast<int>(points.cols()), fit.iterations);
-            if (result.contains("emotion"))
-                std::printf("nearest emotion %s at strength %.3f\n", result["emotion"].get<std::string>().c_str(), fit.shape.reading.strength);
-            std::printf("wrote %s\n", o->out.c_str());
-            return 0;
-        };
-    });
+    cmd->callback([&run, o] { run = [o] { return o->list_faces ? list_faces(*o) : fit_photo(*o); }; });
 }
 
 }  // namespace apathy::cli
