@@ -2,7 +2,7 @@
 # Every build makes fuzz_replay_<name>, which runs the committed corpus/<name> and
 # regressions/<name> inputs as the ctest fuzz_corpus_<name>. With APATHY_FUZZ (clang) each target
 # is also a libFuzzer binary fuzz_<name>, and a 10-second run of it is the ctest fuzz_run_<name>.
-set(APATHY_FUZZ_TARGETS pts recipe model obj bnd fit_result manifest cache)
+set(APATHY_FUZZ_TARGETS pts recipe model obj bnd fit_result manifest cache image)
 if(APATHY_BUILD_VIEWER)
   list(APPEND APATHY_FUZZ_TARGETS scene)  # the scene reader lives in the viewer's logic library
 endif()

@@ -6,7 +6,7 @@ namespace apathy::viewer {
 
 using apathy::Image;
 using apathy::png_bytes;
-using apathy::read_png;
+using apathy::read_image;
 using apathy::write_png;
 
 /// Reads the current framebuffer (GL_RGBA, bottom-up) into a top-down image.

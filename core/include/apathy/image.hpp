@@ -18,7 +18,16 @@ struct Image {
 std::string png_bytes(const Image& image);
 /// Writes a PNG atomically; InputError naming the path when it cannot.
 void write_png(const Image& image, const std::string& path, Existing existing = Existing::keep);
-/// Decodes an image file (any channel count, returned as RGBA); InputError naming the path on failure.
-Image read_png(const std::string& path);
+/// Reads an image file: PNG, JPEG, BMP, GIF, TGA, PSD, HDR or PNM (what stb decodes), any
+/// channel count, returned as RGBA. InputError naming the path and saying why on failure: no
+/// path, a missing or unreadable file, an empty file, not an image, a truncated or corrupt one,
+/// or one larger than kMaxImagePixels.
+Image read_image(const std::string& path);
+/// The same for bytes in memory (`source` names them in errors).
+Image decode_image(const std::string& bytes, const std::string& source);
+
+/// The largest image read: 100 megapixels (a 10,000 x 10,000 photo), so a mutated header cannot
+/// ask for gigabytes.
+constexpr long long kMaxImagePixels = 100'000'000;
 
 }  // namespace apathy
