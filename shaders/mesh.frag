@@ -12,6 +12,7 @@ uniform int mode;           // 0 shaded surface, 1 heat map, 2 flat colour
 uniform vec3 flat_color;
 uniform float heat_max;     // heat value shown as the top of the colour scale
 uniform float opacity;      // below 1 over a photo, so the photo shows through
+uniform int photo_colours;  // 1: the albedo is a photo's, already lit: soft shading, no gamma
 
 out vec4 fragment;
 
@@ -43,6 +44,10 @@ void main() {
     if (mode == 1) albedo = mix(albedo, heat_color(heat / max(heat_max, 1e-6)), material.w);
     float diffuse = 0.80 * max(dot(n, key), 0.0) + 0.30 * max(dot(n, fill), 0.0);
     float specular = highlight.x * pow(max(dot(n, normalize(key + eye)), 0.0), highlight.y);
+    if (photo_colours == 1) {
+        fragment = vec4(albedo * (0.62 + 0.45 * diffuse) + vec3(specular), opacity);
+        return;
+    }
     vec3 color = albedo * (0.16 + diffuse) + vec3(specular);
     fragment = vec4(pow(color, vec3(1.0 / 1.15)), opacity);
 }

@@ -1,6 +1,7 @@
 #include "app_state.hpp"
 
 #include "apathy/error.hpp"
+#include "apathy/photo_texture.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/random.hpp"
 
@@ -188,12 +189,13 @@ void open_photo(AppState& s, const std::string& image_path, const std::string& p
     try {
         PhotoFit photo;
         photo.path = image_path;
-        photo.image = read_png(image_path);
+        photo.image = read_image(image_path);
         if (!pts_path.empty()) {
             photo.points = read_pts(pts_path);
             photo.points_from = pts_path;
         } else {
-            photo.points = detect_face_landmarks(photo.image, image_path).landmarks;
+            photo.faces = detect_faces(photo.image, image_path);
+            photo.points = face_landmarks(photo.image, photo.faces, 0, image_path).landmarks;
             photo.points_from = "dlib";
         }
         photo.generation = s.photo.generation + 1;
@@ -214,6 +216,10 @@ void fit_photo(AppState& s) {
         s.photo.camera = fit.camera;
         s.photo.reprojection_error_px = fit.reprojection_error_px;
         s.photo.fitted = s.photo.shown = true;
+        s.photo.fitted_shape = s.model->synthesize(fit.shape.u2, fit.shape.u3);
+        s.photo.texture = extract_texture(*s.model, s.photo.fitted_shape, fit.camera, s.photo.image, 0).vertex_colours;
+        ++s.photo.texture_generation;
+        s.photo.edited_stale = true;
         s.person = fit.shape.u2;
         s.person_weights = fit.shape.p2;
         s.expression = fit.shape.u3;
@@ -227,5 +233,41 @@ void fit_photo(AppState& s) {
 }
 
 void hide_photo(AppState& s) { s.photo.shown = false; }
+
+void choose_photo_face(AppState& s, int face) {
+    if (face == s.photo.face || face < 0 || face >= static_cast<int>(s.photo.faces.size())) return;
+    try {
+        s.photo.points = face_landmarks(s.photo.image, s.photo.faces, face, s.photo.path).landmarks;
+        s.photo.face = face;
+        s.photo.fitted = s.photo.shown = s.photo.textured = s.photo.edit = false;
+        s.status = "face " + std::to_string(face) + " chosen: fit to use it";
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
+
+void update_photo_edit(AppState& s) {
+    if (!s.photo.edit || !s.photo.fitted) return;
+    if (!s.photo.edited_stale && !s.person_dirty && !s.expression_dirty && s.photo.edited.width > 0) return;
+    try {
+        s.photo.edited = edit_photo(*s.model, s.photo.fitted_shape, current_shape(s), s.photo.camera, s.photo.image);
+        s.photo.edited_stale = false;
+        ++s.photo.generation;
+    } catch (const Error& e) {
+        s.error = e.what();
+        s.photo.edit = false;
+    }
+}
+
+void export_edited_photo(AppState& s, const std::string& path, Existing existing) {
+    try {
+        if (!s.photo.fitted) throw InputError("fit a photo first");
+        const Image image = edit_photo(*s.model, s.photo.fitted_shape, current_shape(s), s.photo.camera, s.photo.image);
+        write_png(image, path, existing);
+        s.status = "saved " + path;
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
 
 }  // namespace apathy::viewer

@@ -3,6 +3,7 @@
 // No GL and no ImGui here: every click and drag is a function that tests can call.
 #include "camera.hpp"
 
+#include "apathy/face_detection.hpp"
 #include "apathy/image.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
@@ -24,17 +25,26 @@ struct DisplayOptions {
     bool show_ui = true;
 };
 
-/// The "Fit photo" panel's state: a photo, its 68 landmarks, and the camera fitted to them.
-/// While `shown`, the mesh is drawn over the photo through that camera.
+/// The "Fit photo" panel's state: a photo, its faces, the chosen face's 68 landmarks, and the
+/// camera fitted to them. While `shown`, the mesh is drawn over the photo through that camera;
+/// `textured` colours the face from the photo (seen from any view); `edit` shows the photo
+/// itself edited to the current expression instead (Fig. 7 in the photo).
 struct PhotoFit {
     std::string path;
     Image image;
+    std::vector<FaceBox> faces;    ///< dlib's, most confident first (empty with a .pts file)
+    int face = 0;                  ///< the chosen one
     Eigen::Matrix2Xd points;       ///< 2 x 68, pixels (from a .pts file or dlib)
     std::string points_from;
-    bool fitted = false, shown = false;
+    bool fitted = false, shown = false, textured = false, edit = false;
     OrthoCamera camera;
     double reprojection_error_px = 0;
-    uint64_t generation = 0;       ///< changes with the image, so the renderer re-uploads it
+    Eigen::VectorXd fitted_shape;  ///< 3N: the source of the texture and of the edit
+    Eigen::Matrix3Xf texture;      ///< per-vertex colours from the photo (3 x N)
+    Image edited;                  ///< the photo edited to the current shape (while `edit`)
+    bool edited_stale = true;
+    uint64_t generation = 0;       ///< changes with the image shown, so the renderer re-uploads it
+    uint64_t texture_generation = 0;
 };
 
 struct AppState {
@@ -98,6 +108,12 @@ void open_photo(AppState& s, const std::string& image_path, const std::string& p
 void fit_photo(AppState& s);
 /// Back to the orbit camera (the fitted person and expression stay).
 void hide_photo(AppState& s);
+/// Picks another of the photo's detected faces (its landmarks; fit again to use it).
+void choose_photo_face(AppState& s, int face);
+/// The photo edited to the current shape, recomputed when the shape changed (call before drawing).
+void update_photo_edit(AppState& s);
+/// Writes the edited photo (PNG, atomically); errors go to s.error.
+void export_edited_photo(AppState& s, const std::string& path, Existing existing);
 
 /// Shape (3N) of the current state, and the person's apathy shape (for the heat map).
 Eigen::VectorXd current_shape(const AppState& s);

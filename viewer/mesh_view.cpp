@@ -8,6 +8,7 @@ MeshView::MeshView() = default;
 
 void MeshView::sync(AppState& s) {
     const Model& m = *s.model;
+    update_photo_edit(s);  // before the dirty flags are cleared: the edit follows the shape
     if (model_ != &m) {
         model_ = &m;
         morpher_ = std::make_unique<Morpher>(m);
@@ -17,7 +18,16 @@ void MeshView::sync(AppState& s) {
         if (it != m.landmarks.end()) landmarks = it->second;
         renderer_.set_topology(m.faces, m.vertex_count(), landmarks);
         renderer_.set_materials(vertex_materials(m.parts, m.vertex_count()));
+        texture_generation_ = 0;
         s.person_dirty = s.expression_dirty = true;
+    }
+    // The photo's colours on the mesh while textured, else the parts' materials.
+    const bool textured = s.photo.textured && s.photo.fitted && s.photo.texture.cols() == m.vertex_count();
+    const uint64_t wanted = textured ? s.photo.texture_generation : 0;
+    if (wanted != texture_generation_) {
+        if (textured) renderer_.set_materials(photo_materials(s.photo.texture), true);
+        else renderer_.set_materials(vertex_materials(m.parts, m.vertex_count()));
+        texture_generation_ = wanted;
     }
     if (!s.person_dirty && !s.expression_dirty && heat_was_on_ == s.display.heat_map) return;
     if (s.person_dirty) {
@@ -43,13 +53,21 @@ void MeshView::sync(AppState& s) {
 }
 
 void MeshView::draw(const AppState& s, int x, int y, int width, int height, bool clear) {
-    if (!s.photo.shown || s.photo.image.width == 0) {
+    const bool edited = s.photo.edit && s.photo.edited.width > 0;
+    if (!edited && (!s.photo.shown || s.photo.image.width == 0)) {
         renderer_.draw(s.camera, s.display, x, y, width, height, clear);
         return;
     }
     if (photo_generation_ != s.photo.generation) {
-        renderer_.set_photo(s.photo.image);
+        renderer_.set_photo(edited ? s.photo.edited : s.photo.image);
         photo_generation_ = s.photo.generation;
+    }
+    if (edited) {  // the photo itself, edited: no mesh over it
+        if (clear) renderer_.clear();
+        int px, py, pw, ph;
+        photo_viewport(s, x, y, width, height, px, py, pw, ph);
+        renderer_.draw_photo(px, py, pw, ph);
+        return;
     }
     int px, py, pw, ph;
     photo_viewport(s, x, y, width, height, px, py, pw, ph);

@@ -28,6 +28,7 @@ private:
     Eigen::VectorXf heat_;
     bool heat_was_on_ = false;
     uint64_t photo_generation_ = 0;
+    uint64_t texture_generation_ = 0;  // of the photo texture on the mesh, 0 = the part materials
 };
 
 /// Where the photo goes inside a viewport (x, y from the lower left): its aspect, centred.

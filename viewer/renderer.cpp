@@ -99,7 +99,8 @@ void Renderer::set_topology(const Eigen::Matrix3Xi& faces, int vertex_count, con
     set_materials(vertex_materials({}, vertex_count));
 }
 
-void Renderer::set_materials(const VertexMaterials& materials) {
+void Renderer::set_materials(const VertexMaterials& materials, bool from_photo) {
+    photo_colours_ = from_photo;
     glBindVertexArray(vao_);
     upload_attribute(albedo_buffer_, 3, 4, materials.albedo_heat.data(), materials.albedo_heat.size(), GL_STATIC_DRAW);
     upload_attribute(specular_buffer_, 4, 2, materials.specular.data(), materials.specular.size(), GL_STATIC_DRAW);
@@ -144,16 +145,18 @@ void Renderer::draw_photo(int x, int y, int width, int height) {
     glUseProgram(0);
 }
 
+void Renderer::clear() {
+    glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+}
+
 void Renderer::draw(const Camera& camera, const DisplayOptions& display, int x, int y, int width, int height, bool clear) {
     draw(camera.view(), camera.projection(static_cast<float>(width) / std::max(height, 1)), display, x, y, width, height, clear, 1.0f);
 }
 
 void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const DisplayOptions& display, int x, int y, int width,
                     int height, bool clear, float opacity) {
-    if (clear) {
-        glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    }
+    if (clear) this->clear();
     glViewport(x, y, width, height);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
@@ -169,6 +172,7 @@ void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const Di
     glUniformMatrix4fv(uniform(program_, "model_view"), 1, GL_FALSE, glm::value_ptr(view));
     glUniformMatrix4fv(uniform(program_, "projection"), 1, GL_FALSE, glm::value_ptr(projection));
     glUniform1f(uniform(program_, "heat_max"), display.heat_max_mm);
+    glUniform1i(uniform(program_, "photo_colours"), photo_colours_ ? 1 : 0);
     glUniform1f(uniform(program_, "point_size"), 7.0f);
     glBindVertexArray(vao_);
 

@@ -22,8 +22,9 @@ public:
 
     /// Triangles (may be empty: point sets are drawn as points) and landmark vertex indices.
     void set_topology(const Eigen::Matrix3Xi& faces, int vertex_count, const std::vector<int>& landmarks);
-    /// Per-vertex materials (set_topology resets every vertex to skin).
-    void set_materials(const VertexMaterials& materials);
+    /// Per-vertex materials (set_topology resets every vertex to skin). `from_photo`: the
+    /// colours are a photo's, already lit, so they get a softer shading and no gamma.
+    void set_materials(const VertexMaterials& materials, bool from_photo = false);
     /// New positions and normals (3N floats each), and optionally per-vertex heat values (N).
     void update_vertices(const Eigen::VectorXf& positions, const Eigen::VectorXf& normals, const Eigen::VectorXf* heat);
     /// Draws the mesh with the camera into the viewport (x, y from the lower left, pixels);
@@ -33,6 +34,8 @@ public:
     /// what is already drawn.
     void draw(const glm::mat4& view, const glm::mat4& projection, const DisplayOptions& display, int x, int y, int width,
               int height, bool clear, float opacity);
+    /// Clears the whole framebuffer to the background colour.
+    void clear();
     /// Uploads a photo (RGBA, top row first) and draws it over a viewport.
     void set_photo(const Image& image);
     void draw_photo(int x, int y, int width, int height);
@@ -44,6 +47,7 @@ private:
     unsigned triangle_buffer_ = 0, landmark_buffer_ = 0, albedo_buffer_ = 0, specular_buffer_ = 0;
     unsigned photo_program_ = 0, photo_texture_ = 0, empty_vao_ = 0;
     int triangle_index_count_ = 0, landmark_count_ = 0, vertex_count_ = 0;
+    bool photo_colours_ = false;
 };
 
 }  // namespace apathy::viewer

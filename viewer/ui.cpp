@@ -227,9 +227,32 @@ void photo_panel(AppState& s, UiContext& ui) {
     if (s.photo.points.cols() == 0) return;
     ImGui::SameLine();
     if (ImGui::Button("fit")) fit_photo(s);
+    if (s.photo.faces.size() > 1) {  // the detector's faces, most confident first
+        char label[96];
+        const FaceBox& chosen = s.photo.faces[static_cast<size_t>(s.photo.face)];
+        std::snprintf(label, sizeof label, "face %d (confidence %.2f)", s.photo.face, chosen.confidence);
+        if (ImGui::BeginCombo("face", label)) {
+            for (int i = 0; i < static_cast<int>(s.photo.faces.size()); ++i) {
+                const FaceBox& f = s.photo.faces[static_cast<size_t>(i)];
+                std::snprintf(label, sizeof label, "face %d: %.2f, %dx%d at %d,%d", i, f.confidence, f.width, f.height, f.left, f.top);
+                if (ImGui::Selectable(label, i == s.photo.face)) choose_photo_face(s, i);
+            }
+            ImGui::EndCombo();
+        }
+    }
     ImGui::Text("%d landmarks (%s)", static_cast<int>(s.photo.points.cols()), s.photo.points_from.c_str());
     if (!s.photo.fitted) return;
     ImGui::Checkbox("show over the photo", &s.photo.shown);
+    ImGui::SameLine();
+    if (ImGui::Checkbox("textured", &s.photo.textured) && s.photo.textured) s.photo.edit = false;
+    if (ImGui::Checkbox("edit the photo (the sliders change it)", &s.photo.edit)) {
+        s.photo.edited_stale = true;
+        if (s.photo.edit) s.photo.textured = false;
+    }
+    if (s.photo.edit) {
+        path_field("edited", ui.paths.edited_photo);
+        if (ImGui::Button("export edited photo")) ui.requests.export_edited_photo = true;
+    }
     const Eigen::Vector3d angles = s.photo.camera.yaw_pitch_roll();
     ImGui::Text("yaw %.1f  pitch %.1f  roll %.1f deg", angles[0], angles[1], angles[2]);
     ImGui::Text("reprojection error %.2f px", s.photo.reprojection_error_px);
@@ -238,7 +261,7 @@ void photo_panel(AppState& s, UiContext& ui) {
 
 // The photo's landmarks (green) over the view, where the photo is letterboxed into it.
 void draw_photo_landmarks(const AppState& s, const UiContext& ui) {
-    if (!s.photo.shown || s.photo.image.width == 0 || ui.view_width <= 0) return;
+    if (!s.photo.shown || s.photo.edit || s.photo.image.width == 0 || ui.view_width <= 0) return;
     const float scale = std::min(ui.view_width / s.photo.image.width, ui.view_height / s.photo.image.height);
     const float left = ui.view_x + (ui.view_width - s.photo.image.width * scale) / 2;
     const float top = ui.view_y + (ui.view_height - s.photo.image.height * scale) / 2;

@@ -14,10 +14,11 @@ struct UiRequests {
     bool export_obj = false;
     bool save_scene = false;
     bool load = false;
+    bool export_edited_photo = false;
 };
 
 struct UiPaths {
-    std::string screenshot = "apathy.png", mesh = "apathy.obj", scene = "apathy-scene.json", load = "";
+    std::string screenshot = "apathy.png", mesh = "apathy.obj", scene = "apathy-scene.json", load = "", edited_photo = "apathy-edited.png";
     bool replace_existing = false;  ///< the Export panel's "replace existing files" box (the CLI's --force)
     Existing existing() const { return replace_existing ? Existing::replace : Existing::keep; }
 };

@@ -223,6 +223,7 @@ int main(int argc, char** argv) {
                     state.status = "saved " + ui.paths.scene;
                 }
                 if (ui.requests.load) open_path(state, ui.paths.load);
+                if (ui.requests.export_edited_photo) export_edited_photo(state, ui.paths.edited_photo, ui.paths.existing());
             } catch (const Error& e) {
                 state.error = export_error(e);  // the state stays as it was
             } catch (const std::exception& e) {
