@@ -128,7 +128,7 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
         const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
         CHECK_MESSAGE(text.rfind("<svg ", 0) == 0, stem);
         CHECK(text.find("</svg>") != std::string::npos);
-        const Image png = read_png(w.at("report/" + stem + ".png"));
+        const Image png = read_image(w.at("report/" + stem + ".png"));
         CHECK(png.width >= 600);
     }
     // The space: the full model's star, as `apathy info` would show it.
@@ -211,7 +211,7 @@ TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and e
     CHECK(r["morph"][0]["frames"].size() == 4);
     CHECK(read_obj(w.at("fit.obj")).vertex_count() == 7342);
     CHECK(read_obj(r["morph"][1]["frames"][3].get<std::string>()).vertex_count() == 7342);
-    const Image overlay = read_png(w.at("overlay.png"));  // no photo: a white canvas holding the points
+    const Image overlay = read_image(w.at("overlay.png"));  // no photo: a white canvas holding the points
     CHECK(overlay.width >= static_cast<int>(points.row(0).maxCoeff()));
 
     REQUIRE(run("fit-landmarks --model " + model + " --landmarks " + w.at("fixed.pts") + " --fixed-contour --out " + w.at("f.json")).code == 0);

@@ -31,6 +31,7 @@ nlohmann::json read_json(const fs::path& p) {
     return nlohmann::json::parse(in);
 }
 const std::string kRender = APATHY_RENDER, kCli = APATHY_CLI, kViewer = APATHY_VIEWER;
+nlohmann::json read_json(const std::string& p) { return read_json(fs::path(p)); }
 }  // namespace
 
 TEST_CASE("photo fit: a rendered cohort face is found, fitted with the view's yaw, drawn over the photo and morphed") {
@@ -61,7 +62,7 @@ TEST_CASE("photo fit: a rendered cohort face is found, fitted with the view's ya
         CHECK(std::abs(fitted_yaw - yaw) < 12);
         CHECK(r["reprojection_error_px"].get<double>() < 12);  // dlib's idea of the points, on a synthetic face
         CHECK(r["landmarks_from"].get<std::string>().find("dlib") == 0);
-        const Image overlay = read_png((d / (name + "_overlay.png")).string());
+        const Image overlay = read_image((d / (name + "_overlay.png")).string());
         CHECK(overlay.width == 640);
         CHECK(overlay.height == 480);
         CHECK(fs::file_size(d / (name + ".obj")) > 100000);
@@ -69,7 +70,7 @@ TEST_CASE("photo fit: a rendered cohort face is found, fitted with the view's ya
     // Over the photo through the fitted camera, and morph frames (Fig. 7).
     REQUIRE(run(kRender + " --fit " + (d / "front.json").string() + " --photo " + (d / "front.png").string() + " --out " +
                 (d / "over.png").string()).code == 0);
-    const Image over = read_png((d / "over.png").string());
+    const Image over = read_image((d / "over.png").string());
     CHECK(over.width == 640);
     REQUIRE(run(kRender + " --fit " + (d / "front.json").string() + " --morph-to happiness_4,sadness_4 --frames 3 --size 160x120 --out " +
                 (d / "frames").string()).code == 0);
@@ -93,10 +94,69 @@ TEST_CASE("photo fit: an image with no face, and one that does not load, are one
     else CHECK(no_face.err.find("no face detection") != std::string::npos);
     const Run broken = run(kCli + " fit-landmarks --data builtin --image " + (d / "broken.png").string() + " --out " + (d / "r.json").string());
     CHECK(broken.code == 2);
-    CHECK(broken.err.find((d / "broken.png").string() + ": cannot read image") != std::string::npos);
+    CHECK(broken.err.find((d / "broken.png").string() + ": not an image stb can read") != std::string::npos);
     CHECK(!fs::exists(d / "r.json"));
     const Run viewer = run(kRender + " --photo " + (d / "blank.png").string() + " --out " + (d / "x.png").string());
     CHECK(viewer.code == 2);
     CHECK(viewer.err.find("--fit") != std::string::npos);
+    fs::remove_all(d);
+}
+
+TEST_CASE("real photo from the command line: faces listed by confidence, every face fitted, textured, and the photo edited") {
+    const fs::path photo = "/usr/share/doc/libdlib19.1/examples/faces/2008_001322.jpg";
+    if (!apathy::face_detection_available() || !fs::exists(photo)) {
+        MESSAGE("skipped: needs dlib and Debian's libdlib19.1 example photos");
+        return;
+    }
+    const fs::path d = workdir() / "real";
+    fs::create_directories(d);
+    // --list-faces --json: boxes and confidences, most confident first.
+    const std::string listing = (d / "faces.json").string();
+    REQUIRE(std::system((kCli + " fit-landmarks --image " + photo.string() + " --list-faces --json > " + listing).c_str()) == 0);
+    const auto faces = read_json(listing)["faces"];
+    REQUIRE(faces.size() == 3);
+    CHECK(faces[0]["confidence"].get<double>() >= faces[1]["confidence"].get<double>());
+    CHECK(faces[1]["confidence"].get<double>() >= faces[2]["confidence"].get<double>());
+    // --face all: a list in RESULT.json, each with its box and confidence; a face number too far is one line.
+    const Run all = run(kCli + " fit-landmarks --data builtin --image " + photo.string() + " --face all --out " + (d / "all.json").string() +
+                        " --overlay " + (d / "all.png").string());
+    CAPTURE(all.err);
+    REQUIRE(all.code == 0);
+    const auto results = read_json(d / "all.json");
+    REQUIRE(results.is_array());
+    REQUIRE(results.size() == 3);
+    for (size_t i = 0; i < 3; ++i) {
+        CHECK(results[i]["face"]["index"] == i);
+        CHECK(results[i]["face"]["confidence"] == faces[i]["confidence"]);
+        CHECK(results[i]["reprojection_error_px"].get<double>() < 5);
+    }
+    const Run far = run(kCli + " fit-landmarks --data builtin --image " + photo.string() + " --face 7 --out " + (d / "x.json").string());
+    CHECK(far.code == 2);
+    CHECK(far.err.find("the photo has 3 face(s)") != std::string::npos);
+    // The most confident face, textured (OBJ + MTL + PNG in the model's UV layout).
+    const Run one = run(kCli + " fit-landmarks --data builtin --image " + photo.string() + " --out " + (d / "one.json").string() +
+                        " --textured-mesh " + (d / "face.obj").string());
+    REQUIRE(one.code == 0);
+    for (const char* f : {"face.obj", "face.mtl", "face.png"}) CHECK(fs::exists(d / f));
+    std::ifstream obj(d / "face.obj");
+    std::string line;
+    int vt = 0, v = 0;
+    while (std::getline(obj, line)) vt += line.rfind("vt ", 0) == 0, v += line.rfind("v ", 0) == 0;
+    CHECK(v == 24591);
+    CHECK(vt > 24591);
+    CHECK(read_image((d / "face.png").string()).width == 5 * 512);
+    // apathy-render: the textured face from the side, and the photo edited (round trip, then surprise).
+    const std::string fit = " --fit " + (d / "one.json").string() + " --photo " + photo.string();
+    REQUIRE(run(kRender + fit + " --textured --view three-quarter --size 320x320 --out " + (d / "textured.png").string()).code == 0);
+    REQUIRE(run(kRender + fit + " --edit --out " + (d / "same.png").string()).code == 0);
+    CHECK(read_image((d / "same.png").string()).rgba == read_image(photo.string()).rgba);
+    REQUIRE(run(kRender + fit + " --edit --emotion surprise --strength 4 --out " + (d / "surprised.png").string()).code == 0);
+    CHECK(read_image((d / "surprised.png").string()).rgba != read_image(photo.string()).rgba);
+    REQUIRE(run(kRender + fit + " --edit --morph-to happiness_4 --frames 3 --out " + (d / "frames").string()).code == 0);
+    CHECK(read_image((d / "frames" / "happiness_4_000.png").string()).rgba == read_image(photo.string()).rgba);  // the fit itself
+    CHECK(fs::exists(d / "frames" / "happiness_4_002.png"));
+    const Run no_photo = run(kRender + " --fit " + (d / "one.json").string() + " --edit --out " + (d / "y.png").string());
+    CHECK(no_photo.code == 2);
+    CHECK(no_photo.err.find("--edit need") != std::string::npos);
     fs::remove_all(d);
 }

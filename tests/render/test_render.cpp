@@ -63,7 +63,7 @@ void check_snapshot(const std::string& name, AppState state) {
         FAIL_CHECK("no baseline for '" << name << "': wrote " << baseline.string() << "; look at it, then commit it");
         return;
     }
-    const Image expected = read_png(baseline.string());
+    const Image expected = read_image(baseline.string());
     REQUIRE(expected.width == actual.width);
     REQUIRE(expected.height == actual.height);
     Image diff;

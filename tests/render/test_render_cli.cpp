@@ -36,13 +36,13 @@ TEST_CASE("apathy-render: same options give the same PNG bytes, and grids have o
     REQUIRE(run(render + " --emotion sadness --strength 3 --size 200x150 --out " + (d / "a.png").string()).code == 0);
     REQUIRE(run(render + " --emotion sadness --strength 3 --size 200x150 --out " + (d / "b.png").string()).code == 0);
     CHECK(slurp(d / "a.png") == slurp(d / "b.png"));
-    CHECK(read_png((d / "a.png").string()).width == 200);
+    CHECK(read_image((d / "a.png").string()).width == 200);
     REQUIRE(run(render + " --grid emotions --size 60x70 --out " + (d / "fig4.png").string()).code == 0);
-    const Image fig4 = read_png((d / "fig4.png").string());
+    const Image fig4 = read_image((d / "fig4.png").string());
     CHECK(fig4.width == 110 + 9 * 60);  // labels + strengths -2 .. 6
     CHECK(fig4.height == 28 + 6 * 70);  // header + six emotions
     REQUIRE(run(render + " --grid axes --size 60x70 --out " + (d / "fig3.png").string()).code == 0);
-    CHECK(read_png((d / "fig3.png").string()).width == 110 + 7 * 60);  // -3 .. +3
+    CHECK(read_image((d / "fig3.png").string()).width == 110 + 7 * 60);  // -3 .. +3
     fs::remove_all(d);
 }
 
@@ -80,7 +80,7 @@ TEST_CASE("apathy-render and apathy-viewer --screenshot never replace a PNG with
         CHECK(slurp(png) == "keep me");
     }
     REQUIRE(run(std::string(APATHY_RENDER) + " --apathy --size 64x48 --force --out " + png).code == 0);
-    CHECK(apathy::read_png(png).width == 64);
+    CHECK(apathy::read_image(png).width == 64);
     fs::remove_all(d);
 }
 
@@ -93,7 +93,7 @@ TEST_CASE("apathy-viewer --screenshot renders the whole window with its panels (
     const Run r = run("xvfb-run -a -s '-screen 0 1280x720x24' " + std::string(APATHY_VIEWER) + " --screenshot " +
                       (d / "window.png").string() + " --frames 2");
     REQUIRE_MESSAGE(r.code == 0, r.err);
-    const Image window = read_png((d / "window.png").string());
+    const Image window = read_image((d / "window.png").string());
     CHECK(window.width == 1280);
     CHECK(window.height == 720);
     // The left panel (ImGui's dark window with text) and the face in the middle differ from the
