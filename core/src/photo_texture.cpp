@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
-#include <map>
 
 namespace apathy {
 namespace {
@@ -243,7 +242,7 @@ void paint_atlas(const Model& model, const PhotoView& view, const Image& photo,
     out.atlas = Image{tiles * tile_pixels, tile_pixels, std::vector<uint8_t>(static_cast<size_t>(tiles) * tile_pixels * tile_pixels * 4, 0)};
     for (size_t i = 3; i < out.atlas.rgba.size(); i += 4) out.atlas.rgba[i] = 255;
     std::vector<char> written(static_cast<size_t>(tiles) * tile_pixels * tile_pixels, 0);
-    std::map<std::pair<int, int>, int> atlas_index;  // (model uv, tile) -> atlas uv
+    std::vector<int> atlas_index(static_cast<size_t>(layout.uv.cols()) * static_cast<size_t>(tiles), -1);  // (model uv, tile) -> atlas uv
     std::vector<Eigen::Vector2d> atlas_uv;
     out.atlas_face_uv.resize(3, T);
     std::vector<std::array<Eigen::Vector2f, 3>> corners(static_cast<size_t>(T));
@@ -253,9 +252,12 @@ void paint_atlas(const Model& model, const PhotoView& view, const Image& photo,
         for (int k = 0; k < 3; ++k) {
             const int uv = layout.face_uv(k, t);
             const Eigen::Vector2d a((chart + layout.uv(0, uv) - tile_u) / tiles, layout.uv(1, uv));
-            const auto [it, inserted] = atlas_index.emplace(std::make_pair(uv, chart), static_cast<int>(atlas_uv.size()));
-            if (inserted) atlas_uv.push_back(a);
-            out.atlas_face_uv(k, t) = it->second;
+            int& index = atlas_index[static_cast<size_t>(uv) * static_cast<size_t>(tiles) + static_cast<size_t>(chart)];
+            if (index < 0) {
+                index = static_cast<int>(atlas_uv.size());
+                atlas_uv.push_back(a);
+            }
+            out.atlas_face_uv(k, t) = index;
             corners[static_cast<size_t>(t)][static_cast<size_t>(k)] =
                 Eigen::Vector2f(static_cast<float>(a.x() * out.atlas.width - 0.5), static_cast<float>((1 - a.y()) * out.atlas.height - 0.5));
         }

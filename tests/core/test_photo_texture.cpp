@@ -1,6 +1,7 @@
 // The photo on the fitted face and the photo edited to a new expression, on planted photos whose
 // answer is known and on the real photographs Debian's libdlib19.1 ships (PASCAL VOC images with
 // 68 points per face in testing/training_with_face_landmarks.xml).
+#include "apathy/atomic_file.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/image.hpp"
 #include "apathy/landmark_fit.hpp"
@@ -15,6 +16,7 @@
 #include <map>
 #include <regex>
 #include <sstream>
+#include <unistd.h>
 
 using namespace apathy;
 namespace fs = std::filesystem;
@@ -226,4 +228,30 @@ TEST_CASE("photo edit on real photos: a round trip returns the photo, and the ba
         CHECK(changed_inside > 200);
         CHECK(changed_far == 0);
     }
+}
+
+TEST_CASE("textured OBJ: an atlas with vt where the model has UVs, per-vertex colours where it has none") {
+    const fs::path d = fs::temp_directory_path() / ("apathy_textured_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    const Image photo = position_photo(256, 256);
+    const OrthoCamera camera = OrthoCamera::from_angles(0, 0, 0, 0.8, {128, 128});
+    const Model procedural = train_on_data("procedural");  // no UV layout
+    const Eigen::VectorXd shape = procedural.synthesize(procedural.person_coefficients(0), procedural.apathy_coefficients());
+    const FaceTexture plain = extract_texture(procedural, shape, camera, photo);
+    CHECK(plain.atlas.width == 0);
+    write_textured_obj((d / "plain.obj").string(), shape, procedural.faces, plain);
+    CHECK(fs::exists(d / "plain.mtl"));
+    CHECK_FALSE(fs::exists(d / "plain.png"));
+    std::ifstream in(d / "plain.obj");
+    std::string line;
+    int coloured = 0, vt = 0;
+    while (std::getline(in, line)) {
+        double x, y, z, r, g, b;
+        coloured += std::sscanf(line.c_str(), "v %lf %lf %lf %lf %lf %lf", &x, &y, &z, &r, &g, &b) == 6;
+        vt += line.rfind("vt ", 0) == 0;
+    }
+    CHECK(coloured == procedural.vertex_count());
+    CHECK(vt == 0);
+    CHECK_THROWS_AS(write_textured_obj((d / "plain.obj").string(), shape, procedural.faces, plain), FileExistsError);  // never replaced unasked
+    fs::remove_all(d);
 }
