@@ -49,10 +49,14 @@ void scan_triangle(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eig
     if (!(std::abs(area) > 1e-12f)) return;
     const float top = std::min({a.y(), b.y(), c.y()}), bottom = std::max({a.y(), b.y(), c.y()});
     if (bottom < static_cast<float>(row_begin) || top > static_cast<float>(row_end)) return;
-    const int x0 = std::max(0, static_cast<int>(std::ceil(std::min({a.x(), b.x(), c.x()}))));
-    const int x1 = std::min(width - 1, static_cast<int>(std::floor(std::max({a.x(), b.x(), c.x()}))));
-    const int y0 = std::max(row_begin, static_cast<int>(std::ceil(top)));
-    const int y1 = std::min(row_end - 1, static_cast<int>(std::floor(bottom)));
+    // Bounds clamped as floats first: a far-out vertex must not overflow the conversion to int.
+    auto clamp_to = [](float v, int hi) { return std::clamp(v, -1.0f, static_cast<float>(hi) + 1.0f); };
+    const float left = std::min({a.x(), b.x(), c.x()}), right = std::max({a.x(), b.x(), c.x()});
+    if (!(left <= right) || !(top <= bottom)) return;  // NaN
+    const int x0 = std::max(0, static_cast<int>(std::ceil(clamp_to(left, width))));
+    const int x1 = std::min(width - 1, static_cast<int>(std::floor(clamp_to(right, width))));
+    const int y0 = std::max(row_begin, static_cast<int>(std::ceil(clamp_to(top, row_end))));
+    const int y1 = std::min(row_end - 1, static_cast<int>(std::floor(clamp_to(bottom, row_end))));
     // The weights are affine in x: one step per pixel along a row.
     const float inverse = 1 / area;
     const float dwa = -(c.y() - b.y()) * inverse, dwb = -(a.y() - c.y()) * inverse;
@@ -103,6 +107,7 @@ Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& fa
 }
 
 Eigen::Vector3f sample(const Image& photo, float x, float y) {  // bilinear, pixel centres at integers
+    if (!std::isfinite(x) || !std::isfinite(y)) return Eigen::Vector3f::Zero();
     x = std::clamp(x, 0.0f, static_cast<float>(photo.width - 1));
     y = std::clamp(y, 0.0f, static_cast<float>(photo.height - 1));
     const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
