@@ -262,8 +262,10 @@ void update_photo_edit(AppState& s) {
 void export_edited_photo(AppState& s, const std::string& path, Existing existing) {
     try {
         if (!s.photo.fitted) throw InputError("fit a photo first");
-        const Image image = edit_photo(*s.model, s.photo.fitted_shape, current_shape(s), s.photo.camera, s.photo.image);
-        write_png(image, path, existing);
+        update_photo_edit(s);  // the edit shown, unless the shape changed since it was drawn
+        const bool shown = s.photo.edit && s.photo.edited.width > 0;
+        write_png(shown ? s.photo.edited : edit_photo(*s.model, s.photo.fitted_shape, current_shape(s), s.photo.camera, s.photo.image),
+                  path, existing);
         s.status = "saved " + path;
     } catch (const Error& e) {
         s.error = e.what();

@@ -5,6 +5,7 @@
 #include "apathy/cohort.hpp"
 #include "apathy/error.hpp"
 #include "apathy/planted.hpp"
+#include "apathy/sources.hpp"
 
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -209,4 +210,40 @@ TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders 
     CHECK_FALSE(s.photo.shown);
     CHECK(s.photo.generation == generation);
     fs::remove_all(dir);
+}
+
+TEST_CASE("photo panel actions on a real photo: pick a face, fit, texture, edit with the sliders, export") {
+    const std::string photo = "/usr/share/doc/libdlib19.1/examples/faces/2008_001322.jpg";
+    if (!face_detection_available() || !fs::exists(photo)) {
+        MESSAGE("skipped: needs dlib and Debian's libdlib19.1 example photos");
+        return;
+    }
+    AppState s = make_state(std::make_shared<const Model>(train_on_data("builtin")), "builtin");
+    open_photo(s, photo);
+    REQUIRE(s.error.empty());
+    REQUIRE(s.photo.faces.size() == 3);
+    CHECK(s.photo.faces[0].confidence >= s.photo.faces[1].confidence);
+    const Eigen::Matrix2Xd first = s.photo.points;
+    choose_photo_face(s, 1);
+    CHECK(s.photo.face == 1);
+    CHECK((s.photo.points - first).norm() > 50);  // another face's points
+    choose_photo_face(s, 0);
+    fit_photo(s);
+    REQUIRE(s.photo.fitted);
+    CHECK(s.photo.texture.cols() == s.model->vertex_count());
+    // The edit follows the sliders: at the fitted expression it is the photo, at surprise it is not.
+    s.photo.edit = true;
+    update_photo_edit(s);
+    CHECK(s.photo.edited.rgba == s.photo.image.rgba);
+    set_emotion_strength(s, s.model->star.line_of("surprise"), 4);
+    update_photo_edit(s);
+    CHECK(s.photo.edited.rgba != s.photo.image.rgba);
+    const fs::path out = fs::temp_directory_path() / ("apathy_edited_" + std::to_string(::getpid()) + ".png");
+    fs::remove(out);
+    export_edited_photo(s, out.string(), Existing::keep);
+    CHECK(s.error.empty());
+    CHECK(read_image(out.string()).rgba == s.photo.edited.rgba);
+    export_edited_photo(s, out.string(), Existing::keep);  // never replaced unasked: an error, the file kept
+    CHECK(s.error.find("exists") != std::string::npos);
+    fs::remove(out);
 }
