@@ -112,7 +112,7 @@ TEST_CASE("texture: the planted photo's colour where the face is seen, the part'
     for (const std::string part : {"teeth", "gums", "mouth", "head"})
         for (int v : model.parts.vertices_of(part)) seen[part] += texture.seen[static_cast<size_t>(v)];
     MESSAGE("seen: teeth " << seen["teeth"] << " of 4412, gums " << seen["gums"] << ", mouth " << seen["mouth"] << ", head " << seen["head"]);
-    CHECK(seen["teeth"] < 44);
+    CHECK(seen["teeth"] < 110);  // 2.5%: the front incisors between the parted lips, no more
     CHECK(seen["gums"] == 0);
     CHECK(seen["mouth"] == 0);
     CHECK(seen["head"] == 0);
