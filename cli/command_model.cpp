@@ -46,8 +46,8 @@ void register_train(CLI::App& app, Action& run) {
             // Cross-validation retrains on the formed shapes; plain training needs none of them
             // for the built-in real face (it trains in factored form).
             Model model;
-            if (o->data == "builtin") options = builtin_train_options(options);
             if (o->lambdas == "cv") {
+                if (o->data == "builtin") options = builtin_train_options(options);  // train_on_data does it otherwise
                 const Dataset data = load_data(o->data, read, &info);
                 const LambdaCurve curve = cross_validate_lambdas(data, options);
                 options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = curve.best;

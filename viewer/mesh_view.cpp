@@ -58,9 +58,11 @@ void MeshView::draw(const AppState& s, int x, int y, int width, int height, bool
         renderer_.draw(s.camera, s.display, x, y, width, height, clear);
         return;
     }
-    if (photo_generation_ != s.photo.generation) {
+    // The uploaded image is the photo or its edit: turning the edit off must bring the photo back.
+    if (photo_generation_ != s.photo.generation || photo_is_edited_ != edited) {
         renderer_.set_photo(edited ? s.photo.edited : s.photo.image);
         photo_generation_ = s.photo.generation;
+        photo_is_edited_ = edited;
     }
     if (edited) {  // the photo itself, edited: no mesh over it
         if (clear) renderer_.clear();

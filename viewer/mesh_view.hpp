@@ -28,6 +28,7 @@ private:
     Eigen::VectorXf heat_;
     bool heat_was_on_ = false;
     uint64_t photo_generation_ = 0;
+    bool photo_is_edited_ = false;
     uint64_t texture_generation_ = 0;  // of the photo texture on the mesh, 0 = the part materials
 };
 

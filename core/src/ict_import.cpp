@@ -3,7 +3,6 @@
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
 #include "apathy/memory.hpp"
-#include "apathy/mesh_io.hpp"
 #include "apathy/random.hpp"
 
 #include <nlohmann/json.hpp>
@@ -12,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <set>
 #include <sstream>
 
