@@ -19,6 +19,7 @@ void register_demo_data(CLI::App& app, Action& run);
 void register_evaluate(CLI::App& app, Action& run);
 void register_fit_landmarks(CLI::App& app, Action& run);
 void register_import(CLI::App& app, Action& run);
+void register_export_gltf(CLI::App& app, Action& run);
 
 /// Every command that writes files takes --force; without it an existing output is an error,
 /// found before any work is done, and nothing is written.

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     apathy::cli::register_evaluate(app, run);
     apathy::cli::register_fit_landmarks(app, run);
     apathy::cli::register_import(app, run);
+    apathy::cli::register_export_gltf(app, run);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

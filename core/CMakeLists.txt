@@ -13,6 +13,7 @@ add_library(apathy_core
   src/face_kit.cpp
   src/figures.cpp
   src/fit.cpp
+  src/gltf_export.cpp
   src/hosvd.cpp
   src/ict_import.cpp
   src/image.cpp

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages apathy needs, only those missing (sudo when not root).
+# Installs the Debian packages apathy needs, only those missing (sudo when not root), then the
+# Khronos glTF validator for the export tests (npm, into tools/gltf-validator, from its lock file).
 # --sanitizers adds what the clang sanitizer and fuzzing build needs.
 set -euo pipefail
 
@@ -10,7 +11,13 @@ packages=(
   libglfw3-dev libimgui-dev libglm-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libstb-dev
   libdlib-dev libdlib-data
   xvfb xauth
+  libtinygltf-dev
+  pybind11-dev python3-dev
 )
+# The glTF validator runs on Node.js: Debian's, unless a node and npm are already installed.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 # scripts/test-sanitizers.sh builds with clang: its sanitizer and libFuzzer runtimes, and OpenMP.
 if [ "${1:-}" = "--sanitizers" ]; then
   packages+=(clang libclang-rt-14-dev libomp-14-dev)
@@ -20,13 +27,19 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
-
-echo "installing: ${missing[*]}"
-run_as_root=()
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null || { echo "apathy: need root or sudo to install ${missing[*]}" >&2; exit 1; }
-  run_as_root=(sudo)
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  run_as_root=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "apathy: need root or sudo to install ${missing[*]}" >&2; exit 1; }
+    run_as_root=(sudo)
+  fi
+  "${run_as_root[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${run_as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
-"${run_as_root[@]}" apt-get update -qq
-DEBIAN_FRONTEND=noninteractive "${run_as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+
+validator="$(cd "$(dirname "$0")/../tools/gltf-validator" && pwd)"
+if [ ! -f "$validator/node_modules/gltf-validator/package.json" ]; then
+  echo "installing the glTF validator (npm ci in tools/gltf-validator)"
+  npm ci --prefix "$validator" --no-audit --no-fund --loglevel=error
+fi

@@ -11,6 +11,7 @@ add_executable(test_core
   core/test_experiments.cpp
   core/test_figures.cpp
   core/test_fit.cpp
+  core/test_gltf_export.cpp
   core/test_hosvd.cpp
   core/test_ict_import.cpp
   core/test_landmark_fit.cpp
@@ -21,7 +22,9 @@ add_executable(test_core
   core/test_pursuit.cpp
   core/test_star.cpp
 )
-target_link_libraries(test_core PRIVATE apathy_core doctest::doctest)
+# The .glb export is read back with tinygltf, a reader independent of the writer.
+find_package(TinyGLTF CONFIG REQUIRED)
+target_link_libraries(test_core PRIVATE apathy_core doctest::doctest TinyGLTF::TinyGLTF)
 doctest_discover_tests(test_core PROPERTIES LABELS core)
 
 add_executable(test_cli test_main.cpp cli/test_cli.cpp cli/test_no_data_loss.cpp)
@@ -42,6 +45,12 @@ if(APATHY_SYSTEM_PYTHON)
                    $<TARGET_FILE:apathy> ${CMAKE_CURRENT_BINARY_DIR}/numpy_reads_cache)
   set_tests_properties(numpy_reads_cache PROPERTIES LABELS cli)
 endif()
+
+# apathy export-gltf checked by the Khronos glTF validator (npm; the setup script installs it).
+add_test(NAME gltf_validator
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gltf_export.sh $<TARGET_FILE:apathy>
+                 ${CMAKE_CURRENT_BINARY_DIR}/gltf_export ${PROJECT_SOURCE_DIR}/tools/gltf-validator)
+set_tests_properties(gltf_validator PROPERTIES LABELS cli)
 
 if(APATHY_BUILD_VIEWER)
   # The panels' actions and the scene file, without a window.

@@ -1,6 +1,7 @@
 #include "app_state.hpp"
 
 #include "apathy/error.hpp"
+#include "apathy/gltf_export.hpp"
 #include "apathy/photo_texture.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/random.hpp"
@@ -267,6 +268,27 @@ void export_edited_photo(AppState& s, const std::string& path, Existing existing
         write_png(shown ? s.photo.edited : edit_photo(*s.model, s.photo.fitted_shape, current_shape(s), s.photo.camera, s.photo.image),
                   path, existing);
         s.status = "saved " + path;
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
+
+/// The training person whose weight is (about) one, or "person mix".
+static std::string person_name(const AppState& s) {
+    Eigen::Index best = 0;
+    if (s.person_weights.size() == s.model->person_count() && s.person_weights.maxCoeff(&best) > 1 - 1e-9)
+        return s.model->persons[static_cast<size_t>(best)];
+    return "person mix";
+}
+
+void export_gltf(AppState& s, const std::string& path, bool axes, Existing existing) {
+    try {
+        BlendshapeOptions options;
+        options.axes = axes;
+        options.name = person_name(s);
+        const Blendshapes shapes = make_blendshapes(*s.model, s.person, options);
+        write_glb(path, *s.model, shapes, existing);
+        s.status = "wrote " + path + " (" + std::to_string(shapes.targets.size()) + " morph targets)";
     } catch (const Error& e) {
         s.error = e.what();
     }

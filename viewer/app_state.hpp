@@ -115,6 +115,10 @@ void update_photo_edit(AppState& s);
 /// Writes the edited photo (PNG, atomically); errors go to s.error.
 void export_edited_photo(AppState& s, const std::string& path, Existing existing);
 
+/// Writes the current person's blendshapes as .glb (export-gltf's: the apathy face and one morph
+/// target per emotion, with the pursuit axes when `axes`); errors go to s.error.
+void export_gltf(AppState& s, const std::string& path, bool axes, Existing existing);
+
 /// Shape (3N) of the current state, and the person's apathy shape (for the heat map).
 Eigen::VectorXd current_shape(const AppState& s);
 

@@ -210,6 +210,12 @@ void export_panel(AppState& s, UiContext& ui) {
     ImGui::Checkbox("with UI", &ui.requests.screenshot_with_ui);
     path_field("obj", ui.paths.mesh);
     if (ImGui::Button("export mesh")) ui.requests.export_obj = true;
+    path_field("glb", ui.paths.gltf);
+    if (ImGui::Button("export glTF blendshapes")) ui.requests.export_gltf = true;
+    ImGui::SameLine();
+    ImGui::Checkbox("with axes", &ui.requests.gltf_axes);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("the current person's apathy face, one morph target per emotion (weight 1 = strength 4),\nand with axes the apathy-centred pursuit axes too");
     path_field("scene", ui.paths.scene);
     if (ImGui::Button("save scene")) ui.requests.save_scene = true;
     path_field("open", ui.paths.load);

@@ -15,10 +15,12 @@ struct UiRequests {
     bool save_scene = false;
     bool load = false;
     bool export_edited_photo = false;
+    bool export_gltf = false;
+    bool gltf_axes = false;  ///< the Export panel's "with axes" box (export-gltf --axes)
 };
 
 struct UiPaths {
-    std::string screenshot = "apathy.png", mesh = "apathy.obj", scene = "apathy-scene.json", load = "", edited_photo = "apathy-edited.png";
+    std::string screenshot = "apathy.png", mesh = "apathy.obj", scene = "apathy-scene.json", load = "", edited_photo = "apathy-edited.png", gltf = "apathy.glb";
     bool replace_existing = false;  ///< the Export panel's "replace existing files" box (the CLI's --force)
     Existing existing() const { return replace_existing ? Existing::replace : Existing::keep; }
 };

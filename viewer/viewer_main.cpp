@@ -218,6 +218,7 @@ int main(int argc, char** argv) {
                     write_obj(ui.paths.mesh, current_shape(state), state.model->faces, ui.paths.existing());
                     state.status = "wrote " + ui.paths.mesh;
                 }
+                if (ui.requests.export_gltf) export_gltf(state, ui.paths.gltf, ui.requests.gltf_axes, ui.paths.existing());
                 if (ui.requests.save_scene) {
                     save_scene(state, ui.paths.scene, ui.paths.existing());
                     state.status = "saved " + ui.paths.scene;
@@ -229,7 +230,10 @@ int main(int argc, char** argv) {
             } catch (const std::exception& e) {
                 state.error = e.what();
             }
-            ui.requests = UiRequests{false, ui.requests.screenshot_with_ui};
+            UiRequests next;  // one-shot requests cleared, the panel's boxes kept
+            next.screenshot_with_ui = ui.requests.screenshot_with_ui;
+            next.gltf_axes = ui.requests.gltf_axes;
+            ui.requests = next;
 
             if (!screenshot.empty() && --frames_left <= 0) {
                 try {

@@ -4,6 +4,7 @@
 
 #include "apathy/cohort.hpp"
 #include "apathy/error.hpp"
+#include "apathy/gltf_export.hpp"
 #include "apathy/planted.hpp"
 #include "apathy/sources.hpp"
 
@@ -245,5 +246,33 @@ TEST_CASE("photo panel actions on a real photo: pick a face, fit, texture, edit 
     CHECK(read_image(out.string()).rgba == s.photo.edited.rgba);
     export_edited_photo(s, out.string(), Existing::keep);  // never replaced unasked: an error, the file kept
     CHECK(s.error.find("exists") != std::string::npos);
+    fs::remove(out);
+}
+
+TEST_CASE("Export panel: glTF blendshapes of the current person, named after them, never replacing a file unasked") {
+    AppState s = fresh();
+    select_person(s, 4);
+    set_emotion_strength(s, 0, 3);  // the expression shown does not change the export: its base is apathy
+    const fs::path out = fs::temp_directory_path() / ("apathy_panel_" + std::to_string(::getpid()) + ".glb");
+    fs::remove(out);
+    export_gltf(s, out.string(), true, Existing::keep);
+    CHECK(s.error.empty());
+    CHECK(s.status.find("morph targets") != std::string::npos);
+    BlendshapeOptions options;
+    options.axes = true;
+    options.name = s.model->persons[4];
+    const std::string expected = glb_bytes(*s.model, make_blendshapes(*s.model, s.model->person_coefficients(4), options));
+    CHECK(read_file(out.string()) == expected);
+
+    morph_persons(s, 1, 2, 0.5f);  // a mix is exported as one, under a name that says so
+    export_gltf(s, out.string(), false, Existing::keep);
+    CHECK(s.error.find("exists") != std::string::npos);
+    CHECK(read_file(out.string()) == expected);
+    s.error.clear();
+    export_gltf(s, out.string(), false, Existing::replace);
+    CHECK(s.error.empty());
+    const std::string mix = read_file(out.string());
+    CHECK(mix.find("\"person mix\"") != std::string::npos);
+    CHECK(mix.find("axis_1") == std::string::npos);
     fs::remove(out);
 }
