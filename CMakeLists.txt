@@ -53,6 +53,13 @@ if(APATHY_BUILD_VIEWER)
   add_subdirectory(viewer)
 endif()
 
+option(APATHY_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+if(APATHY_BUILD_PYTHON)
+  # The module is a shared library: the core it links must be position-independent.
+  set_target_properties(apathy_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  add_subdirectory(python)
+endif()
+
 if(APATHY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

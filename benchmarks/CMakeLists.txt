@@ -1,7 +1,7 @@
 # One benchmark program for every speed and memory target of the issues (docs/BENCHMARKS.md):
 # the core (load, train, fit, synth, landmark fit, evaluate, the large tensor) and, when the
 # viewer is built, its slider update, frame, snapshot and face detection.
-set(APATHY_BENCH_SOURCES bench_core.cpp bench_large.cpp bench_photo.cpp)
+set(APATHY_BENCH_SOURCES bench_core.cpp bench_interop.cpp bench_large.cpp bench_photo.cpp)
 if(TARGET apathy_headless)
   list(APPEND APATHY_BENCH_SOURCES bench_viewer.cpp bench_start.cpp)
 endif()

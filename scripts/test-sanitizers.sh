@@ -5,9 +5,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh --sanitizers
-# -O2: Eigen code at -O1 ran the suite 30x slower than Release; benchmarks are not built.
+# -O2: Eigen code at -O1 ran the suite 30x slower than Release; benchmarks are not built. Nor is
+# the Python module: an instrumented extension cannot load into the uninstrumented interpreter
+# (the core it binds is what this build checks).
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Sanitize \
-      -DCMAKE_CXX_FLAGS_SANITIZE="-O2 -gline-tables-only" -DAPATHY_FUZZ=ON -DAPATHY_BUILD_BENCHMARKS=OFF >/dev/null
+      -DCMAKE_CXX_FLAGS_SANITIZE="-O2 -gline-tables-only" -DAPATHY_FUZZ=ON -DAPATHY_BUILD_BENCHMARKS=OFF \
+      -DAPATHY_BUILD_PYTHON=OFF >/dev/null
 cmake --build build-sanitize --parallel 2
 export ASAN_OPTIONS="detect_leaks=1:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

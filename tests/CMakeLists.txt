@@ -52,6 +52,14 @@ add_test(NAME gltf_validator
                  ${CMAKE_CURRENT_BINARY_DIR}/gltf_export ${PROJECT_SOURCE_DIR}/tools/gltf-validator)
 set_tests_properties(gltf_validator PROPERTIES LABELS cli)
 
+# `import apathy` with the Python the module was built for (Debian's, with its numpy).
+if(TARGET apathy_python)
+  add_test(NAME python_module
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py $<TARGET_FILE:apathy>
+                   ${CMAKE_CURRENT_BINARY_DIR}/python_module)
+  set_tests_properties(python_module PROPERTIES LABELS python ENVIRONMENT PYTHONPATH=$<TARGET_FILE_DIR:apathy_python>)
+endif()
+
 if(APATHY_BUILD_VIEWER)
   # The panels' actions and the scene file, without a window.
   add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_materials.cpp)
