@@ -262,6 +262,24 @@ class PlantedModel(unittest.TestCase):
             self.assertTrue((thing.__doc__ or "").strip(), f"{thing!r} has no docstring")
 
 
+class DatasetFolder(unittest.TestCase):
+    def test_a_folder_trains_as_the_cli_trains_it(self):
+        folder = os.path.join(WORK, "folder")
+        shutil.rmtree(folder, ignore_errors=True)
+        os.makedirs(WORK, exist_ok=True)
+        subprocess.run([CLI, "demo-data", "--procedural", "--persons", "4", "--out", folder], check=True, stdout=subprocess.DEVNULL)
+        model = apathy.train(folder)
+        self.assertEqual(model.persons, ["p000", "p001", "p002", "p003"])
+        self.assertEqual(len(model.expressions), 25)
+        obj = os.path.join(WORK, "folder.obj")
+        subprocess.run([CLI, "synth", "--data", folder, "--person", "p002", "--emotion", "fear", "--strength", "3",
+                        "--out", obj], check=True, stdout=subprocess.DEVNULL)
+        np.testing.assert_array_equal(model.synthesize(person="p002", emotion="fear", strength=3), read_obj_vertices(obj))
+        with self.assertRaises(apathy.InputError) as caught:
+            apathy.train(os.path.join(WORK, "no-such-folder"))
+        self.assertIn("no-such-folder", str(caught.exception))
+
+
 class Photos(unittest.TestCase):
     PHOTO = "/usr/share/doc/libdlib19.1/examples/faces/2008_002470.jpg"  # Debian's libdlib19.1: six faces
 
