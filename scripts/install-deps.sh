@@ -10,7 +10,7 @@ packages=(
   doctest-dev libbenchmark-dev python3-numpy
   libglfw3-dev libimgui-dev libglm-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libstb-dev
   libdlib-dev libdlib-data
-  xvfb xauth
+  xvfb xauth xdotool
   libtinygltf-dev
   pybind11-dev python3-dev
 )

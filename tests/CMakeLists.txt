@@ -62,7 +62,7 @@ endif()
 
 if(APATHY_BUILD_VIEWER)
   # The panels' actions and the scene file, without a window.
-  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_materials.cpp)
+  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_materials.cpp viewer/test_viewer_files.cpp)
   target_link_libraries(test_viewer PRIVATE apathy_viewer_logic doctest::doctest)
   doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
 
@@ -80,6 +80,18 @@ if(APATHY_BUILD_VIEWER)
                                                      APATHY_VIEWER="$<TARGET_FILE:apathy-viewer>")
   add_dependencies(test_render_cli apathy-render apathy-viewer)
   doctest_discover_tests(test_render_cli PROPERTIES LABELS render)
+
+  # Random panel actions on the GL-free state for a given time (scripts/soak.sh; not in ctest).
+  add_executable(soak_viewer_state soak/soak_state.cpp)
+  target_link_libraries(soak_viewer_state PRIVATE apathy_viewer_logic)
+
+  # The real window driven with xdotool under Xvfb, as a person would (label gui).
+  add_executable(png_region_diff gui/png_region_diff.cpp)
+  target_link_libraries(png_region_diff PRIVATE apathy_core)
+  add_test(NAME gui_end_to_end
+           COMMAND xvfb-run -a -s "-screen 0 1280x720x24" bash ${CMAKE_CURRENT_SOURCE_DIR}/gui/gui_e2e.sh
+                   $<TARGET_FILE:apathy-viewer> $<TARGET_FILE:png_region_diff> ${CMAKE_CURRENT_BINARY_DIR}/gui_e2e)
+  set_tests_properties(gui_end_to_end PROPERTIES LABELS gui TIMEOUT 180)
 
   # The photo fit end to end: apathy-render's photo, apathy fit-landmarks (dlib), the viewer.
   add_executable(test_photo_fit test_main.cpp render/test_photo_fit.cpp)

@@ -21,7 +21,7 @@ add_custom_command(
   DEPENDS ${APATHY_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
   COMMENT "Embedding shaders")
 
-add_library(apathy_viewer_logic STATIC app_state.cpp camera.cpp materials.cpp scene.cpp)
+add_library(apathy_viewer_logic STATIC app_state.cpp camera.cpp files.cpp history.cpp materials.cpp scene.cpp)
 target_include_directories(apathy_viewer_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(apathy_viewer_logic PUBLIC apathy_core glm::glm PRIVATE nlohmann_json::nlohmann_json)
 
@@ -34,7 +34,7 @@ target_compile_options(apathy_imgui_gl3 PRIVATE -include GL/gl.h -w)
 target_include_directories(apathy_imgui_gl3 PRIVATE /usr/include/imgui /usr/include/imgui/backends)
 
 add_library(apathy_render_gl STATIC
-  renderer.cpp mesh_view.cpp image.cpp ui.cpp imgui_headless.cpp
+  renderer.cpp mesh_view.cpp image.cpp thumbnails.cpp ui.cpp ui_files.cpp ui_plot.cpp imgui_headless.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp $<TARGET_OBJECTS:apathy_imgui_gl3>)
 target_compile_definitions(apathy_render_gl PUBLIC GL_GLEXT_PROTOTYPES)
 target_include_directories(apathy_render_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/imgui)

@@ -19,6 +19,28 @@ const Model& model_of(const AppState& s) {
     return *s.model;
 }
 
+/// The emotion slider follows the expression wherever it moved (axes, plot, a fit): the nearest
+/// line and the strength along it.
+void follow_expression(AppState& s) {
+    const Model& m = model_of(s);
+    if (!m.star.available) return;
+    const StarReading r = read_star(m.star, s.expression);
+    if (r.line < 0) return;
+    s.emotion = r.line;
+    s.strength = static_cast<float>(r.strength);
+}
+
+/// Centre and radius of a shape's bounding box (0.4 of its diagonal frames a face).
+void frame_shape(Camera& camera, const Eigen::VectorXd& shape) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (Eigen::Index v = 0; v < shape.size() / 3; ++v) {
+        lo = lo.cwiseMin(shape.segment<3>(3 * v));
+        hi = hi.cwiseMax(shape.segment<3>(3 * v));
+    }
+    const Eigen::Vector3d centre = 0.5 * (lo + hi);
+    camera.frame(glm::vec3(centre.x(), centre.y(), centre.z()), static_cast<float>(0.4 * (hi - lo).norm()));
+}
+
 void apply_weights(AppState& s) {
     const Model& m = model_of(s);
     s.person = m.hosvd.person_basis.transpose() * s.person_weights;
@@ -38,17 +60,22 @@ AppState make_state(std::shared_ptr<const Model> model, std::string source) {
         set_apathy(s);
     else
         s.expression = m.hosvd.expression_basis.colwise().mean().transpose();
-    const Eigen::VectorXd shape = m.hosvd.mean_shape;
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (Eigen::Index v = 0; v < shape.size() / 3; ++v) {
-        lo = lo.cwiseMin(shape.segment<3>(3 * v));
-        hi = hi.cwiseMax(shape.segment<3>(3 * v));
-    }
-    const Eigen::Vector3d centre = 0.5 * (lo + hi);
-    // Frame the face itself, not its bounding box corners: 0.4 of the diagonal fills the view.
-    s.camera.frame(glm::vec3(centre.x(), centre.y(), centre.z()), static_cast<float>(0.4 * (hi - lo).norm()));
+    frame_shape(s.camera, m.hosvd.mean_shape);
     s.expression_dirty = s.person_dirty = true;
     return s;
+}
+
+void reset_view(AppState& s) { frame_shape(s.camera, current_shape(s)); }
+
+bool shows_morph(const AppState& s) {
+    const Model& m = model_of(s);
+    if (s.person_weights.size() != m.person_count() || s.morph_a < 0 || s.morph_b < 0 || s.morph_a >= m.person_count() ||
+        s.morph_b >= m.person_count())
+        return false;
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(m.person_count());
+    w[s.morph_a] += 1 - s.morph_t;
+    w[s.morph_b] += s.morph_t;
+    return (w - s.person_weights).cwiseAbs().maxCoeff() < 1e-9;
 }
 
 void select_person(AppState& s, int person) {
@@ -126,6 +153,7 @@ void set_axis(AppState& s, int axis, double value) {
     c[axis] = value;
     s.expression = m.axes_to_expression(c);
     s.expression_dirty = true;
+    follow_expression(s);
 }
 
 void axis_range(const AppState& s, int axis, float& lo, float& hi) {
@@ -180,6 +208,20 @@ void set_plot_point(AppState& s, int dim_x, int dim_y, double x, double y) {
     s.expression[dim_x] = x;
     s.expression[dim_y] = y;
     s.expression_dirty = true;
+    follow_expression(s);
+}
+
+int training_dot_at(const AppState& s, int dim_x, int dim_y, double x, double y, double radius_x, double radius_y) {
+    const Eigen::MatrixXd& U3 = model_of(s).hosvd.expression_basis;
+    if (dim_x < 0 || dim_y < 0 || dim_x >= U3.cols() || dim_y >= U3.cols()) return -1;
+    int best = -1;
+    double best_distance = 1;  // in units of the radius: inside the ellipse only
+    for (Eigen::Index j = 0; j < U3.rows(); ++j) {
+        const double dx = (U3(j, dim_x) - x) / radius_x, dy = (U3(j, dim_y) - y) / radius_y;
+        const double d = std::sqrt(dx * dx + dy * dy);
+        if (d <= best_distance) best_distance = d, best = static_cast<int>(j);
+    }
+    return best;
 }
 
 StarReading current_reading(const AppState& s) { return read_star(model_of(s).star, s.expression); }
@@ -225,6 +267,7 @@ void fit_photo(AppState& s) {
         s.person_weights = fit.shape.p2;
         s.expression = fit.shape.u3;
         s.person_dirty = s.expression_dirty = true;
+        follow_expression(s);
         char line[160];
         std::snprintf(line, sizeof line, "fitted: reprojection error %.2f px", fit.reprojection_error_px);
         s.status = line;

@@ -77,12 +77,18 @@ struct AppState {
 /// the model has no star), camera framed on the mean shape.
 AppState make_state(std::shared_ptr<const Model> model, std::string source);
 
+/// The camera from the front, framed on the current face (the View panel's reset, key F); the pan
+/// is undone too.
+void reset_view(AppState& s);
+
 // Person actions (weights are renormalised to sum to one).
 void select_person(AppState& s, int person);
 void set_person_weights(AppState& s, const Eigen::VectorXd& weights);
 void set_person_weight(AppState& s, int person, double weight);  ///< the others scale to keep the sum at one
 void morph_persons(AppState& s, int a, int b, float t);
 void random_person(AppState& s, uint64_t seed);  ///< u2 drawn from the training persons' Gaussian
+/// Whether the person shown is the A-to-B morph of the Person panel (not a pick, a mix or random).
+bool shows_morph(const AppState& s);
 
 // Expression actions.
 int axis_count(const AppState& s);
@@ -97,6 +103,9 @@ void set_neutral(AppState& s);
 /// The Fig. 1 plot: expression coordinates (dims i, j of u3) of the training expressions, and
 /// a click at (x, y) moves those two coordinates of the current expression there.
 void set_plot_point(AppState& s, int dim_x, int dim_y, double x, double y);
+/// The training expression whose dot in the plot (dims i, j) is nearest to (x, y), if it is within
+/// `radius` (in the plot's coordinates), else -1: a click on a dot selects that expression.
+int training_dot_at(const AppState& s, int dim_x, int dim_y, double x, double y, double radius_x, double radius_y);
 /// Where the current expression sits: nearest emotion line and strength.
 StarReading current_reading(const AppState& s);
 

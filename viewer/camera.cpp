@@ -15,7 +15,11 @@ glm::mat4 Camera::view() const { return glm::lookAt(eye(), target, glm::vec3(0, 
 
 glm::mat4 Camera::projection(float aspect) const {
     const float near_plane = std::max(1.0f, distance - 3 * scene_radius);
-    return glm::perspective(glm::radians(fov_degrees), aspect, near_plane, distance + 3 * scene_radius);
+    // fov_degrees spans the view's shorter side, so a view narrower than it is tall (a small
+    // window between the panels) still shows the whole framed face.
+    float fov_y = glm::radians(fov_degrees);
+    if (aspect < 1) fov_y = 2 * std::atan(std::tan(fov_y / 2) / aspect);
+    return glm::perspective(fov_y, aspect, near_plane, distance + 3 * scene_radius);
 }
 
 void Camera::orbit(float dx, float dy) {

@@ -1,4 +1,4 @@
-#include "ui.hpp"
+#include "ui_parts.hpp"
 
 #include "apathy/face_detection.hpp"
 
@@ -7,14 +7,13 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 namespace apathy::viewer {
 namespace {
-
-constexpr float kLeftWidth = 330, kRightWidth = 340;
 
 // The same colour map as shaders/mesh.frag ("turbo"), for the legend.
 ImU32 turbo(float t) {
@@ -25,67 +24,81 @@ ImU32 turbo(float t) {
     return ImGui::ColorConvertFloat4ToU32(ImVec4(std::clamp(r, 0.f, 1.f), std::clamp(g, 0.f, 1.f), std::clamp(b, 0.f, 1.f), 1));
 }
 
-// Runs an action; a failure becomes the window's error message and the state stays as it was.
-template <typename F>
-void guarded(AppState& s, F&& action) {
-    AppState before = s;
-    try {
-        action();
-    } catch (const std::exception& e) {
-        s = before;
-        s.error = e.what();
-    }
-}
-
-void expression_panel(AppState& s) {
+void expression_panel(AppState& s, UiContext& ui) {
     const Model& m = *s.model;
     if (!ImGui::CollapsingHeader("Expression", ImGuiTreeNodeFlags_DefaultOpen)) return;
     if (!m.star.available) {
         ImGui::TextWrapped("This model has no emotion levels: no point of apathy, lines or axes.");
-    } else {
-        ImGui::TextDisabled("apathy-centred axes (projection pursuit)");
-        for (int k = 0; k < axis_count(s); ++k) {
-            float lo, hi;
-            axis_range(s, k, lo, hi);
-            float value = static_cast<float>(axis_value(s, k));
-            char label[32];
-            std::snprintf(label, sizeof label, "axis %d", k + 1);
-            if (ImGui::SliderFloat(label, &value, lo, hi, "%.2f")) guarded(s, [&] { set_axis(s, k, value); });
-        }
-        ImGui::Separator();
-        std::vector<const char*> names;
-        for (const auto& line : m.star.lines) names.push_back(line.emotion.c_str());
-        int emotion = s.emotion;
-        if (ImGui::Combo("emotion", &emotion, names.data(), static_cast<int>(names.size())))
-            guarded(s, [&] { set_emotion_strength(s, emotion, s.strength); });
-        float strength = s.strength;
-        if (ImGui::SliderFloat("strength", &strength, -4.0f, 8.0f, "%.2f"))
-            guarded(s, [&] { set_emotion_strength(s, s.emotion, strength); });
-        ImGui::PushTextWrapPos(0);
-        ImGui::TextDisabled("0 apathy, 1..4 training levels, >4 beyond, <0 the conjugate expression");
-        ImGui::PopTextWrapPos();
-        if (ImGui::Button("apathy")) guarded(s, [&] { set_apathy(s); });
-        ImGui::SameLine();
-        if (m.neutral_index() >= 0 && ImGui::Button("neutral")) guarded(s, [&] { set_neutral(s); });
-        for (size_t k = 0; k < m.star.lines.size(); ++k) {
-            ImGui::PushID(static_cast<int>(k));
-            ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(emotion_color(m.star.lines[k].emotion)), "%-9s",
-                               m.star.lines[k].emotion.c_str());
-            for (size_t i = 0; i < m.star.lines[k].levels.size(); ++i) {
-                ImGui::SameLine();
-                char label[8];
-                std::snprintf(label, sizeof label, "%d", m.star.lines[k].levels[i]);
-                if (ImGui::SmallButton(label)) guarded(s, [&] { set_training_expression(s, m.star.lines[k].expressions[i]); });
-            }
-            ImGui::PopID();
-        }
-        const StarReading r = current_reading(s);
-        if (r.apathy_distance < 1e-9)
-            ImGui::Text("now: at the point of apathy");
-        else if (r.line >= 0)
-            ImGui::Text("now: %s at strength %.2f (off its line by %.3f)", m.star.lines[static_cast<size_t>(r.line)].emotion.c_str(),
-                        r.strength, r.distance);
+        return;
     }
+    caption("apathy-centred axes (projection pursuit)");
+    for (int k = 0; k < axis_count(s); ++k) {
+        float lo, hi;
+        axis_range(s, k, lo, hi);
+        float value = static_cast<float>(axis_value(s, k));
+        char label[32];
+        std::snprintf(label, sizeof label, "axis %d", k + 1);
+        if (ImGui::SliderFloat(label, &value, lo, hi, "%.2f")) guarded(s, [&] { set_axis(s, k, value); });
+    }
+    caption("Ctrl+click a slider to type a value");
+    ImGui::Separator();
+    std::vector<const char*> names;
+    for (const auto& line : m.star.lines) names.push_back(line.emotion.c_str());
+    int emotion = s.emotion;
+    if (ImGui::Combo("emotion", &emotion, names.data(), static_cast<int>(names.size())))
+        guarded(s, [&] { set_emotion_strength(s, emotion, s.strength); });
+    float strength = s.strength;
+    // A drag of 0.01 per pixel: a level is 100 pixels (a slider over -4..8 moved 0.06 a pixel).
+    if (ImGui::DragFloat("strength", &strength, 0.01f, -4.0f, 8.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp))
+        guarded(s, [&] { set_emotion_strength(s, s.emotion, strength); });
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("drag: 0.01 per pixel (Shift faster, Alt slower)\nCtrl+click or double-click: type a value");
+    ImGui::PushTextWrapPos(0);
+    caption("0 apathy, 1..4 training levels, >4 beyond, <0 the conjugate expression; drag, or Ctrl+click to type");
+    ImGui::PopTextWrapPos();
+    if (ImGui::Button("apathy")) guarded(s, [&] { set_apathy(s); });
+    ImGui::SameLine();
+    if (m.neutral_index() >= 0 && ImGui::Button("neutral")) guarded(s, [&] { set_neutral(s); });
+    for (size_t k = 0; k < m.star.lines.size(); ++k) {
+        ImGui::PushID(static_cast<int>(k));
+        ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(emotion_color(m.star.lines[k].emotion)), "%-9s", m.star.lines[k].emotion.c_str());
+        for (size_t i = 0; i < m.star.lines[k].levels.size(); ++i) {
+            ImGui::SameLine();
+            char label[8];
+            std::snprintf(label, sizeof label, "%d", m.star.lines[k].levels[i]);
+            if (ImGui::SmallButton(label)) guarded(s, [&] { set_training_expression(s, m.star.lines[k].expressions[i]); });
+        }
+        ImGui::PopID();
+    }
+    const StarReading r = current_reading(s);
+    ImGui::PushTextWrapPos(0);
+    if (r.apathy_distance < 1e-9) {
+        ImGui::TextUnformatted("now: at the point of apathy");
+    } else if (r.line >= 0) {
+        // Off the line as a share of the line's length from apathy to its strongest level.
+        const EmotionLine& line = m.star.lines[static_cast<size_t>(r.line)];
+        const double length = std::max(1e-12, std::abs(line.positions.back()));
+        ImGui::Text("now: %s at strength %.2f, off its line by %.0f%% of its length to level %d", line.emotion.c_str(), r.strength,
+                    100 * r.distance / length, line.levels.back());
+    }
+    ImGui::PopTextWrapPos();
+    (void)ui;
+}
+
+/// What the Person panel says the current face is.
+std::string current_person_text(const AppState& s, int current) {
+    const Model& m = *s.model;
+    if (current >= 0) return "current: " + m.persons[static_cast<size_t>(current)];
+    if (s.person_weights.size() != m.person_count()) return s.photo.fitted ? "current: fitted to the photo" : "current: a random person";
+    if (shows_morph(s)) {
+        char text[128];
+        std::snprintf(text, sizeof text, "current: %s to %s at %.2f", m.persons[static_cast<size_t>(s.morph_a)].c_str(),
+                      m.persons[static_cast<size_t>(s.morph_b)].c_str(), s.morph_t);
+        return text;
+    }
+    int used = 0;
+    for (int p = 0; p < m.person_count(); ++p) used += std::abs(s.person_weights[p]) > 5e-4;
+    return "current: a mix of " + std::to_string(used) + " persons" + (s.photo.fitted ? " (fitted to the photo)" : "");
 }
 
 void person_panel(AppState& s, UiContext& ui) {
@@ -96,89 +109,95 @@ void person_panel(AppState& s, UiContext& ui) {
         Eigen::Index arg;
         if (s.person_weights.maxCoeff(&arg) > 0.999) current = static_cast<int>(arg);
     }
-    if (ImGui::BeginListBox("##persons", ImVec2(-1, 90))) {
-        for (int p = 0; p < m.person_count(); ++p)
-            if (ImGui::Selectable(m.persons[static_cast<size_t>(p)].c_str(), p == current)) guarded(s, [&] { select_person(s, p); });
+    ImGui::TextUnformatted(current_person_text(s, current).c_str());
+    ImGui::SetNextItemWidth(-1);
+    ImGui::InputTextWithHint("##filter", "filter persons (e.g. p01)", ui.person_filter, sizeof ui.person_filter);
+    std::vector<int> shown;
+    for (int p = 0; p < m.person_count(); ++p)
+        if (m.persons[static_cast<size_t>(p)].find(ui.person_filter) != std::string::npos) shown.push_back(p);
+    const float row = (ui.thumbnail ? 44.0f : ImGui::GetTextLineHeight()) * ui.dpi_scale;
+    if (ImGui::BeginListBox("##persons", ImVec2(-1, std::min(5.2f * (row + 4), 260.0f * ui.dpi_scale)))) {
+        ImGuiListClipper clipper;
+        clipper.Begin(static_cast<int>(shown.size()), row + ImGui::GetStyle().ItemSpacing.y);
+        const bool scroll = current >= 0 && current != ui.scrolled_to_person;
+        if (scroll) {  // another action picked this person: bring the row into view once
+            const auto at = std::find(shown.begin(), shown.end(), current);
+            if (at != shown.end()) ImGui::SetScrollY(static_cast<float>(at - shown.begin()) * (row + ImGui::GetStyle().ItemSpacing.y) - row);
+            ui.scrolled_to_person = current;
+        }
+        while (clipper.Step())
+            for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
+                const int p = shown[static_cast<size_t>(i)];
+                ImGui::PushID(p);
+                const ImVec2 top = ImGui::GetCursorScreenPos();
+                if (ImGui::Selectable("##row", p == current, 0, ImVec2(0, row))) {
+                    guarded(s, [&] { select_person(s, p); });
+                    ui.scrolled_to_person = p;
+                }
+                unsigned texture;
+                float u0, v0, u1, v1;
+                float text_x = top.x + 4;
+                if (ui.thumbnail && ui.thumbnail(p, texture, u0, v0, u1, v1)) {
+                    ImGui::GetWindowDrawList()->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture)), top,
+                                                         ImVec2(top.x + row, top.y + row), ImVec2(u0, v0), ImVec2(u1, v1));
+                    text_x = top.x + row + 8;
+                }
+                ImGui::GetWindowDrawList()->AddText(ImVec2(text_x, top.y + (row - ImGui::GetTextLineHeight()) / 2),
+                                                    ImGui::GetColorU32(ImGuiCol_Text), m.persons[static_cast<size_t>(p)].c_str());
+                ImGui::PopID();
+            }
         ImGui::EndListBox();
     }
+    if (shown.empty()) caption("no person matches the filter");
     std::vector<const char*> ids;
     for (const auto& id : m.persons) ids.push_back(id.c_str());
+    // A and B show which persons the morph blends; after a pick, mix or random they say "-".
+    const bool morphing = shows_morph(s);
     int a = s.morph_a, b = s.morph_b;
     float t = s.morph_t;
-    ImGui::SetNextItemWidth(90);
-    bool changed = ImGui::Combo("A", &a, ids.data(), static_cast<int>(ids.size()));
+    bool changed = false;
+    auto person_combo = [&](const char* label, int& index) {
+        ImGui::SetNextItemWidth(90 * ui.dpi_scale);
+        const bool valid = index >= 0 && index < m.person_count();
+        if (ImGui::BeginCombo(label, valid && (morphing || index == current) ? ids[static_cast<size_t>(index)] : "-")) {
+            for (int p = 0; p < m.person_count(); ++p)
+                if (ImGui::Selectable(ids[static_cast<size_t>(p)], p == index)) index = p, changed = true;
+            ImGui::EndCombo();
+        }
+    };
+    person_combo("A", a);
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(90);
-    changed |= ImGui::Combo("B", &b, ids.data(), static_cast<int>(ids.size()));
+    person_combo("B", b);
     changed |= ImGui::SliderFloat("A to B", &t, 0, 1, "%.2f");
-    if (changed) guarded(s, [&] { morph_persons(s, a, b, t); });
+    if (changed) guarded(s, [&] { morph_persons(s, std::max(a, 0), std::max(b, 0), t); });
     if (ImGui::Button("random person")) guarded(s, [&] { random_person(s, ui.random_seed++); });
-    if (s.person_weights.size() == m.person_count() && ImGui::TreeNode("mix of persons")) {
-        for (int p = 0; p < m.person_count(); ++p) {
-            if (s.person_weights[p] <= 0 && p != current && p >= 8) continue;  // show the first 8 and those in use
-            float w = static_cast<float>(s.person_weights[p]);
-            if (ImGui::SliderFloat(m.persons[static_cast<size_t>(p)].c_str(), &w, 0, 1, "%.2f"))
-                guarded(s, [&] { set_person_weight(s, p, w); });
+    if (ImGui::TreeNode("mix of persons")) {
+        if (s.person_weights.size() != m.person_count()) {
+            ImGui::PushTextWrapPos(0);
+            caption("a random person is not a mix of the training persons: pick one to mix from");
+            ImGui::PopTextWrapPos();
+        } else {
+            // The persons in the mix, heaviest first, then the first few others to add.
+            std::vector<int> order(static_cast<size_t>(m.person_count()));
+            std::iota(order.begin(), order.end(), 0);
+            std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return std::abs(s.person_weights[x]) > std::abs(s.person_weights[y]); });
+            int listed = 0;
+            for (int p : order) {
+                if (listed >= 10) break;
+                ++listed;
+                float w = static_cast<float>(s.person_weights[p]);
+                if (ImGui::SliderFloat(m.persons[static_cast<size_t>(p)].c_str(), &w, 0, 1, "%.3f")) guarded(s, [&] { set_person_weight(s, p, w); });
+            }
+            caption("the 10 heaviest weights; they always sum to one");
         }
         ImGui::TreePop();
     }
 }
 
-void plot_panel(AppState& s, UiContext& ui) {
-    const Model& m = *s.model;
-    if (!ImGui::CollapsingHeader("Expression space", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    const int dims = m.expression_rank();
-    if (dims < 2) {
-        ImGui::TextDisabled("one expression coordinate: nothing to plot");
-        return;
-    }
-    ImGui::SetNextItemWidth(80);
-    ImGui::SliderInt("x", &ui.plot_x, 0, dims - 1);
-    ImGui::SameLine();
-    ImGui::SetNextItemWidth(80);
-    ImGui::SliderInt("y", &ui.plot_y, 0, dims - 1);
-    const int dx = std::clamp(ui.plot_x, 0, dims - 1), dy = std::clamp(ui.plot_y, 0, dims - 1);
-    // Extent of the training expressions, the apathy point and the current expression.
-    const Eigen::MatrixXd& U3 = m.hosvd.expression_basis;
-    double x0 = U3.col(dx).minCoeff(), x1 = U3.col(dx).maxCoeff(), y0 = U3.col(dy).minCoeff(), y1 = U3.col(dy).maxCoeff();
-    if (m.star.available) {
-        x0 = std::min(x0, m.star.apathy[dx]), x1 = std::max(x1, m.star.apathy[dx]);
-        y0 = std::min(y0, m.star.apathy[dy]), y1 = std::max(y1, m.star.apathy[dy]);
-    }
-    const double pad_x = 0.15 * (x1 - x0 + 1e-9), pad_y = 0.15 * (y1 - y0 + 1e-9);
-    x0 -= pad_x, x1 += pad_x, y0 -= pad_y, y1 += pad_y;
-    const ImVec2 size(ImGui::GetContentRegionAvail().x, 230);
-    const ImVec2 origin = ImGui::GetCursorScreenPos();
-    ImGui::InvisibleButton("plot", size);
-    auto to_screen = [&](double x, double y) {
-        return ImVec2(origin.x + static_cast<float>((x - x0) / (x1 - x0)) * size.x,
-                      origin.y + size.y - static_cast<float>((y - y0) / (y1 - y0)) * size.y);
-    };
-    if (ImGui::IsItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Left)) {  // click or drag sets the expression
-        const ImVec2 mouse = ImGui::GetIO().MousePos;
-        const double x = x0 + (mouse.x - origin.x) / size.x * (x1 - x0), y = y0 + (origin.y + size.y - mouse.y) / size.y * (y1 - y0);
-        guarded(s, [&] { set_plot_point(s, dx, dy, x, y); });
-    }
-    ImDrawList* draw = ImGui::GetWindowDrawList();
-    draw->AddRectFilled(origin, ImVec2(origin.x + size.x, origin.y + size.y), IM_COL32(30, 32, 36, 255));
-    if (m.star.available)
-        for (const auto& line : m.star.lines) {
-            const double far = line.positions.back() * 1.15;
-            draw->AddLine(to_screen(m.star.apathy[dx], m.star.apathy[dy]),
-                          to_screen(m.star.apathy[dx] + far * line.direction[dx], m.star.apathy[dy] + far * line.direction[dy]),
-                          emotion_color(line.emotion), 1.5f);
-        }
-    for (int j = 0; j < m.expression_count(); ++j)
-        draw->AddCircleFilled(to_screen(U3(j, dx), U3(j, dy)), 4, emotion_color(m.expressions[static_cast<size_t>(j)].emotion));
-    if (m.star.available) draw->AddCircleFilled(to_screen(m.star.apathy[dx], m.star.apathy[dy]), 5.5f, IM_COL32(230, 40, 40, 255));
-    const ImVec2 now = to_screen(s.expression[dx], s.expression[dy]);
-    draw->AddCircle(now, 7, IM_COL32(255, 255, 255, 255), 16, 2);
-    ImGui::TextDisabled("red: apathy; white ring: now; click or drag to move");
-}
-
 void view_panel(AppState& s, UiContext& ui) {
     if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    if (ImGui::Button("reset")) s.camera.front();
+    if (ImGui::Button("reset (F)")) reset_view(s);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("front view, framed on the face, pan undone");
     ImGui::SameLine();
     if (ImGui::Button("front")) s.camera.front();
     ImGui::SameLine();
@@ -191,7 +210,9 @@ void view_panel(AppState& s, UiContext& ui) {
     ImGui::SameLine();
     if (ImGui::Checkbox("heat map", &s.display.heat_map)) s.expression_dirty = true;
     if (s.display.heat_map) ImGui::SliderFloat("scale (mm)", &s.display.heat_max_mm, 0.5f, 30.0f, "%.1f");
-    ImGui::TextDisabled("%.0f fps; left drag orbit, right drag pan, wheel zoom", ui.fps);
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextDisabled("%.0f fps. Left drag: orbit, right drag: pan, wheel: zoom, F1: all keys", ui.fps);
+    ImGui::PopTextWrapPos();
 }
 
 // A text field bound to a path string.
@@ -218,18 +239,30 @@ void export_panel(AppState& s, UiContext& ui) {
         ImGui::SetTooltip("the current person's apathy face, one morph target per emotion (weight 1 = strength 4),\nand with axes the apathy-centred pursuit axes too");
     path_field("scene", ui.paths.scene);
     if (ImGui::Button("save scene")) ui.requests.save_scene = true;
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextDisabled(ui.paths.replace_existing ? "each export replaces its file"
+                                                  : "each export writes a new numbered file: apathy-0001.png, apathy-0002.png, ...");
+    ImGui::PopTextWrapPos();
+    ImGui::Checkbox("replace existing files", &ui.paths.replace_existing);
+    ImGui::Separator();
     path_field("open", ui.paths.load);
     if (ImGui::Button("open model / scene")) ui.requests.load = true;
-    ImGui::Checkbox("replace existing files", &ui.paths.replace_existing);
+    ImGui::SameLine();
+    browse_button(ui, FileBrowser::Purpose::open_model);
     if (!s.status.empty()) ImGui::TextWrapped("%s", s.status.c_str());
 }
 
 void photo_panel(AppState& s, UiContext& ui) {
     if (!ImGui::CollapsingHeader("Fit photo", s.photo.points.cols() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return;
     path_field("photo", ui.photo_path);
+    browse_button(ui, FileBrowser::Purpose::open_photo);
     path_field(".pts", ui.photo_points_path);
-    if (ui.photo_points_path.empty() && !face_detection_available()) ImGui::TextDisabled("no dlib in this build: give a .pts file");
-    if (ImGui::Button("open photo")) open_photo(s, ui.photo_path, ui.photo_points_path);
+    browse_button(ui, FileBrowser::Purpose::open_points);
+    if (ui.photo_points_path.empty() && !face_detection_available()) caption("no dlib in this build: give a .pts file");
+    if (ImGui::Button("open photo")) {
+        open_photo(s, ui.photo_path, ui.photo_points_path);
+        if (s.error.empty() && ui.recent) ui.recent->add(ui.photo_path);
+    }
     if (s.photo.points.cols() == 0) return;
     ImGui::SameLine();
     if (ImGui::Button("fit")) fit_photo(s);
@@ -303,39 +336,101 @@ void draw_heat_legend(float max_mm, float width, float height) {
     draw->AddText(ImVec2(x - 10, y + h + 3), IM_COL32(230, 230, 230, 255), text);
 }
 
-void draw_ui(AppState& s, UiContext& ui) {
-    const ImVec2 display = ImGui::GetIO().DisplaySize;
-    const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse;
-    ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(kLeftWidth, display.y), ImGuiCond_Always);
-    ImGui::Begin("apathy", nullptr, fixed);
-    ImGui::TextDisabled("%s", s.model_source.c_str());
-    ImGui::Text("%d persons x %d expressions, %d vertices", s.model->person_count(), s.model->expression_count(),
-                s.model->vertex_count());
-    expression_panel(s);
-    person_panel(s, ui);
-    ImGui::End();
+void caption(const char* text) {
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextDisabled("%s", text);
+    ImGui::PopTextWrapPos();
+}
 
-    ImGui::SetNextWindowPos(ImVec2(display.x - kRightWidth, 0), ImGuiCond_Always);
-    ImGui::SetNextWindowSize(ImVec2(kRightWidth, display.y), ImGuiCond_Always);
-    ImGui::Begin("view & export", nullptr, fixed);
-    plot_panel(s, ui);
-    view_panel(s, ui);
-    photo_panel(s, ui);
-    export_panel(s, ui);
-    ImGui::End();
-    draw_photo_landmarks(s, ui);
+void default_panel_widths(float width, float& left, float& right) {
+    left = std::clamp(0.27f * width, 220.0f, 330.0f);
+    right = std::clamp(0.27f * width, 220.0f, 340.0f);
+}
 
-    if (s.display.heat_map) draw_heat_legend(s.display.heat_max_mm, display.x - kRightWidth, display.y);
-    if (!s.error.empty()) ImGui::OpenPopup("error");
-    if (ImGui::BeginPopupModal("error", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-        ImGui::TextWrapped("%s", s.error.c_str());
-        if (ImGui::Button("OK")) {
+/// The error as a dialog wide enough to read: wrapped text, closed by OK, Enter or Esc.
+void error_popup(AppState& s, const ImVec2& display) {
+    if (!s.error.empty()) {
+        s.status.clear();  // a "saved ..." beside an error would contradict it
+        if (!ImGui::IsPopupOpen("Error")) ImGui::OpenPopup("Error");
+    }
+    ImGui::SetNextWindowSize(ImVec2(std::min(560.0f, display.x - 40), 0), ImGuiCond_Always);
+    ImGui::SetNextWindowPos(ImVec2(display.x / 2, display.y / 2), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    if (ImGui::BeginPopupModal("Error", nullptr, ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings)) {
+        ImGui::PushTextWrapPos(0);
+        ImGui::TextUnformatted(s.error.c_str());
+        ImGui::PopTextWrapPos();
+        ImGui::Spacing();
+        const bool key = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)) ||
+                         ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_KeyPadEnter));
+        if (ImGui::Button("OK", ImVec2(120, 0)) || key || s.error.empty()) {
             s.error.clear();
             ImGui::CloseCurrentPopup();
         }
         ImGui::EndPopup();
     }
+}
+
+void draw_ui(AppState& s, UiContext& ui) {
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    float left, right;
+    default_panel_widths(display.x / ui.dpi_scale, left, right);
+    left *= ui.dpi_scale, right *= ui.dpi_scale;
+    // Panels resize from their inner edge (within a third of the window each) and collapse to
+    // their title bar; the 3D view takes what they leave.
+    const ImVec2 min_size(std::min(180.0f * ui.dpi_scale, display.x / 3), display.y), max_size(std::max(display.x * 0.4f, min_size.x), display.y);
+    const ImGuiWindowFlags panel = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings;
+    // A new window width lays the panels out afresh for it; otherwise the user's widths stay.
+    const bool new_width = ui.laid_out_for_width != display.x;
+    ui.laid_out_for_width = display.x;
+    const ImGuiCond size_cond = new_width ? ImGuiCond_Always : ImGuiCond_FirstUseEver;
+    ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
+    ImGui::SetNextWindowSize(ImVec2(left, display.y), size_cond);
+    ImGui::SetNextWindowSizeConstraints(min_size, max_size);
+    ui.left_collapsed = !ImGui::Begin("apathy", nullptr, panel);
+    ui.left_width = ImGui::GetWindowWidth();
+    ImGui::PushItemWidth(-72 * ui.dpi_scale);  // widgets leave room for their labels at any panel width
+    if (!ui.left_collapsed) {
+        ImGui::TextDisabled("%s", s.model_source.c_str());
+        ImGui::PushTextWrapPos(0);
+        ImGui::Text("%d persons x %d expressions, %d vertices", s.model->person_count(), s.model->expression_count(), s.model->vertex_count());
+        ImGui::PopTextWrapPos();
+        ImGui::BeginDisabled(ui.undo_steps == 0);
+        if (ImGui::SmallButton("undo")) ui.requests.undo = true;
+        ImGui::EndDisabled();
+        ImGui::SameLine();
+        ImGui::BeginDisabled(ui.redo_steps == 0);
+        if (ImGui::SmallButton("redo")) ui.requests.redo = true;
+        ImGui::EndDisabled();
+        ImGui::SameLine();
+        if (ImGui::SmallButton("keys (F1)")) ui.show_help = !ui.show_help;
+        expression_panel(s, ui);
+        person_panel(s, ui);
+    }
+    ImGui::PopItemWidth();
+    ImGui::End();
+
+    // The right panel stays anchored to the window's right edge as it resizes from its left one.
+    const float right_width = ui.right_width > 0 && !new_width ? std::clamp(ui.right_width, min_size.x, max_size.x) : right;
+    ImGui::SetNextWindowPos(ImVec2(display.x - right_width, 0), ImGuiCond_Always);
+    ImGui::SetNextWindowSize(ImVec2(right, display.y), size_cond);
+    ImGui::SetNextWindowSizeConstraints(min_size, max_size);
+    ui.right_collapsed = !ImGui::Begin("view & export", nullptr, panel);
+    ui.right_width = ImGui::GetWindowWidth();
+    ImGui::PushItemWidth(-72 * ui.dpi_scale);
+    if (!ui.right_collapsed) {
+        plot_panel(s, ui);
+        view_panel(s, ui);
+        photo_panel(s, ui);
+        export_panel(s, ui);
+    }
+    ImGui::PopItemWidth();
+    ImGui::End();
+    draw_photo_landmarks(s, ui);
+    file_browser_window(s, ui);
+    help_window(ui);
+
+    if (s.display.heat_map) draw_heat_legend(s.display.heat_max_mm, display.x - (ui.right_collapsed ? 0 : ui.right_width), display.y);
+    error_popup(s, display);
 }
 
 }  // namespace apathy::viewer

@@ -1,7 +1,10 @@
 // apathy-viewer: the interactive face-morphing viewer (GLFW window, OpenGL 3.3 core, Dear ImGui).
+#include "files.hpp"
+#include "history.hpp"
 #include "image.hpp"
 #include "mesh_view.hpp"
 #include "scene.hpp"
+#include "thumbnails.hpp"
 #include "ui.hpp"
 
 #include "apathy/error.hpp"
@@ -16,6 +19,8 @@
 #include <imgui.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -25,6 +30,44 @@ using namespace apathy::viewer;
 namespace {
 
 float g_scroll = 0;  // wheel steps since the last frame (GLFW reports them by callback)
+
+// Key presses since the last frame, counted by GLFW's key callback: a tap shorter than a frame
+// still counts once, and a held key does not repeat (polling saw neither).
+struct KeyPresses {
+    int screenshot = 0;
+    bool frame = false, toggle_ui = false, help = false, undo = false, redo = false, open = false, quit = false;
+};
+KeyPresses g_keys;
+// Where each mouse button went down: a drag is measured from there, never from a jump before it.
+double g_press_x[3] = {0, 0, 0}, g_press_y[3] = {0, 0, 0};
+bool g_pressed[3] = {false, false, false};
+
+void on_key(GLFWwindow*, int key, int, int action, int mods) {
+    const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
+    if (action == GLFW_REPEAT && ctrl && (key == GLFW_KEY_Z || key == GLFW_KEY_Y)) action = GLFW_PRESS;  // held undo repeats
+    if (action != GLFW_PRESS) return;
+    if (ImGui::GetCurrentContext() && ImGui::GetIO().WantTextInput) return;  // typing in a field
+    if (ctrl) {
+        if (key == GLFW_KEY_Z) (shift ? g_keys.redo : g_keys.undo) = true;
+        if (key == GLFW_KEY_Y) g_keys.redo = true;
+        if (key == GLFW_KEY_O) g_keys.open = true;
+        if (key == GLFW_KEY_Q) g_keys.quit = true;
+        return;
+    }
+    if (key == GLFW_KEY_S) ++g_keys.screenshot;
+    if (key == GLFW_KEY_F) g_keys.frame = true;
+    if (key == GLFW_KEY_H) g_keys.toggle_ui = true;
+    if (key == GLFW_KEY_F1 || (key == GLFW_KEY_SLASH && shift)) g_keys.help = true;
+}
+
+void on_mouse_button(GLFWwindow* window, int button, int action, int) {
+    if (button < 0 || button > 2 || action != GLFW_PRESS) return;
+    glfwGetCursorPos(window, &g_press_x[button], &g_press_y[button]);
+    g_pressed[button] = true;
+}
+
+/// True when zenity (the desktop's file dialog) is on PATH.
+bool have_zenity() { return std::system("command -v zenity >/dev/null 2>&1") == 0; }
 
 std::shared_ptr<const Model> load_shared(const std::string& source) { return std::make_shared<const Model>(load_source(source)); }
 
@@ -42,11 +85,18 @@ void open_path(AppState& state, const std::string& path) {
     state.status = "opened " + path;
 }
 
-// The 3D view is the part of the window between the panels (or all of it without the UI).
-void view_rect(const AppState& s, int width, int height, int& x, int& w) {
-    x = s.display.show_ui ? 330 : 0;
-    w = std::max(1, width - (s.display.show_ui ? 330 + 340 : 0));
-    (void)height;
+// The 3D view is the part of the window between the panels (or all of it without the UI), in
+// window or framebuffer pixels (`pixel_ratio` = framebuffer / window width).
+void view_rect(const AppState& s, const UiContext& ui, int width, float pixel_ratio, int& x, int& w) {
+    float left = 0, right = 0;
+    if (s.display.show_ui) {
+        float default_left, default_right;
+        default_panel_widths(static_cast<float>(width) / pixel_ratio / ui.dpi_scale, default_left, default_right);
+        left = ui.left_collapsed ? 0 : (ui.left_width > 0 ? ui.left_width : default_left * ui.dpi_scale);
+        right = ui.right_collapsed ? 0 : (ui.right_width > 0 ? ui.right_width : default_right * ui.dpi_scale);
+    }
+    x = static_cast<int>(left * pixel_ratio);
+    w = std::max(1, width - static_cast<int>((left + right) * pixel_ratio));
 }
 
 // An export's error as the window shows it: a refused replacement says how to allow it.
@@ -127,22 +177,31 @@ int main(int argc, char** argv) {
     glfwMakeContextCurrent(window);
     glfwSwapInterval(1);
     glfwSetScrollCallback(window, [](GLFWwindow*, double, double dy) { g_scroll += static_cast<float>(dy); });
+    glfwSetKeyCallback(window, on_key);
+    glfwSetMouseButtonCallback(window, on_mouse_button);
 
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
     ImGui::StyleColorsDark();
-    ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains the scroll callback above
+    ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains the callbacks above
     ImGui_ImplOpenGL3_Init("#version 330");
 
     int exit_code = 0;
     {
         MeshView view;
+        PersonThumbnails thumbnails;
+        History history;
+        RecentFiles recent(RecentFiles::default_store());
         UiContext ui;
         ui.photo_path = photo;  // the panel shows what --photo opened
         ui.photo_points_path = photo_points;
+        ui.recent = &recent;
+        ui.zenity = have_zenity();
+        ui.thumbnail = [&thumbnails](int p, unsigned& t, float& u0, float& v0, float& u1, float& v1) { return thumbnails.tile(p, t, u0, v0, u1, v1); };
         double last_x = 0, last_y = 0;
-        glfwGetCursorPos(window, &last_x, &last_y);
+        bool was_down[3] = {false, false, false};
+        float applied_scale = 1;
         int frames_left = frames, redraws = 3;
         auto last_frame = std::chrono::steady_clock::now();
         while (!glfwWindowShouldClose(window)) {
@@ -151,6 +210,15 @@ int main(int argc, char** argv) {
             else glfwPollEvents();
             redraws = std::max(redraws - 1, 0);
             if (screenshot.empty() && redraws == 0) redraws = 2;
+
+            // Fonts and sizes follow the monitor's content scale (a DPI change moves the window).
+            float scale_x = 1, scale_y = 1;
+            glfwGetWindowContentScale(window, &scale_x, &scale_y);
+            if (scale_x > 0 && std::abs(scale_x - applied_scale) > 1e-3f) {
+                ImGui::GetStyle().ScaleAllSizes(scale_x / applied_scale);
+                ImGui::GetIO().FontGlobalScale = scale_x;
+                applied_scale = ui.dpi_scale = scale_x;
+            }
 
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();
@@ -161,26 +229,46 @@ int main(int argc, char** argv) {
             int fb_w, fb_h, win_w, win_h;
             glfwGetFramebufferSize(window, &fb_w, &fb_h);
             glfwGetWindowSize(window, &win_w, &win_h);
+            const float pixel_ratio = win_w > 0 ? static_cast<float>(fb_w) / static_cast<float>(win_w) : 1.0f;
+            const int buttons[3] = {GLFW_MOUSE_BUTTON_LEFT, GLFW_MOUSE_BUTTON_RIGHT, GLFW_MOUSE_BUTTON_MIDDLE};
+            for (int i = 0; i < 3; ++i) {
+                const bool down = glfwGetMouseButton(window, buttons[i]) == GLFW_PRESS;
+                if ((down && !was_down[i]) || g_pressed[i]) {  // a new press: the drag starts where it went down
+                    last_x = g_pressed[i] ? g_press_x[i] : mx;
+                    last_y = g_pressed[i] ? g_press_y[i] : my;
+                }
+                was_down[i] = down;
+                g_pressed[i] = false;
+            }
             if (!io.WantCaptureMouse) {  // the camera ignores the mouse while ImGui uses it
                 const float dx = static_cast<float>(mx - last_x), dy = static_cast<float>(my - last_y);
-                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) state.camera.orbit(dx, dy);
-                if (glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
-                    glfwGetMouseButton(window, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS)
-                    state.camera.pan(dx, dy, static_cast<float>(win_h));
+                if (was_down[0]) state.camera.orbit(dx, dy);
+                if (was_down[1] || was_down[2]) state.camera.pan(dx, dy, static_cast<float>(win_h));
                 if (g_scroll != 0) state.camera.zoom(g_scroll);
             }
             g_scroll = 0;
             last_x = mx;
             last_y = my;
-            if (!io.WantTextInput && ImGui::IsKeyPressed(GLFW_KEY_S)) ui.requests.screenshot = true;
-            if (!io.WantTextInput && ImGui::IsKeyPressed(GLFW_KEY_H)) state.display.show_ui = !state.display.show_ui;
+            const KeyPresses keys = g_keys;
+            g_keys = KeyPresses{};
+            if (keys.screenshot > 0) ui.requests.screenshot = true;
+            if (keys.toggle_ui) state.display.show_ui = !state.display.show_ui;
+            if (keys.frame) reset_view(state);
+            if (keys.help) ui.show_help = !ui.show_help;
+            if (keys.undo) ui.requests.undo = true;
+            if (keys.redo) ui.requests.redo = true;
+            if (keys.open) open_file_browser(ui, FileBrowser::Purpose::open_model);
+            if (keys.quit) glfwSetWindowShouldClose(window, GLFW_TRUE);
+            int extra_screenshots = std::max(0, keys.screenshot - 1);  // two taps within one frame: two files
 
             {
                 int vx, vw;
-                view_rect(state, win_w, win_h, vx, vw);
+                view_rect(state, ui, win_w, 1.0f, vx, vw);
                 ui.view_x = static_cast<float>(vx), ui.view_y = 0;
                 ui.view_width = static_cast<float>(vw), ui.view_height = static_cast<float>(win_h);
             }
+            ui.undo_steps = history.undo_steps();
+            ui.redo_steps = history.redo_steps();
             if (state.display.show_ui) draw_ui(state, ui);
             else if (state.display.heat_map) draw_heat_legend(state.display.heat_max_mm, io.DisplaySize.x, io.DisplaySize.y);
             ImGui::Render();
@@ -191,17 +279,26 @@ int main(int argc, char** argv) {
             } catch (const Error& e) {
                 state.error = e.what();
             }
+            // A few person thumbnails a frame, until all are made (then the loop idles again).
+            if (state.display.show_ui && thumbnails.update(state.model, 4)) redraws = std::max(redraws, 2);
             int vx, vw;
-            view_rect(state, fb_w, fb_h, vx, vw);
+            view_rect(state, ui, fb_w, pixel_ratio, vx, vw);
             glViewport(0, 0, fb_w, fb_h);
             glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
             glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
             view.draw(state, vx, 0, vw, fb_h, false);
             const bool screenshot_without_ui = ui.requests.screenshot && !ui.requests.screenshot_with_ui;
+            auto save_screenshot = [&] {
+                const Image frame = read_framebuffer(fb_w, fb_h);
+                do {
+                    const std::string written = write_numbered(ui.paths.screenshot, ui.paths.existing(),
+                                                               [&](const std::string& path, Existing e) { write_png(frame, path, e); });
+                    state.status = "saved " + written;
+                } while (extra_screenshots-- > 0);
+            };
             if (screenshot_without_ui) {
                 try {
-                    write_png(read_framebuffer(fb_w, fb_h), ui.paths.screenshot, ui.paths.existing());
-                    state.status = "saved " + ui.paths.screenshot;
+                    save_screenshot();
                 } catch (const Error& e) {
                     state.error = export_error(e);
                 }
@@ -210,26 +307,35 @@ int main(int argc, char** argv) {
             ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
             try {
-                if (ui.requests.screenshot) {
-                    write_png(read_framebuffer(fb_w, fb_h), ui.paths.screenshot, ui.paths.existing());
-                    state.status = "saved " + ui.paths.screenshot;
-                }
+                if (ui.requests.screenshot) save_screenshot();
                 if (ui.requests.export_obj) {
-                    write_obj(ui.paths.mesh, current_shape(state), state.model->faces, ui.paths.existing());
-                    state.status = "wrote " + ui.paths.mesh;
+                    const Eigen::VectorXd shape = current_shape(state);
+                    state.status = "wrote " + write_numbered(ui.paths.mesh, ui.paths.existing(), [&](const std::string& path, Existing e) {
+                        write_obj(path, shape, state.model->faces, e);
+                    });
                 }
-                if (ui.requests.export_gltf) export_gltf(state, ui.paths.gltf, ui.requests.gltf_axes, ui.paths.existing());
-                if (ui.requests.save_scene) {
-                    save_scene(state, ui.paths.scene, ui.paths.existing());
-                    state.status = "saved " + ui.paths.scene;
+                if (ui.requests.export_gltf)
+                    write_numbered(ui.paths.gltf, ui.paths.existing(),
+                                   [&](const std::string& path, Existing e) { export_gltf(state, path, ui.requests.gltf_axes, e); });
+                if (ui.requests.save_scene)
+                    state.status = "saved " + write_numbered(ui.paths.scene, ui.paths.existing(),
+                                                             [&](const std::string& path, Existing e) { save_scene(state, path, e); });
+                if (ui.requests.load) {
+                    open_path(state, ui.paths.load);
+                    recent.add(ui.paths.load);
                 }
-                if (ui.requests.load) open_path(state, ui.paths.load);
-                if (ui.requests.export_edited_photo) export_edited_photo(state, ui.paths.edited_photo, ui.paths.existing());
+                if (ui.requests.export_edited_photo)
+                    write_numbered(ui.paths.edited_photo, ui.paths.existing(),
+                                   [&](const std::string& path, Existing e) { export_edited_photo(state, path, e); });
+                if (ui.requests.undo && !history.undo(state)) state.status = "nothing to undo";
+                if (ui.requests.redo && !history.redo(state)) state.status = "nothing to redo";
             } catch (const Error& e) {
                 state.error = export_error(e);  // the state stays as it was
             } catch (const std::exception& e) {
                 state.error = e.what();
             }
+            // A whole drag is one undo step: the face is recorded once the mouse is released.
+            if (!ImGui::IsAnyMouseDown() && !ui.requests.undo && !ui.requests.redo) history.commit(state);
             UiRequests next;  // one-shot requests cleared, the panel's boxes kept
             next.screenshot_with_ui = ui.requests.screenshot_with_ui;
             next.gltf_axes = ui.requests.gltf_axes;

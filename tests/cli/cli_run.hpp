@@ -35,8 +35,12 @@ Run run(const std::string& arguments) {
     size_t n;
     while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
     const int status = pclose(pipe);
-    std::ifstream in(err_file);
-    std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string err;
+    {
+        std::ifstream in(err_file);
+        err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    fs::remove(err_file);  // tests leave nothing behind in the temporary folder
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err};
 }
 int line_count(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }

@@ -17,8 +17,12 @@ struct Run {
 inline Run run(const std::string& command) {
     const std::filesystem::path err_file = std::filesystem::temp_directory_path() / ("apathy_test_err_" + std::to_string(::getpid()));
     const int status = std::system((command + " >/dev/null 2>" + err_file.string()).c_str());
-    std::ifstream in(err_file);
-    std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::string err;
+    {
+        std::ifstream in(err_file);
+        err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    std::filesystem::remove(err_file);  // tests leave nothing behind in the temporary folder
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, err};
 }
 

@@ -1,0 +1,32 @@
+#pragma once
+// What the viewer's panel files (ui.cpp, ui_plot.cpp, ui_files.cpp) share.
+#include "ui.hpp"
+
+#include <exception>
+
+namespace apathy::viewer {
+
+/// Runs an action; a failure becomes the window's error message and the state stays as it was.
+template <typename F>
+void guarded(AppState& s, F&& action) {
+    AppState before = s;
+    try {
+        action();
+    } catch (const std::exception& e) {
+        s = before;
+        s.error = e.what();
+    }
+}
+
+/// A grey explanatory line, wrapped to the panel's width (never cut off).
+void caption(const char* text);
+
+void plot_panel(AppState& s, UiContext& ui);
+/// The file browser window, when open; a chosen file fills its field and runs its action.
+void file_browser_window(AppState& s, UiContext& ui);
+/// A "..." button that opens the browser for `purpose` (and a "recent" menu where there are some).
+void browse_button(UiContext& ui, FileBrowser::Purpose purpose);
+/// The F1 window: every key and mouse action.
+void help_window(UiContext& ui);
+
+}  // namespace apathy::viewer
