@@ -36,6 +36,7 @@ float g_scroll = 0;  // wheel steps since the last frame (GLFW reports them by c
 struct KeyPresses {
     int screenshot = 0;
     bool frame = false, toggle_ui = false, help = false, undo = false, redo = false, open = false, quit = false;
+    bool dismiss = false;  // Esc or Enter: close the error dialog (or the help, or the file browser)
 };
 KeyPresses g_keys;
 // Where each mouse button went down: a drag is measured from there, never from a jump before it.
@@ -54,6 +55,7 @@ void on_key(GLFWwindow*, int key, int, int action, int mods) {
         if (key == GLFW_KEY_Q) g_keys.quit = true;
         return;
     }
+    if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_ENTER || key == GLFW_KEY_KP_ENTER) g_keys.dismiss = true;
     if (key == GLFW_KEY_S) ++g_keys.screenshot;
     if (key == GLFW_KEY_F) g_keys.frame = true;
     if (key == GLFW_KEY_H) g_keys.toggle_ui = true;
@@ -259,6 +261,11 @@ int main(int argc, char** argv) {
             if (keys.redo) ui.requests.redo = true;
             if (keys.open) open_file_browser(ui, FileBrowser::Purpose::open_model);
             if (keys.quit) glfwSetWindowShouldClose(window, GLFW_TRUE);
+            if (keys.dismiss) {  // the frontmost thing closes: the error, else the help, else the browser
+                if (!state.error.empty()) state.error.clear();
+                else if (ui.show_help) ui.show_help = false;
+                else ui.browser.open = false;
+            }
             int extra_screenshots = std::max(0, keys.screenshot - 1);  // two taps within one frame: two files
 
             {
