@@ -24,16 +24,21 @@ wait_for() {  # wait_for FILE: until the viewer has written it (10 s at most)
   for _ in $(seq 100); do [ -s "$1" ] && { sleep 0.3; return 0; }; sleep 0.1; done
   echo "$1 was never written"; ls -la; exit 1
 }
+shots=0
+shoot() {  # shoot: press S, wait for the next numbered screenshot, set $shot to its name
+  shots=$((shots + 1))
+  shot=$(printf 'apathy-%04d.png' "$shots")
+  xdotool key --window "$wid" s
+  wait_for "$shot"
+}
 changed() {  # changed A B X Y W H -> the number of pixels that differ
   "$diff" "$1" "$2" "$3" "$4" "$5" "$6" | awk '{print $2}'
 }
 face_region=(360 40 560 640)  # between the panels at 1280x720
 
 # S twice: two taps, two new files, numbered, nothing refused or replaced.
-xdotool key --window "$wid" s
-wait_for apathy-0001.png
-xdotool key --window "$wid" s
-wait_for apathy-0002.png
+shoot
+shoot
 [ "$(ls apathy-*.png | wc -l)" -eq 2 ] || { echo "expected exactly two screenshots"; ls; exit 1; }
 echo "S twice: apathy-0001.png apathy-0002.png"
 
@@ -42,8 +47,7 @@ xdotool mousemove --window "$wid" 60 140 mousedown 1
 for x in 90 120 150 180 210; do xdotool mousemove --window "$wid" "$x" 140; sleep 0.05; done
 xdotool mouseup 1
 sleep 0.5
-xdotool key --window "$wid" s
-wait_for apathy-0003.png
+shoot
 moved=$(changed apathy-0002.png apathy-0003.png "${face_region[@]}")
 echo "slider drag changed $moved face pixels"
 [ "$moved" -gt 2000 ] || { echo "the face did not change"; exit 1; }
@@ -51,8 +55,7 @@ echo "slider drag changed $moved face pixels"
 # Ctrl+Z: the face is back as it was before the drag.
 xdotool key --window "$wid" ctrl+z
 sleep 0.5
-xdotool key --window "$wid" s
-wait_for apathy-0004.png
+shoot
 back=$(changed apathy-0002.png apathy-0004.png "${face_region[@]}")
 echo "after undo $back face pixels differ from before the drag"
 [ "$back" -lt 50 ] || { echo "undo did not restore the face"; exit 1; }
@@ -62,8 +65,7 @@ xdotool key --window "$wid" ctrl+o
 sleep 0.7
 xdotool mousemove --window "$wid" 420 205 click --repeat 2 --delay 80 1  # the first entry
 sleep 1
-xdotool key --window "$wid" s
-wait_for apathy-0005.png
+shoot
 # The dialog's title bar (ImGui's active title colour) is the widest such run on the screen.
 read -r _ width _ tx ty < <("$diff" --run apathy-0005.png 41 74 122)
 echo "error dialog: title bar ${width} px wide at $tx,$ty"
@@ -75,8 +77,7 @@ grep -q "bad.npz" "$work/config/apathy/recent.json" 2>/dev/null && { echo "a fai
 # Esc closes it, and the face is still the one shown before.
 xdotool key --window "$wid" Escape
 sleep 0.5
-xdotool key --window "$wid" s
-wait_for apathy-0006.png
+shoot
 after=$(changed apathy-0004.png apathy-0006.png "${face_region[@]}")
 echo "after Esc $after face pixels differ"
 [ "$after" -lt 50 ] || { echo "the dialog did not close, or the state changed"; exit 1; }
