@@ -205,6 +205,7 @@ int main(int argc, char** argv) {
         bool was_down[3] = {false, false, false};
         float applied_scale = 1;
         int frames_left = frames, redraws = 3;
+        long frame_number = 0;
         auto last_frame = std::chrono::steady_clock::now();
         while (!glfwWindowShouldClose(window)) {
             // Idle when nothing changes; a few extra frames after input let ImGui settle.
@@ -286,8 +287,10 @@ int main(int argc, char** argv) {
             } catch (const Error& e) {
                 state.error = e.what();
             }
-            // A few person thumbnails a frame, until all are made (then the loop idles again).
-            if (state.display.show_ui && thumbnails.update(state.model, 4)) redraws = std::max(redraws, 2);
+            // A few person thumbnails a frame, until all are made (then the loop idles again); none in
+            // the first frame, so the window shows the face as soon as it can.
+            if (state.display.show_ui && frame_number > 0 && thumbnails.update(state.model, 4)) redraws = std::max(redraws, 2);
+            ++frame_number;
             int vx, vw;
             view_rect(state, ui, fb_w, pixel_ratio, vx, vw);
             glViewport(0, 0, fb_w, fb_h);
