@@ -43,8 +43,13 @@ shoot
 echo "S twice: apathy-0001.png apathy-0002.png"
 
 # Drag the first pursuit-axis slider to the right: the face changes.
-xdotool mousemove --window "$wid" 60 140 mousedown 1
-for x in 90 120 150 180 210; do xdotool mousemove --window "$wid" "$x" 140; sleep 0.05; done
+# (Pauses of a few frames each: the slider must see the button held at every step.)
+xdotool mousemove --window "$wid" 60 140
+sleep 0.5
+xdotool mousedown 1
+sleep 0.5
+for x in 90 120 150 180 210; do xdotool mousemove --window "$wid" "$x" 140; sleep 0.3; done
+sleep 0.5
 xdotool mouseup 1
 sleep 0.5
 shoot
@@ -60,16 +65,20 @@ back=$(changed apathy-0002.png apathy-0004.png "${face_region[@]}")
 echo "after undo $back face pixels differ from before the drag"
 [ "$back" -lt 50 ] || { echo "undo did not restore the face"; exit 1; }
 
-# Ctrl+O, then double-click the bad file: an error dialog at least 400 px wide over the view.
+# Ctrl+O, pick the bad file, press "open": an error dialog at least 400 px wide over the view.
+# (Single clicks with pauses: a sanitizer build draws a frame in a few hundred milliseconds.)
 xdotool key --window "$wid" ctrl+o
-sleep 0.7
-xdotool mousemove --window "$wid" 420 205 click --repeat 2 --delay 80 1  # the first entry
+sleep 1.5
+xdotool mousemove --window "$wid" 420 205 click 1  # the first entry
 sleep 1
+xdotool mousemove --window "$wid" 355 557 click 1  # the browser's "open" button
+sleep 1.5
 shoot
 # The dialog's title bar (ImGui's active title colour) is the widest such run on the screen.
 read -r _ width _ tx ty < <("$diff" --run apathy-0005.png 41 74 122)
 echo "error dialog: title bar ${width} px wide at $tx,$ty"
-[ "$width" -ge 400 ] && [ "$ty" -gt 150 ] && [ "$ty" -lt 450 ] || { echo "no error dialog wide enough to read"; exit 1; }
+# 400..600 px: wider than a line of a few words, and not the 620-px file browser still open.
+[ "$width" -ge 400 ] && [ "$width" -le 600 ] && [ "$ty" -gt 150 ] && [ "$ty" -lt 450 ] || { echo "no error dialog wide enough to read"; exit 1; }
 read -r _ width _ _ _ < <("$diff" --run apathy-0004.png 41 74 122)
 [ "$width" -lt 400 ] || { echo "a wide title bar was there before the error"; exit 1; }
 grep -q "bad.npz" "$work/config/apathy/recent.json" 2>/dev/null && { echo "a failed open went into the recent files"; exit 1; }
