@@ -55,8 +55,7 @@ void fill_without_expression(const Dataset& d, int removed, Dataset& out) {
 double relative_error(const Model& m, const Eigen::VectorXd& projection, double target_energy, const Eigen::VectorXd& u2,
                       const Eigen::VectorXd& u3) {
     if (target_energy <= 0) return 0;
-    Eigen::VectorXd k(u2.size() * u3.size());
-    for (Eigen::Index a = 0; a < u3.size(); ++a) k.segment(a * u2.size(), u2.size()) = u2 * u3[a];
+    const Eigen::VectorXd k = core_kron(u2, u3);
     const double error = k.dot(m.core_gram * k) - 2 * projection.dot(k) + target_energy;
     return std::sqrt(std::max(0.0, error) / target_energy);
 }
@@ -74,21 +73,23 @@ std::vector<std::string> class_labels(const std::vector<ExpressionLabel>& expres
 
 }  // namespace
 
+double quantile(std::vector<double> values, double q) {
+    if (values.empty()) return 0;
+    std::sort(values.begin(), values.end());
+    const double at = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
+    const size_t lo = static_cast<size_t>(std::floor(at)), hi = std::min(values.size() - 1, lo + 1);
+    return values[lo] + (at - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
 ErrorSummary summarise(std::vector<double> errors) {
     ErrorSummary s;
     s.values = errors;
     if (errors.empty()) return s;
-    std::sort(errors.begin(), errors.end());
     double sum = 0;
     for (double e : errors) sum += e;
     s.mean = sum / static_cast<double>(errors.size());
-    auto quantile = [&](double q) {
-        const double at = q * static_cast<double>(errors.size() - 1);
-        const size_t lo = static_cast<size_t>(std::floor(at)), hi = std::min(errors.size() - 1, lo + 1);
-        return errors[lo] + (at - static_cast<double>(lo)) * (errors[hi] - errors[lo]);
-    };
-    s.median = quantile(0.5);
-    s.p90 = quantile(0.9);
+    s.median = quantile(errors, 0.5);
+    s.p90 = quantile(errors, 0.9);
     return s;
 }
 

@@ -99,12 +99,6 @@ void draw_cdf(Figure& f, const Axes& axes, std::vector<double> values, Colour co
     f.polyline(xs, ys, colour, 2);
 }
 
-double quantile_of(std::vector<double> v, double q) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    return v[static_cast<size_t>(std::floor(q * static_cast<double>(v.size() - 1)))];
-}
-
 }  // namespace
 
 Colour emotion_colour(const std::string& emotion) {
@@ -222,7 +216,7 @@ Figure error_distributions_figure(const std::map<std::string, TransferErrors>& t
         };
         double xmax = 0;
         for (const auto& [model, t] : transfer)
-            if (panel < 3 || model != "baseline") xmax = std::max(xmax, quantile_of(values_of(t), 0.99));
+            if (panel < 3 || model != "baseline") xmax = std::max(xmax, quantile(values_of(t), 0.99));
         Axes axes{80.0 + 440 * (panel % 2), 70.0 + 330 * (panel / 2), 340, 220, 0, xmax > 0 ? xmax * 1.05 : 1, 0, 1};
         axes.draw(f, titles[panel], "relative error (Eq. 7)", "fraction of shapes");
         double y = axes.top + axes.height - 60;

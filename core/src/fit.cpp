@@ -26,7 +26,7 @@ const char* fit_method_name(FitMethod method) {
 
 namespace {
 
-// ||M kron(u3,u2) - w||^2 = k^T H k - 2 g^T k + |w|^2 with H = M^T M and g = M^T w: every
+// ||M core_kron(u3,u2) - w||^2 = k^T H k - 2 g^T k + |w|^2 with H = M^T M and g = M^T w: every
 // quantity of the fit lives in the r = L2*L3 dimensional core space.
 struct ReducedProblem {
     const Eigen::MatrixXd& gram;  // H
@@ -34,18 +34,13 @@ struct ReducedProblem {
     double target_energy;  // |w|^2
     Eigen::Index L2, L3;
 
-    Eigen::VectorXd kron(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
-        Eigen::VectorXd k(L2 * L3);
-        for (Eigen::Index a = 0; a < L3; ++a) k.segment(a * L2, L2) = u2 * u3[a];
-        return k;
-    }
     double shape_energy(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
-        const Eigen::VectorXd k = kron(u2, u3);
+        const Eigen::VectorXd k = core_kron(u2, u3);
         return std::max(0.0, k.dot(gram * k) - 2 * projection.dot(k) + target_energy);
     }
     // With u3 fixed: shape energy = u2^T A u2 - 2 b^T u2 + const.
     void person_system(const Eigen::VectorXd& u3, Eigen::MatrixXd& A, Eigen::VectorXd& b) const {
-        Eigen::MatrixXd right = Eigen::MatrixXd::Zero(L2 * L3, L2);  // H * kron(u3, I)
+        Eigen::MatrixXd right = Eigen::MatrixXd::Zero(L2 * L3, L2);  // H * core_kron(u3, I)
         for (Eigen::Index c = 0; c < L3; ++c) right.noalias() += u3[c] * gram.middleCols(c * L2, L2);
         A = Eigen::MatrixXd::Zero(L2, L2);
         b = Eigen::VectorXd::Zero(L2);
@@ -80,7 +75,7 @@ struct ReducedProblem {
     }
     // With u2 fixed: shape energy = u3^T A u3 - 2 b^T u3 + const.
     void expression_system(const Eigen::VectorXd& u2, Eigen::MatrixXd& A, Eigen::VectorXd& b) const {
-        Eigen::MatrixXd right(L2 * L3, L3);  // H * kron(I, u2)
+        Eigen::MatrixXd right(L2 * L3, L3);  // H * core_kron(I, u2)
         for (Eigen::Index c = 0; c < L3; ++c) right.col(c).noalias() = gram.middleCols(c * L2, L2) * u2;
         A.resize(L3, L3);
         b.resize(L3);

@@ -180,13 +180,15 @@ Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixX
     return h;
 }
 
+Eigen::VectorXd core_kron(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) {
+    Eigen::VectorXd k(u2.size() * u3.size());
+    for (Eigen::Index l3 = 0; l3 < u3.size(); ++l3) k.segment(l3 * u2.size(), u2.size()) = u2 * u3[l3];
+    return k;
+}
+
 Eigen::VectorXd contract(const Eigen::MatrixXd& projected, const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) {
-    const Eigen::Index L2 = u2.size(), L3 = u3.size();
-    if (projected.cols() != L2 * L3) throw Error("contract: coefficient sizes do not match the model");
-    // kron(u3, u2) has entry l2 + L2*l3 = u2[l2] * u3[l3], matching M's column order.
-    Eigen::VectorXd coefficients(L2 * L3);
-    for (Eigen::Index l3 = 0; l3 < L3; ++l3) coefficients.segment(l3 * L2, L2) = u2 * u3[l3];
-    return projected * coefficients;
+    if (projected.cols() != u2.size() * u3.size()) throw Error("contract: coefficient sizes do not match the model");
+    return projected * core_kron(u2, u3);
 }
 
 }  // namespace apathy

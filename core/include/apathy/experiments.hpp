@@ -20,6 +20,9 @@ struct ErrorSummary {
     std::vector<double> values;  ///< every error, for the distributions of Fig. 5
 };
 ErrorSummary summarise(std::vector<double> errors);
+/// The q-quantile (0..1) of values, interpolating linearly between order statistics (numpy's
+/// default); 0 for no values. The one quantile of the reports and the figures.
+double quantile(std::vector<double> values, double q);
 
 /// Eq. 7 errors per model: (a) the fit, (b) person transfer (true u2, estimated u3; from
 /// leave-one-expression-out) and (c) expression transfer (estimated u2, true u3; from

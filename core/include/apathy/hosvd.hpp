@@ -54,6 +54,10 @@ Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int person_count, int express
 Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients,
                              int person_count, int expression_count, const RankChoice& ranks);
 
+/// u3 (x) u2, the coefficients of the core's columns: entry l2 + L2*l3 = u2[l2] * u3[l3], the
+/// order of M's columns (so M * core_kron(u2, u3) = M x2 u2^T x3 u3^T).
+Eigen::VectorXd core_kron(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3);
+
 /// The mean-corrected shape for coefficient vectors u2 (L2) and u3 (L3), paper Eq. 2:
 /// M x2 u2^T x3 u3^T (add mean_shape for the shape itself).
 Eigen::VectorXd contract(const Eigen::MatrixXd& projected, const Eigen::VectorXd& u2, const Eigen::VectorXd& u3);

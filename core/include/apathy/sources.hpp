@@ -57,9 +57,4 @@ Eigen::VectorXd requested_person(const Model& model, const ShapeRequest& request
 /// u3 for the request, or `fallback` when it names no expression (empty fallback: InputError).
 Eigen::VectorXd requested_expression(const Model& model, const ShapeRequest& request, const Eigen::VectorXd& fallback = {});
 
-/// Training expressions named in a comma-separated list ("happiness_4,sadness_4"), with their
-/// u3, in the list's order: the targets of a morph (Fig. 7). Empty text gives none; an
-/// unknown name is an InputError listing the valid ones.
-std::vector<std::pair<std::string, Eigen::VectorXd>> named_expressions(const Model& model, const std::string& list);
-
 }  // namespace apathy
