@@ -4,6 +4,8 @@
 // folds and writes nothing.
 #include "commands.hpp"
 
+#include "apathy/values.hpp"
+
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
 #include "apathy/experiments.hpp"
@@ -54,23 +56,22 @@ std::set<std::string> parse_experiments(const std::string& list_text) {
 // The trained full model's expression space: ranks, spectra, the star and the coordinates.
 nlohmann::json space_json(const Model& m) {
     nlohmann::json space;
-    auto vector = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
     space["person_rank"] = m.person_rank();
     space["expression_rank"] = m.expression_rank();
-    space["person_spectrum"] = vector(m.hosvd.person_spectrum);
-    space["expression_spectrum"] = vector(m.hosvd.expression_spectrum);
+    space["person_spectrum"] = values_of(m.hosvd.person_spectrum);
+    space["expression_spectrum"] = values_of(m.hosvd.expression_spectrum);
     space["kept_energy_fraction"] = m.hosvd.total_energy > 0 ? m.hosvd.kept_energy() / m.hosvd.total_energy : 1.0;
     for (int j = 0; j < m.expression_count(); ++j)
         space["expressions"].push_back({{"name", m.expressions[static_cast<size_t>(j)].name()},
                                         {"emotion", m.expressions[static_cast<size_t>(j)].emotion},
                                         {"level", m.expressions[static_cast<size_t>(j)].level},
-                                        {"coordinates", vector(m.expression_coefficients(j))}});
+                                        {"coordinates", values_of(m.expression_coefficients(j))}});
     space["star_available"] = m.star.available;
     if (m.star.available) {
-        space["apathy"] = vector(m.star.apathy);
+        space["apathy"] = values_of(m.star.apathy);
         space["star_residual"] = m.star.residual;
         for (const EmotionLine& line : m.star.lines)
-            space["lines"].push_back({{"emotion", line.emotion}, {"direction", vector(line.direction)}, {"levels", line.levels},
+            space["lines"].push_back({{"emotion", line.emotion}, {"direction", values_of(line.direction)}, {"levels", line.levels},
                                       {"positions", line.positions}, {"residual", line.residual}});
         if (m.neutral_index() >= 0)
             space["neutral_distance_to_apathy"] = (m.expression_coefficients(m.neutral_index()) - m.star.apathy).norm();

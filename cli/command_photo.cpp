@@ -136,7 +136,7 @@ int fit_photo(const Options& o) {
     LandmarkFitOptions options;
     options.method = parse_fit_method(o.method);
     options.slide_contour = !o.fixed_contour;
-    nlohmann::json results = nlohmann::json::array();
+    std::vector<std::pair<LandmarkFit, LandmarkFitRecord>> results;
     Image overlay = photo;
     if (!o.overlay.empty() && photo.width == 0) {  // no photo: a white canvas that holds the points
         overlay.width = static_cast<int>(std::ceil(faces[0].points.row(0).maxCoeff() + 20));
@@ -147,17 +147,21 @@ int fit_photo(const Options& o) {
         const FaceToFit& face = faces[static_cast<size_t>(k)];
         const LandmarkFit fit = fit_landmarks(model, face.points, options);
         const Eigen::VectorXd shape = model.synthesize(fit.shape.u2, fit.shape.u3);
-        nlohmann::json result = nlohmann::json::parse(landmark_fit_json(model, fit));
-        result["landmarks_from"] = face.points_from;
-        if (face.detected)
-            result["face"] = {{"index", face.face.index}, {"faces_found", face.face.faces_found}, {"box", box_json(face.face.box)},
-                              {"confidence", face.face.box.confidence}};
-        if (!o.image.empty()) result["image"] = {{"path", o.image}, {"width", photo.width}, {"height", photo.height}};
+        LandmarkFitRecord record;
+        record.landmarks_from = face.points_from;
+        if (face.detected) {
+            record.detected = true;
+            record.box = face.face.box;
+            record.face_index = face.face.index;
+            record.faces_found = face.face.faces_found;
+        }
+        if (!o.image.empty()) record.image = o.image, record.image_width = photo.width, record.image_height = photo.height;
         if (!o.mesh.empty()) write_obj(for_face(o.mesh, k, several), shape, model.faces, existing);
         if (!o.textured_mesh.empty()) {
             const FaceTexture texture = extract_texture(model, shape, fit.camera, photo);
             write_textured_obj(for_face(o.textured_mesh, k, several), shape, model.faces, texture, existing);
-            result["textured_mesh"] = {{"path", for_face(o.textured_mesh, k, several)}, {"vertices_seen", texture.seen_count()}};
+            record.textured_mesh = for_face(o.textured_mesh, k, several);
+            record.vertices_seen = texture.seen_count();
         }
         if (!o.overlay.empty()) overlay = landmark_fit_overlay(model, fit, face.points, overlay.width, overlay.height).raster(overlay);
         if (!targets.empty()) {
@@ -171,7 +175,7 @@ int fit_photo(const Options& o) {
                     files.push_back(frame_file(k, name, f));
                     write_obj(files.back(), model.synthesize(fit.shape.u2, (1 - t) * fit.shape.u3 + t * target), model.faces, existing);
                 }
-                result["morph"].push_back({{"to", name}, {"frames", files}});
+                record.morph.push_back({name, files});
             }
         }
         const Eigen::Vector3d angles = fit.camera.yaw_pitch_roll();
@@ -181,13 +185,15 @@ int fit_photo(const Options& o) {
         std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit\n", angles[0], angles[1], angles[2], fit.camera.scale);
         std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
                     static_cast<int>(face.points.cols()), fit.iterations);
-        if (result.contains("emotion"))
-            std::printf("nearest emotion %s at strength %.3f\n", result["emotion"].get<std::string>().c_str(), fit.shape.reading.strength);
-        results.push_back(result);
+        if (model.star.available && fit.shape.reading.line >= 0)
+            std::printf("nearest emotion %s at strength %.3f\n", model.star.lines[static_cast<size_t>(fit.shape.reading.line)].emotion.c_str(),
+                        fit.shape.reading.strength);
+        results.push_back({fit, record});
     }
     if (!o.overlay.empty()) write_png(overlay, o.overlay, existing);
     // One face: RESULT.json is its result; --face all: the list, most confident first.
-    write_file_atomically(o.out, (o.face == "all" ? results : results[0]).dump(2) + "\n", existing);
+    write_file_atomically(o.out, o.face == "all" ? landmark_fits_json(model, results) : landmark_fit_json(model, results[0].first, results[0].second),
+                          existing);
     std::printf("wrote %s\n", o.out.c_str());
     return 0;
 }

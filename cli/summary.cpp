@@ -1,4 +1,5 @@
 #include "summary.hpp"
+#include "apathy/values.hpp"
 
 #include <cstdio>
 #include <sstream>
@@ -6,11 +7,7 @@
 namespace apathy::cli {
 using nlohmann::json;
 
-json to_json(const Eigen::VectorXd& v) {
-    json a = json::array();
-    for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
-    return a;
-}
+json to_json(const Eigen::VectorXd& v) { return values_of(v); }
 
 namespace {
 double kept_fraction(const Eigen::VectorXd& spectrum, int rank) {

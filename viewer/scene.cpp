@@ -1,5 +1,7 @@
 #include "scene.hpp"
 
+#include "apathy/values.hpp"
+
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
 
@@ -11,7 +13,6 @@ namespace apathy::viewer {
 using nlohmann::json;
 
 namespace {
-json vector_json(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 // A camera or display number: finite and within float's range (a double beyond it would make the
 // conversion undefined), else a clear error.
 float scene_float(const json& j, const std::string& source) {
@@ -30,8 +31,8 @@ std::string scene_json(const AppState& s) {
     j["format"] = "apathy-scene";
     j["version"] = kSceneVersion;
     j["model"] = s.model_source;
-    j["person"] = {{"u2", vector_json(s.person)}, {"weights", vector_json(s.person_weights)}};
-    j["expression"] = {{"u3", vector_json(s.expression)}};
+    j["person"] = {{"u2", values_of(s.person)}, {"weights", values_of(s.person_weights)}};
+    j["expression"] = {{"u3", values_of(s.expression)}};
     const Camera& c = s.camera;
     j["camera"] = {{"target", {c.target.x, c.target.y, c.target.z}}, {"distance", c.distance}, {"yaw", c.yaw},
                    {"pitch", c.pitch}, {"fov_degrees", c.fov_degrees}, {"scene_radius", c.scene_radius}};

@@ -2,6 +2,7 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
+#include "apathy/values.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -38,12 +39,6 @@ struct VertexRows {
         return all.segment<3>(3 * slot_of[static_cast<size_t>(vertex)]);
     }
 };
-
-Eigen::VectorXd kron(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) {
-    Eigen::VectorXd k(u2.size() * u3.size());
-    for (Eigen::Index a = 0; a < u3.size(); ++a) k.segment(a * u2.size(), u2.size()) = u2 * u3[a];
-    return k;
-}
 
 // The 2 x 3 linear part of the camera.
 Eigen::Matrix<double, 2, 3> linear_part(const OrthoCamera& c) {
@@ -233,7 +228,7 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         // trace(H) / (P E) since those k are orthonormal; the priors scale with it as in a dense
         // fit, times prior_weight for the detector's noise.
         fit.shape = fit_reduced(m, {H, g, y.squaredNorm(), std::max(o.prior_weight * H.trace() / training_shapes, 1e-300)}, o.method);
-        k = kron(fit.shape.u2, fit.shape.u3);
+        k = core_kron(fit.shape.u2, fit.shape.u3);
         current = rows.positions(k);
         update_camera();  // this shape's best camera (and contour) can only lower the error
         fit.reprojection_error_px = rms_error();
@@ -245,8 +240,9 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
     return best;
 }
 
-std::string landmark_fit_json(const Model& m, const LandmarkFit& fit) {
-    auto vec = [](const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); };
+namespace {
+
+nlohmann::json landmark_fit_document(const Model& m, const LandmarkFit& fit, const LandmarkFitRecord& record) {
     nlohmann::json j;
     std::vector<std::vector<double>> rotation(3, std::vector<double>(3));
     for (int a = 0; a < 3; ++a)
@@ -258,9 +254,9 @@ std::string landmark_fit_json(const Model& m, const LandmarkFit& fit) {
                    {"scale", fit.camera.scale},
                    {"translation", {fit.camera.translation[0], fit.camera.translation[1]}}};
     j["method"] = fit_method_name(fit.shape.method);
-    j["person_coefficients"] = vec(fit.shape.u2);
-    j["expression_coefficients"] = vec(fit.shape.u3);
-    if (fit.shape.p2.size()) j["person_weights"] = vec(fit.shape.p2);
+    j["person_coefficients"] = values_of(fit.shape.u2);
+    j["expression_coefficients"] = values_of(fit.shape.u3);
+    if (fit.shape.p2.size()) j["person_weights"] = values_of(fit.shape.p2);
     j["reprojection_error_px"] = fit.reprojection_error_px;
     j["iterations"] = fit.iterations;
     j["landmark_vertices"] = fit.vertices;
@@ -268,7 +264,30 @@ std::string landmark_fit_json(const Model& m, const LandmarkFit& fit) {
         j["emotion"] = m.star.lines[static_cast<size_t>(fit.shape.reading.line)].emotion;
         j["strength"] = fit.shape.reading.strength;
     }
-    return j.dump(2) + "\n";
+    if (!record.landmarks_from.empty()) j["landmarks_from"] = record.landmarks_from;
+    if (record.detected) {
+        const FaceBox& b = record.box;
+        j["face"] = {{"index", record.face_index},
+                     {"faces_found", record.faces_found},
+                     {"box", {{"left", b.left}, {"top", b.top}, {"width", b.width}, {"height", b.height}, {"confidence", b.confidence}}},
+                     {"confidence", b.confidence}};
+    }
+    if (!record.image.empty()) j["image"] = {{"path", record.image}, {"width", record.image_width}, {"height", record.image_height}};
+    if (!record.textured_mesh.empty()) j["textured_mesh"] = {{"path", record.textured_mesh}, {"vertices_seen", record.vertices_seen}};
+    for (const auto& [target, frames] : record.morph) j["morph"].push_back({{"to", target}, {"frames", frames}});
+    return j;
+}
+
+}  // namespace
+
+std::string landmark_fit_json(const Model& m, const LandmarkFit& fit, const LandmarkFitRecord& record) {
+    return landmark_fit_document(m, fit, record).dump(2) + "\n";
+}
+
+std::string landmark_fits_json(const Model& m, const std::vector<std::pair<LandmarkFit, LandmarkFitRecord>>& fits) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& [fit, record] : fits) list.push_back(landmark_fit_document(m, fit, record));
+    return list.dump(2) + "\n";
 }
 
 LandmarkFitFile parse_landmark_fit(const std::string& text, const std::string& source, int face) {

@@ -1,6 +1,7 @@
 #pragma once
 // Fitting to 2D landmarks on a photo (paper Sec. VI): a scaled-orthographic camera and the
 // person and expression coefficients, by alternating linear solves with the paper's priors.
+#include "apathy/face_detection.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"
 
@@ -65,8 +66,23 @@ std::vector<std::vector<int>> contour_candidates(const Model& model, const std::
 std::vector<int> visible_landmark_vertices(const Eigen::VectorXd& shape, const std::vector<int>& landmark_vertices,
                                            const std::vector<std::vector<int>>& candidates, const OrthoCamera& camera);
 
-/// RESULT.json of `apathy fit-landmarks`, and its reader (for apathy-render --fit).
-std::string landmark_fit_json(const Model& model, const LandmarkFit& fit);
+/// What RESULT.json of `apathy fit-landmarks` says about a fit beyond the fit itself: where the
+/// points came from, the detector's face, the photo, the textured mesh and the morph frames.
+struct LandmarkFitRecord {
+    std::string landmarks_from;     ///< the .pts path or "dlib" ("" leaves it out)
+    bool detected = false;          ///< the face below is the detector's
+    FaceBox box;
+    int face_index = 0, faces_found = 0;
+    std::string image;              ///< the photo's path ("" without one)
+    int image_width = 0, image_height = 0;
+    std::string textured_mesh;      ///< the textured OBJ's path ("" without one)
+    int vertices_seen = 0;
+    std::vector<std::pair<std::string, std::vector<std::string>>> morph;  ///< target, its frame files
+};
+/// RESULT.json of `apathy fit-landmarks` for one face, and for `--face all` the list (most
+/// confident first); its reader is parse_landmark_fit (apathy-render --fit).
+std::string landmark_fit_json(const Model& model, const LandmarkFit& fit, const LandmarkFitRecord& record = {});
+std::string landmark_fits_json(const Model& model, const std::vector<std::pair<LandmarkFit, LandmarkFitRecord>>& fits);
 struct LandmarkFitFile {
     OrthoCamera camera;
     Eigen::VectorXd u2, u3;

@@ -1,0 +1,12 @@
+#pragma once
+// Eigen vectors as plain std::vector<double>: what every JSON writer of the project (reports,
+// fits, scenes, the CLI's summaries) turns into a JSON array, in one place.
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace apathy {
+
+inline std::vector<double> values_of(const Eigen::VectorXd& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
+
+}  // namespace apathy
