@@ -65,29 +65,47 @@ back=$(changed apathy-0002.png apathy-0004.png "${face_region[@]}")
 echo "after undo $back face pixels differ from before the drag"
 [ "$back" -lt 50 ] || { echo "undo did not restore the face"; exit 1; }
 
-# Ctrl+O, pick the bad file, press "open": an error dialog at least 400 px wide over the view.
-# (Single clicks with pauses: a sanitizer build draws a frame in a few hundred milliseconds.)
+title_run() {  # title_run PNG -> width of the widest active title bar (ImGui's colour) in it
+  "$diff" --run "$1" 41 74 122 | awk '{print $2}'
+}
+seen_title() {  # seen_title MIN MAX TRIES: screenshots until a title bar MIN..MAX px wide shows
+  for _ in $(seq "$3"); do
+    shoot
+    width=$(title_run "$shot")
+    if [ "$width" -ge "$1" ] && [ "$width" -le "$2" ]; then return 0; fi
+    sleep 0.5
+  done
+  return 1
+}
+wait_for_title() {  # wait_for_title MIN MAX: the same, failing the test after about 20 s
+  seen_title "$1" "$2" 40 || { echo "no title bar $1..$2 px wide appeared (last $width px in $shot)"; exit 1; }
+}
+before_dialog="$shot"
+[ "$(title_run "$before_dialog")" -lt 400 ] || { echo "a wide title bar was there before the error"; exit 1; }
+
+# Ctrl+O opens the file browser (620 px wide); pick the bad file and press its "open" button:
+# an error dialog 400..600 px wide (wide enough to read; the browser is gone).
 xdotool key --window "$wid" ctrl+o
-sleep 1.5
-xdotool mousemove --window "$wid" 420 205 click 1  # the first entry
-sleep 1
-xdotool mousemove --window "$wid" 355 557 click 1  # the browser's "open" button
-sleep 1.5
-shoot
-# The dialog's title bar (ImGui's active title colour) is the widest such run on the screen.
-read -r _ width _ tx ty < <("$diff" --run apathy-0005.png 41 74 122)
+wait_for_title 610 640
+# (A sanitizer build draws a frame in about a second here and has dropped a click: a second try.)
+for attempt in 1 2 3; do
+  xdotool mousemove --window "$wid" 420 205 click 1  # the first entry
+  sleep 1
+  xdotool mousemove --window "$wid" 355 557 click 1  # the browser's "open" button
+  seen_title 400 600 12 && break
+  [ "$attempt" -lt 3 ] || { echo "no error dialog 400..600 px wide appeared (last $width px in $shot)"; exit 1; }
+done
+read -r _ width _ tx ty < <("$diff" --run "$shot" 41 74 122)
 echo "error dialog: title bar ${width} px wide at $tx,$ty"
-# 400..600 px: wider than a line of a few words, and not the 620-px file browser still open.
-[ "$width" -ge 400 ] && [ "$width" -le 600 ] && [ "$ty" -gt 150 ] && [ "$ty" -lt 450 ] || { echo "no error dialog wide enough to read"; exit 1; }
-read -r _ width _ _ _ < <("$diff" --run apathy-0004.png 41 74 122)
-[ "$width" -lt 400 ] || { echo "a wide title bar was there before the error"; exit 1; }
+[ "$ty" -gt 150 ] && [ "$ty" -lt 450 ] || { echo "the error dialog is not in the middle of the window"; exit 1; }
 grep -q "bad.npz" "$work/config/apathy/recent.json" 2>/dev/null && { echo "a failed open went into the recent files"; exit 1; }
 
 # Esc closes it, and the face is still the one shown before.
 xdotool key --window "$wid" Escape
-sleep 0.5
+wait_for_title 0 399
+sleep 0.5  # the modal's dimming fades out
 shoot
-after=$(changed apathy-0004.png apathy-0006.png "${face_region[@]}")
+after=$(changed "$before_dialog" "$shot" "${face_region[@]}")
 echo "after Esc $after face pixels differ"
 [ "$after" -lt 50 ] || { echo "the dialog did not close, or the state changed"; exit 1; }
 
