@@ -7,6 +7,7 @@ add_library(apathy_core
   src/cohort_landmarks.cpp
   src/dataset_cache.cpp
   src/dataset_io.cpp
+  src/emotions.cpp
   src/face_detection.cpp
   src/experiments.cpp
   src/face_asset.cpp
@@ -57,13 +58,17 @@ target_link_libraries(apathy_core
 
 # Face and landmark detection in photos (apathy fit-landmarks --image, the viewer's photo fit).
 option(APATHY_WITH_DLIB "Detect faces and landmarks in photos with dlib, when it is installed" ON)
+# The 68-point shape predictor: Debian's libdlib-data by default; the environment variable
+# APATHY_DLIB_PREDICTOR overrides it at run time.
+set(APATHY_DLIB_PREDICTOR /usr/share/dlib/shape_predictor_68_face_landmarks.dat CACHE FILEPATH
+    "dlib's shape_predictor_68_face_landmarks.dat (the default; APATHY_DLIB_PREDICTOR in the environment overrides it)")
 if(APATHY_WITH_DLIB)
   find_package(dlib CONFIG QUIET)
-  if(dlib_FOUND AND EXISTS /usr/share/dlib/shape_predictor_68_face_landmarks.dat)
+  if(dlib_FOUND AND EXISTS ${APATHY_DLIB_PREDICTOR})
     target_link_libraries(apathy_core PRIVATE dlib::dlib)
-    target_compile_definitions(apathy_core PRIVATE APATHY_HAVE_DLIB)
+    target_compile_definitions(apathy_core PRIVATE APATHY_HAVE_DLIB APATHY_DEFAULT_PREDICTOR="${APATHY_DLIB_PREDICTOR}")
     message(STATUS "apathy: face detection with dlib ${dlib_VERSION}")
   else()
-    message(STATUS "apathy: no dlib (libdlib-dev, libdlib-data): --image says so")
+    message(STATUS "apathy: no dlib, or no shape predictor at ${APATHY_DLIB_PREDICTOR} (libdlib-dev, libdlib-data): --image says so")
   endif()
 endif()

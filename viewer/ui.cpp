@@ -1,5 +1,6 @@
 #include "ui_parts.hpp"
 
+#include "apathy/emotions.hpp"
 #include "apathy/face_detection.hpp"
 
 #include "apathy/error.hpp"
@@ -313,13 +314,8 @@ void draw_photo_landmarks(const AppState& s, const UiContext& ui) {
 }  // namespace
 
 unsigned emotion_color(const std::string& emotion) {
-    if (emotion == "anger") return IM_COL32(40, 70, 190, 255);
-    if (emotion == "disgust") return IM_COL32(240, 140, 30, 255);
-    if (emotion == "fear") return IM_COL32(235, 215, 40, 255);
-    if (emotion == "happiness") return IM_COL32(160, 90, 210, 255);
-    if (emotion == "sadness") return IM_COL32(60, 170, 80, 255);
-    if (emotion == "surprise") return IM_COL32(110, 200, 240, 255);
-    return IM_COL32(150, 150, 150, 255);
+    const Rgb c = emotion_rgb_on_dark(emotion);
+    return IM_COL32(c.red, c.green, c.blue, 255);
 }
 
 void draw_label(float x, float y, const std::string& text, unsigned color) {

@@ -76,8 +76,8 @@ struct UiContext {
     size_t undo_steps = 0, redo_steps = 0;
 };
 
-/// Emotion colours of the paper's Fig. 1 (neutral grey, anger dark blue, disgust orange, fear
-/// yellow, happiness violet, sadness green, surprise light blue), RGBA packed for ImGui.
+/// The emotion's colour from core's table (apathy/emotions.hpp), lifted for the dark panels,
+/// RGBA packed for ImGui.
 unsigned emotion_color(const std::string& emotion);
 
 /// All panels, the heat-map legend and the error popup, for one frame (between ImGui::NewFrame

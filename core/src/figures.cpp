@@ -1,5 +1,7 @@
 #include "apathy/figures.hpp"
 
+#include "apathy/emotions.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -102,15 +104,8 @@ void draw_cdf(Figure& f, const Axes& axes, std::vector<double> values, Colour co
 }  // namespace
 
 Colour emotion_colour(const std::string& emotion) {
-    if (emotion == "neutral") return {150, 150, 150};
-    if (emotion == "anger") return {25, 45, 140};
-    if (emotion == "disgust") return {240, 130, 20};
-    if (emotion == "fear") return {225, 195, 0};
-    if (emotion == "happiness") return {140, 60, 190};
-    if (emotion == "sadness") return {40, 150, 60};
-    if (emotion == "surprise") return {80, 180, 235};
-    static const Colour palette[] = {{140, 86, 75}, {227, 119, 194}, {188, 189, 34}, {23, 190, 207}, {127, 127, 127}};
-    return palette[std::hash<std::string>{}(emotion) % 5];
+    const Rgb c = emotion_rgb(emotion);
+    return {c.red, c.green, c.blue};
 }
 
 Colour apathy_colour() { return {215, 25, 28}; }

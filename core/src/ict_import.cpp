@@ -1,5 +1,7 @@
 #include "apathy/ict_import.hpp"
 
+#include "apathy/emotions.hpp"
+
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
 #include "apathy/memory.hpp"
@@ -21,7 +23,6 @@ extern const char* const kDefaultIctRecipe;  // assets/recipes/ict-bu3dfe.json, 
 
 namespace {
 
-const char* const kEmotions[] = {"anger", "disgust", "fear", "happiness", "sadness", "surprise"};
 
 double finite_number(const nlohmann::json& j, const std::string& source, const std::string& where) {
     if (!j.is_number() || !std::isfinite(j.get<double>())) throw InputError(source, where + " must be a finite number");
@@ -42,7 +43,7 @@ EmotionRecipe parse_recipe(const std::string& text, const std::string& source) {
                 r.units[unit][shape] = finite_number(weight, source, "units." + unit + "." + shape);
         }
         for (const auto& [emotion, units] : j.at("emotions").items()) {
-            if (std::find(std::begin(kEmotions), std::end(kEmotions), emotion) == std::end(kEmotions))
+            if (!is_bu3dfe_emotion(emotion))
                 throw InputError(source, "emotion '" + emotion + "' is not one of the six BU-3DFE emotions");
             for (const auto& [unit, activation] : units.items()) {
                 if (!r.units.count(unit)) throw InputError(source, "emotion " + emotion + " uses unit " + unit + ", which 'units' does not define");
@@ -112,7 +113,7 @@ IctCohort draw_face_cohort(const FaceKit& kit, const IctImportOptions& o) {
         labels.persons.push_back(id);
     }
     labels.expressions.push_back({"neutral", 0});
-    for (const char* emotion : kEmotions)
+    for (const char* emotion : kBu3dfeEmotions)
         for (int level = 1; level <= 4; ++level) labels.expressions.push_back({emotion, level});
     labels.faces = kit.faces;
     labels.landmarks["ibug68"] = kit.landmarks;

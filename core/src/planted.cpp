@@ -1,5 +1,7 @@
 #include "apathy/planted.hpp"
 
+#include "apathy/emotions.hpp"
+
 #include "apathy/error.hpp"
 #include "apathy/random.hpp"
 
@@ -9,7 +11,6 @@
 namespace apathy {
 namespace {
 
-const char* const kEmotions[] = {"anger", "disgust", "fear", "happiness", "sadness", "surprise"};
 
 // A smooth random displacement field on the grid: low-frequency cosines per axis.
 Eigen::VectorXd smooth_field(int grid, double amplitude, Random& random) {
@@ -35,7 +36,7 @@ Eigen::VectorXd smooth_field(int grid, double amplitude, Random& random) {
 
 }  // namespace
 
-const char* emotion_name(int index) { return kEmotions[index]; }
+const char* emotion_name(int index) { return kBu3dfeEmotions[index]; }
 
 Eigen::VectorXd PlantedDataset::shape(const Eigen::VectorXd& x, const Eigen::VectorXd& y) const {
     const Eigen::Index R2 = x.size(), R3 = y.size();
@@ -95,7 +96,7 @@ PlantedDataset make_planted_dataset(const PlantedSpec& spec) {
     }
     data.expressions.push_back({"neutral", 0});
     for (int k = 0; k < K; ++k)
-        for (int l = 1; l <= spec.levels; ++l) data.expressions.push_back({kEmotions[k], l});
+        for (int l = 1; l <= spec.levels; ++l) data.expressions.push_back({kBu3dfeEmotions[k], l});
     const int E = static_cast<int>(data.expressions.size());
 
     out.expression_factors.resize(E, R3);
