@@ -186,7 +186,7 @@ int fit_photo(const Options& o) {
         std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
                     static_cast<int>(face.points.cols()), fit.iterations);
         if (model.star.available && fit.shape.reading.line >= 0)
-            std::printf("nearest emotion %s at strength %.3f\n", model.star.lines[static_cast<size_t>(fit.shape.reading.line)].emotion.c_str(),
+            std::printf("nearest emotion %s at strength %.3f\n", fit.shape.reading.emotion.c_str(),
                         fit.shape.reading.strength);
         results.push_back({fit, record});
     }

@@ -77,7 +77,7 @@ void register_fit(CLI::App& app, Action& run) {
             // The training person whose coefficients are nearest to the fitted u2.
             Eigen::Index nearest_person = 0;
             (model.hosvd.person_basis.rowwise() - fit.u2.transpose()).rowwise().squaredNorm().minCoeff(&nearest_person);
-            const std::string emotion = fit.reading.line >= 0 ? model.star.lines[static_cast<size_t>(fit.reading.line)].emotion : "";
+            const std::string& emotion = fit.reading.emotion;
             if (o->json) {
                 nlohmann::json j;
                 j["method"] = fit_method_name(method);

@@ -16,7 +16,7 @@ namespace {
 
 using ModelPtr = std::shared_ptr<Model>;
 
-/// A fit with its nearest emotion named (the reading holds a line index).
+/// A fit with its nearest emotion as Python's None when there is none.
 struct Fit {
     FitResult result;
     std::optional<std::string> emotion;
@@ -27,9 +27,9 @@ struct PhotoFit {
     Fit shape;
 };
 
-Fit named_fit(const Model& model, FitResult&& result) {
+Fit named_fit(FitResult&& result) {
     Fit fit{std::move(result), std::nullopt};
-    if (fit.result.reading.line >= 0) fit.emotion = model.star.lines[static_cast<size_t>(fit.result.reading.line)].emotion;
+    if (!fit.result.reading.emotion.empty()) fit.emotion = fit.result.reading.emotion;
     return fit;
 }
 
@@ -207,7 +207,7 @@ training levels, > 4 extrapolates, < 0 the conjugate side), apathy=True, axes=[c
                 options.max_iterations = max_iterations;
                 options.tolerance = tolerance;
                 py::gil_scoped_release unlocked;
-                return named_fit(model, fit_shape(model, values, how, options));
+                return named_fit(fit_shape(model, values, how, options));
             },
             py::arg("shape"), py::arg("method") = "prop1", py::kw_only(), py::arg("max_iterations") = 500, py::arg("tolerance") = 1e-10,
             R"(Fits person and expression coefficients to an (N, 3) shape in the model's vertex order.
@@ -229,7 +229,7 @@ strength, ...)")
                 options.slide_contour = slide_contour;
                 py::gil_scoped_release unlocked;
                 PhotoFit fit{fit_landmarks(model, image_points, options), {}};
-                fit.shape = named_fit(model, FitResult(fit.result.shape));
+                fit.shape = named_fit(FitResult(fit.result.shape));
                 return fit;
             },
             py::arg("points"), py::arg("method") = "prop1", py::kw_only(), py::arg("landmark_set") = "ibug68",

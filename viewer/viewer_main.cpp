@@ -68,6 +68,9 @@ void on_mouse_button(GLFWwindow* window, int button, int action, int) {
     g_pressed[button] = true;
 }
 
+/// The window's pixels as drawn so far, to a PNG: every screenshot of the program goes through here.
+void save_window(int width, int height, const std::string& path, Existing existing) { write_png(read_framebuffer(width, height), path, existing); }
+
 /// True when zenity (the desktop's file dialog) is on PATH.
 bool have_zenity() { return std::system("command -v zenity >/dev/null 2>&1") == 0; }
 
@@ -299,10 +302,9 @@ int main(int argc, char** argv) {
             view.draw(state, vx, 0, vw, fb_h, false);
             const bool screenshot_without_ui = ui.requests.screenshot && !ui.requests.screenshot_with_ui;
             auto save_screenshot = [&] {
-                const Image frame = read_framebuffer(fb_w, fb_h);
                 do {
                     const std::string written = write_numbered(ui.paths.screenshot, ui.paths.existing(),
-                                                               [&](const std::string& path, Existing e) { write_png(frame, path, e); });
+                                                               [&](const std::string& path, Existing e) { save_window(fb_w, fb_h, path, e); });
                     state.status = "saved " + written;
                 } while (extra_screenshots-- > 0);
             };
@@ -353,7 +355,7 @@ int main(int argc, char** argv) {
 
             if (!screenshot.empty() && --frames_left <= 0) {
                 try {
-                    write_png(read_framebuffer(fb_w, fb_h), screenshot, screenshot_existing);
+                    save_window(fb_w, fb_h, screenshot, screenshot_existing);
                     std::cout << "wrote " << screenshot << " (" << fb_w << "x" << fb_h << ")\n";
                 } catch (const Error& e) {
                     std::cerr << "apathy-viewer: " << e.what() << "\n";

@@ -111,7 +111,7 @@ std::string classify_by_centroid(const Model& m, const Eigen::VectorXd& u3) {
 std::string classify_by_star(const Model& m, const Eigen::VectorXd& u3) {
     if (!m.star.available) throw InputError("the star rule needs emotion levels");
     const StarReading reading = read_star(m.star, u3);
-    std::string label = m.star.lines[static_cast<size_t>(reading.line)].emotion;
+    std::string label = reading.emotion;
     const double to_line = reading.strength >= 0 ? reading.distance : reading.apathy_distance;
     const int neutral = m.neutral_index();
     if (neutral >= 0 && (u3 - m.expression_coefficients(neutral)).norm() < to_line) label = "neutral";

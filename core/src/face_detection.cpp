@@ -26,7 +26,11 @@ bool face_detection_available() {
 
 std::string shape_predictor_path() {
     if (const char* path = std::getenv("APATHY_DLIB_PREDICTOR")) return path;
+#ifdef APATHY_DEFAULT_PREDICTOR
+    return APATHY_DEFAULT_PREDICTOR;  // the build's -DAPATHY_DLIB_PREDICTOR
+#else
     return "/usr/share/dlib/shape_predictor_68_face_landmarks.dat";
+#endif
 }
 
 #ifdef APATHY_HAVE_DLIB

@@ -261,7 +261,7 @@ nlohmann::json landmark_fit_document(const Model& m, const LandmarkFit& fit, con
     j["iterations"] = fit.iterations;
     j["landmark_vertices"] = fit.vertices;
     if (m.star.available && fit.shape.reading.line >= 0) {
-        j["emotion"] = m.star.lines[static_cast<size_t>(fit.shape.reading.line)].emotion;
+        j["emotion"] = fit.shape.reading.emotion;
         j["strength"] = fit.shape.reading.strength;
     }
     if (!record.landmarks_from.empty()) j["landmarks_from"] = record.landmarks_from;

@@ -196,6 +196,7 @@ StarReading read_star(const StarStructure& star, const Eigen::VectorXd& x) {
         if (score < best) {
             best = score;
             reading.line = static_cast<int>(k);
+            reading.emotion = star.lines[k].emotion;
             reading.strength = star.strength_at(static_cast<int>(k), t);
             reading.distance = distance;
         }

@@ -3,6 +3,7 @@
 
 #include "apathy/cohort.hpp"
 #include "apathy/dataset.hpp"
+#include "apathy/face_detection.hpp"
 #include "apathy/face_kit.hpp"
 #include "apathy/ict_import.hpp"
 #include "apathy/image.hpp"
@@ -303,4 +304,25 @@ TEST_CASE("demo-data writes the real face with its parts and truth, and a model 
     const Run procedural = run("demo-data --procedural --persons 2 --out " + w.at("procedural"));
     REQUIRE(procedural.code == 0);
     CHECK(apathy::read_dataset(w.at("procedural")).vertex_count() == apathy::make_cohort().data.vertex_count());
+}
+
+TEST_CASE("the shape predictor is read where APATHY_DLIB_PREDICTOR says: a missing one is a one-line error naming it") {
+    const std::string photo = "/usr/share/doc/libdlib19.1/examples/faces/2008_002470.jpg";
+    if (!face_detection_available() || !fs::exists(photo)) {
+        MESSAGE("skipped: this build has no dlib, or Debian's libdlib19.1 example photos are missing");
+        return;
+    }
+    const fs::path dir = fs::temp_directory_path() / unique("apathy_predictor");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string missing = (dir / "no-such-predictor.dat").string();
+    ::setenv("APATHY_DLIB_PREDICTOR", missing.c_str(), 1);
+    const Run r = run("fit-landmarks --data procedural --image " + photo + " --out " + (dir / "fit.json").string());
+    ::unsetenv("APATHY_DLIB_PREDICTOR");
+    CHECK(r.code == 2);
+    CHECK(line_count(r.err) == 1);
+    CHECK(r.err.find(missing) != std::string::npos);
+    CHECK(r.err.find("shape predictor not found") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir / "fit.json"));
+    fs::remove_all(dir);
 }

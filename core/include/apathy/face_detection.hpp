@@ -12,8 +12,8 @@ namespace apathy {
 /// True when this build has dlib.
 bool face_detection_available();
 
-/// Where the shape predictor is read from: $APATHY_DLIB_PREDICTOR, or Debian's
-/// /usr/share/dlib/shape_predictor_68_face_landmarks.dat.
+/// Where the shape predictor is read from: $APATHY_DLIB_PREDICTOR, else the build's
+/// -DAPATHY_DLIB_PREDICTOR (Debian's /usr/share/dlib/shape_predictor_68_face_landmarks.dat).
 std::string shape_predictor_path();
 
 /// A face the detector found: its box (pixels) and the detector's confidence (the HOG

@@ -49,7 +49,8 @@ StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& coordinates, const std:
 
 /// Where an expression sits relative to the star.
 struct StarReading {
-    int line = -1;            ///< nearest emotion line, -1 when the star is unavailable
+    std::string emotion;      ///< the nearest line's emotion, "" when the star is unavailable
+    int line = -1;            ///< that line's index in StarStructure::lines, -1 when unavailable
     double strength = 0;      ///< on the level scale (negative = conjugate side)
     double distance = 0;      ///< distance from that line in expression coordinates
     double apathy_distance = 0;  ///< |x - a|
