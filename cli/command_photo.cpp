@@ -11,6 +11,7 @@
 #include "apathy/figures.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/mesh_io.hpp"
+#include "apathy/morph.hpp"
 #include "apathy/photo_texture.hpp"
 #include "apathy/sources.hpp"
 
@@ -117,10 +118,9 @@ int fit_photo(const Options& o) {
 
     std::string frames_folder = o.frames_out;
     if (frames_folder.empty()) frames_folder = (fs::path(o.out).parent_path() / fs::path(o.out).stem()).string() + "_frames";
-    auto frame_file = [&](int face, const std::string& target, int k) {
-        char file[96];
-        std::snprintf(file, sizeof file, "/%s%s_%03d.obj", several ? ("face" + std::to_string(face) + "_").c_str() : "", target.c_str(), k);
-        return frames_folder + file;
+    // Each face's morph frames (its fitted expression is the start: the names do not depend on it).
+    auto frame_plan = [&](int face, const Eigen::VectorXd& start) {
+        return morph_frames(start, targets, o.frames, frames_folder, several ? "face" + std::to_string(face) + "_" : "", "obj");
     };
     std::vector<std::string> outputs = {o.out};
     if (!o.overlay.empty()) outputs.push_back(o.overlay);
@@ -128,8 +128,7 @@ int fit_photo(const Options& o) {
         if (!o.mesh.empty()) outputs.push_back(for_face(o.mesh, k, several));
         if (!o.textured_mesh.empty())
             for (const std::string& p : textured_obj_paths(for_face(o.textured_mesh, k, several), !model.texture.empty())) outputs.push_back(p);
-        for (const auto& target : targets)
-            for (int f = 0; f < o.frames; ++f) outputs.push_back(frame_file(k, target.first, f));
+        for (const MorphFrame& frame : frame_plan(k, Eigen::VectorXd::Zero(model.expression_rank()))) outputs.push_back(frame.file);
     }
     refuse_existing(outputs, existing);
 
@@ -168,14 +167,10 @@ int fit_photo(const Options& o) {
             std::error_code ec;
             fs::create_directories(frames_folder, ec);
             if (ec) throw InputError(frames_folder, "cannot create folder: " + ec.message());
-            for (const auto& [name, target] : targets) {
-                std::vector<std::string> files;
-                for (int f = 0; f < o.frames; ++f) {
-                    const double t = static_cast<double>(f) / (o.frames - 1);
-                    files.push_back(frame_file(k, name, f));
-                    write_obj(files.back(), model.synthesize(fit.shape.u2, (1 - t) * fit.shape.u3 + t * target), model.faces, existing);
-                }
-                record.morph.push_back({name, files});
+            for (const MorphFrame& frame : frame_plan(k, fit.shape.u3)) {
+                write_obj(frame.file, model.synthesize(fit.shape.u2, frame.expression), model.faces, existing);
+                if (record.morph.empty() || record.morph.back().first != frame.target) record.morph.push_back({frame.target, {}});
+                record.morph.back().second.push_back(frame.file);
             }
         }
         const Eigen::Vector3d angles = fit.camera.yaw_pitch_roll();

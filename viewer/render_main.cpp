@@ -23,24 +23,14 @@ namespace {
 template <class RenderFrame>
 std::vector<std::string> write_morph_frames(const Model& model, const Eigen::VectorXd& start, const std::string& morph_to, int frames,
                                             const std::string& out, Existing existing, RenderFrame&& render) {
-    const auto targets = named_expressions(model, morph_to);
-    auto frame_file = [&](const std::string& name, int k) {
-        char file[96];
-        std::snprintf(file, sizeof file, "/%s_%03d.png", name.c_str(), k);
-        return out + file;
-    };
+    const std::vector<MorphFrame> plan = morph_frames(start, named_expressions(model, morph_to), frames, out, "", "png");
     std::vector<std::string> files;
-    for (const auto& target : targets)
-        for (int k = 0; k < frames; ++k) files.push_back(frame_file(target.first, k));
+    for (const MorphFrame& frame : plan) files.push_back(frame.file);
     refuse_existing(files, existing);
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     if (ec) throw InputError(out, "cannot create folder: " + ec.message());
-    for (const auto& [name, target] : targets)
-        for (int k = 0; k < frames; ++k) {
-            const double t = static_cast<double>(k) / (frames - 1);
-            write_png(render(Eigen::VectorXd((1 - t) * start + t * target)), frame_file(name, k), existing);
-        }
+    for (const MorphFrame& frame : plan) write_png(render(frame.expression), frame.file, existing);
     return files;
 }
 

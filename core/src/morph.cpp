@@ -1,5 +1,7 @@
 #include "apathy/morph.hpp"
 
+#include <cstdio>
+
 #include "apathy/error.hpp"
 
 #include <Eigen/Geometry>
@@ -43,6 +45,19 @@ void compute_vertex_normals(const Eigen::VectorXd& positions, const Eigen::Matri
         const Eigen::Vector3d unit = length > 0 ? Eigen::Vector3d(sum.col(v) / length) : Eigen::Vector3d::Zero();
         normals.segment<3>(3 * v) = unit.cast<float>();
     }
+}
+
+std::vector<MorphFrame> morph_frames(const Eigen::VectorXd& start, const std::vector<std::pair<std::string, Eigen::VectorXd>>& targets,
+                                     int frames, const std::string& folder, const std::string& prefix, const std::string& extension) {
+    std::vector<MorphFrame> out;
+    for (const auto& [name, target] : targets)
+        for (int k = 0; k < frames; ++k) {
+            char file[32];
+            std::snprintf(file, sizeof file, "_%03d.", k);
+            const double t = frames > 1 ? static_cast<double>(k) / (frames - 1) : 1.0;
+            out.push_back({folder + "/" + prefix + name + file + extension, name, (1 - t) * start + t * target});
+        }
+    return out;
 }
 
 }  // namespace apathy

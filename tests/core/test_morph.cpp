@@ -40,3 +40,17 @@ TEST_CASE("vertex normals of a flat grid point up, of a sphere, outwards") {
     CHECK(normals[3 * 24 + 0] > 0);
     CHECK(normals.segment<3>(3 * 12).isApprox(Eigen::Vector3f(0, 0, 1), 1e-5f));
 }
+
+TEST_CASE("morph frames: named per target and frame, from the start to the target in equal steps") {
+    const Eigen::VectorXd start = Eigen::Vector2d(1, 0), happy = Eigen::Vector2d(0, 2), sad = Eigen::Vector2d(-1, -1);
+    const auto plan = morph_frames(start, {{"happiness_4", happy}, {"sadness_4", sad}}, 5, "out", "face1_", "png");
+    REQUIRE(plan.size() == 10);
+    CHECK(plan[0].file == "out/face1_happiness_4_000.png");
+    CHECK(plan[4].file == "out/face1_happiness_4_004.png");
+    CHECK(plan[5].file == "out/face1_sadness_4_000.png");
+    CHECK(plan[5].target == "sadness_4");
+    CHECK(plan[0].expression == start);
+    CHECK(plan[4].expression.isApprox(happy));
+    CHECK(plan[2].expression.isApprox(0.5 * (start + happy)));
+    CHECK(plan[9].expression.isApprox(sad));
+}

@@ -5,6 +5,9 @@
 #include "apathy/model.hpp"
 
 #include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace apathy {
 
@@ -26,6 +29,17 @@ private:
     Eigen::VectorXd shape_;
     Eigen::VectorXf positions_, normals_;
 };
+
+/// One frame of a morph from a start expression to a target (Fig. 7).
+struct MorphFrame {
+    std::string file;            ///< folder/<prefix><target>_<k, 3 digits>.<extension>
+    std::string target;          ///< the target's name, e.g. happiness_4
+    Eigen::VectorXd expression;  ///< u3: (1 - t) start + t target, t = k / (frames - 1)
+};
+/// The frames of the morphs from `start` to each target, `frames` each (the first is the start,
+/// the last the target): the one plan the CLI's OBJ frames and apathy-render's PNG frames follow.
+std::vector<MorphFrame> morph_frames(const Eigen::VectorXd& start, const std::vector<std::pair<std::string, Eigen::VectorXd>>& targets,
+                                     int frames, const std::string& folder, const std::string& prefix, const std::string& extension);
 
 /// Area-weighted vertex normals (unit length; zero for vertices of no triangle), 3N floats.
 void compute_vertex_normals(const Eigen::VectorXd& positions, const Eigen::Matrix3Xi& faces, Eigen::VectorXf& normals);
