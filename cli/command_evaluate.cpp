@@ -3,6 +3,7 @@
 // report.md (tables) and figures (SVG and PNG). Progress goes to stderr; Ctrl-C stops between
 // folds and writes nothing.
 #include "commands.hpp"
+#include "exit_codes.hpp"
 
 #include "apathy/values.hpp"
 
@@ -30,11 +31,6 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-// Ctrl-C: the shell's convention, 128 + SIGINT.
-struct Interrupted : Error {
-    Interrupted() : Error("interrupted: nothing written") {}
-    int exit_code() const override { return 130; }
-};
 extern "C" void on_interrupt(int) { g_interrupted = true; }
 
 nlohmann::json summary_json(const ErrorSummary& s) { return {{"mean", s.mean}, {"median", s.median}, {"p90", s.p90}, {"n", s.values.size()}}; }

@@ -1,6 +1,7 @@
 // apathy: train, inspect, synthesise and fit star-shaped tensor face models.
 // Exit codes: 0 ok, 2 bad input (one line on stderr naming the file and line), 1 internal error.
 #include "commands.hpp"
+#include "exit_codes.hpp"
 
 #include "apathy/error.hpp"
 
@@ -39,10 +40,10 @@ int main(int argc, char** argv) {
         return run ? run() : 2;
     } catch (const apathy::FileExistsError& e) {
         std::cerr << "apathy: " << e.what() << " (--force replaces it)\n";
-        return e.exit_code();
+        return apathy::cli::exit_code_of(e);
     } catch (const apathy::Error& e) {
         std::cerr << "apathy: " << e.what() << "\n";
-        return e.exit_code();
+        return apathy::cli::exit_code_of(e);
     } catch (const std::bad_alloc&) {
         std::cerr << "apathy: out of memory\n";
         return 1;

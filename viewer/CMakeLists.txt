@@ -45,6 +45,8 @@ target_link_libraries(apathy_headless PUBLIC apathy_render_gl PkgConfig::OSMESA)
 
 add_executable(apathy-render render_main.cpp)
 target_link_libraries(apathy-render PRIVATE apathy_headless CLI11::CLI11)
+target_include_directories(apathy-render PRIVATE ${PROJECT_SOURCE_DIR}/cli)  # the programs' exit codes
 
 add_executable(apathy-viewer viewer_main.cpp)
 target_link_libraries(apathy-viewer PRIVATE apathy_render_gl glfw OpenGL::GL CLI11::CLI11)
+target_include_directories(apathy-viewer PRIVATE ${PROJECT_SOURCE_DIR}/cli)

@@ -3,6 +3,7 @@
 #include "scene.hpp"
 
 #include "apathy/error.hpp"
+#include "exit_codes.hpp"
 #include "apathy/photo_texture.hpp"
 #include "apathy/sources.hpp"
 
@@ -163,10 +164,10 @@ int main(int argc, char** argv) {
         return 0;
     } catch (const FileExistsError& e) {
         std::cerr << "apathy-render: " << e.what() << " (--force replaces it)\n";
-        return e.exit_code();
+        return cli::exit_code_of(e);
     } catch (const Error& e) {
         std::cerr << "apathy-render: " << e.what() << "\n";
-        return e.exit_code();
+        return cli::exit_code_of(e);
     } catch (const std::exception& e) {
         std::cerr << "apathy-render: internal error: " << e.what() << "\n";
         return 1;

@@ -8,6 +8,7 @@
 #include "ui.hpp"
 
 #include "apathy/error.hpp"
+#include "exit_codes.hpp"
 #include "apathy/mesh_io.hpp"
 #include "apathy/sources.hpp"
 
@@ -159,10 +160,10 @@ int main(int argc, char** argv) {
         }
     } catch (const FileExistsError& e) {
         std::cerr << "apathy-viewer: " << e.what() << " (--force replaces it)\n";
-        return e.exit_code();
+        return cli::exit_code_of(e);
     } catch (const Error& e) {
         std::cerr << "apathy-viewer: " << e.what() << "\n";
-        return e.exit_code();
+        return cli::exit_code_of(e);
     }
 
     if (!glfwInit()) {
@@ -359,7 +360,7 @@ int main(int argc, char** argv) {
                     std::cout << "wrote " << screenshot << " (" << fb_w << "x" << fb_h << ")\n";
                 } catch (const Error& e) {
                     std::cerr << "apathy-viewer: " << e.what() << "\n";
-                    exit_code = e.exit_code();
+                    exit_code = cli::exit_code_of(e);
                 }
                 break;
             }

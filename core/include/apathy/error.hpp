@@ -1,7 +1,7 @@
 #pragma once
 // One exception family for the whole project. The CLI and the viewer catch
-// apathy::Error at their boundary: the CLI prints what() on one line and exits
-// with exit_code(), the viewer shows it and keeps its state.
+// apathy::Error at their boundary: the CLI prints what() on one line and exits with its own
+// code for the kind of error (cli/exit_codes.hpp), the viewer shows it and keeps its state.
 #include <stdexcept>
 #include <string>
 
@@ -11,8 +11,6 @@ namespace apathy {
 class Error : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
-    /// Process exit code the CLI uses for this error (2 = bad input, 1 = internal).
-    virtual int exit_code() const { return 1; }
 };
 
 /// Bad input from a user: a file, a flag, an ID. Carries the file and, where
@@ -24,7 +22,6 @@ public:
         : Error(file + ": " + message), file_(file) {}
     InputError(const std::string& file, long line, const std::string& message)
         : Error(file + ":" + std::to_string(line) + ": " + message), file_(file), line_(line) {}
-    int exit_code() const override { return 2; }
     const std::string& file() const { return file_; }
     long line() const { return line_; }
 
