@@ -262,8 +262,9 @@ int main(int argc, char** argv) {
             if (keys.toggle_ui) state.display.show_ui = !state.display.show_ui;
             if (keys.frame) reset_view(state);
             if (keys.help) ui.show_help = !ui.show_help;
-            if (keys.undo) ui.requests.undo = true;
-            if (keys.redo) ui.requests.redo = true;
+            // Undo and redo apply before this frame is drawn (and before a screenshot pressed with them).
+            if (keys.undo && !history.undo(state)) state.status = "nothing to undo";
+            if (keys.redo && !history.redo(state)) state.status = "nothing to redo";
             if (keys.open) open_file_browser(ui, FileBrowser::Purpose::open_model);
             if (keys.quit) glfwSetWindowShouldClose(window, GLFW_TRUE);
             if (keys.dismiss) {  // the frontmost thing closes: the error, else the help, else the browser

@@ -58,10 +58,14 @@ echo "slider drag changed $moved face pixels"
 [ "$moved" -gt 2000 ] || { echo "the face did not change"; exit 1; }
 
 # Ctrl+Z: the face is back as it was before the drag.
+# (Screenshots until it shows: a sanitizer build under load draws a frame in about a second.)
 xdotool key --window "$wid" ctrl+z
-sleep 0.5
-shoot
-back=$(changed apathy-0002.png apathy-0004.png "${face_region[@]}")
+for _ in $(seq 20); do
+  sleep 0.5
+  shoot
+  back=$(changed apathy-0002.png "$shot" "${face_region[@]}")
+  [ "$back" -lt 50 ] && break
+done
 echo "after undo $back face pixels differ from before the drag"
 [ "$back" -lt 50 ] || { echo "undo did not restore the face"; exit 1; }
 
