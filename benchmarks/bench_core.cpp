@@ -7,7 +7,7 @@
 #include "apathy/dataset.hpp"
 #include "apathy/experiments.hpp"
 #include "apathy/fit.hpp"
-#include "apathy/gltf_export.hpp"
+#include "bench_gltf.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/planted.hpp"
@@ -83,16 +83,7 @@ BENCHMARK(BM_synth)->Unit(benchmark::kMicrosecond);
 
 // Issue "Interop": a .glb of a 9,409-vertex person with its 6 emotion targets <= 100 ms (the blendshapes
 // synthesised, normals, the binary written to memory).
-void BM_export_gltf_9409(benchmark::State& state) {
-    const auto& model = paper_model();
-    const Eigen::VectorXd u2 = model.person_coefficients(12);
-    for (auto _ : state) {
-        std::string glb = apathy::glb_bytes(model, apathy::make_blendshapes(model, u2));
-        benchmark::DoNotOptimize(glb.data());
-    }
-    state.counters["vertices"] = model.vertex_count();
-    state.counters["targets"] = static_cast<double>(model.star.lines.size());
-}
+void BM_export_gltf_9409(benchmark::State& state) { apathy::bench::measure_glb_export(state, paper_model(), 12); }
 BENCHMARK(BM_export_gltf_9409)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // Issue "built-in cohort": generating the default cohort (100 x 25 x 7,342) in memory <= 1 s.

@@ -2,7 +2,7 @@
 // over these C++ calls on the same model and inputs (benchmarks/bench_python.py times the module
 // and runs these to compare); a .glb of the built-in face with its 6 emotion targets.
 #include "apathy/fit.hpp"
-#include "apathy/gltf_export.hpp"
+#include "bench_gltf.hpp"
 #include "apathy/sources.hpp"
 
 #include <benchmark/benchmark.h>
@@ -38,16 +38,7 @@ void BM_interop_fit_prop1_builtin(benchmark::State& state) {
 }
 BENCHMARK(BM_interop_fit_prop1_builtin)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
 
-void BM_export_gltf_builtin(benchmark::State& state) {
-    const auto& model = builtin_model();
-    const Eigen::VectorXd u2 = model.person_coefficients(7);
-    for (auto _ : state) {
-        std::string glb = apathy::glb_bytes(model, apathy::make_blendshapes(model, u2));
-        benchmark::DoNotOptimize(glb.data());
-    }
-    state.counters["vertices"] = model.vertex_count();
-    state.counters["targets"] = static_cast<double>(model.star.lines.size());
-}
+void BM_export_gltf_builtin(benchmark::State& state) { apathy::bench::measure_glb_export(state, builtin_model(), 7); }
 BENCHMARK(BM_export_gltf_builtin)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 }  // namespace

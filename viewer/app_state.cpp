@@ -30,16 +30,19 @@ void follow_expression(AppState& s) {
     s.strength = static_cast<float>(r.strength);
 }
 
-/// Centre and radius of a shape's bounding box (0.4 of its diagonal frames a face).
-void frame_shape(Camera& camera, const Eigen::VectorXd& shape) {
+}  // namespace
+
+void frame_shape(Camera& camera, const Eigen::VectorXd& shape, double radius_share) {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
     for (Eigen::Index v = 0; v < shape.size() / 3; ++v) {
         lo = lo.cwiseMin(shape.segment<3>(3 * v));
         hi = hi.cwiseMax(shape.segment<3>(3 * v));
     }
     const Eigen::Vector3d centre = 0.5 * (lo + hi);
-    camera.frame(glm::vec3(centre.x(), centre.y(), centre.z()), static_cast<float>(0.4 * (hi - lo).norm()));
+    camera.frame(glm::vec3(centre.x(), centre.y(), centre.z()), static_cast<float>(radius_share * (hi - lo).norm()));
 }
+
+namespace {
 
 void apply_weights(AppState& s) {
     const Model& m = model_of(s);

@@ -77,6 +77,10 @@ struct AppState {
 /// the model has no star), camera framed on the mean shape.
 AppState make_state(std::shared_ptr<const Model> model, std::string source);
 
+/// Frames the camera from the front on a shape's bounding box: a sphere of `radius_share` of its
+/// diagonal fills the view (0.4 shows the whole head; less frames the face closer).
+void frame_shape(Camera& camera, const Eigen::VectorXd& shape, double radius_share = 0.4);
+
 /// The camera from the front, framed on the current face (the View panel's reset, key F); the pan
 /// is undone too.
 void reset_view(AppState& s);

@@ -1,5 +1,7 @@
 #include "thumbnails.hpp"
 
+#include "app_state.hpp"
+
 #include "materials.hpp"
 
 #include <GL/gl.h>
@@ -54,7 +56,7 @@ bool PersonThumbnails::update(const std::shared_ptr<const Model>& shared, int bu
         renderer_.set_materials(vertex_materials(model.parts, model.vertex_count()));
         allocate(model.person_count());
     }
-    if (!model.star.available && model.expression_count() == 0) return false;
+    if (next_ >= static_cast<int>(done_.size())) return false;  // all made: no GL work this frame
     const Eigen::VectorXd expression =
         model.star.available ? model.star.apathy : Eigen::VectorXd(model.hosvd.expression_basis.colwise().mean().transpose());
     const DisplayOptions display;  // shaded, no wireframe, no landmarks
@@ -63,16 +65,9 @@ bool PersonThumbnails::update(const std::shared_ptr<const Model>& shared, int bu
         morpher_->set_person(model.person_coefficients(next_));
         morpher_->set_expression(expression);
         renderer_.update_vertices(morpher_->positions(), morpher_->normals(), nullptr);
-        // The face, not the whole head and neck: frame a sphere a little smaller than the shape's.
-        Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-        const Eigen::VectorXd& shape = morpher_->shape();
-        for (Eigen::Index v = 0; v < shape.size() / 3; ++v) {
-            lo = lo.cwiseMin(shape.segment<3>(3 * v));
-            hi = hi.cwiseMax(shape.segment<3>(3 * v));
-        }
+        // The face, not the whole head and neck: a sphere a little smaller than the viewer's.
         Camera camera;
-        const Eigen::Vector3d centre = 0.5 * (lo + hi);
-        camera.frame(glm::vec3(centre.x(), centre.y(), centre.z()), static_cast<float>(0.3 * (hi - lo).norm()));
+        frame_shape(camera, morpher_->shape(), 0.3);
         const int x = (next_ % columns_) * tile_, y = (next_ / columns_) * tile_;
         glEnable(GL_SCISSOR_TEST);
         glScissor(x, y, tile_, tile_);
