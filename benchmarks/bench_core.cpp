@@ -13,6 +13,7 @@
 #include "apathy/planted.hpp"
 
 #include <benchmark/benchmark.h>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -125,6 +126,42 @@ void BM_evaluate_cohort(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_evaluate_cohort)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Issue "fast folds": the whole default evaluation of 100 x 25 x 9,409 <= 6 s, at most 10x one training
+// (the counter x_training: this run over the mean of 5 trainings of the same data, timed beside it);
+// `train --lambdas cv` (cross-validation, then the training) <= 2 s.
+double seconds_per_training(const apathy::Dataset& data) {
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < 5; ++i) benchmark::DoNotOptimize(apathy::train_model(data).hosvd.projected.data());
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 5;
+}
+
+void BM_evaluate_paper_sized_x_training(benchmark::State& state) {
+    paper_sized();
+    double seconds = 0;
+    for (auto _ : state) {
+        const auto start = std::chrono::steady_clock::now();
+        apathy::Evaluation ev = evaluate_everything(paper_sized().data);
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        benchmark::DoNotOptimize(ev.transfer.size());
+    }
+    const double training = seconds_per_training(paper_sized().data);
+    state.counters["training_s"] = training;
+    state.counters["x_training"] = seconds / training;
+}
+BENCHMARK(BM_evaluate_paper_sized_x_training)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
+
+void BM_train_lambdas_cv_paper_sized(benchmark::State& state) {
+    paper_sized();
+    for (auto _ : state) {
+        apathy::TrainOptions options;
+        const apathy::LambdaCurve curve = apathy::cross_validate_lambdas(paper_sized().data, options);
+        options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = curve.best;
+        apathy::Model model = apathy::train_model(paper_sized().data, options);
+        benchmark::DoNotOptimize(model.hosvd.projected.data());
+    }
+}
+BENCHMARK(BM_train_lambdas_cv_paper_sized)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
 
 // Issue "fit to a photo": one landmark fit (camera, person, expression from 68 points) <= 5 ms,
 // on the built-in cohort's model, a face at yaw 30 degrees with 1 px of noise.

@@ -11,6 +11,7 @@
 #include "apathy/error.hpp"
 #include "apathy/experiments.hpp"
 #include "apathy/figures.hpp"
+#include "apathy/ict_import.hpp"
 #include "apathy/sources.hpp"
 
 #include <nlohmann/json.hpp>
@@ -196,7 +197,18 @@ void register_evaluate(CLI::App& app, Action& run) {
             options.transfer = chosen.count("transfer") > 0;
             options.classify = chosen.count("classify") > 0;
             options.lambda = chosen.count("lambda") > 0;
-            const Dataset data = load_data(o->data);
+            // The built-in real face stays factored (its 1.5 GB of shapes are never formed) and is
+            // evaluated with the options it trains with everywhere else.
+            const bool factored = o->data == "builtin";
+            FactoredDataset builtin;
+            Dataset dense;
+            if (factored) {
+                builtin = builtin_cohort().data;
+                options.train = builtin_train_options(options.train);
+            } else {
+                dense = load_data(o->data);
+            }
+            const Dataset& data = factored ? builtin.labels : dense;
             std::signal(SIGINT, on_interrupt);
             options.cancel = &g_interrupted;
             const auto start = std::chrono::steady_clock::now();
@@ -210,8 +222,8 @@ void register_evaluate(CLI::App& app, Action& run) {
             Evaluation ev;
             std::optional<Model> full;
             try {
-                if (options.transfer || options.classify || options.lambda) ev = evaluate(data, options);
-                if (chosen.count("space")) full = train_model(data, options.train);
+                if (options.transfer || options.classify || options.lambda) ev = factored ? evaluate(builtin, options) : evaluate(dense, options);
+                if (chosen.count("space")) full = factored ? train_model(builtin, options.train) : train_model(dense, options.train);
             } catch (const Error& e) {
                 std::fprintf(stderr, "\n");
                 if (g_interrupted) throw Interrupted();
@@ -224,7 +236,7 @@ void register_evaluate(CLI::App& app, Action& run) {
             report["data"] = o->data;
             report["persons"] = data.person_count();
             report["expressions"] = data.expression_count();
-            report["vertices"] = data.vertex_count();
+            report["vertices"] = factored ? builtin.vertex_count() : dense.vertex_count();
             report["seconds"] = seconds;
             report["threads"] = omp_get_max_threads();
             for (const auto& [model, t] : ev.transfer)

@@ -4,12 +4,24 @@
 #include "summary.hpp"
 
 #include "apathy/experiments.hpp"
+#include "apathy/ict_import.hpp"
 #include "apathy/model_file.hpp"
 
 #include <cstdio>
 #include <iostream>
 
 namespace apathy::cli {
+
+namespace {
+
+// The lambdas a cross-validation chose, said on stdout.
+Lambdas cross_validated(Lambdas lambdas, const LambdaCurve& curve) {
+    lambdas.person_tikhonov = lambdas.expression_tikhonov = curve.best;
+    std::printf("lambdas by cross-validation over %d held-out persons: Tikhonov %g (relative)\n", curve.folds, curve.best);
+    return lambdas;
+}
+
+}  // namespace
 
 void register_train(CLI::App& app, Action& run) {
     auto* cmd = app.add_subcommand("train", "Train a model on a dataset folder (or the built-in default) and save it");
@@ -46,12 +58,14 @@ void register_train(CLI::App& app, Action& run) {
             // Cross-validation retrains on the formed shapes; plain training needs none of them
             // for the built-in real face (it trains in factored form).
             Model model;
-            if (o->lambdas == "cv") {
-                if (o->data == "builtin") options = builtin_train_options(options);  // train_on_data does it otherwise
+            if (o->lambdas == "cv" && o->data == "builtin") {  // factored: the shapes are never formed
+                options = builtin_train_options(options);
+                const FactoredDataset data = builtin_cohort().data;
+                options.lambdas = cross_validated(options.lambdas, cross_validate_lambdas(data, options));
+                model = train_model(data, options);
+            } else if (o->lambdas == "cv") {
                 const Dataset data = load_data(o->data, read, &info);
-                const LambdaCurve curve = cross_validate_lambdas(data, options);
-                options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = curve.best;
-                std::printf("lambdas by cross-validation over %d held-out persons: Tikhonov %g (relative)\n", curve.folds, curve.best);
+                options.lambdas = cross_validated(options.lambdas, cross_validate_lambdas(data, options));
                 model = train_model(data, options);
             } else {
                 model = train_on_data(o->data, options, read, &info);

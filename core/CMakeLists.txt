@@ -14,6 +14,7 @@ add_library(apathy_core
   src/face_kit.cpp
   src/figures.cpp
   src/fit.cpp
+  src/folds.cpp
   src/gltf_export.cpp
   src/hosvd.cpp
   src/ict_import.cpp
@@ -33,6 +34,7 @@ add_library(apathy_core
   src/plot.cpp
   src/pts.cpp
   src/pursuit.cpp
+  src/rank_selection.cpp
   src/sources.cpp
   src/star.cpp
 )

@@ -11,6 +11,7 @@ add_executable(test_core
   core/test_experiments.cpp
   core/test_figures.cpp
   core/test_fit.cpp
+  core/test_folds.cpp
   core/test_gltf_export.cpp
   core/test_hosvd.cpp
   core/test_ict_import.cpp
@@ -25,6 +26,8 @@ add_executable(test_core
 # The .glb export is read back with tinygltf, a reader independent of the writer.
 find_package(TinyGLTF CONFIG REQUIRED)
 target_link_libraries(test_core PRIVATE apathy_core doctest::doctest TinyGLTF::TinyGLTF)
+# The folds test compares the two fold engines of core/src/folds.hpp, a private header.
+target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 doctest_discover_tests(test_core PROPERTIES LABELS core)
 
 add_executable(test_cli test_main.cpp cli/test_cli.cpp cli/test_no_data_loss.cpp)

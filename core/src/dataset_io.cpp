@@ -136,8 +136,11 @@ void validate_dataset(const Dataset& data, const std::string& source) {
     if (data.person_count() == 0 || data.expression_count() == 0) throw InputError(source, "no shapes");
     if (data.shapes.cols() != expected || data.shapes.rows() % 3 != 0 || data.shapes.rows() == 0)
         throw InputError(source, "shape matrix does not match the person and expression counts");
-    if (!data.shapes.allFinite()) throw InputError(source, "non-finite coordinate");
-    if (data.shapes.cwiseAbs().maxCoeff() > kMaxCoordinate) throw InputError(source, "coordinate out of range (|x| <= 1e7)");
+    // One pass over the (large) shapes: a NaN fails the comparison too; the message is sorted out after.
+    if (!(data.shapes.array().abs() <= kMaxCoordinate).all()) {
+        if (!data.shapes.allFinite()) throw InputError(source, "non-finite coordinate");
+        throw InputError(source, "coordinate out of range (|x| <= 1e7)");
+    }
     if (data.faces.size() > 0 && (data.faces.minCoeff() < 0 || data.faces.maxCoeff() >= data.vertex_count()))
         throw InputError(source, "face index out of range");
     for (const auto& [name, indices] : data.landmarks)

@@ -147,12 +147,21 @@ Eigen::VectorXd least_squares(const Eigen::MatrixXd& A, const Eigen::VectorXd& b
 
 }  // namespace
 
-FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
-                        FitMethod method, const FitOptions& options) {
-    return fit_reduced(model, {model.core_gram, projection, target_energy, model.shape_scale()}, method, options);
+double projected_relative_error(const Model& m, const Eigen::VectorXd& projection, double target_energy, const Eigen::VectorXd& u2,
+                                const Eigen::VectorXd& u3) {
+    if (target_energy <= 0) return 0;
+    const Eigen::VectorXd k = core_kron(u2, u3);
+    const double error = k.dot(m.core_gram * k) - 2 * projection.dot(k) + target_energy;
+    return std::sqrt(std::max(0.0, error) / target_energy);
 }
 
-FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options) {
+FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
+                        FitMethod method, const FitOptions& options, const FitResult* prop1_fit) {
+    return fit_reduced(model, {model.core_gram, projection, target_energy, model.shape_scale()}, method, options, prop1_fit);
+}
+
+FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options,
+                      const FitResult* prop1_fit) {
     const Eigen::VectorXd& projection = target.projection;
     const double target_energy = target.energy;
     const Eigen::MatrixXd& U2 = model.hosvd.person_basis;
@@ -179,7 +188,8 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
         // Start where prop1 ends: from apathy with the mean person, the joint problem on the
         // apathy-centred axes has poor local minima (expression-transfer errors above 2 in
         // one fit in ten on the built-in cohort).
-        prop1_start = fit_projected(model, projection, target_energy, FitMethod::prop1, options);
+        // The same target's prop1 fit (a landmark fit's, not a dense one's: target.gram, not core_gram).
+        prop1_start = prop1_fit ? *prop1_fit : fit_reduced(model, target, FitMethod::prop1, options);
         axes = model.expression_to_axes(prop1_start.u3);
         result.u3 = prop1_start.u3;
     } else {
@@ -217,6 +227,18 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
 
     const double person_row_scale = U2.norm() / std::sqrt(static_cast<double>(U2.rows()));
     const double expression_row_scale = U3.norm() / std::sqrt(static_cast<double>(U3.rows()));
+    // Eq. 2 is invariant under (a u2, u3 / a); without a prior ALS drifts along that valley
+    // towards huge u2 and tiny u3 and stalls, and where Levenberg-Marquardt stops along it depends
+    // on rounding. Rebalancing to the training rows' scale leaves the shape, hence the energy,
+    // unchanged, and makes the split (and so the transfer errors) a function of the shape alone.
+    auto rebalance = [&] {
+        const double n2 = result.u2.norm() / person_row_scale, n3 = result.u3.norm() / expression_row_scale;
+        if (n2 > 0 && n3 > 0) {
+            const double a = std::sqrt(n3 / n2);
+            result.u2 *= a;
+            result.u3 /= a;
+        }
+    };
     Eigen::MatrixXd A;
     Eigen::VectorXd b;
     double previous = total_energy();
@@ -243,17 +265,7 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
             axes = system.ldlt().solve(T.transpose() * (b - A * model.star.apathy));
             result.u3 = model.star.apathy + T * axes;
         }
-        if (method == FitMethod::baseline) {
-            // Eq. 2 is invariant under (a u2, u3 / a); without a prior ALS drifts along that
-            // valley towards huge u2 and tiny u3 and stalls. Rebalancing to the training rows'
-            // scale leaves the shape, hence the energy, unchanged.
-            const double n2 = result.u2.norm() / person_row_scale, n3 = result.u3.norm() / expression_row_scale;
-            if (n2 > 0 && n3 > 0) {
-                const double a = std::sqrt(n3 / n2);
-                result.u2 *= a;
-                result.u3 /= a;
-            }
-        }
+        if (method == FitMethod::baseline) rebalance();
         const double current = total_energy();
         result.energy.push_back(current);
         if (previous - current <= options.tolerance * std::max(previous, 1e-300)) {
@@ -293,7 +305,11 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
         };
         Eigen::MatrixXd S;
         Eigen::VectorXd G;
-        double damping = -1;
+        // Marquardt's damping, relative to the system's own diagonal: lambda * |S_ii| (plus a
+        // floor for a zero diagonal). An absolute damping (lambda (1 + |S_ii|), lambda = 1e-4 mean
+        // |S_ii|) grows with the square of the data's scale and spent the first ten steps of a fit
+        // of millimetre data shrinking itself.
+        double damping = 1e-3, floor = 0;
         for (; result.iterations <= options.max_iterations; ++result.iterations) {
             const Eigen::VectorXd theta = parameters();
             problem.joint_system(result.u2, result.u3, S, G);
@@ -304,11 +320,11 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
             }
             S += prior;
             G += prior * theta - prior_linear;
-            if (damping < 0) damping = 1e-4 * S.diagonal().cwiseAbs().mean();
+            if (floor == 0) floor = std::max(1e-12 * S.diagonal().cwiseAbs().mean(), 1e-300);
             bool accepted = false;
             for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
                 Eigen::MatrixXd damped = S;
-                damped.diagonal().array() += damping * (1 + S.diagonal().cwiseAbs().array());
+                damped.diagonal().array() += damping * (S.diagonal().cwiseAbs().array() + floor);
                 set_parameters(theta - damped.ldlt().solve(G));
                 const double current = total_energy();
                 if (std::isfinite(current) && current < previous) {
@@ -330,6 +346,7 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
         }
     }
     result.iterations = std::min(result.iterations, options.max_iterations);
+    if (method == FitMethod::baseline) rebalance();
 
     if (regularised) result.p2 = person_prior.weights(result.u2);
     if (method == FitMethod::prop1) result.p3 = expression_prior.weights(result.u3);

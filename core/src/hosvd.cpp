@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cstdio>
 #include <omp.h>
 #include <vector>
 
@@ -68,14 +69,35 @@ int rank_for_energy(const Eigen::VectorXd& descending_eigenvalues, double fracti
     return static_cast<int>(descending_eigenvalues.size());
 }
 
+std::string describe_rank_choice(const Hosvd& h, const RankChoice& ranks) {
+    auto percent = [](double fraction) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%.4g%%", 100 * fraction);
+        return std::string(text);
+    };
+    auto kept = [](const Eigen::VectorXd& spectrum, int rank) {
+        const double total = spectrum.sum();
+        return total > 0 ? spectrum.head(rank).sum() / total : 1.0;
+    };
+    std::string out = "L2 = " + std::to_string(h.person_rank());
+    if (ranks.person_rank > 0) out += " as asked for";
+    else out += ", the smallest holding " + percent(ranks.person_energy) + " of the mode-2 energy";
+    out += "; L3 = " + std::to_string(h.expression_rank());
+    if (ranks.expression_rank > 0) return out + " as asked for";
+    const int by_energy = rank_for_energy(h.expression_spectrum, ranks.expression_energy);
+    if (by_energy <= h.expression_rank()) return out + ", the smallest holding " + percent(ranks.expression_energy) + " of the mode-3 energy";
+    return out + " (" + percent(kept(h.expression_spectrum, h.expression_rank())) + " of the mode-3 energy), capped at " +
+           (ranks.expression_rank_cap > 0 && h.expression_rank() == ranks.expression_rank_cap ? "emotions + 1" : "E - 1") +
+           " (" + percent(ranks.expression_energy) + " would take " + std::to_string(by_energy) + ")";
+}
+
 double Hosvd::kept_energy() const { return projected.squaredNorm(); }
 
 Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int P, int E, const RankChoice& ranks) {
     if (P < 1 || E < 1 || shapes.cols() != static_cast<Eigen::Index>(P) * E)
         throw Error("HOSVD: shape matrix does not have P*E columns");
     const Eigen::Index rows = shapes.rows();
-    Hosvd h;
-    h.mean_shape = shapes.rowwise().mean();
+    Eigen::VectorXd mean_shape(rows);  // row by row, so each chunk of pass 1 computes its own part
 
     const std::vector<Chunk> chunks = chunks_of(rows);
     const int threads = omp_get_max_threads();
@@ -93,7 +115,8 @@ Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int P, int E, const RankChoic
         for (long c = 0; c < static_cast<long>(chunks.size()); ++c) {
             const Chunk& ch = chunks[static_cast<size_t>(c)];
             centred = shapes.middleRows(ch.begin, ch.rows);
-            centred.colwise() -= h.mean_shape.segment(ch.begin, ch.rows);
+            mean_shape.segment(ch.begin, ch.rows) = centred.rowwise().mean();
+            centred.colwise() -= mean_shape.segment(ch.begin, ch.rows);
             for (int e = 0; e < E; ++e) {
                 auto block = centred.middleCols(static_cast<Eigen::Index>(e) * P, P);
                 gram2[t].selfadjointView<Eigen::Lower>().rankUpdate(block.transpose());
@@ -108,41 +131,34 @@ Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int P, int E, const RankChoic
         g2 += gram2[t];
         g3 += gram3[t];
     }
-    g2 = g2.selfadjointView<Eigen::Lower>();
-    g3 = g3.selfadjointView<Eigen::Lower>();
-    h.total_energy = g2.trace();
-
-    Eigen::MatrixXd v2, v3;
-    sorted_eigen(g2, h.person_spectrum, v2);
-    sorted_eigen(g3, h.expression_spectrum, v3);
-    int cap3 = E > 1 ? E - 1 : 1;
-    if (ranks.expression_rank_cap > 0) cap3 = std::min(cap3, ranks.expression_rank_cap);
-    const int L2 = choose_rank(ranks.person_rank, h.person_spectrum, ranks.person_energy, 0, P, "person");
-    const int L3 = choose_rank(ranks.expression_rank, h.expression_spectrum, ranks.expression_energy, cap3, E,
-                               "expression");
-    h.person_basis = v2.leftCols(L2);
-    h.expression_basis = v3.leftCols(L3);
+    Hosvd h = hosvd_from_mode_grams(g2.selfadjointView<Eigen::Lower>(), g3.selfadjointView<Eigen::Lower>(), ranks);
+    h.mean_shape = std::move(mean_shape);
+    const Eigen::Index L2 = h.person_rank(), L3 = h.expression_rank();
 
     // Pass 2: M = W x3 U3^T x2 U2^T, chunk by chunk (each chunk owns its rows of M).
-    h.projected.resize(rows, static_cast<Eigen::Index>(L2) * L3);
+    h.projected.resize(rows, L2 * L3);
 #pragma omp parallel
     {
-        Eigen::MatrixXd centred, by_level3;
+        Eigen::MatrixXd centred;
 #pragma omp for schedule(dynamic)
         for (long c = 0; c < static_cast<long>(chunks.size()); ++c) {
             const Chunk& ch = chunks[static_cast<size_t>(c)];
             centred = shapes.middleRows(ch.begin, ch.rows);
             centred.colwise() -= h.mean_shape.segment(ch.begin, ch.rows);
-            Eigen::Map<const Eigen::MatrixXd> by_expression(centred.data(), ch.rows * P, E);
-            by_level3.noalias() = by_expression * h.expression_basis;  // (rows*P) x L3
-            for (int l3 = 0; l3 < L3; ++l3) {
-                Eigen::Map<const Eigen::MatrixXd> slice(by_level3.col(l3).data(), ch.rows, P);
-                h.projected.block(ch.begin, static_cast<Eigen::Index>(l3) * L2, ch.rows, L2).noalias() =
-                    slice * h.person_basis;
-            }
+            h.projected.middleRows(ch.begin, ch.rows) = times_core_kron(centred, h.person_basis, h.expression_basis);
         }
     }
     return h;
+}
+
+Eigen::MatrixXd isometric_coordinates(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients) {
+    Eigen::MatrixXd basis_gram = Eigen::MatrixXd::Zero(basis.cols(), basis.cols());
+    basis_gram.selfadjointView<Eigen::Lower>().rankUpdate(basis.transpose());
+    basis_gram = basis_gram.selfadjointView<Eigen::Lower>();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(basis_gram);
+    if (solver.info() != Eigen::Success) throw Error("HOSVD: eigen-decomposition of the basis Gram did not converge");
+    const Eigen::VectorXd root = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    return root.asDiagonal() * (solver.eigenvectors().transpose() * coefficients);
 }
 
 Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients,
@@ -156,28 +172,45 @@ Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixX
     // matrix Z; and M = basis * (X x2 U2^T x3 U3^T), a K x (L2*L3) product mapped out once.
     const Eigen::VectorXd mean_coefficients = coefficients.rowwise().mean();
     const Eigen::MatrixXd centred = coefficients.colwise() - mean_coefficients;
-    Eigen::MatrixXd basis_gram = Eigen::MatrixXd::Zero(basis.cols(), basis.cols());
-    basis_gram.selfadjointView<Eigen::Lower>().rankUpdate(basis.transpose());
-    basis_gram = basis_gram.selfadjointView<Eigen::Lower>();
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(basis_gram);
-    if (solver.info() != Eigen::Success) throw Error("HOSVD: eigen-decomposition of the basis Gram did not converge");
-    const Eigen::VectorXd root = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-    const Eigen::MatrixXd isometric = root.asDiagonal() * (solver.eigenvectors().transpose() * centred);
-
+    const Eigen::MatrixXd isometric = isometric_coordinates(basis, centred);
     Hosvd h = compute_hosvd(isometric, P, E, ranks);  // its mean is zero: Z is centred already
     h.mean_shape = offset + basis * mean_coefficients;
     const Eigen::Index L2 = h.person_rank(), L3 = h.expression_rank();
-    Eigen::MatrixXd projected_coefficients(centred.rows(), L2 * L3);
-    const Eigen::Map<const Eigen::MatrixXd> by_expression(centred.data(), centred.rows() * P, E);
-    const Eigen::MatrixXd by_level3 = by_expression * h.expression_basis;  // (K*P) x L3
-    for (Eigen::Index l3 = 0; l3 < L3; ++l3) {
-        const Eigen::Map<const Eigen::MatrixXd> slice(by_level3.col(l3).data(), centred.rows(), P);
-        projected_coefficients.middleCols(l3 * L2, L2).noalias() = slice * h.person_basis;
-    }
+    const Eigen::MatrixXd projected_coefficients = times_core_kron(centred, h.person_basis, h.expression_basis);
     h.projected.resize(basis.rows(), L2 * L3);
     advise_huge_pages(h.projected.data(), static_cast<size_t>(h.projected.size()) * sizeof(double));
     h.projected.noalias() = basis * projected_coefficients;
     return h;
+}
+
+Hosvd hosvd_from_mode_grams(const Eigen::MatrixXd& g2, const Eigen::MatrixXd& g3, const RankChoice& ranks) {
+    const int P = static_cast<int>(g2.rows()), E = static_cast<int>(g3.rows());
+    Hosvd h;
+    h.total_energy = g2.trace();
+    Eigen::MatrixXd v2, v3;
+    sorted_eigen(g2, h.person_spectrum, v2);
+    sorted_eigen(g3, h.expression_spectrum, v3);
+    int cap3 = E > 1 ? E - 1 : 1;
+    if (ranks.expression_rank_cap > 0) cap3 = std::min(cap3, ranks.expression_rank_cap);
+    const int L2 = choose_rank(ranks.person_rank, h.person_spectrum, ranks.person_energy, 0, P, "person");
+    const int L3 = choose_rank(ranks.expression_rank, h.expression_spectrum, ranks.expression_energy, cap3, E, "expression");
+    h.person_basis = v2.leftCols(L2);
+    h.expression_basis = v3.leftCols(L3);
+    return h;
+}
+
+Eigen::MatrixXd times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd& U2, const Eigen::MatrixXd& U3) {
+    const Eigen::Index P = U2.rows(), E = U3.rows(), L2 = U2.cols(), L3 = U3.cols(), rows = X.rows();
+    if (X.cols() != P * E) throw Error("HOSVD: matrix does not have P*E columns");
+    // Column-major rows x (P*E) is also (rows*P) x E: rows (row, person).
+    const Eigen::Map<const Eigen::MatrixXd> by_expression(X.data(), rows * P, E);
+    const Eigen::MatrixXd by_level3 = by_expression * U3;  // (rows*P) x L3
+    Eigen::MatrixXd out(rows, L2 * L3);
+    for (Eigen::Index l3 = 0; l3 < L3; ++l3) {
+        const Eigen::Map<const Eigen::MatrixXd> slice(by_level3.col(l3).data(), rows, P);
+        out.middleCols(l3 * L2, L2).noalias() = slice * U2;
+    }
+    return out;
 }
 
 Eigen::VectorXd core_kron(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) {

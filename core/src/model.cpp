@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <set>
 
 namespace apathy {
@@ -98,10 +97,23 @@ void Model::prepare() {
     core_gram = core_gram.selfadjointView<Eigen::Lower>();
 }
 
-namespace {
+RankChoice training_ranks(const std::vector<ExpressionLabel>& expressions, const RankChoice& requested) {
+    RankChoice ranks = requested;
+    std::set<std::string> emotions;
+    for (const auto& e : expressions)
+        if (!e.is_neutral()) emotions.insert(e.emotion);
+    if (ranks.expression_rank_cap == 0 && !emotions.empty()) ranks.expression_rank_cap = static_cast<int>(emotions.size()) + 1;
+    return ranks;
+}
 
-// Everything of a model after the HOSVD: labels, the star and the pursuit basis about apathy.
-Model model_from_hosvd(const Dataset& labels, const std::function<Hosvd(const RankChoice&)>& hosvd, const TrainOptions& options) {
+RankReason training_rank_reason(const Hosvd& hosvd, const RankChoice& ranks) {
+    RankReason reason;
+    reason.rule = ranks.person_rank > 0 && ranks.expression_rank > 0 ? "given" : "energy";
+    reason.summary = describe_rank_choice(hosvd, ranks);
+    return reason;
+}
+
+Model model_from_hosvd(const Dataset& labels, Hosvd hosvd, const Lambdas& lambdas, Eigen::MatrixXd core_gram, bool pursuit) {
     Model model;
     model.persons = labels.persons;
     model.expressions = labels.expressions;
@@ -109,40 +121,32 @@ Model model_from_hosvd(const Dataset& labels, const std::function<Hosvd(const Ra
     model.landmarks = labels.landmarks;
     model.parts = labels.parts;
     model.texture = labels.texture;
-    model.lambdas = options.lambdas;
-
-    RankChoice ranks = options.ranks;
-    std::set<std::string> emotions;
-    for (const auto& e : labels.expressions)
-        if (!e.is_neutral()) emotions.insert(e.emotion);
-    if (ranks.expression_rank_cap == 0 && !emotions.empty())
-        ranks.expression_rank_cap = static_cast<int>(emotions.size()) + 1;
-    model.hosvd = hosvd(ranks);
-
+    model.lambdas = lambdas;
+    model.hosvd = std::move(hosvd);
     model.star = fit_pencil_of_lines(model.hosvd.expression_basis, model.expressions);
-    if (model.star.available && model.expression_count() >= 2)
+    if (pursuit && model.star.available && model.expression_count() >= 2)
         model.pursuit = projection_pursuit(model.hosvd.expression_basis, model.star.apathy);
-    model.prepare();
+    if (core_gram.size() > 0) model.core_gram = std::move(core_gram);
+    else model.prepare();
     return model;
 }
 
-}  // namespace
-
 Model train_model(const Dataset& data, const TrainOptions& options) {
     validate_dataset(data, "dataset");
-    return model_from_hosvd(
-        data, [&](const RankChoice& ranks) { return compute_hosvd(data.shapes, data.person_count(), data.expression_count(), ranks); },
-        options);
+    const RankChoice ranks = training_ranks(data.expressions, options.ranks);
+    Model model = model_from_hosvd(data, compute_hosvd(data.shapes, data.person_count(), data.expression_count(), ranks), options.lambdas);
+    model.rank_reason = training_rank_reason(model.hosvd, ranks);
+    return model;
 }
 
 Model train_model(const FactoredDataset& data, const TrainOptions& options) {
     validate_dataset(data, "dataset");
-    return model_from_hosvd(
-        data.labels,
-        [&](const RankChoice& ranks) {
-            return compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks);
-        },
-        options);
+    const RankChoice ranks = training_ranks(data.labels.expressions, options.ranks);
+    Model model = model_from_hosvd(
+        data.labels, compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks),
+        options.lambdas);
+    model.rank_reason = training_rank_reason(model.hosvd, ranks);
+    return model;
 }
 
 }  // namespace apathy

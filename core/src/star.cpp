@@ -11,9 +11,29 @@
 namespace apathy {
 namespace {
 
-Eigen::VectorXd top_eigenvector(const Eigen::MatrixXd& scatter) {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(scatter);
-    return solver.eigenvectors().col(scatter.rows() - 1);
+// The top eigenvector of the scatter R R^T of the columns of R (L3 x points). A line has a few
+// points (4 levels) in up to a dozen dimensions: the eigenvector is R v for the top eigenvector v
+// of the small Gram R^T R, a 4 x 4 problem instead of 12 x 12 (the star fit's many sweeps, once
+// per rank pair and fold, made that the cost of rank cross-validation).
+Eigen::VectorXd top_eigenvector(const Eigen::MatrixXd& residuals) {
+    if (residuals.cols() >= residuals.rows()) {
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(residuals * residuals.transpose());
+        return solver.eigenvectors().col(residuals.rows() - 1);
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(residuals.transpose() * residuals);
+    const Eigen::VectorXd direction = residuals * solver.eigenvectors().col(residuals.cols() - 1);
+    const double norm = direction.norm();
+    if (norm > 0) return direction / norm;
+    Eigen::VectorXd any = Eigen::VectorXd::Zero(residuals.rows());  // all points at the vertex
+    any[0] = 1;
+    return any;
+}
+
+// The points of a line about `centre`, as columns.
+Eigen::MatrixXd residuals_about(const EmotionLine& line, const Eigen::MatrixXd& x, const Eigen::VectorXd& centre) {
+    Eigen::MatrixXd r(x.cols(), static_cast<Eigen::Index>(line.expressions.size()));
+    for (size_t i = 0; i < line.expressions.size(); ++i) r.col(static_cast<Eigen::Index>(i)) = x.row(line.expressions[i]).transpose() - centre;
+    return r;
 }
 
 double pencil_objective(const StarStructure& star, const Eigen::MatrixXd& x) {
@@ -127,25 +147,13 @@ StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& x, const std::vector<Ex
         Eigen::VectorXd centroid = Eigen::VectorXd::Zero(n);
         for (int j : line.expressions) centroid += x.row(j).transpose();
         centroid /= static_cast<double>(line.expressions.size());
-        Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(n, n);
-        for (int j : line.expressions) {
-            Eigen::VectorXd r = x.row(j).transpose() - centroid;
-            scatter += r * r.transpose();
-        }
-        line.direction = top_eigenvector(scatter);
+        line.direction = top_eigenvector(residuals_about(line, x, centroid));
     }
     star.apathy = solve_vertex(star, x);
 
     double previous = pencil_objective(star, x);
     for (star.iterations = 1; star.iterations <= 1000; ++star.iterations) {
-        for (auto& line : star.lines) {
-            Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(n, n);
-            for (int j : line.expressions) {
-                Eigen::VectorXd r = x.row(j).transpose() - star.apathy;
-                scatter += r * r.transpose();
-            }
-            line.direction = top_eigenvector(scatter);
-        }
+        for (auto& line : star.lines) line.direction = top_eigenvector(residuals_about(line, x, star.apathy));
         star.apathy = solve_vertex(star, x);
         const double objective = pencil_objective(star, x);
         const bool converged = previous - objective <= 1e-13 * std::max(previous, 1e-300);

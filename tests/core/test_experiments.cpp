@@ -1,10 +1,13 @@
 #include "apathy/experiments.hpp"
+#include "apathy/ict_import.hpp"
 #include "apathy/planted.hpp"
 
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <random>
 
 using namespace apathy;
 
@@ -100,4 +103,89 @@ TEST_CASE("lambdas from the evaluation's own folds equal a separate cross-valida
     for (size_t g = 0; g < separate.error.size(); ++g) CHECK(ev.lambda.error[g] == doctest::Approx(separate.error[g]).epsilon(1e-9));
     CHECK(ev.lambda.best == separate.best);
     CHECK(ev.classification.count("prop1") == 1);
+}
+
+namespace {
+// The largest difference between two evaluations, figure by figure: each method's errors of each
+// experiment ("prop1 expression_transfer") and the lambda curve.
+std::map<std::string, double> differences(const Evaluation& a, const Evaluation& b) {
+    std::map<std::string, double> out;
+    REQUIRE(a.transfer.size() == b.transfer.size());
+    for (const auto& [method, tb] : b.transfer) {
+        const TransferErrors& ta = a.transfer.at(method);
+        const std::pair<std::string, std::pair<const ErrorSummary*, const ErrorSummary*>> kinds[] = {
+            {"fit", {&ta.fit, &tb.fit}}, {"person_transfer", {&ta.person_transfer, &tb.person_transfer}},
+            {"expression_transfer", {&ta.expression_transfer, &tb.expression_transfer}}};
+        for (const auto& [kind, pair] : kinds) {
+            REQUIRE(pair.first->values.size() == pair.second->values.size());
+            REQUIRE(!pair.second->values.empty());
+            double& worst = out[method + " " + kind];
+            for (size_t i = 0; i < pair.second->values.size(); ++i) worst = std::max(worst, std::abs(pair.first->values[i] - pair.second->values[i]));
+        }
+    }
+    REQUIRE(a.lambda.error.size() == b.lambda.error.size());
+    for (size_t g = 0; g < b.lambda.error.size(); ++g) out["lambda"] = std::max(out["lambda"], std::abs(a.lambda.error[g] - b.lambda.error[g]));
+    return out;
+}
+
+// The gram engine's evaluation equals the direct one's: every figure to 1e-8, or, where the figure
+// itself is not defined that closely, to within 10x of how far the direct path's own figure moves
+// when the data moves by 1e-12 of its size (the unregularised baseline's transfer errors, which
+// follow a flat valley of Eq. 2, move by some 1e-5). Classifications are identical.
+void check_same_evaluation(const Evaluation& gram, const Evaluation& direct, const Evaluation& direct_perturbed) {
+    const auto engines = differences(gram, direct), conditioning = differences(direct_perturbed, direct);
+    for (const auto& [figure, difference] : engines) {
+        const double tolerance = std::max(1e-8, 10 * conditioning.at(figure));
+        MESSAGE(figure << ": engines differ by " << difference << ", the perturbed data by " << conditioning.at(figure));
+        CHECK_MESSAGE(difference <= tolerance, figure << ": engines differ by " << difference);
+        if (figure.rfind("prop", 0) == 0) CHECK_MESSAGE(tolerance < 1e-6, figure);  // the regularised fits are well defined
+    }
+    REQUIRE(gram.classification.size() == direct.classification.size());
+    for (const auto& [rule, expected] : direct.classification) {
+        CHECK_MESSAGE(gram.classification.at(rule).confusion == expected.confusion, rule);
+        CHECK(gram.classification.at(rule).accuracy == expected.accuracy);
+    }
+    CHECK(gram.lambda.best == direct.lambda.best);
+}
+
+Dataset perturbed(Dataset data) {
+    std::mt19937 rng(5);
+    std::normal_distribution<double> normal(0, 1);
+    const double size = data.shapes.cwiseAbs().maxCoeff();
+    for (Eigen::Index i = 0; i < data.shapes.size(); ++i) data.shapes.data()[i] += 1e-12 * size * normal(rng);
+    return data;
+}
+}  // namespace
+
+TEST_CASE("folds in the span of the data (one Gram matrix) give the evaluation of retraining on each fold's shapes") {
+    // Noisy planted data, automatic and fixed ranks: every model (baseline, prop1, prop2) and every
+    // experiment (fit, person and expression transfer, the four classification rules, lambdas).
+    for (const bool fixed_ranks : {false, true}) {
+        CAPTURE(fixed_ranks);
+        EvaluationOptions options;
+        options.lambda = true;
+        options.lambda_folds = 4;
+        if (fixed_ranks) options.train.ranks.person_rank = 4, options.train.ranks.expression_rank = 6;
+        const Dataset data = planted(0.05);
+        options.engine = FoldEngine::direct;
+        const Evaluation direct = evaluate(data, options), direct_perturbed = evaluate(perturbed(data), options);
+        options.engine = FoldEngine::gram;
+        check_same_evaluation(evaluate(data, options), direct, direct_perturbed);
+        const LambdaCurve alone = cross_validate_lambdas(data, options.train, 4, {}, nullptr, FoldEngine::direct);
+        const LambdaCurve alone_gram = cross_validate_lambdas(data, options.train, 4);
+        for (size_t g = 0; g < alone.error.size(); ++g) CHECK(std::abs(alone.error[g] - direct.lambda.error[g]) < 1e-12);
+        for (size_t g = 0; g < alone.error.size(); ++g) CHECK(std::abs(alone_gram.error[g] - alone.error[g]) <= std::max(1e-8, 10 * std::abs(direct_perturbed.lambda.error[g] - direct.lambda.error[g])));
+    }
+}
+
+TEST_CASE("folds of a factored real-face cohort from its coefficients give the evaluation of retraining on the formed shapes") {
+    const IctCohort cohort = draw_face_cohort(builtin_face(), builtin_cohort_options(6, 3));
+    EvaluationOptions options;
+    options.lambda = true;
+    options.lambda_folds = 3;
+    options.train.ranks.expression_rank = 7;
+    const Evaluation gram = evaluate(cohort.data, options);
+    options.engine = FoldEngine::direct;
+    const Dataset dense = cohort.data.dense();
+    check_same_evaluation(gram, evaluate(dense, options), evaluate(perturbed(dense), options));
 }

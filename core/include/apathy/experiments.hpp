@@ -45,8 +45,16 @@ struct LambdaCurve {
     int folds = 0;
 };
 
+/// How the cross-validation folds are computed. `gram`: from one Gram matrix of the shapes
+/// (P*E square), each fold in the span of the data without passes over the 3N-sized shapes, folds
+/// in parallel; `direct`: by training on a copy of each fold's shapes. The two agree to rounding
+/// (tests/core/test_experiments.cpp); `direct` is the reference.
+enum class FoldEngine { gram, direct };
+
 struct EvaluationOptions {
     TrainOptions train;
+    FoldEngine engine = FoldEngine::gram;
+    FitOptions fit;  ///< the held-out fits' stopping rule
     bool transfer = true, classify = true;
     bool lambda = false;  ///< also cross-validate lambdas, on the leave-one-person-out folds
     int lambda_folds = 10;
@@ -66,6 +74,8 @@ struct Evaluation {
 /// coordinates; `apathy_angular` labels by the star instead (see classify_by_star).
 /// Throws Error("cancelled") when `cancel` is set.
 Evaluation evaluate(const Dataset& data, const EvaluationOptions& options);
+/// The same for shapes in factored form (the built-in cohort), without forming them.
+Evaluation evaluate(const FactoredDataset& data, const EvaluationOptions& options);
 
 /// The star's rule: the nearest of the neutral point and the six emotion half-lines from
 /// apathy (the direction from apathy decides the emotion, the distance decides neutral).
@@ -85,6 +95,9 @@ namespace apathy {
 /// out, evenly spread, to bound the time. evaluate() with options.lambda gives the same curve
 /// from its own leave-one-person-out folds, without training again.
 LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds = 10,
+                                   const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr,
+                                   FoldEngine engine = FoldEngine::gram);
+LambdaCurve cross_validate_lambdas(const FactoredDataset& data, const TrainOptions& train, int max_folds = 10,
                                    const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace apathy

@@ -42,8 +42,16 @@ FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod 
 
 /// The same fit from the precomputed projection g = M^T (shape - W0) and |shape - W0|^2,
 /// for callers (leave-one-out loops, landmark fitting) that form them differently.
+/// prop2 starts where prop1 ends: `prop1_fit`, the prop1 fit of the same target, saves fitting it
+/// again (it is fitted when null).
 FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
-                        FitMethod method, const FitOptions& options = {});
+                        FitMethod method, const FitOptions& options = {}, const FitResult* prop1_fit = nullptr);
+
+/// Eq. 7 for the shape W0 + M (u3 (x) u2) against a shape w given by its projection g = M^T (w - W0)
+/// and energy |w - W0|^2: ||M k - (w - W0)|| / |w - W0| = sqrt(k^T H k - 2 g^T k + |w - W0|^2) / |w - W0|
+/// with H the model's core_gram, no pass over M (0 for a zero target).
+double projected_relative_error(const Model& model, const Eigen::VectorXd& projection, double target_energy, const Eigen::VectorXd& u2,
+                                const Eigen::VectorXd& u3);
 
 /// A fit's data term in the core space: |B k - y|^2 = k^T H k - 2 g^T k + |y|^2 for k = u3 (x) u2,
 /// for any linear observation B of the mean-corrected shape (B = M for a dense shape; a camera
@@ -55,6 +63,7 @@ struct ReducedTarget {
     double energy;                       ///< |y|^2
     double prior_scale;
 };
-FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options = {});
+FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options = {},
+                      const FitResult* prop1_fit = nullptr);
 
 }  // namespace apathy

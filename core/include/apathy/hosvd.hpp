@@ -5,6 +5,7 @@
 // S x1 U1 for full L1, so no 3N x 3N matrix is ever formed. U2 and U3 come from the
 // P x P and E x E Gram matrices of the mode-2 and mode-3 unfoldings.
 #include <Eigen/Core>
+#include <string>
 
 namespace apathy {
 
@@ -40,13 +41,30 @@ struct Hosvd {
     double kept_energy() const;
 };
 
+/// One line on how `ranks` (as training applied them, caps included) gave the HOSVD's ranks: asked
+/// for, or the energy shares and caps, e.g. "L2 = 27 holds 99.9% of the mode-2 energy; L3 = 5 ...".
+std::string describe_rank_choice(const Hosvd& hosvd, const RankChoice& ranks);
+
 /// Smallest rank whose leading eigenvalues reach `fraction` of the sum (at least 1).
 int rank_for_energy(const Eigen::VectorXd& descending_eigenvalues, double fraction);
+
+/// The factors of a truncated HOSVD from the Gram matrices of the centred tensor's mode-2 (P x P)
+/// and mode-3 (E x E) unfoldings: spectra, the ranks `ranks` chooses, U2, U3 and the total energy
+/// (the trace). `projected` is left empty for the caller, who has the shapes in some form.
+Hosvd hosvd_from_mode_grams(const Eigen::MatrixXd& person_gram, const Eigen::MatrixXd& expression_gram, const RankChoice& ranks);
+
+/// X (U3 (x) U2) for X of rows x (P*E) (column p + P*e): rows x (L2*L3), column l2 + L2*l3, the
+/// order of M's columns. It is M for X the centred shapes. Two GEMMs: X is read once.
+Eigen::MatrixXd times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd& person_basis, const Eigen::MatrixXd& expression_basis);
 
 /// Truncated HOSVD of a 3N x (P*E) shape matrix (column p + P*e). Memory beyond the input:
 /// O(3N * L2 * L3) for M plus per-thread chunks; the centred tensor is never materialised.
 Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int person_count, int expression_count,
                     const RankChoice& ranks);
+
+/// Z = L^(1/2) V^T X for the basis Gram B^T B = V L V^T: K x columns coordinates with the same
+/// inner products as the shapes B X themselves (Z^T Z = X^T B^T B X), for factored shapes.
+Eigen::MatrixXd isometric_coordinates(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients);
 
 /// The same HOSVD of shapes given as offset + basis * coefficients (3N, 3N x K, K x P*E), with
 /// work and memory of O(3N * K * L2 * L3) beyond the basis: the 3N x (P*E) shapes are never formed.

@@ -4,6 +4,7 @@
 #include "apathy/dataset.hpp"
 #include "apathy/hosvd.hpp"
 #include "apathy/pursuit.hpp"
+#include "apathy/rank_reason.hpp"
 #include "apathy/star.hpp"
 
 #include <Eigen/Core>
@@ -38,6 +39,7 @@ struct Model {
     StarStructure star;
     PursuitBasis pursuit;  ///< empty (0 x 0) when the star is unavailable
     Lambdas lambdas;
+    RankReason rank_reason;  ///< how L2 and L3 were chosen (train_model: "energy" or "given")
 
     /// Derived at training and at load, never stored: the Gram matrix M^T M of the projected
     /// core, so a fit costs one pass over M (for M^T w) plus small L2/L3-sized solves.
@@ -78,6 +80,20 @@ struct Model {
     /// Recomputes core_gram; train_model and load_model call it.
     void prepare();
 };
+
+/// The ranks training asks the HOSVD for: `requested`, with the automatic expression rank capped at
+/// emotions + 1 (see RankChoice).
+RankChoice training_ranks(const std::vector<ExpressionLabel>& expressions, const RankChoice& requested);
+
+/// How training chose the HOSVD's ranks from `ranks` (training_ranks' output): "given" when both
+/// were asked for, else "energy", with describe_rank_choice's line.
+RankReason training_rank_reason(const Hosvd& hosvd, const RankChoice& ranks);
+
+/// A model from its HOSVD and the labels of the data it came from: the star, the pursuit basis and
+/// core_gram, which is M^T M from hosvd.projected or, when given, `core_gram` (cross-validation
+/// folds compute it from the shapes' Gram matrix and never form M). Without `pursuit` the model has
+/// no apathy-centred axes (for rank cross-validation, which needs none).
+Model model_from_hosvd(const Dataset& labels, Hosvd hosvd, const Lambdas& lambdas, Eigen::MatrixXd core_gram = {}, bool pursuit = true);
 
 /// Trains the model on a dataset: HOSVD (Eq. 1), pencil of lines (Sec. III-A) and
 /// projection pursuit about apathy (Sec. IV, Eq. 6).

@@ -1,0 +1,119 @@
+#pragma once
+// Cross-validation folds of the experiments: a model trained on a sub-grid of the cohort (all but
+// one person, or all but one expression), and the held-out shapes as a fit sees them: the
+// projection g = M^T (w - W0) and the energy |w - W0|^2 (fit_projected needs nothing else).
+//
+// Two engines give the same folds. `direct_fold` copies the kept shapes and trains on them.
+// `gram_fold` needs only the Gram matrix G of the cohort's centred shapes (P*E square, computed
+// once): the fold's mode Grams are sums of G's entries, and with K = U3 (x) U2 (zero rows for the
+// held-out persons or expressions) and the fold mean mu,
+//   M = X K - mu kappa^T,  kappa = K^T 1,  a = X^T mu = G 1_S / m,  b = |mu|^2,
+//   M^T M = K^T G K - alpha kappa^T - kappa alpha^T + b kappa kappa^T,  alpha = K^T a,
+//   g_j = (G K)_j - alpha - kappa (a_j - b),   |w_j - mu|^2 = G_jj - 2 a_j + b,
+// so a fold costs O((P*E)^2 * L3) instead of passes over the 3N x P*E shapes.
+#include "apathy/dataset.hpp"
+#include "apathy/error.hpp"
+#include "apathy/experiments.hpp"
+#include "apathy/model.hpp"
+#include "apathy/rank_selection.hpp"
+
+#include <Eigen/Core>
+#include <atomic>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace apathy::folds {
+
+/// The persons and expressions a fold trains on (ascending); the rest of the grid is held out.
+struct FoldSpec {
+    std::vector<int> persons, expressions;
+};
+FoldSpec without_person(int person_count, int expression_count, int person);
+FoldSpec without_expression(int person_count, int expression_count, int expression);
+
+struct Fold {
+    Model model;                 ///< trained on the kept grid; gram folds have no mean_shape or M
+    Eigen::MatrixXd projections; ///< L2*L3 x held: g of each held-out column asked for
+    Eigen::VectorXd energies;    ///< |w - W0|^2 of each
+};
+
+/// The cohort's shapes centred on their mean, as their Gram matrix (P*E square, Dataset column
+/// order), with the labels (shapes empty).
+struct ShapeGram {
+    Eigen::MatrixXd gram;
+    Eigen::VectorXd row_sums;  ///< G 1: with the held-out columns subtracted, a fold's G 1_S
+    Dataset labels;
+};
+ShapeGram shape_gram(const Dataset& data);
+/// From the factored form (offset + basis * coefficients) without forming the shapes.
+ShapeGram shape_gram(const FactoredDataset& data);
+
+/// The fold of `spec` and the held-out cohort columns `held`.
+/// Without `pursuit` the fold's model has no apathy-centred axes (see truncate_fold).
+Fold gram_fold(const ShapeGram& shapes, const FoldSpec& spec, const std::vector<Eigen::Index>& held, const TrainOptions& options,
+               bool pursuit = true);
+/// The fold at lower ranks (L2 <= the fold's, L3 <= the fold's): the leading columns of U2 and U3 are
+/// the truncated HOSVD's at those ranks, so this equals gram_fold with those ranks asked for.
+/// Without `pursuit` the truncated model has no apathy-centred axes (rank cross-validation fits with
+/// prop1 and reads the star; the pursuit basis is the costly part of a model at L3 = 12).
+Fold truncate_fold(const Fold& fold, int person_rank, int expression_rank, bool pursuit = true);
+
+/// The same by training on a copy of the kept shapes (`buffer` is reused between folds).
+Fold direct_fold(const Dataset& data, const FoldSpec& spec, const std::vector<Eigen::Index>& held, const TrainOptions& options,
+                 Dataset& buffer);
+
+/// Makes the fold of a spec with the given held-out columns; `parallel` when folds may be made from
+/// several threads at once (each then runs on one thread).
+struct FoldMaker {
+    std::function<Fold(const FoldSpec&, const std::vector<Eigen::Index>&)> make;
+    bool parallel = false;
+};
+/// The engine's maker for a dataset (gram: computes the Gram matrix now, into `gram`).
+FoldMaker fold_maker(const Dataset& data, const TrainOptions& train, FoldEngine engine, std::shared_ptr<ShapeGram>& gram);
+/// For a factored dataset (direct: forms the shapes, into `dense`).
+FoldMaker fold_maker(const FactoredDataset& data, const TrainOptions& train, FoldEngine engine, std::shared_ptr<ShapeGram>& gram,
+                     std::shared_ptr<Dataset>& dense);
+
+/// Runs `count` folds, in parallel when `parallel`, and hands each outcome to `merge` in fold order,
+/// so results do not depend on the thread count. An error (or cancellation, Error("cancelled"))
+/// inside a fold is thrown once the running folds end.
+template <typename Outcome>
+void for_each_fold(int count, bool parallel, const std::string& step, const Progress& progress, const std::atomic<bool>* cancel,
+                   const std::function<Outcome(int)>& run, const std::function<void(int, Outcome&)>& merge) {
+    std::vector<Outcome> outcomes(static_cast<size_t>(count));
+    std::vector<std::exception_ptr> failures(static_cast<size_t>(count));
+    int done = 0;
+    if (progress) progress(step, 0, count);
+#pragma omp parallel for schedule(dynamic) if (parallel)
+    for (int f = 0; f < count; ++f) {
+        if (cancel && cancel->load()) continue;
+        try {
+            outcomes[static_cast<size_t>(f)] = run(f);
+        } catch (...) {
+            failures[static_cast<size_t>(f)] = std::current_exception();
+        }
+#pragma omp critical(apathy_fold_progress)
+        {
+            ++done;
+            if (progress && done < count) progress(step, done, count);
+        }
+    }
+    if (cancel && cancel->load()) throw Error("cancelled");
+    for (int f = 0; f < count; ++f) {
+        if (failures[static_cast<size_t>(f)]) std::rethrow_exception(failures[static_cast<size_t>(f)]);
+        merge(f, outcomes[static_cast<size_t>(f)]);
+    }
+}
+
+/// The held-out columns of one person (expression by expression), and of one expression.
+std::vector<Eigen::Index> columns_of_person(const Dataset& labels, int person);
+std::vector<Eigen::Index> columns_of_expression(const Dataset& labels, int expression);
+
+/// cross_validate_ranks on a cohort's Gram matrix (evaluate shares it with its own folds).
+RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions& train, const RankSearch& search, const Progress& progress,
+                                   const std::atomic<bool>* cancel);
+
+}  // namespace apathy::folds
