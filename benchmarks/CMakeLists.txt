@@ -13,3 +13,8 @@ if(TARGET apathy_headless)
   target_compile_definitions(apathy_bench PRIVATE APATHY_VIEWER_PATH="$<TARGET_FILE:apathy-viewer>" APATHY_CLI_PATH="$<TARGET_FILE:apathy>")
   add_dependencies(apathy_bench apathy-viewer apathy)
 endif()
+
+# The rank choice's validation table of docs/MODEL.md (not a timing: a report on cohorts with a known truth).
+add_executable(apathy_validate_ranks validate_ranks.cpp)
+target_link_libraries(apathy_validate_ranks PRIVATE apathy_core)
+target_compile_definitions(apathy_validate_ranks PRIVATE APATHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,6 +12,7 @@
 #include "apathy/experiments.hpp"
 #include "apathy/figures.hpp"
 #include "apathy/ict_import.hpp"
+#include "apathy/rank_selection.hpp"
 #include "apathy/sources.hpp"
 
 #include <nlohmann/json.hpp>
@@ -104,6 +105,39 @@ std::string space_markdown(const Model& m) {
     return md.str();
 }
 
+// How the evaluated models' ranks were chosen: the rule, the pair, why, and (cv) every score.
+nlohmann::json ranks_json(const RankReason& reason, int person_rank, int expression_rank) {
+    nlohmann::json scores = nlohmann::json::array();
+    for (const RankScore& s : reason.scores)
+        scores.push_back({{"person_rank", s.person_rank}, {"expression_rank", s.expression_rank},
+                          {"expression_transfer", s.expression_transfer}, {"person_transfer", s.person_transfer},
+                          {"star_transfer", s.star_transfer}, {"centroid_error", s.centroid_error}, {"star_error", s.star_error},
+                          {"score", s.score}});
+    return {{"rule", reason.rule}, {"person_rank", person_rank}, {"expression_rank", expression_rank}, {"why", reason.summary},
+            {"scores", scores}};
+}
+
+std::string ranks_markdown(const RankReason& reason, int person_rank, int expression_rank) {
+    std::ostringstream md;
+    char line[512];
+    std::snprintf(line, sizeof line, "## Ranks\n\nL2 = %d, L3 = %d, chosen by %s: %s.\n\n", person_rank, expression_rank, reason.rule.c_str(),
+                  reason.summary.c_str());
+    md << line;
+    if (reason.scores.empty()) return md.str();
+    md << "Cross-validated errors of each pair tried (prop1 fits of held-out shapes; (s) the star's prediction of held-out "
+          "expressions; the score is their mean with the two rules' misread rates):\n\n"
+          "| L2 | L3 | (c) expression | (b) person | (s) star | centroid misread | star misread | score |\n"
+          "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    for (const RankScore& s : reason.scores) {
+        std::snprintf(line, sizeof line, "| %d | %d | %.4f | %.4f | %.4f | %.3f | %.3f | %.4f%s |\n", s.person_rank, s.expression_rank,
+                      s.expression_transfer, s.person_transfer, s.star_transfer, s.centroid_error, s.star_error, s.score,
+                      s.person_rank == person_rank && s.expression_rank == expression_rank ? " (chosen)" : "");
+        md << line;
+    }
+    md << "\n![rank curves](fig_ranks.svg)\n\n";
+    return md.str();
+}
+
 std::string markdown(const Evaluation& ev, const std::string& source, double seconds) {
     std::ostringstream md;
     char line[256];
@@ -157,12 +191,13 @@ std::string markdown(const Evaluation& ev, const std::string& source, double sec
 }
 
 // Every file a report of these experiments consists of.
-std::vector<std::string> report_files(const std::string& folder, const std::set<std::string>& chosen) {
+std::vector<std::string> report_files(const std::string& folder, const std::set<std::string>& chosen, bool cross_validated_ranks) {
     std::vector<std::string> stems;
     if (chosen.count("space")) stems = {"fig1_expression_space", "fig_mode_spectra"};
     if (chosen.count("transfer")) stems.push_back("fig5_errors");
     if (chosen.count("classify")) stems.push_back("fig_confusion");
     if (chosen.count("lambda")) stems.push_back("fig_lambda");
+    if (cross_validated_ranks) stems.push_back("fig_ranks");
     std::vector<std::string> files = {folder + "/report.json", folder + "/report.md"};
     for (const std::string& stem : stems) {
         files.push_back(folder + "/" + stem + ".svg");
@@ -178,6 +213,7 @@ void register_evaluate(CLI::App& app, Action& run) {
     struct Options {
         std::string data, out, experiments = "transfer,classify,lambda,space";
         int jobs = 0;
+        RankOption ranks;
         bool force = false;
     };
     auto o = std::make_shared<Options>();
@@ -185,26 +221,30 @@ void register_evaluate(CLI::App& app, Action& run) {
     cmd->add_option("--out", o->out, "Report folder (report.json, report.md, figures as SVG and PNG)")->required();
     cmd->add_option("--experiments", o->experiments, "Comma-separated: transfer, classify, lambda, space (default all)");
     cmd->add_option("--jobs", o->jobs, "Threads to use (default: every core)");
+    add_rank_option(cmd, o->ranks);
     add_force_flag(cmd, o->force);
     cmd->callback([&run, o] {
         run = [o] {
             const std::set<std::string> chosen = parse_experiments(o->experiments);
+            EvaluationOptions options;
+            // The models evaluated are those `apathy train` makes: ranks by cross-validation unless
+            // given (the built-in cohort: its recorded cross-validated ranks, unless --ranks says).
+            const bool factored = o->data == "builtin";
+            options.ranks = apply_rank_option(o->ranks, options.train.ranks) && !(factored && o->ranks.text.empty());
             const Existing existing = existing_policy(o->force);
-            refuse_existing(report_files(o->out, chosen), existing);  // before minutes of folds
+            refuse_existing(report_files(o->out, chosen, options.ranks), existing);  // before the folds
             if (o->jobs < 0) throw InputError("--jobs must be 1 or more");
             if (o->jobs > 0) omp_set_num_threads(o->jobs);
-            EvaluationOptions options;
             options.transfer = chosen.count("transfer") > 0;
             options.classify = chosen.count("classify") > 0;
             options.lambda = chosen.count("lambda") > 0;
             // The built-in real face stays factored (its 1.5 GB of shapes are never formed) and is
             // evaluated with the options it trains with everywhere else.
-            const bool factored = o->data == "builtin";
             FactoredDataset builtin;
             Dataset dense;
             if (factored) {
                 builtin = builtin_cohort().data;
-                options.train = builtin_train_options(options.train);
+                if (o->ranks.text.empty()) options.train = builtin_train_options(options.train);
             } else {
                 dense = load_data(o->data);
             }
@@ -222,8 +262,13 @@ void register_evaluate(CLI::App& app, Action& run) {
             Evaluation ev;
             std::optional<Model> full;
             try {
-                if (options.transfer || options.classify || options.lambda) ev = factored ? evaluate(builtin, options) : evaluate(dense, options);
-                if (chosen.count("space")) full = factored ? train_model(builtin, options.train) : train_model(dense, options.train);
+                if (options.transfer || options.classify || options.lambda || options.ranks)
+                    ev = factored ? evaluate(builtin, options) : evaluate(dense, options);
+                TrainOptions final_options = options.train;
+                if (ev.ranks) final_options.ranks.person_rank = ev.ranks->person_rank, final_options.ranks.expression_rank = ev.ranks->expression_rank;
+                full = factored ? train_model(builtin, final_options) : train_model(dense, final_options);
+                if (ev.ranks) full->rank_reason = ev.ranks->reason;
+                else if (factored && o->ranks.text.empty()) full->rank_reason = builtin_rank_reason();
             } catch (const Error& e) {
                 std::fprintf(stderr, "\n");
                 if (g_interrupted) throw Interrupted();
@@ -248,7 +293,8 @@ void register_evaluate(CLI::App& app, Action& run) {
             if (options.lambda)
                 report["lambda"] = {{"grid", ev.lambda.grid}, {"expression_transfer_error", ev.lambda.error},
                                     {"best", ev.lambda.best}, {"folds", ev.lambda.folds}};
-            if (full) report["space"] = space_json(*full);
+            if (chosen.count("space")) report["space"] = space_json(*full);
+            report["ranks"] = ranks_json(full->rank_reason, full->person_rank(), full->expression_rank());
 
             std::error_code ec;
             std::filesystem::create_directories(o->out, ec);
@@ -259,16 +305,17 @@ void register_evaluate(CLI::App& app, Action& run) {
                 f.write(folder + stem, existing);
                 figures.push_back(stem);
             };
-            if (full) {
+            if (chosen.count("space")) {
                 figure(expression_space_figure(*full), "fig1_expression_space");
                 figure(mode_spectra_figure(*full), "fig_mode_spectra");
             }
             if (!ev.transfer.empty()) figure(error_distributions_figure(ev.transfer), "fig5_errors");
             if (!ev.classification.empty()) figure(confusion_figure(ev.classification), "fig_confusion");
             if (options.lambda) figure(lambda_curve_figure(ev.lambda), "fig_lambda");
+            if (ev.ranks) figure(rank_curves_figure(*ev.ranks), "fig_ranks");
             report["figures"] = figures;
-            std::string md = markdown(ev, o->data, seconds);
-            if (full) md += "\n" + space_markdown(*full) + "![Fig. 1](fig1_expression_space.svg)\n\n![mode spectra](fig_mode_spectra.svg)\n";
+            std::string md = markdown(ev, o->data, seconds) + "\n" + ranks_markdown(full->rank_reason, full->person_rank(), full->expression_rank());
+            if (chosen.count("space")) md += "\n" + space_markdown(*full) + "![Fig. 1](fig1_expression_space.svg)\n\n![mode spectra](fig_mode_spectra.svg)\n";
             write_file_atomically(folder + "report.json", report.dump(2) + "\n", existing);
             write_file_atomically(folder + "report.md", md, existing);
             std::cout << md;

@@ -32,7 +32,9 @@ json model_summary(const Model& m) {
     s["ranks"] = {{"person", m.person_rank()},
                   {"expression", m.expression_rank()},
                   {"person_energy_kept", kept_fraction(m.hosvd.person_spectrum, m.person_rank())},
-                  {"expression_energy_kept", kept_fraction(m.hosvd.expression_spectrum, m.expression_rank())}};
+                  {"expression_energy_kept", kept_fraction(m.hosvd.expression_spectrum, m.expression_rank())},
+                  {"rule", m.rank_reason.rule},
+                  {"why", m.rank_reason.summary}};
     s["person_spectrum"] = to_json(m.hosvd.person_spectrum);
     s["expression_spectrum"] = to_json(m.hosvd.expression_spectrum);
     s["star_available"] = m.star.available;
@@ -74,7 +76,7 @@ std::string model_summary_text(const Model& m) {
     std::snprintf(buffer, sizeof buffer, "ranks: person L2 = %d (%.2f%% of mode-2 energy), expression L3 = %d (%.2f%%)\n",
                   m.person_rank(), 100 * kept_fraction(m.hosvd.person_spectrum, m.person_rank()), m.expression_rank(),
                   100 * kept_fraction(m.hosvd.expression_spectrum, m.expression_rank()));
-    out << buffer;
+    out << buffer << "ranks chosen by " << m.rank_reason.rule << ": " << m.rank_reason.summary << "\n";
     if (!m.star.available) {
         out << "star: unavailable (no emotion has two or more levels)\n";
         return out.str();

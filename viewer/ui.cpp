@@ -389,6 +389,17 @@ void draw_ui(AppState& s, UiContext& ui) {
         ImGui::TextDisabled("%s", s.model_source.c_str());
         ImGui::PushTextWrapPos(0);
         ImGui::Text("%d persons x %d expressions, %d vertices", s.model->person_count(), s.model->expression_count(), s.model->vertex_count());
+        ImGui::Text("ranks L2 = %d, L3 = %d by %s", s.model->person_rank(), s.model->expression_rank(), s.model->rank_reason.rule.c_str());
+        ImGui::SameLine();
+        ImGui::TextDisabled("(why?)");
+        // Why: a long line (how the cross-validation chose), on hover.
+        if (ImGui::IsItemHovered() && !s.model->rank_reason.summary.empty()) {
+            ImGui::BeginTooltip();
+            ImGui::PushTextWrapPos(ImGui::GetFontSize() * 30);
+            ImGui::TextUnformatted(s.model->rank_reason.summary.c_str());
+            ImGui::PopTextWrapPos();
+            ImGui::EndTooltip();
+        }
         ImGui::PopTextWrapPos();
         ImGui::BeginDisabled(ui.undo_steps == 0);
         if (ImGui::SmallButton("undo")) ui.requests.undo = true;

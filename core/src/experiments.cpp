@@ -9,6 +9,8 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <type_traits>
 
 namespace apathy {
 namespace {
@@ -276,23 +278,58 @@ void check_evaluable(const Dataset& labels) {
 
 }  // namespace
 
+namespace {
+
+folds::FoldMaker gram_maker(std::shared_ptr<folds::ShapeGram> gram, const TrainOptions& train) {
+    return {[gram, train](const folds::FoldSpec& spec, const std::vector<Eigen::Index>& held) { return folds::gram_fold(*gram, spec, held, train); },
+            true};
+}
+
+// Both kinds of data: the ranks first (when asked, from the Gram matrix the folds then share),
+// then the experiments at those ranks.
+template <typename Data>
+Evaluation evaluate_any(const Data& data, const Dataset& labels, EvaluationOptions o) {
+    check_evaluable(labels);
+    std::shared_ptr<folds::ShapeGram> gram;
+    std::optional<RankSelection> ranks;
+    if (o.ranks && labels.person_count() >= 4 && labels.expression_count() >= 4) {  // else as train does: energy
+        gram = std::make_shared<folds::ShapeGram>(folds::shape_gram(data));
+        ranks = folds::cross_validate_ranks(*gram, o.train, {}, o.progress, o.cancel);
+        o.train.ranks.person_rank = ranks->person_rank;
+        o.train.ranks.expression_rank = ranks->expression_rank;
+    }
+    std::shared_ptr<Dataset> dense;  // the direct engine's formed shapes of factored data, for the run
+    folds::FoldMaker maker;
+    if (gram && o.engine == FoldEngine::gram) maker = gram_maker(gram, o.train);
+    else if constexpr (std::is_same_v<Data, FactoredDataset>) maker = folds::fold_maker(data, o.train, o.engine, gram, dense);
+    else maker = folds::fold_maker(data, o.train, o.engine, gram);
+    Evaluation out;
+    if (o.lambda && !o.transfer && !o.classify) out.lambda = lambda_curve(labels, maker, o.lambda_folds, o.progress, o.cancel);
+    else out = evaluate_folds(labels, maker, o);
+    out.ranks = ranks;
+    return out;
+}
+
+}  // namespace
+
 Evaluation evaluate(const Dataset& data, const EvaluationOptions& o) {
     validate_dataset(data, "dataset");
-    check_evaluable(data);
-    if (o.lambda && !o.transfer && !o.classify) return {{}, {}, cross_validate_lambdas(data, o.train, o.lambda_folds, o.progress, o.cancel, o.engine)};
-    std::shared_ptr<folds::ShapeGram> gram;
-    return evaluate_folds(data, folds::fold_maker(data, o.train, o.engine, gram), o);
+    return evaluate_any(data, data, o);
 }
 
 Evaluation evaluate(const FactoredDataset& data, const EvaluationOptions& o) {
     validate_dataset(data, "dataset");
-    check_evaluable(data.labels);
-    std::shared_ptr<folds::ShapeGram> gram;
-    std::shared_ptr<Dataset> dense;
-    const folds::FoldMaker maker = folds::fold_maker(data, o.train, o.engine, gram, dense);
-    if (o.lambda && !o.transfer && !o.classify) return {{}, {}, lambda_curve(data.labels, maker, o.lambda_folds, o.progress, o.cancel)};
-    return evaluate_folds(data.labels, maker, o);
+    return evaluate_any(data, data.labels, o);
 }
+
+namespace folds {
+LambdaCurve cross_validate_lambdas(const ShapeGram& shapes, const TrainOptions& train, int max_folds, const Progress& progress,
+                                   const std::atomic<bool>* cancel) {
+    const FoldMaker maker{[&shapes, train](const FoldSpec& spec, const std::vector<Eigen::Index>& held) { return gram_fold(shapes, spec, held, train); },
+                          true};
+    return lambda_curve(shapes.labels, maker, max_folds, progress, cancel);
+}
+}  // namespace folds
 
 LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds, const Progress& progress,
                                    const std::atomic<bool>* cancel, FoldEngine engine) {

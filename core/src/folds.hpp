@@ -116,4 +116,8 @@ std::vector<Eigen::Index> columns_of_expression(const Dataset& labels, int expre
 RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions& train, const RankSearch& search, const Progress& progress,
                                    const std::atomic<bool>* cancel);
 
+/// cross_validate_lambdas on a cohort's Gram matrix.
+LambdaCurve cross_validate_lambdas(const ShapeGram& shapes, const TrainOptions& train, int max_folds, const Progress& progress,
+                                   const std::atomic<bool>* cancel);
+
 }  // namespace apathy::folds

@@ -9,6 +9,35 @@
 namespace apathy {
 using nlohmann::json;
 
+namespace {
+
+json rank_reason_json(const RankReason& reason) {
+    json scores = json::array();
+    for (const RankScore& s : reason.scores)
+        scores.push_back({{"person_rank", s.person_rank},
+                          {"expression_rank", s.expression_rank},
+                          {"expression_transfer", s.expression_transfer},
+                          {"person_transfer", s.person_transfer},
+                          {"centroid_error", s.centroid_error},
+                          {"star_error", s.star_error},
+                          {"star_transfer", s.star_transfer},
+                          {"score", s.score}});
+    return {{"rule", reason.rule}, {"summary", reason.summary}, {"scores", scores}};
+}
+
+RankReason rank_reason_from_json(const json& j) {
+    RankReason reason;
+    reason.rule = j.at("rule").get<std::string>();
+    reason.summary = j.at("summary").get<std::string>();
+    for (const json& s : j.at("scores"))
+        reason.scores.push_back({s.at("person_rank").get<int>(), s.at("expression_rank").get<int>(), s.at("expression_transfer").get<double>(),
+                                 s.at("person_transfer").get<double>(), s.at("centroid_error").get<double>(),
+                                 s.at("star_error").get<double>(), s.at("star_transfer").get<double>(), s.at("score").get<double>()});
+    return reason;
+}
+
+}  // namespace
+
 std::string model_bytes(const Model& model) {
     const Hosvd& h = model.hosvd;
     json header;
@@ -44,6 +73,7 @@ std::string model_bytes(const Model& model) {
     star["lines"] = lines;
     header["star"] = star;
     header["pursuit_sweeps"] = model.pursuit.sweeps;
+    header["rank_choice"] = rank_reason_json(model.rank_reason);
 
     NpzWriter npz;
     npz.add_raw("header.json", header.dump(1) + "\n");
@@ -161,6 +191,9 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
             model.pursuit.moment_eigenvalues = npz.vector("pursuit_moment_eigenvalues", L3 * L3);
             model.pursuit.sweeps = header.value("pursuit_sweeps", 0);
         }
+        // Optional: a model written before ranks were cross-validated says nothing of its choice.
+        if (header.contains("rank_choice")) model.rank_reason = rank_reason_from_json(header.at("rank_choice"));
+        else model.rank_reason = {"unknown", "the model file does not say how its ranks were chosen", {}};
     } catch (const json::exception& e) {
         throw InputError(source, std::string("corrupt model header: ") + e.what());
     }

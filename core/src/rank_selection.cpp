@@ -8,8 +8,10 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <optional>
 #include <memory>
 #include <set>
+#include <type_traits>
 
 namespace apathy {
 namespace {
@@ -37,7 +39,8 @@ int nearest(const std::vector<int>& grid, int rank) {
 // What the folds contribute to one pair's score: sums and counts, so folds merge in any order.
 struct Tally {
     double expression_transfer = 0, person_transfer = 0;
-    int expression_shapes = 0, person_shapes = 0, centroid_wrong = 0, star_wrong = 0, classified = 0;
+    double star_transfer = 0;
+    int expression_shapes = 0, person_shapes = 0, star_shapes = 0, centroid_wrong = 0, star_wrong = 0, classified = 0;
 };
 
 struct FoldSet {
@@ -83,6 +86,13 @@ public:
                         const int person = set_.fitted_persons[static_cast<size_t>(i)];
                         t.person_transfer += projected_relative_error(m, projection, fold.energies[i], m.person_coefficients(person), fit.u3);
                         ++t.person_shapes;
+                        const ExpressionLabel& held = labels.expressions[static_cast<size_t>(f - person_count)];
+                        const int line = m.star.available ? m.star.line_of(held.emotion) : -1;
+                        if (star_ && line >= 0) {
+                            const Eigen::VectorXd predicted = m.star.point(line, held.level);
+                            t.star_transfer += projected_relative_error(m, projection, fold.energies[i], m.person_coefficients(person), predicted);
+                            ++t.star_shapes;
+                        }
                     }
                 }
                 return t;
@@ -91,12 +101,14 @@ public:
                 tally.expression_transfer += t.expression_transfer, tally.person_transfer += t.person_transfer;
                 tally.expression_shapes += t.expression_shapes, tally.person_shapes += t.person_shapes;
                 tally.centroid_wrong += t.centroid_wrong, tally.star_wrong += t.star_wrong, tally.classified += t.classified;
+                tally.star_transfer += t.star_transfer, tally.star_shapes += t.star_shapes;
             });
         RankScore s;
         s.person_rank = L2;
         s.expression_rank = L3;
         s.expression_transfer = tally.expression_transfer / std::max(1, tally.expression_shapes);
         s.person_transfer = tally.person_transfer / std::max(1, tally.person_shapes);
+        s.star_transfer = tally.star_transfer / std::max(1, tally.star_shapes);
         double sum = s.expression_transfer + s.person_transfer;
         int terms = 2;
         if (classify_) {
@@ -104,8 +116,11 @@ public:
             sum += s.centroid_error, ++terms;
         }
         if (star_) {
-            s.star_error = static_cast<double>(tally.star_wrong) / std::max(1, tally.classified);
-            sum += s.star_error, ++terms;
+            if (classify_) {
+                s.star_error = static_cast<double>(tally.star_wrong) / std::max(1, tally.classified);
+                sum += s.star_error, ++terms;
+            }
+            sum += s.star_transfer, ++terms;
         }
         s.score = sum / terms;
         order_.push_back(key);
@@ -224,10 +239,17 @@ RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions& 
     for (int r = 2; r <= max_expression; ++r) expression_ranks.push_back(r);
     RankChoice energy = training_ranks(labels.expressions, RankChoice{});
     const int start = nearest(person_ranks, rank_for_energy(set.person_folds.front().model.hosvd.person_spectrum, energy.person_energy));
-    scorer.expect(static_cast<int>(2 * expression_ranks.size() + person_ranks.size()) - 2);
+    scorer.expect(static_cast<int>(expression_ranks.size() + person_ranks.size()) + 1);
     int L3 = best_along(scorer, expression_ranks, start, false, search.tolerance);
     const int L2 = best_along(scorer, person_ranks, L3, true, search.tolerance);
-    if (L2 != start) L3 = best_along(scorer, expression_ranks, L2, false, search.tolerance);
+    // At the new L2, L3's neighbours again (a third full sweep cost a third of the search and, on
+    // the cohorts of docs/MODEL.md, never moved L3 by more than one).
+    if (L2 != start) {
+        std::vector<int> around;
+        for (int r : expression_ranks)
+            if (std::abs(r - L3) <= 1) around.push_back(r);
+        L3 = best_along(scorer, around, L2, false, search.tolerance);
+    }
 
     RankSelection out;
     out.reason.rule = "cv";
@@ -250,6 +272,51 @@ RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions& 
 }
 
 }  // namespace folds
+
+namespace {
+
+template <typename Data>
+CrossValidatedTraining cross_validated(const Data& data, TrainOptions options, bool ranks, bool lambdas, const Progress& progress,
+                                       const std::atomic<bool>* cancel) {
+    CrossValidatedTraining out;
+    // Too small a cohort to hold persons or expressions out: the energy rule, saying why.
+    const Dataset& labels = [&]() -> const Dataset& {
+        if constexpr (std::is_same_v<Data, FactoredDataset>) return data.labels;
+        else return data;
+    }();
+    const bool too_small = labels.person_count() < 4 || labels.expression_count() < 4, wanted = ranks;
+    ranks = ranks && !too_small;
+    std::optional<folds::ShapeGram> gram;
+    if (ranks || lambdas) gram = folds::shape_gram(data);
+    if (ranks) {
+        out.ranks = folds::cross_validate_ranks(*gram, options, {}, progress, cancel);
+        options.ranks.person_rank = out.ranks->person_rank;
+        options.ranks.expression_rank = out.ranks->expression_rank;
+    }
+    if (lambdas) {
+        out.lambdas = folds::cross_validate_lambdas(*gram, options, 10, progress, cancel);
+        options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = out.lambdas->best;
+    }
+    out.model = train_model(data, options);
+    if (out.ranks) out.model.rank_reason = out.ranks->reason;
+    if (wanted && too_small)
+        out.model.rank_reason.summary += " (ranks are cross-validated from 4 persons and 4 expressions on)";
+    return out;
+}
+
+}  // namespace
+
+CrossValidatedTraining train_cross_validated(const Dataset& data, const TrainOptions& options, bool ranks, bool lambdas,
+                                             const Progress& progress, const std::atomic<bool>* cancel) {
+    validate_dataset(data, "dataset");
+    return cross_validated(data, options, ranks, lambdas, progress, cancel);
+}
+
+CrossValidatedTraining train_cross_validated(const FactoredDataset& data, const TrainOptions& options, bool ranks, bool lambdas,
+                                             const Progress& progress, const std::atomic<bool>* cancel) {
+    validate_dataset(data, "dataset");
+    return cross_validated(data, options, ranks, lambdas, progress, cancel);
+}
 
 RankSelection cross_validate_ranks(const Dataset& data, const TrainOptions& train, const RankSearch& search, const Progress& progress,
                                    const std::atomic<bool>* cancel) {

@@ -15,12 +15,21 @@
 namespace apathy {
 
 TrainOptions builtin_train_options(TrainOptions options) {
-    // On the real head the energy rule keeps L3 = 4 (99.35%): the jaw's motion, with the teeth
-    // and the mouth socket it moves, outweighs anger's and sadness's small ones, which then fold
-    // into the others and barely show at level 4. L3 = emotions + 1 is the dimension a pure star
-    // of six lines and a neutral point spans, and shows all six (docs/COHORT.md).
-    if (options.ranks.expression_rank == 0) options.ranks.expression_rank = 7;
+    // Cross-validated once on the cohort (the default rule of `apathy train`, docs/MODEL.md), recorded
+    // so that every command (and the viewer) has the same model without repeating the 6 s search;
+    // tests/core/test_rank_selection.cpp runs the search again and expects this choice.
+    if (options.ranks.person_rank == 0) options.ranks.person_rank = kBuiltinPersonRank;
+    if (options.ranks.expression_rank == 0) options.ranks.expression_rank = kBuiltinExpressionRank;
     return options;
+}
+
+RankReason builtin_rank_reason() {
+    RankReason reason;
+    reason.rule = "cv";
+    reason.summary = "cross-validated on the built-in cohort and recorded (apathy train --data builtin --ranks cv repeats it): L2 = " +
+                     std::to_string(kBuiltinPersonRank) + ", L3 = " + std::to_string(kBuiltinExpressionRank) +
+                     ", the smallest model within 2% of the best transfer and star score";
+    return reason;
 }
 
 bool is_builtin_data(const std::string& data) { return data == "builtin" || data == "procedural"; }
@@ -32,7 +41,13 @@ Dataset load_data(const std::string& data, const DatasetReadOptions& options, Da
 }
 
 Model train_on_data(const std::string& data, const TrainOptions& options, const DatasetReadOptions& read, DatasetReadInfo* info) {
-    if (data == "builtin") return train_model(builtin_cohort().data, builtin_train_options(options));
+    if (data == "builtin") {
+        const TrainOptions recorded = builtin_train_options(options);
+        Model model = train_model(builtin_cohort().data, recorded);
+        if (recorded.ranks.person_rank == kBuiltinPersonRank && recorded.ranks.expression_rank == kBuiltinExpressionRank)
+            model.rank_reason = builtin_rank_reason();
+        return model;
+    }
     return train_model(load_data(data, read, info), options);
 }
 

@@ -122,8 +122,22 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
           report["transfer"]["baseline"]["expression_transfer"]["mean"].get<double>());
     CHECK(fs::exists(w.at("report/report.md")));
     // Every figure, as SVG and as a PNG that decodes.
-    const std::vector<std::string> figures = {"fig1_expression_space", "fig_mode_spectra", "fig5_errors", "fig_confusion", "fig_lambda"};
+    const std::vector<std::string> figures = {"fig1_expression_space", "fig_mode_spectra", "fig5_errors", "fig_confusion", "fig_lambda",
+                                              "fig_ranks"};
     CHECK(report["figures"].get<std::vector<std::string>>() == figures);
+    // The ranks, cross-validated by default: the chosen pair is one of those scored, and no pair
+    // scored lower by more than the parsimony's 2%.
+    CHECK(report["ranks"]["rule"] == "cv");
+    REQUIRE(!report["ranks"]["scores"].empty());
+    double best = 1e300, chosen = -1;
+    for (const auto& score : report["ranks"]["scores"]) {
+        best = std::min(best, score["score"].get<double>());
+        if (score["person_rank"] == report["ranks"]["person_rank"] && score["expression_rank"] == report["ranks"]["expression_rank"])
+            chosen = score["score"].get<double>();
+    }
+    CHECK(chosen >= 0);
+    CHECK(chosen <= best * 1.02 + 1e-15);
+    CHECK(report["space"]["expression_rank"] == report["ranks"]["expression_rank"]);
     for (const std::string& stem : figures) {
         std::ifstream svg(w.at("report/" + stem + ".svg"));
         const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
@@ -146,7 +160,7 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
     std::ifstream space_in(w.at("r4/report.json"));
     const auto space = nlohmann::json::parse(space_in);
     CHECK(space["threads"] == 1);
-    CHECK(space["figures"].size() == 2);
+    CHECK(space["figures"].size() == 3);  // the space, its spectra and the ranks it was trained with
     CHECK(!space.contains("classification"));
 
     REQUIRE(run("evaluate --data " + w.at("data") + " --out " + w.at("r3") + " --experiments lambda").code == 0);

@@ -135,7 +135,8 @@ TEST_CASE("builtin cohort: 100 x 25 real-face shapes, and the trained model find
     CHECK(cohort.data.labels.landmarks.at("ibug68").size() == 68);
     const Model model = train_on_data("builtin");
     REQUIRE(model.star.available);
-    CHECK(model.expression_rank() == 7);
+    CHECK(model.person_rank() == kBuiltinPersonRank);  // as cross-validation chose them (test_rank_selection.cpp)
+    CHECK(model.expression_rank() == kBuiltinExpressionRank);
     double ratio_sum = 0, worst = 0;
     int closer = 0;
     for (int p = 0; p < cohort.data.person_count(); ++p) {
@@ -151,7 +152,7 @@ TEST_CASE("builtin cohort: 100 x 25 real-face shapes, and the trained model find
     MESSAGE("builtin: apathy error / neutral distance mean " << ratio << ", worst " << worst << "; " << closer
                                                              << " of 100 persons closer to their true apathy than their neutral is");
     CHECK(closer == 100);
-    CHECK(ratio < 0.5);
+    CHECK(ratio <= 0.25);  // the cross-validated ranks' target (docs/MODEL.md); 0.12 as measured
     // Each emotion's level-4 shape moves the face visibly from apathy (mean over vertices > 0.3 mm).
     for (const auto& line : model.star.lines) {
         const Eigen::VectorXd apathy = model.synthesize(model.person_coefficients(0), model.star.apathy);

@@ -316,7 +316,7 @@ class BuiltinModel(unittest.TestCase):
     def test_the_builtin_face_trains_and_reads_its_own_expressions(self):
         m = apathy.train("builtin")
         self.assertEqual(m.vertex_count, 24591)
-        self.assertEqual(m.ranks, (25, 7))
+        self.assertEqual(m.ranks, (30, 9))  # the built-in cohort's cross-validated ranks (sources.hpp)
         self.assertEqual(len(m.landmarks["ibug68"]), 68)
         face = m.synthesize(person="p010", expression="surprise_4")
         fit = m.fit(face)

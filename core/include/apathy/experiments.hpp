@@ -3,10 +3,12 @@
 // retraining, expression classification of held-out persons, and lambdas by cross-validation.
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"
+#include "apathy/rank_reason.hpp"
 
 #include <atomic>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +59,10 @@ struct EvaluationOptions {
     FitOptions fit;  ///< the held-out fits' stopping rule
     bool transfer = true, classify = true;
     bool lambda = false;  ///< also cross-validate lambdas, on the leave-one-person-out folds
+    /// First choose L2 and L3 by cross-validation (rank_selection.hpp; from the Gram matrix the
+    /// folds share), then run the experiments at those ranks; overrides train.ranks' L2 and L3.
+    /// Cohorts under 4 persons or 4 expressions keep train.ranks (as train_cross_validated does).
+    bool ranks = false;
     int lambda_folds = 10;
     const std::atomic<bool>* cancel = nullptr;  ///< set from a signal handler: stop between folds
     Progress progress;
@@ -66,6 +72,7 @@ struct Evaluation {
     std::map<std::string, TransferErrors> transfer;        ///< by method: baseline, prop1, prop2
     std::map<std::string, Classification> classification;  ///< baseline, prop1, prop2, apathy_angular
     LambdaCurve lambda;                                    ///< empty grid unless options.lambda
+    std::optional<RankSelection> ranks;                    ///< with options.ranks: the choice and every score
 };
 
 /// Leave-one-person-out (P folds) and, for transfer, leave-one-expression-out (E folds).

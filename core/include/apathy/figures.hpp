@@ -32,6 +32,9 @@ Figure error_distributions_figure(const std::map<std::string, TransferErrors>& t
 Figure confusion_figure(const std::map<std::string, Classification>& classification);
 /// Mean expression-transfer error over the lambda grid (log scale), the chosen value marked.
 Figure lambda_curve_figure(const LambdaCurve& curve);
+/// The rank cross-validation through the chosen pair: the score and its transfer parts along L2
+/// (at the chosen L3) and along L3 (at the chosen L2), the choice marked.
+Figure rank_curves_figure(const RankSelection& ranks);
 
 /// A landmark fit over its photo (width x height): the camera-facing triangles' edges of the
 /// fitted mesh projected through the fitted camera, the given points (green) and the fitted

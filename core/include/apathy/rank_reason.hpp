@@ -12,7 +12,11 @@ struct RankScore {
     double person_transfer = 0;      ///< (b): held-out expressions, the true u2 with estimated u3
     double centroid_error = 0;       ///< held-out persons' expressions misread by the nearest centroid (prop1)
     double star_error = 0;           ///< ... by the star rule (apathy_angular); 0 without a star
-    double score = 0;                ///< the mean of those that apply (the two transfers, and each rule when there are emotions / a star)
+    /// (s): held-out expressions predicted by the star alone: the point of the fold's line at the
+    /// expression's level (between apathy and the next level for level 1, beyond the last for the
+    /// last), with the true u2. It tests where apathy and the lines are, which no fit does.
+    double star_transfer = 0;
+    double score = 0;                ///< the mean of those that apply: (b), (c), and with a star (s) and the star rule, with emotions the centroids
 };
 
 /// How a model's ranks were chosen, kept in the model file; `apathy info` and the viewer show it.
@@ -20,6 +24,14 @@ struct RankReason {
     std::string rule = "energy";    ///< "cv" (cross-validated), "energy" (energy shares), "given" (asked for)
     std::string summary;            ///< one line: why these ranks
     std::vector<RankScore> scores;  ///< cv: every pair tried, in the order tried
+};
+
+/// The outcome of cross_validate_ranks (rank_selection.hpp).
+struct RankSelection {
+    int person_rank = 0, expression_rank = 0;
+    RankScore best;                ///< the pair with the least score (the chosen one is within tolerance of it)
+    RankReason reason;             ///< rule "cv", the summary and every score
+    int person_folds = 0, expression_folds = 0;
 };
 
 }  // namespace apathy

@@ -8,6 +8,7 @@
 #include "apathy/rank_reason.hpp"
 
 #include <atomic>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,12 +25,6 @@ struct RankSearch {
     double tolerance = 0.02;       ///< the smallest model (L2 * L3) within this share of the best score wins
 };
 
-struct RankSelection {
-    int person_rank = 0, expression_rank = 0;
-    RankScore best;                ///< the pair with the least score (the chosen one is within tolerance of it)
-    RankReason reason;             ///< rule "cv", the summary and every score
-    int person_folds = 0, expression_folds = 0;
-};
 
 /// Cross-validates ranks on the cohort (folds from one Gram matrix of the shapes). Needs at least 4
 /// persons and 4 expressions (InputError otherwise). Throws Error("cancelled") when `cancel` is set.
@@ -38,5 +33,19 @@ RankSelection cross_validate_ranks(const Dataset& data, const TrainOptions& trai
 /// The same for shapes in factored form.
 RankSelection cross_validate_ranks(const FactoredDataset& data, const TrainOptions& train, const RankSearch& search = {},
                                    const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+/// What `apathy train` does with --ranks cv and --lambdas cv, from one Gram matrix of the shapes:
+/// ranks by cross_validate_ranks (when `ranks`; at the given lambdas), then lambdas by
+/// cross_validate_lambdas at those ranks (when `lambdas`), then the training. The model's
+/// rank_reason says what was chosen and why.
+struct CrossValidatedTraining {
+    Model model;
+    std::optional<RankSelection> ranks;
+    std::optional<LambdaCurve> lambdas;
+};
+CrossValidatedTraining train_cross_validated(const Dataset& data, const TrainOptions& options, bool ranks, bool lambdas,
+                                             const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+CrossValidatedTraining train_cross_validated(const FactoredDataset& data, const TrainOptions& options, bool ranks, bool lambdas,
+                                             const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace apathy

@@ -17,9 +17,12 @@ bool is_builtin_data(const std::string& data);
 /// A dataset with its shapes formed: a built-in cohort or a folder. (The built-in real face is
 /// 100 x 25 x 24,591 vertices, 1.5 GB dense: train_on_data trains on it without forming it.)
 Dataset load_data(const std::string& data, const DatasetReadOptions& options = {}, DatasetReadInfo* info = nullptr);
-/// The built-in real face's training options: the expression rank L3 = 7 (the dimension of a star
-/// of six lines and a neutral point) unless one is given.
+/// The built-in real face's ranks as `apathy train --ranks cv` chooses them on it (recorded).
+constexpr int kBuiltinPersonRank = 30, kBuiltinExpressionRank = 9;
+/// The built-in real face's training options: the recorded ranks, each unless given.
 TrainOptions builtin_train_options(TrainOptions options);
+/// Why the built-in model has those ranks (rule "cv", recorded).
+RankReason builtin_rank_reason();
 /// Trains on a dataset named as load_data's; the built-in real face trains in factored form,
 /// with builtin_train_options.
 Model train_on_data(const std::string& data, const TrainOptions& options = {}, const DatasetReadOptions& read = {},
