@@ -11,6 +11,7 @@
 #include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/planted.hpp"
+#include "apathy/rank_selection.hpp"
 
 #include <benchmark/benchmark.h>
 #include <chrono>
@@ -162,6 +163,33 @@ void BM_train_lambdas_cv_paper_sized(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_train_lambdas_cv_paper_sized)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+
+// `apathy train`'s default: the ranks cross-validated (then the training), on the same tensor; and
+// `apathy evaluate`'s default, which chooses the ranks the same way first (no target: recorded).
+void BM_train_ranks_cv_paper_sized(benchmark::State& state) {
+    paper_sized();
+    int L2 = 0, L3 = 0;
+    for (auto _ : state) {
+        const apathy::CrossValidatedTraining trained = apathy::train_cross_validated(paper_sized().data, {}, true, false);
+        L2 = trained.model.person_rank(), L3 = trained.model.expression_rank();
+        benchmark::DoNotOptimize(trained.model.hosvd.projected.data());
+    }
+    state.counters["L2"] = L2;
+    state.counters["L3"] = L3;
+}
+BENCHMARK(BM_train_ranks_cv_paper_sized)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+
+void BM_evaluate_paper_sized_ranks_cv(benchmark::State& state) {
+    paper_sized();
+    for (auto _ : state) {
+        apathy::EvaluationOptions options;
+        options.lambda = true;
+        options.ranks = true;
+        apathy::Evaluation ev = apathy::evaluate(paper_sized().data, options);
+        benchmark::DoNotOptimize(ev.transfer.size());
+    }
+}
+BENCHMARK(BM_evaluate_paper_sized_ranks_cv)->Unit(benchmark::kSecond)->Iterations(1);
 
 // Issue "fit to a photo": one landmark fit (camera, person, expression from 68 points) <= 5 ms,
 // on the built-in cohort's model, a face at yaw 30 degrees with 1 px of noise.
