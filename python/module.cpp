@@ -179,7 +179,9 @@ OBJ files, docs/DATASET.md), or a float64 array of shape (persons, expressions, 
 For an array, `expressions` gives one label per expression ("neutral_0", "happiness_1" ...
 "surprise_4"), `persons` the IDs (default p000, p001, ...), `faces` the (T, 3) triangles and
 `landmarks` named vertex index lists (e.g. {"ibug68": [...]}).
-person_rank, expression_rank: the ranks L2, L3 (default: chosen as `apathy train` does).)");
+person_rank, expression_rank: the ranks L2, L3 (default: the built-in face's recorded ranks, else
+the energy rule; `apathy train` cross-validates them, docs/MODEL.md "Ranks", and a model file it
+wrote keeps them).)");
 }
 
 }  // namespace apathy::python
