@@ -42,13 +42,14 @@ shoot
 [ "$(ls apathy-*.png | wc -l)" -eq 2 ] || { echo "expected exactly two screenshots"; ls; exit 1; }
 echo "S twice: apathy-0001.png apathy-0002.png"
 
-# Drag the first pursuit-axis slider to the right: the face changes.
+# Drag the first pursuit-axis slider (y = 157, below the model's lines and the axes' caption)
+# to the right: the face changes.
 # (Pauses of a few frames each: the slider must see the button held at every step.)
-xdotool mousemove --window "$wid" 60 140
+xdotool mousemove --window "$wid" 60 157
 sleep 0.5
 xdotool mousedown 1
 sleep 0.5
-for x in 90 120 150 180 210; do xdotool mousemove --window "$wid" "$x" 140; sleep 0.3; done
+for x in 90 120 150 180 210; do xdotool mousemove --window "$wid" "$x" 157; sleep 0.3; done
 sleep 0.5
 xdotool mouseup 1
 sleep 0.5
