@@ -134,16 +134,20 @@ std::map<std::string, double> differences(const Evaluation& a, const Evaluation&
 // follow a flat valley of Eq. 2, move by some 1e-5). Classifications are identical.
 void check_same_evaluation(const Evaluation& gram, const Evaluation& direct, const Evaluation& direct_perturbed) {
     const auto engines = differences(gram, direct), conditioning = differences(direct_perturbed, direct);
-    for (const auto& [figure, difference] : engines) {
+    // (No structured bindings here: clang does not let doctest's message lambdas capture them.)
+    for (const auto& entry : engines) {
+        const std::string& figure = entry.first;
+        const double difference = entry.second;
         const double tolerance = std::max(1e-8, 10 * conditioning.at(figure));
         MESSAGE(figure << ": engines differ by " << difference << ", the perturbed data by " << conditioning.at(figure));
         CHECK_MESSAGE(difference <= tolerance, figure << ": engines differ by " << difference);
         if (figure.rfind("prop", 0) == 0) CHECK_MESSAGE(tolerance < 1e-6, figure);  // the regularised fits are well defined
     }
     REQUIRE(gram.classification.size() == direct.classification.size());
-    for (const auto& [rule, expected] : direct.classification) {
-        CHECK_MESSAGE(gram.classification.at(rule).confusion == expected.confusion, rule);
-        CHECK(gram.classification.at(rule).accuracy == expected.accuracy);
+    for (const auto& entry : direct.classification) {
+        const std::string& rule = entry.first;
+        CHECK_MESSAGE(gram.classification.at(rule).confusion == entry.second.confusion, rule);
+        CHECK(gram.classification.at(rule).accuracy == entry.second.accuracy);
     }
     CHECK(gram.lambda.best == direct.lambda.best);
 }
