@@ -2,6 +2,7 @@
 # The whole test suite again, built with clang under AddressSanitizer + UndefinedBehaviorSanitizer
 # (undefined behaviour aborts, leaks fail), plus a 10-second libFuzzer run of every reader
 # (ctest label fuzz). CI runs it after scripts/test.sh. Takes about a quarter of an hour on two cores.
+# Extra arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh --sanitizers
@@ -17,4 +18,9 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # Leaks inside Mesa, X and fontconfig (not apathy's) are listed in tests/sanitizers/lsan.supp.
 export LSAN_OPTIONS="suppressions=$(pwd)/tests/sanitizers/lsan.supp:print_suppressions=0"
 cd build-sanitize
-ctest --output-on-failure --parallel 2 "$@"
+# Three numeric repeats that the Release suite (scripts/test.sh) runs in 10-20 s each take 3-6.5 min
+# each here (rank cross-validation on the 24,591-vertex head, the CLI's default evaluation with its
+# rank search, both engines of a real-face evaluation): their code paths run here on planted data
+# ("cross-validated ranks on a planted tensor", "train_cross_validated", "folds in the span").
+slow_numeric_repeats="recorded ranks are the ones cross-validation chooses|evaluate writes report.json with every figure|folds of a factored real-face cohort from its coefficients give the evaluation"
+ctest --output-on-failure --parallel 2 -E "$slow_numeric_repeats" "$@"
