@@ -188,7 +188,7 @@ TEST_CASE("--help on every command, exit code 0") {
 TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and every bad input a one-line error") {
     Workspace w;
     const std::string model = w.at("cohort.npz");
-    REQUIRE(run("train --data procedural --out " + model).code == 0);
+    REQUIRE(run("train --data procedural --ranks energy --out " + model).code == 0);  // a model to fit, fast: not the rank search
     const Cohort cohort = make_cohort();
     const Eigen::VectorXd truth = cohort.data.shape(11, 4 * 4);  // expression 16 is happiness_4 (neutral, then 4 levels each)
     REQUIRE(cohort.data.expressions[16].name() == "happiness_4");
