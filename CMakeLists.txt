@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.20)
 project(apathy VERSION 0.1.0 LANGUAGES CXX)
 
 # Star-shaped tensor face models (Grasshof et al., FG 2017).
-# Layers: core/ (Eigen + small parsers, no GL) <- cli/ <- viewer/ (later).
+# Layers: core/ (the library, itself layered: core/CMakeLists.txt; no GL) <- app/ (what the
+# programs share) <- cli/, viewer/, python/.
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -37,26 +38,28 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-maybe-uninitialized -Wno-uninitialized)
 endif()
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(tinyobjloader CONFIG REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 CONFIG REQUIRED)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
-find_package(PkgConfig REQUIRED)
-find_package(ZLIB REQUIRED)
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-
-add_subdirectory(core)
-add_subdirectory(cli)
+option(APATHY_BUILD_CLI "Build the apathy command-line program" ON)
 option(APATHY_BUILD_VIEWER "Build the GLFW viewer and the OSMesa renderer" ON)
+option(APATHY_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+option(APATHY_BUILD_FUZZ "Build fuzz/: replays of the committed corpora as tests (and libFuzzer binaries with APATHY_FUZZ)" OFF)
+if(APATHY_BUILD_PYTHON)
+  # The module is a shared library: the static libraries it links must be position-independent.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
+# Each directory finds the packages it uses: core/ needs Eigen, OpenMP and small parsers only;
+# CLI11 is the programs', GL the viewer's.
+add_subdirectory(core)
+if(APATHY_BUILD_CLI OR APATHY_BUILD_VIEWER OR APATHY_BUILD_PYTHON OR APATHY_BUILD_TESTS OR APATHY_BUILD_BENCHMARKS)
+  add_subdirectory(app)  # what the programs share
+endif()
+if(APATHY_BUILD_CLI)
+  add_subdirectory(cli)
+endif()
 if(APATHY_BUILD_VIEWER)
   add_subdirectory(viewer)
 endif()
-
-option(APATHY_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 if(APATHY_BUILD_PYTHON)
-  # The module is a shared library: the core it links must be position-independent.
-  set_target_properties(apathy_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
   add_subdirectory(python)
 endif()
 
@@ -64,7 +67,9 @@ if(APATHY_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-add_subdirectory(fuzz)  # the replay programs in every build; libFuzzer binaries with APATHY_FUZZ
+if(APATHY_BUILD_FUZZ OR APATHY_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(APATHY_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG QUIET)
   if(benchmark_FOUND)

@@ -6,7 +6,7 @@ if(TARGET apathy_headless)
   list(APPEND APATHY_BENCH_SOURCES bench_viewer.cpp bench_start.cpp)
 endif()
 add_executable(apathy_bench ${APATHY_BENCH_SOURCES})
-target_link_libraries(apathy_bench PRIVATE apathy_core benchmark::benchmark)
+target_link_libraries(apathy_bench PRIVATE apathy_core apathy_testing apathy_app benchmark::benchmark)
 if(TARGET apathy_headless)
   target_link_libraries(apathy_bench PRIVATE apathy_headless)
   # The start-up benchmarks launch the real programs, as a user does.
@@ -16,5 +16,5 @@ endif()
 
 # The rank choice's validation table of docs/MODEL.md (not a timing: a report on cohorts with a known truth).
 add_executable(apathy_validate_ranks validate_ranks.cpp)
-target_link_libraries(apathy_validate_ranks PRIVATE apathy_core)
+target_link_libraries(apathy_validate_ranks PRIVATE apathy_core apathy_testing apathy_app)
 target_compile_definitions(apathy_validate_ranks PRIVATE APATHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 #include "bench_memory.hpp"
 
 #include "apathy/cohort.hpp"
+#include "apathy/dataset_io.hpp"
 #include "apathy/dataset.hpp"
 #include "apathy/experiments.hpp"
 #include "apathy/fit.hpp"

@@ -3,7 +3,7 @@
 // and runs these to compare); a .glb of the built-in face with its 6 emotion targets.
 #include "apathy/fit.hpp"
 #include "bench_gltf.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <benchmark/benchmark.h>
 

@@ -10,7 +10,7 @@
 #include "offscreen.hpp"
 #include "ui.hpp"
 
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/morph.hpp"
 

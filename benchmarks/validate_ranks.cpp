@@ -10,7 +10,7 @@
 #include "apathy/ict_import.hpp"
 #include "apathy/planted.hpp"
 #include "apathy/rank_selection.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <chrono>
 #include <cstdio>

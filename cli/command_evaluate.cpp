@@ -13,7 +13,7 @@
 #include "apathy/figures.hpp"
 #include "apathy/ict_import.hpp"
 #include "apathy/rank_selection.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <nlohmann/json.hpp>
 

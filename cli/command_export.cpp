@@ -2,7 +2,7 @@
 #include "commands.hpp"
 
 #include "apathy/gltf_export.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <iostream>
 

@@ -1,6 +1,7 @@
 // `apathy train` and `apathy info`: build a model from data, and describe one.
 #include "commands.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
+#include "apathy/dataset_io.hpp"
 #include "summary.hpp"
 
 #include "apathy/experiments.hpp"

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 
 #include "apathy/atomic_file.hpp"
+#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/figures.hpp"
@@ -13,7 +14,7 @@
 #include "apathy/mesh_io.hpp"
 #include "apathy/morph.hpp"
 #include "apathy/photo_texture.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <nlohmann/json.hpp>
 

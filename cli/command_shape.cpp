@@ -1,6 +1,6 @@
 // `apathy synth` and `apathy fit`: from coefficients to a shape, and back.
 #include "commands.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 #include "summary.hpp"
 
 #include "apathy/error.hpp"

@@ -1,76 +1,45 @@
-# apathy_core: the model library. Eigen and small parsing and image libraries only; no OpenGL, no window.
-add_library(apathy_core
-  src/atomic_file.cpp
-  src/cohort.cpp
-  src/cohort_expressions.cpp
-  src/cohort_face.cpp
-  src/cohort_landmarks.cpp
-  src/dataset_cache.cpp
-  src/dataset_io.cpp
-  src/emotions.cpp
-  src/face_detection.cpp
-  src/experiments.cpp
-  src/face_asset.cpp
-  src/face_kit.cpp
-  src/figures.cpp
-  src/fit.cpp
-  src/folds.cpp
-  src/gltf_export.cpp
-  src/hosvd.cpp
-  src/ict_import.cpp
-  src/image.cpp
-  src/impute.cpp
-  src/landmark_fit.cpp
-  src/layouts.cpp
-  src/materials.cpp
-  src/memory.cpp
-  src/mesh_io.cpp
-  src/model.cpp
-  src/model_file.cpp
-  src/morph.cpp
-  src/npz.cpp
-  src/photo_texture.cpp
-  src/planted.cpp
-  src/plot.cpp
-  src/pts.cpp
-  src/pursuit.cpp
-  src/rank_selection.cpp
-  src/sources.cpp
-  src/star.cpp
-)
-# The default emotion recipe of `apathy import ict`, built in so it needs no install path.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/recipes/ict-bu3dfe.json)
-file(READ ${PROJECT_SOURCE_DIR}/assets/recipes/ict-bu3dfe.json APATHY_DEFAULT_RECIPE)
-configure_file(src/default_recipe.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_recipe.cpp @ONLY)
-target_sources(apathy_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/default_recipe.cpp)
-# The built-in face (assets/ict/face.npz, a compact ICT-FaceKit derivative), embedded with .incbin;
-# OBJECT_DEPENDS rebuilds the embedding when the asset changes (the assembler's include is not a
-# header the compiler's dependency scan sees).
-set(APATHY_FACE_ASSET ${PROJECT_SOURCE_DIR}/assets/ict/face.npz)
-if(NOT EXISTS ${APATHY_FACE_ASSET})
-  message(FATAL_ERROR "assets/ict/face.npz is missing (scripts/make-face-asset.sh rebuilds it from an ICT-FaceKit checkout)")
-endif()
-configure_file(src/face_asset_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/face_asset_data.cpp @ONLY)
-set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/face_asset_data.cpp PROPERTIES OBJECT_DEPENDS ${APATHY_FACE_ASSET})
-target_sources(apathy_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/face_asset_data.cpp)
-target_include_directories(apathy_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(apathy_core
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
-  PRIVATE tinyobjloader::tinyobjloader nlohmann_json::nlohmann_json PkgConfig::STB ZLIB::ZLIB)
+# The apathy library, in layers that each build on the ones before:
+#   apathy::model   HOSVD, star, pursuit, fits, morphs, the dataset in memory (Eigen and OpenMP only)
+#   apathy::io      files: npz, model files, OBJ, pts, images, datasets, layouts, glTF, atomic writes
+#   apathy::data    cohorts: the built-in real face, the procedural face, ICT-FaceKit import
+#   apathy::photo   photos: face detection (the only dlib user), landmark fits, texture and edit
+#   apathy::report  the paper's experiments, rank and lambda cross-validation, figures and plots
+#   apathy::core    all of them (what the programs link; the installed umbrella apathy/apathy.hpp)
+# No layer has OpenGL or window code. Headers a layer keeps to itself stay in its src/; the ones
+# several layers share without publishing them (memory accounting) are in internal/.
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
-# Face and landmark detection in photos (apathy fit-landmarks --image, the viewer's photo fit).
-option(APATHY_WITH_DLIB "Detect faces and landmarks in photos with dlib, when it is installed" ON)
-# The 68-point shape predictor: Debian's libdlib-data by default; the environment variable
-# APATHY_DLIB_PREDICTOR overrides it at run time.
-set(APATHY_DLIB_PREDICTOR /usr/share/dlib/shape_predictor_68_face_landmarks.dat CACHE FILEPATH
-    "dlib's shape_predictor_68_face_landmarks.dat (the default; APATHY_DLIB_PREDICTOR in the environment overrides it)")
-if(APATHY_WITH_DLIB)
-  find_package(dlib CONFIG QUIET)
-  if(dlib_FOUND AND EXISTS ${APATHY_DLIB_PREDICTOR})
-    target_link_libraries(apathy_core PRIVATE dlib::dlib)
-    target_compile_definitions(apathy_core PRIVATE APATHY_HAVE_DLIB APATHY_DEFAULT_PREDICTOR="${APATHY_DLIB_PREDICTOR}")
-    message(STATUS "apathy: face detection with dlib ${dlib_VERSION}")
-  else()
-    message(STATUS "apathy: no dlib, or no shape predictor at ${APATHY_DLIB_PREDICTOR} (libdlib-dev, libdlib-data): --image says so")
-  endif()
-endif()
+# apathy_layer(NAME sources...): the target apathy_NAME (apathy::NAME), its public headers in
+# NAME/include, its private ones in NAME/src.
+function(apathy_layer name)
+  add_library(apathy_${name} ${ARGN})
+  add_library(apathy::${name} ALIAS apathy_${name})
+  set_target_properties(apathy_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(apathy_${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${APATHY_CORE_DIR}/internal)
+  set_property(GLOBAL APPEND PROPERTY APATHY_LAYERS apathy_${name})
+endfunction()
+set(APATHY_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(model)
+add_subdirectory(io)
+add_subdirectory(data)
+add_subdirectory(photo)
+add_subdirectory(report)
+
+add_library(apathy_core INTERFACE)
+add_library(apathy::core ALIAS apathy_core)
+set_target_properties(apathy_core PROPERTIES EXPORT_NAME core)
+target_include_directories(apathy_core INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(apathy_core INTERFACE apathy_model apathy_io apathy_data apathy_photo apathy_report)
+
+# Planted data with known structure, for the tests, benchmarks and fuzz seeds: not installed.
+add_library(apathy_testing STATIC testing/src/planted.cpp)
+target_include_directories(apathy_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)
+target_link_libraries(apathy_testing PUBLIC apathy_model PRIVATE apathy_io)
+
+include(install.cmake)

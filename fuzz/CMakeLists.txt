@@ -1,6 +1,6 @@
 # Fuzz targets: targets/<name>.cpp each define fuzz_one (fuzz_target.hpp).
-# Every build makes fuzz_replay_<name>, which runs the committed corpus/<name> and
-# regressions/<name> inputs as the ctest fuzz_corpus_<name>. With APATHY_FUZZ (clang) each target
+# Added when asked for (APATHY_BUILD_FUZZ; the test command asks): fuzz_replay_<name> runs the
+# committed corpus/<name> and regressions/<name> inputs as the ctest fuzz_corpus_<name>. With APATHY_FUZZ (clang) each target
 # is also a libFuzzer binary fuzz_<name>, and a 10-second run of it is the ctest fuzz_run_<name>.
 set(APATHY_FUZZ_TARGETS pts recipe model obj bnd fit_result manifest cache image)
 if(APATHY_BUILD_VIEWER)
@@ -9,12 +9,12 @@ endif()
 
 add_library(apathy_fuzz_support STATIC fuzz_support.cpp)
 target_include_directories(apathy_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(apathy_fuzz_support PUBLIC apathy_core)
+target_link_libraries(apathy_fuzz_support PUBLIC apathy_core apathy_testing)
 add_library(apathy_fuzz_replay_main OBJECT replay_main.cpp)
 target_link_libraries(apathy_fuzz_replay_main PRIVATE apathy_core)
 
 add_executable(fuzz_cache_seeds targets/cache_seeds.cpp)
-target_link_libraries(fuzz_cache_seeds PRIVATE apathy_core)
+target_link_libraries(fuzz_cache_seeds PRIVATE apathy_core apathy_testing)
 
 foreach(name ${APATHY_FUZZ_TARGETS})
   set(links apathy_fuzz_support)

@@ -1,6 +1,6 @@
 #include "fuzz_target.hpp"
 
-#include "../core/src/checksums.hpp"
+#include "../core/io/src/checksums.hpp"
 
 #include <filesystem>
 #include <fstream>

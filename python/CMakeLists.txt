@@ -10,4 +10,4 @@ find_package(pybind11 2.6 CONFIG REQUIRED)
 
 pybind11_add_module(apathy_python module.cpp model_bindings.cpp)
 set_target_properties(apathy_python PROPERTIES OUTPUT_NAME apathy LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-target_link_libraries(apathy_python PRIVATE apathy_core)
+target_link_libraries(apathy_python PRIVATE apathy_app)

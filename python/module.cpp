@@ -3,12 +3,13 @@
 #include "bindings.hpp"
 
 #include "apathy/atomic_file.hpp"
+#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/image.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/model_file.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <pybind11/stl.h>
 

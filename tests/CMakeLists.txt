@@ -1,4 +1,5 @@
 find_package(doctest CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(doctest)
 
 # One executable per layer keeps link times short; doctest_discover_tests registers each case.
@@ -26,35 +27,37 @@ add_executable(test_core
 )
 # The .glb export is read back with tinygltf, a reader independent of the writer.
 find_package(TinyGLTF CONFIG REQUIRED)
-target_link_libraries(test_core PRIVATE apathy_core doctest::doctest TinyGLTF::TinyGLTF)
-# The folds test compares the two fold engines of core/src/folds.hpp, a private header.
-target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(test_core PRIVATE apathy_core apathy_testing apathy_app doctest::doctest TinyGLTF::TinyGLTF)
+# The folds test compares the two fold engines of core/report/src/folds.hpp, a private header.
+target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/core/report/src)
 doctest_discover_tests(test_core PROPERTIES LABELS core)
 
-add_executable(test_cli test_main.cpp cli/test_cli.cpp cli/test_no_data_loss.cpp)
-target_link_libraries(test_cli PRIVATE apathy_core doctest::doctest)
-target_compile_definitions(test_cli PRIVATE APATHY_CLI="$<TARGET_FILE:apathy>")
-add_dependencies(test_cli apathy)
-doctest_discover_tests(test_cli PROPERTIES LABELS cli)
+if(TARGET apathy)  # the command-line program's tests
+  add_executable(test_cli test_main.cpp cli/test_cli.cpp cli/test_no_data_loss.cpp)
+  target_link_libraries(test_cli PRIVATE apathy_core apathy_testing doctest::doctest)
+  target_compile_definitions(test_cli PRIVATE APATHY_CLI="$<TARGET_FILE:apathy>")
+  add_dependencies(test_cli apathy)
+  doctest_discover_tests(test_cli PROPERTIES LABELS cli)
 
-# The model file opened with numpy alone (Debian's python3-numpy; the setup script installs it).
-find_program(APATHY_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(APATHY_SYSTEM_PYTHON)
-  add_test(NAME numpy_reads_model
-           COMMAND ${APATHY_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/numpy_reads_model.py
-                   $<TARGET_FILE:apathy> ${CMAKE_CURRENT_BINARY_DIR}/numpy_reads_model)
-  set_tests_properties(numpy_reads_model PROPERTIES LABELS cli)
-  add_test(NAME numpy_reads_cache
-           COMMAND ${APATHY_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/numpy_reads_cache.py
-                   $<TARGET_FILE:apathy> ${CMAKE_CURRENT_BINARY_DIR}/numpy_reads_cache)
-  set_tests_properties(numpy_reads_cache PROPERTIES LABELS cli)
+  # The model file opened with numpy alone (Debian's python3-numpy; the setup script installs it).
+  find_program(APATHY_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(APATHY_SYSTEM_PYTHON)
+    add_test(NAME numpy_reads_model
+             COMMAND ${APATHY_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/numpy_reads_model.py
+                     $<TARGET_FILE:apathy> ${CMAKE_CURRENT_BINARY_DIR}/numpy_reads_model)
+    set_tests_properties(numpy_reads_model PROPERTIES LABELS cli)
+    add_test(NAME numpy_reads_cache
+             COMMAND ${APATHY_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/numpy_reads_cache.py
+                     $<TARGET_FILE:apathy> ${CMAKE_CURRENT_BINARY_DIR}/numpy_reads_cache)
+    set_tests_properties(numpy_reads_cache PROPERTIES LABELS cli)
+  endif()
+
+  # apathy export-gltf checked by the Khronos glTF validator (npm; the setup script installs it).
+  add_test(NAME gltf_validator
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gltf_export.sh $<TARGET_FILE:apathy>
+                   ${CMAKE_CURRENT_BINARY_DIR}/gltf_export ${PROJECT_SOURCE_DIR}/tools/gltf-validator)
+  set_tests_properties(gltf_validator PROPERTIES LABELS cli)
 endif()
-
-# apathy export-gltf checked by the Khronos glTF validator (npm; the setup script installs it).
-add_test(NAME gltf_validator
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/gltf_export.sh $<TARGET_FILE:apathy>
-                 ${CMAKE_CURRENT_BINARY_DIR}/gltf_export ${PROJECT_SOURCE_DIR}/tools/gltf-validator)
-set_tests_properties(gltf_validator PROPERTIES LABELS cli)
 
 # `import apathy` with the Python the module was built for (Debian's, with its numpy).
 if(TARGET apathy_python)
@@ -64,15 +67,15 @@ if(TARGET apathy_python)
   set_tests_properties(python_module PROPERTIES LABELS python ENVIRONMENT PYTHONPATH=$<TARGET_FILE_DIR:apathy_python>)
 endif()
 
-if(APATHY_BUILD_VIEWER)
+if(APATHY_BUILD_VIEWER AND TARGET apathy)
   # The panels' actions and the scene file, without a window.
   add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_materials.cpp viewer/test_viewer_files.cpp)
-  target_link_libraries(test_viewer PRIVATE apathy_viewer_logic doctest::doctest)
+  target_link_libraries(test_viewer PRIVATE apathy_viewer_logic apathy_testing apathy_app doctest::doctest)
   doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
 
   # Snapshot tests through OSMesa (label render).
   add_executable(test_render test_main.cpp render/test_render.cpp)
-  target_link_libraries(test_render PRIVATE apathy_headless doctest::doctest)
+  target_link_libraries(test_render PRIVATE apathy_headless apathy_testing apathy_app doctest::doctest)
   target_compile_definitions(test_render PRIVATE
     APATHY_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/baselines"
     APATHY_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/render_output")
@@ -87,7 +90,7 @@ if(APATHY_BUILD_VIEWER)
 
   # Random panel actions on the GL-free state for a given time (scripts/soak.sh; not in ctest).
   add_executable(soak_viewer_state soak/soak_state.cpp)
-  target_link_libraries(soak_viewer_state PRIVATE apathy_viewer_logic)
+  target_link_libraries(soak_viewer_state PRIVATE apathy_viewer_logic apathy_testing)
 
   # The real window driven with xdotool under Xvfb, as a person would (label gui).
   add_executable(png_region_diff gui/png_region_diff.cpp)
@@ -104,6 +107,15 @@ if(APATHY_BUILD_VIEWER)
                                                     APATHY_VIEWER="$<TARGET_FILE:apathy-viewer>" APATHY_CLI="$<TARGET_FILE:apathy>")
   add_dependencies(test_photo_fit apathy-render apathy-viewer apathy)
   doctest_discover_tests(test_photo_fit PROPERTIES LABELS render)
+endif()
+
+# find_package(apathy) from an installed tree, and a core-only configure (not under the sanitizers:
+# the example is built as a user builds it, without them).
+if(NOT APATHY_SANITIZE AND NOT APATHY_FUZZ)
+  add_test(NAME install_and_embed
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/embed.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/install_and_embed)
+  set_tests_properties(install_and_embed PROPERTIES LABELS install TIMEOUT 300)
 endif()
 
 # doctest_discover_tests passes case names through CMake lists: a ';' in a name would register a

@@ -1,13 +1,25 @@
-# The viewer: GL-free state and logic (apathy_viewer_logic), the one renderer (apathy_render_gl,
-# linked against no GL library), and two executables that bring their own GL: apathy-viewer
-# (GLFW window, libGL) and apathy-render (OSMesa, headless). Never both in one executable.
+# The viewer, in four folders:
+#   state/     apathy_viewer_logic: the GL-free state (panels' actions, camera, undo, files, scenes)
+#   render/    apathy_render_gl: the one renderer, for the window and the offscreen buffer alike; it
+#              calls the current context's GL functions and links no GL library, no ImGui
+#   ui/        apathy_viewer_ui: the Dear ImGui panels over the state (and ImGui's GL3 backend)
+#   programs/  apathy-viewer (GLFW window, libGL) and apathy-render (OSMesa, headless), each
+#              bringing its own GL. Never both in one executable.
 find_package(glfw3 3.3 CONFIG REQUIRED)
 find_package(glm CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+
+add_library(apathy_viewer_logic STATIC
+  state/app_state.cpp state/camera.cpp state/files.cpp state/history.cpp state/materials.cpp state/scene.cpp)
+target_include_directories(apathy_viewer_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/state)
+target_link_libraries(apathy_viewer_logic PUBLIC apathy_core glm::glm PRIVATE nlohmann_json::nlohmann_json)
 
 # Shaders are embedded into the binary at build time.
 set(APATHY_SHADERS ${PROJECT_SOURCE_DIR}/shaders/mesh.vert ${PROJECT_SOURCE_DIR}/shaders/mesh.frag
@@ -16,14 +28,17 @@ string(REPLACE ";" "|" APATHY_SHADER_LIST "${APATHY_SHADERS}")  # one argument o
 add_custom_command(
   OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp "-DSHADERS=${APATHY_SHADER_LIST}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/render/embed_shaders.cmake
   VERBATIM
-  DEPENDS ${APATHY_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  DEPENDS ${APATHY_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/render/embed_shaders.cmake
   COMMENT "Embedding shaders")
 
-add_library(apathy_viewer_logic STATIC app_state.cpp camera.cpp files.cpp history.cpp materials.cpp scene.cpp)
-target_include_directories(apathy_viewer_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(apathy_viewer_logic PUBLIC apathy_core glm::glm PRIVATE nlohmann_json::nlohmann_json)
+add_library(apathy_render_gl STATIC
+  render/renderer.cpp render/mesh_view.cpp render/image.cpp render/thumbnails.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp)
+target_compile_definitions(apathy_render_gl PUBLIC GL_GLEXT_PROTOTYPES)
+target_include_directories(apathy_render_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/render)
+target_link_libraries(apathy_render_gl PUBLIC apathy_viewer_logic PRIVATE PkgConfig::STB)
 
 # Dear ImGui's OpenGL 3 backend, compiled here: libimgui's copy loads libGL at run time, which
 # fails under OSMesa; ours calls the current context's functions directly.
@@ -33,20 +48,18 @@ target_compile_definitions(apathy_imgui_gl3 PRIVATE IMGUI_IMPL_OPENGL_LOADER_CUS
 target_compile_options(apathy_imgui_gl3 PRIVATE -include GL/gl.h -w)
 target_include_directories(apathy_imgui_gl3 PRIVATE /usr/include/imgui /usr/include/imgui/backends)
 
-add_library(apathy_render_gl STATIC
-  renderer.cpp mesh_view.cpp image.cpp thumbnails.cpp ui.cpp ui_files.cpp ui_plot.cpp imgui_headless.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp $<TARGET_OBJECTS:apathy_imgui_gl3>)
-target_compile_definitions(apathy_render_gl PUBLIC GL_GLEXT_PROTOTYPES)
-target_include_directories(apathy_render_gl PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} /usr/include/imgui)
-target_link_libraries(apathy_render_gl PUBLIC apathy_viewer_logic PkgConfig::IMGUI PkgConfig::STB)
+add_library(apathy_viewer_ui STATIC
+  ui/ui.cpp ui/ui_files.cpp ui/ui_plot.cpp ui/imgui_headless.cpp $<TARGET_OBJECTS:apathy_imgui_gl3>)
+target_include_directories(apathy_viewer_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ui /usr/include/imgui)
+target_link_libraries(apathy_viewer_ui PUBLIC apathy_viewer_logic PkgConfig::IMGUI)
 
-add_library(apathy_headless STATIC headless.cpp offscreen.cpp)
-target_link_libraries(apathy_headless PUBLIC apathy_render_gl PkgConfig::OSMESA)
+add_library(apathy_headless STATIC programs/headless.cpp programs/offscreen.cpp)
+target_include_directories(apathy_headless PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/programs)
+target_link_libraries(apathy_headless PUBLIC apathy_render_gl apathy_viewer_ui PkgConfig::OSMESA)
 
-add_executable(apathy-render render_main.cpp)
-target_link_libraries(apathy-render PRIVATE apathy_headless CLI11::CLI11)
-target_include_directories(apathy-render PRIVATE ${PROJECT_SOURCE_DIR}/cli)  # the programs' exit codes
+add_executable(apathy-render programs/render_main.cpp)
+target_link_libraries(apathy-render PRIVATE apathy_headless apathy_app CLI11::CLI11)
 
-add_executable(apathy-viewer viewer_main.cpp)
-target_link_libraries(apathy-viewer PRIVATE apathy_render_gl glfw OpenGL::GL CLI11::CLI11)
-target_include_directories(apathy-viewer PRIVATE ${PROJECT_SOURCE_DIR}/cli)
+add_executable(apathy-viewer programs/viewer_main.cpp)
+target_link_libraries(apathy-viewer PRIVATE apathy_render_gl apathy_viewer_ui apathy_app glfw OpenGL::GL CLI11::CLI11)
+install(TARGETS apathy-viewer apathy-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -4,7 +4,7 @@
 #include "../fuzz_target.hpp"
 
 #include "cache_signature.hpp"
-#include "../../core/src/dataset_cache.hpp"
+#include "../../core/io/src/dataset_cache.hpp"
 
 void fuzz_one(const std::string& bytes) {
     fuzz_file(".apathy-cache.npz", bytes);

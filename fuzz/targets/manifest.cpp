@@ -3,6 +3,7 @@
 #include "../fuzz_target.hpp"
 
 #include "apathy/dataset.hpp"
+#include "apathy/dataset_io.hpp"
 
 void fuzz_one(const std::string& bytes) {
     static const bool shapes_written = [] {

@@ -2,5 +2,6 @@
 #include "../fuzz_target.hpp"
 
 #include "apathy/landmark_fit.hpp"
+#include "apathy/pts.hpp"
 
 void fuzz_one(const std::string& bytes) { apathy::parse_pts(bytes, "fuzz.pts"); }

@@ -1,6 +1,7 @@
 #pragma once
 // Running the `apathy` program from a test, and a scratch folder with a small planted dataset.
 #include "apathy/dataset.hpp"
+#include "apathy/dataset_io.hpp"
 #include "apathy/planted.hpp"
 
 #include <doctest/doctest.h>

@@ -2,6 +2,8 @@
 #include "cli_run.hpp"
 
 #include "apathy/cohort.hpp"
+#include "apathy/dataset_io.hpp"
+#include "apathy/pts.hpp"
 #include "apathy/dataset.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/face_kit.hpp"

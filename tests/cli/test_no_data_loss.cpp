@@ -3,6 +3,7 @@
 #include "cli_run.hpp"
 
 #include "apathy/cohort.hpp"
+#include "apathy/dataset_io.hpp"
 #include "apathy/mesh_io.hpp"
 #include "apathy/model_file.hpp"
 

@@ -6,7 +6,7 @@
 #include "apathy/ict_import.hpp"
 #include "apathy/model.hpp"
 #include "apathy/npz.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <doctest/doctest.h>
 

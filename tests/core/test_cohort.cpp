@@ -3,7 +3,7 @@
 #include "apathy/cohort.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"
-#include "../../core/src/cohort_face.hpp"
+#include "../../core/data/src/cohort_face.hpp"
 
 #include <Eigen/Geometry>
 #include <doctest/doctest.h>

@@ -1,4 +1,5 @@
 #include "apathy/atomic_file.hpp"
+#include "apathy/dataset_io.hpp"
 #include "apathy/dataset.hpp"
 #include "apathy/error.hpp"
 #include "apathy/mesh_io.hpp"

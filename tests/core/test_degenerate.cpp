@@ -2,6 +2,8 @@
 // rank 0), huge and negative numbers. Each is a clear error or a correct result, never a crash,
 // a NaN or a hang.
 #include "apathy/dataset.hpp"
+#include "apathy/dataset_io.hpp"
+#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/experiments.hpp"
 #include "apathy/fit.hpp"

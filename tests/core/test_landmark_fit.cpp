@@ -1,5 +1,6 @@
 // Fitting to 2D landmarks: the built-in cohort's shapes seen by known cameras.
 #include "apathy/cohort.hpp"
+#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/random.hpp"

@@ -1,6 +1,7 @@
 // BU-3DFE and FaceWarehouse folders, written as those databases lay them out from planted data
 // whose every shape is known.
 #include "apathy/error.hpp"
+#include "apathy/dataset_io.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/layouts.hpp"
 #include "apathy/mesh_io.hpp"

@@ -6,7 +6,7 @@
 #include "apathy/image.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/photo_texture.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <doctest/doctest.h>
 

@@ -4,7 +4,7 @@
 #include "apathy/ict_import.hpp"
 #include "apathy/model_file.hpp"
 #include "apathy/planted.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <doctest/doctest.h>
 

@@ -6,7 +6,7 @@
 #include "image.hpp"
 
 #include "apathy/planted.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <doctest/doctest.h>
 

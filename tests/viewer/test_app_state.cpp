@@ -3,10 +3,11 @@
 #include "scene.hpp"
 
 #include "apathy/cohort.hpp"
+#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/gltf_export.hpp"
 #include "apathy/planted.hpp"
-#include "apathy/sources.hpp"
+#include "sources.hpp"
 
 #include <doctest/doctest.h>
 #include <unistd.h>

@@ -1,0 +1,206 @@
+#include "apathy/ict_import.hpp"
+#include "apathy/dataset_io.hpp"
+
+#include "apathy/emotions.hpp"
+
+#include "apathy/atomic_file.hpp"
+#include "apathy/error.hpp"
+#include "apathy/memory.hpp"
+#include "apathy/random.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+namespace apathy {
+namespace fs = std::filesystem;
+
+extern const char* const kDefaultIctRecipe;  // assets/recipes/ict-bu3dfe.json, embedded at build time
+
+namespace {
+
+
+double finite_number(const nlohmann::json& j, const std::string& source, const std::string& where) {
+    if (!j.is_number() || !std::isfinite(j.get<double>())) throw InputError(source, where + " must be a finite number");
+    return j.get<double>();
+}
+
+}  // namespace
+
+EmotionRecipe parse_recipe(const std::string& text, const std::string& source) {
+    EmotionRecipe r;
+    r.source = source;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(text);
+        r.name = j.value("name", std::string("recipe"));
+        for (const auto& [unit, shapes] : j.at("units").items()) {
+            if (!shapes.is_object() || shapes.empty()) throw InputError(source, "unit " + unit + " needs a {shape: weight} object");
+            for (const auto& [shape, weight] : shapes.items())
+                r.units[unit][shape] = finite_number(weight, source, "units." + unit + "." + shape);
+        }
+        for (const auto& [emotion, units] : j.at("emotions").items()) {
+            if (!is_bu3dfe_emotion(emotion))
+                throw InputError(source, "emotion '" + emotion + "' is not one of the six BU-3DFE emotions");
+            for (const auto& [unit, activation] : units.items()) {
+                if (!r.units.count(unit)) throw InputError(source, "emotion " + emotion + " uses unit " + unit + ", which 'units' does not define");
+                r.emotions[emotion][unit] = finite_number(activation, source, "emotions." + emotion + "." + unit);
+            }
+        }
+        if (r.emotions.size() != 6) throw InputError(source, "the recipe needs all six emotions (anger .. surprise)");
+        const nlohmann::json neutral = j.value("neutral", nlohmann::json::object());  // a copy: items() must not outlive it
+        for (const auto& [unit, range] : neutral.items()) {
+            if (!r.units.count(unit)) throw InputError(source, "neutral uses unit " + unit + ", which 'units' does not define");
+            if (!range.is_array() || range.size() != 2) throw InputError(source, "neutral." + unit + " needs [low, high]");
+            r.neutral[unit] = {finite_number(range[0], source, "neutral." + unit), finite_number(range[1], source, "neutral." + unit)};
+        }
+        const nlohmann::json persons = j.value("persons", nlohmann::json::object());
+        if (persons.contains("identity_sd")) r.identity_sd = finite_number(persons["identity_sd"], source, "persons.identity_sd");
+        if (persons.contains("intensity_sd")) r.intensity_sd = finite_number(persons["intensity_sd"], source, "persons.intensity_sd");
+        if (persons.contains("mix_sd")) r.mix_sd = finite_number(persons["mix_sd"], source, "persons.mix_sd");
+        if (persons.contains("curve_exponent")) {
+            const auto& c = persons["curve_exponent"];
+            if (!c.is_array() || c.size() != 2) throw InputError(source, "persons.curve_exponent needs [low, high]");
+            r.curve_low = finite_number(c[0], source, "persons.curve_exponent");
+            r.curve_high = finite_number(c[1], source, "persons.curve_exponent");
+        }
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError(source, std::string("not a valid recipe: ") + e.what());
+    }
+    return r;
+}
+
+EmotionRecipe default_recipe() { return parse_recipe(kDefaultIctRecipe, "built-in recipe ict-bu3dfe"); }
+
+IctCohort import_ict(const std::string& facekit_dir, const IctImportOptions& o) {
+    const fs::path kit_folder = fs::path(facekit_dir) / "FaceXModel";
+    if (!fs::is_directory(kit_folder)) throw InputError(facekit_dir, "not an ICT-FaceKit checkout (no FaceXModel/ folder)");
+    if (o.persons < 1) throw InputError("--persons must be 1 or more");
+    std::set<std::string> shape_names;  // only the shapes the recipe uses are read
+    for (const auto& [unit, shapes] : o.recipe.units)
+        for (const auto& [shape, weight] : shapes) {
+            if (!fs::exists(kit_folder / (shape + ".obj")))
+                throw InputError(o.recipe.source, "names shape '" + shape + "', which " + kit_folder.string() + " does not have");
+            shape_names.insert(shape);
+        }
+    IctCohort cohort = draw_face_cohort(read_facekit(facekit_dir, o.region, shape_names), o);
+    validate_dataset(cohort.data, facekit_dir);
+    return cohort;
+}
+
+IctCohort draw_face_cohort(const FaceKit& kit, const IctImportOptions& o) {
+    if (o.persons < 1) throw InputError("--persons must be 1 or more");
+    const EmotionRecipe& recipe = o.recipe;
+    const auto I = static_cast<Eigen::Index>(kit.identity_names.size());
+    // Each unit as coefficients over the kit's expression shapes (the basis after the identity modes).
+    std::map<std::string, Eigen::VectorXd> unit_weights;
+    for (const auto& [unit, shapes] : recipe.units) {
+        Eigen::VectorXd w = Eigen::VectorXd::Zero(kit.shapes.cols());
+        for (const auto& [shape, weight] : shapes) w[kit.shape_index(shape, recipe.source)] += weight;
+        unit_weights[unit] = w;
+    }
+
+    IctCohort out;
+    out.identity_modes = static_cast<int>(I);
+    FactoredDataset& data = out.data;
+    Dataset& labels = data.labels;
+    char id[16];
+    for (int p = 0; p < o.persons; ++p) {
+        std::snprintf(id, sizeof id, "p%03d", p);
+        labels.persons.push_back(id);
+    }
+    labels.expressions.push_back({"neutral", 0});
+    for (const char* emotion : kBu3dfeEmotions)
+        for (int level = 1; level <= 4; ++level) labels.expressions.push_back({emotion, level});
+    labels.faces = kit.faces;
+    labels.landmarks["ibug68"] = kit.landmarks;
+    labels.parts = kit.parts;
+    labels.texture = {kit.uv, kit.face_uv};
+    data.offset = kit.neutral;
+    data.basis.resize(kit.neutral.size(), I + kit.shapes.cols());
+    advise_huge_pages(data.basis.data(), static_cast<size_t>(data.basis.size()) * sizeof(double));
+    data.basis << kit.identity, kit.shapes;
+    const int P = o.persons, E = labels.expression_count();
+    data.coefficients = Eigen::MatrixXd::Zero(data.basis.cols(), static_cast<Eigen::Index>(P) * E);
+
+    Random rng(o.seed);
+    for (int p = 0; p < P; ++p) {
+        IctPerson person;
+        person.id = labels.persons[static_cast<size_t>(p)];
+        Eigen::VectorXd identity(I);
+        for (Eigen::Index i = 0; i < I; ++i) {
+            identity[i] = rng.normal(0, recipe.identity_sd);
+            person.identity.push_back(identity[i]);
+        }
+        person.curve_exponent = rng.uniform(recipe.curve_low, recipe.curve_high);
+        for (const auto& [emotion, units] : recipe.emotions) {
+            person.intensity[emotion] = rng.normal(1, recipe.intensity_sd);
+            for (const auto& [unit, activation] : units) person.mix[emotion][unit] = std::max(0.0, 1 + rng.normal(0, recipe.mix_sd));
+        }
+        for (const auto& [unit, range] : recipe.neutral) person.neutral[unit] = rng.uniform(range.first, range.second);
+        for (int e = 0; e < E; ++e) {
+            const ExpressionLabel& label = labels.expressions[static_cast<size_t>(e)];
+            Eigen::VectorXd expression = Eigen::VectorXd::Zero(kit.shapes.cols());
+            if (label.is_neutral()) {
+                for (const auto& [unit, a] : person.neutral) expression += a * unit_weights[unit];
+            } else {
+                const double strength = person.intensity[label.emotion] * std::pow(label.level / 4.0, person.curve_exponent);
+                for (const auto& [unit, activation] : recipe.emotions.at(label.emotion))
+                    expression += strength * activation * person.mix[label.emotion][unit] * unit_weights[unit];
+            }
+            auto column = data.coefficients.col(labels.column(p, e));
+            column.head(I) = identity;
+            column.tail(kit.shapes.cols()) = expression;
+        }
+        out.people.push_back(person);
+    }
+    return out;
+}
+
+Eigen::VectorXd IctCohort::apathy_shape(int person) const {
+    const auto I = static_cast<Eigen::Index>(identity_modes);
+    return data.offset + data.basis.leftCols(I) * data.coefficients.col(data.labels.column(person, 0)).head(I);
+}
+
+Eigen::MatrixXd IctCohort::apathy_shapes() const {
+    Eigen::MatrixXd shapes(data.offset.size(), data.person_count());
+    for (int p = 0; p < data.person_count(); ++p) shapes.col(p) = apathy_shape(p);
+    return shapes;
+}
+
+IctImportOptions builtin_cohort_options(int persons, uint64_t seed) {
+    IctImportOptions options;
+    options.persons = persons;
+    options.seed = seed;
+    options.region = IctRegion::head;
+    return options;
+}
+
+IctCohort builtin_cohort(int persons, uint64_t seed) { return draw_face_cohort(builtin_face(), builtin_cohort_options(persons, seed)); }
+
+void write_ict_cohort(const IctCohort& cohort, const IctImportOptions& options, const std::string& folder, Existing existing) {
+    std::vector<std::string> ids;  // the truth's column order, which is the people's
+    for (const IctPerson& person : cohort.people) ids.push_back(person.id);
+    refuse_existing(truth_paths(folder, ids), existing);  // before the dataset, so all or nothing
+    write_dataset(cohort.data, folder, existing);
+    nlohmann::json j;
+    j["source"] = "ICT-FaceKit";
+    j["region"] = options.region == IctRegion::head ? "head" : options.region == IctRegion::narrow ? "narrow"
+                  : options.region == IctRegion::full ? "full" : "face";
+    j["recipe"] = options.recipe.name;
+    j["seed"] = options.seed;
+    j["identity_modes"] = cohort.identity_modes;
+    j["units"] = "millimetres (the kit's centimetres x 10)";
+    j["strength"] = "activation of unit u for emotion k at level l: recipe[k][u] * mix[k][u] * intensity[k] * (l / 4)^curve_exponent";
+    for (const IctPerson& person : cohort.people)
+        j["persons"].push_back({{"id", person.id}, {"identity", person.identity}, {"curve_exponent", person.curve_exponent},
+                                {"intensity", person.intensity}, {"mix", person.mix}, {"neutral", person.neutral},
+                                {"apathy", "truth/apathy_" + person.id + ".obj"}});
+    write_truth(folder, ids, cohort.apathy_shapes(), cohort.data.labels.faces, j.dump(2) + "\n", existing);
+}
+
+}  // namespace apathy

@@ -1,0 +1,211 @@
+#include "apathy/model_file.hpp"
+#include "apathy/dataset_io.hpp"
+
+#include "apathy/atomic_file.hpp"
+#include "apathy/error.hpp"
+#include "apathy/npz.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace apathy {
+using nlohmann::json;
+
+namespace {
+
+json rank_reason_json(const RankReason& reason) {
+    json scores = json::array();
+    for (const RankScore& s : reason.scores)
+        scores.push_back({{"person_rank", s.person_rank},
+                          {"expression_rank", s.expression_rank},
+                          {"expression_transfer", s.expression_transfer},
+                          {"person_transfer", s.person_transfer},
+                          {"centroid_error", s.centroid_error},
+                          {"star_error", s.star_error},
+                          {"star_transfer", s.star_transfer},
+                          {"score", s.score}});
+    return {{"rule", reason.rule}, {"summary", reason.summary}, {"scores", scores}};
+}
+
+RankReason rank_reason_from_json(const json& j) {
+    RankReason reason;
+    reason.rule = j.at("rule").get<std::string>();
+    reason.summary = j.at("summary").get<std::string>();
+    for (const json& s : j.at("scores"))
+        reason.scores.push_back({s.at("person_rank").get<int>(), s.at("expression_rank").get<int>(), s.at("expression_transfer").get<double>(),
+                                 s.at("person_transfer").get<double>(), s.at("centroid_error").get<double>(),
+                                 s.at("star_error").get<double>(), s.at("star_transfer").get<double>(), s.at("score").get<double>()});
+    return reason;
+}
+
+}  // namespace
+
+std::string model_bytes(const Model& model) {
+    const Hosvd& h = model.hosvd;
+    json header;
+    header["format"] = "apathy-model";
+    header["version"] = kModelFormatVersion;
+    header["persons"] = model.persons;
+    json expressions = json::array();
+    for (const auto& e : model.expressions) expressions.push_back(e.name());
+    header["expressions"] = expressions;
+    header["vertex_count"] = model.vertex_count();
+    header["person_rank"] = model.person_rank();
+    header["expression_rank"] = model.expression_rank();
+    header["total_energy"] = h.total_energy;
+    header["lambdas"] = {{"person_tikhonov", model.lambdas.person_tikhonov},
+                         {"person_sum", model.lambdas.person_sum},
+                         {"expression_tikhonov", model.lambdas.expression_tikhonov},
+                         {"expression_sum", model.lambdas.expression_sum}};
+    json landmarks = json::object();
+    for (const auto& [name, indices] : model.landmarks) landmarks[name] = indices;
+    header["landmarks"] = landmarks;
+    if (!model.parts.empty()) header["parts"] = json::parse(parts_to_json(model.parts));
+    json star;
+    star["available"] = model.star.available;
+    star["iterations"] = model.star.iterations;
+    star["residual"] = model.star.residual;
+    json lines = json::array();
+    for (const auto& line : model.star.lines)
+        lines.push_back({{"emotion", line.emotion},
+                         {"expressions", line.expressions},
+                         {"levels", line.levels},
+                         {"positions", line.positions},
+                         {"residual", line.residual}});
+    star["lines"] = lines;
+    header["star"] = star;
+    header["pursuit_sweeps"] = model.pursuit.sweeps;
+    header["rank_choice"] = rank_reason_json(model.rank_reason);
+
+    NpzWriter npz;
+    npz.add_raw("header.json", header.dump(1) + "\n");
+    npz.add("mean_shape", h.mean_shape);
+    npz.add("person_basis", h.person_basis);
+    npz.add("expression_basis", h.expression_basis);
+    // M as a (3N, L2, L3) Fortran array: core[:, l2, l3] is one basis shape.
+    npz.add("core", h.projected.data(), {h.projected.rows(), h.person_rank(), h.expression_rank()});
+    npz.add("person_spectrum", h.person_spectrum);
+    npz.add("expression_spectrum", h.expression_spectrum);
+    npz.add_triangles("faces", model.faces);
+    if (!model.texture.empty()) {
+        npz.add("uv", Eigen::MatrixXd(model.texture.uv));
+        npz.add_triangles("face_uv", model.texture.face_uv);
+    }
+    if (model.star.available) {
+        npz.add("apathy", model.star.apathy);
+        Eigen::MatrixXd directions(static_cast<Eigen::Index>(model.star.lines.size()), model.expression_rank());
+        for (size_t k = 0; k < model.star.lines.size(); ++k)
+            directions.row(static_cast<Eigen::Index>(k)) = model.star.lines[k].direction.transpose();
+        npz.add("line_directions", directions);
+    }
+    if (model.pursuit.axes.size() > 0) {
+        npz.add("pursuit_axes", model.pursuit.axes);
+        npz.add("pursuit_to_axes", model.pursuit.to_axes);
+        npz.add("pursuit_kurtosis", model.pursuit.kurtosis);
+        npz.add("pursuit_moment_eigenvalues", model.pursuit.moment_eigenvalues);
+    }
+    return npz.finish();
+}
+
+Model model_from_bytes(const std::string& bytes, const std::string& source) {
+    NpzReader npz(bytes, source);
+    if (!npz.has("header.json")) throw InputError(source, "not an apathy model (no header.json)");
+    json header;
+    try {
+        header = json::parse(npz.raw("header.json"));
+    } catch (const json::exception&) {
+        throw InputError(source, "corrupt model header (not JSON)");
+    }
+    Model model;
+    try {  // every header access: a field of the wrong type is json::type_error (found by fuzzing)
+        if (!header.is_object() || header.value("format", "") != "apathy-model")
+            throw InputError(source, "not an apathy model (header format is not 'apathy-model')");
+        const int version = header.value("version", -1);
+        if (version != kModelFormatVersion)
+            throw InputError(source, "model format version " + std::to_string(version) + "; this build reads version " +
+                                         std::to_string(kModelFormatVersion));
+        model.persons = header.at("persons").get<std::vector<std::string>>();
+        for (const auto& e : header.at("expressions")) model.expressions.push_back(parse_expression_label(e.get<std::string>()));
+        const Eigen::Index P = model.person_count(), E = model.expression_count();
+        const Eigen::Index vertices = header.at("vertex_count").get<Eigen::Index>();
+        if (vertices < 1 || vertices > 1'000'000'000) throw InputError(source, "corrupt model header: vertex_count out of range");
+        const Eigen::Index n3 = 3 * vertices;
+        const Eigen::Index L2 = header.at("person_rank").get<Eigen::Index>();
+        const Eigen::Index L3 = header.at("expression_rank").get<Eigen::Index>();
+        Hosvd& h = model.hosvd;
+        h.total_energy = header.at("total_energy").get<double>();
+        h.mean_shape = npz.vector("mean_shape", n3);
+        h.person_basis = npz.matrix("person_basis", P, L2);
+        h.expression_basis = npz.matrix("expression_basis", E, L3);
+        h.projected = npz.matrix("core", n3, L2 * L3);
+        h.person_spectrum = npz.vector("person_spectrum", P);
+        h.expression_spectrum = npz.vector("expression_spectrum", E);
+        model.faces = npz.triangles("faces");
+        if (model.faces.size() > 0 && (model.faces.minCoeff() < 0 || model.faces.maxCoeff() >= n3 / 3))
+            throw InputError(source, "face index out of range");
+        const json& l = header.at("lambdas");
+        model.lambdas = {l.at("person_tikhonov").get<double>(), l.at("person_sum").get<double>(),
+                         l.at("expression_tikhonov").get<double>(), l.at("expression_sum").get<double>()};
+        for (auto it = header.at("landmarks").begin(); it != header.at("landmarks").end(); ++it) {
+            auto indices = it.value().get<std::vector<int>>();
+            for (int i : indices)
+                if (i < 0 || i >= n3 / 3) throw InputError(source, "landmark index out of range");
+            model.landmarks[it.key()] = indices;
+        }
+        if (npz.has("face_uv.npy")) {
+            model.texture.uv = npz.matrix("uv", 2);
+            model.texture.face_uv = npz.triangles("face_uv");
+            if (model.texture.face_uv.cols() != model.faces.cols() ||
+                (model.texture.face_uv.size() > 0 &&
+                 (model.texture.face_uv.minCoeff() < 0 || model.texture.face_uv.maxCoeff() >= model.texture.uv.cols())))
+                throw InputError(source, "face_uv does not match the faces and uv");
+            if (!model.texture.uv.allFinite()) throw InputError(source, "uv holds non-finite numbers");
+        }
+        if (header.contains("parts")) model.parts = parts_from_json(header.at("parts").dump(), static_cast<int>(n3 / 3), source);
+        const json& star = header.at("star");
+        model.star.available = star.at("available").get<bool>();
+        model.star.iterations = star.at("iterations").get<int>();
+        model.star.residual = star.at("residual").get<double>();
+        if (model.star.available) {
+            model.star.apathy = npz.vector("apathy", L3);
+            const Eigen::MatrixXd directions =
+                npz.matrix("line_directions", static_cast<Eigen::Index>(star.at("lines").size()), L3);
+            Eigen::Index k = 0;
+            for (const auto& entry : star.at("lines")) {
+                EmotionLine line;
+                line.emotion = entry.at("emotion").get<std::string>();
+                line.expressions = entry.at("expressions").get<std::vector<int>>();
+                line.levels = entry.at("levels").get<std::vector<int>>();
+                line.positions = entry.at("positions").get<std::vector<double>>();
+                line.residual = entry.at("residual").get<double>();
+                for (int j : line.expressions)
+                    if (j < 0 || j >= E) throw InputError(source, "emotion line refers to a missing expression");
+                if (line.levels.size() != line.expressions.size() || line.positions.size() != line.expressions.size())
+                    throw InputError(source, "emotion line '" + line.emotion + "' is inconsistent");
+                line.direction = directions.row(k++).transpose();
+                model.star.lines.push_back(line);
+            }
+        }
+        if (npz.has("pursuit_axes.npy")) {
+            model.pursuit.axes = npz.matrix("pursuit_axes", L3, L3);
+            model.pursuit.to_axes = npz.matrix("pursuit_to_axes", L3, L3);
+            model.pursuit.kurtosis = npz.vector("pursuit_kurtosis", L3);
+            model.pursuit.moment_eigenvalues = npz.vector("pursuit_moment_eigenvalues", L3 * L3);
+            model.pursuit.sweeps = header.value("pursuit_sweeps", 0);
+        }
+        // Optional: a model written before ranks were cross-validated says nothing of its choice.
+        if (header.contains("rank_choice")) model.rank_reason = rank_reason_from_json(header.at("rank_choice"));
+        else model.rank_reason = {"unknown", "the model file does not say how its ranks were chosen", {}};
+    } catch (const json::exception& e) {
+        throw InputError(source, std::string("corrupt model header: ") + e.what());
+    }
+    model.prepare();
+    return model;
+}
+
+void save_model(const Model& model, const std::string& path, Existing existing) {
+    write_file_atomically(path, model_bytes(model), existing);
+}
+
+Model load_model(const std::string& path) { return model_from_bytes(read_file(path), path); }
+
+}  // namespace apathy

@@ -1,0 +1,151 @@
+#include "apathy/model.hpp"
+
+#include "apathy/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace apathy {
+
+double Model::shape_scale() const {
+    const double count = static_cast<double>(std::max(1, person_count() * expression_count()));
+    return std::max(hosvd.total_energy / count, 1e-300);
+}
+
+int Model::person_index(const std::string& id) const {
+    auto it = std::find(persons.begin(), persons.end(), id);
+    if (it == persons.end()) {
+        std::string hint = persons.empty() ? "" : " (persons are " + persons.front() + ".." + persons.back() + ")";
+        throw InputError("unknown person '" + id + "'" + hint);
+    }
+    return static_cast<int>(it - persons.begin());
+}
+
+int Model::expression_index(const std::string& label) const {
+    for (size_t j = 0; j < expressions.size(); ++j)
+        if (expressions[j].name() == label) return static_cast<int>(j);
+    std::string hint = expressions.empty() ? "" : " (e.g. " + expressions.back().name() + ")";
+    throw InputError("unknown expression '" + label + "'" + hint);
+}
+
+int Model::neutral_index() const {
+    for (size_t j = 0; j < expressions.size(); ++j)
+        if (expressions[j].is_neutral()) return static_cast<int>(j);
+    return -1;
+}
+
+Eigen::VectorXd Model::person_coefficients(int person) const { return hosvd.person_basis.row(person).transpose(); }
+
+Eigen::VectorXd Model::expression_coefficients(int expression) const {
+    return hosvd.expression_basis.row(expression).transpose();
+}
+
+Eigen::VectorXd Model::person_mix(const std::vector<std::pair<std::string, double>>& weights) const {
+    if (weights.empty()) throw InputError("person mix needs at least one ID=WEIGHT");
+    Eigen::VectorXd u2 = Eigen::VectorXd::Zero(person_rank());
+    for (const auto& [id, weight] : weights) {
+        if (!std::isfinite(weight)) throw InputError("weight of person '" + id + "' is not a finite number");
+        u2 += weight * person_coefficients(person_index(id));
+    }
+    return u2;
+}
+
+Eigen::VectorXd Model::emotion_coefficients(const std::string& emotion, double strength) const {
+    if (!star.available) throw InputError("this model has no emotion levels, so no emotion lines");
+    if (!std::isfinite(strength)) throw InputError("strength is not a finite number");
+    const int line = star.line_of(emotion);
+    if (line < 0) {
+        std::string names;
+        for (const auto& l : star.lines) names += (names.empty() ? "" : ", ") + l.emotion;
+        throw InputError("unknown emotion '" + emotion + "' (the model has " + names + ")");
+    }
+    return star.point(line, strength);
+}
+
+Eigen::VectorXd Model::apathy_coefficients() const {
+    if (!star.available) throw InputError("this model has no emotion levels, so no point of apathy");
+    return star.apathy;
+}
+
+Eigen::VectorXd Model::axes_to_expression(const Eigen::VectorXd& c) const {
+    if (pursuit.axes.size() == 0) throw InputError("this model has no apathy-centred axes");
+    if (c.size() != pursuit.axes.cols()) throw InputError("expected " + std::to_string(pursuit.axes.cols()) + " axis coordinates");
+    return star.apathy + pursuit.axes * c;
+}
+
+Eigen::VectorXd Model::expression_to_axes(const Eigen::VectorXd& u3) const {
+    if (pursuit.axes.size() == 0) throw InputError("this model has no apathy-centred axes");
+    return pursuit.to_axes * (u3 - star.apathy);
+}
+
+Eigen::VectorXd Model::synthesize(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
+    if (u2.size() != person_rank() || u3.size() != expression_rank())
+        throw InputError("coefficient sizes do not match the model's ranks");
+    Eigen::VectorXd shape = hosvd.mean_shape + contract(hosvd.projected, u2, u3);
+    // Far-out coefficients (a strength of 1e300, say) would give a shape no reader accepts.
+    if (!shape.allFinite() || shape.cwiseAbs().maxCoeff() > kMaxCoordinate)
+        throw InputError("the shape is out of range (|x| <= 1e7 mm): the coefficients are too large");
+    return shape;
+}
+
+void Model::prepare() {
+    core_gram.resize(hosvd.projected.cols(), hosvd.projected.cols());
+    core_gram.setZero();
+    core_gram.selfadjointView<Eigen::Lower>().rankUpdate(hosvd.projected.transpose());
+    core_gram = core_gram.selfadjointView<Eigen::Lower>();
+}
+
+RankChoice training_ranks(const std::vector<ExpressionLabel>& expressions, const RankChoice& requested) {
+    RankChoice ranks = requested;
+    std::set<std::string> emotions;
+    for (const auto& e : expressions)
+        if (!e.is_neutral()) emotions.insert(e.emotion);
+    if (ranks.expression_rank_cap == 0 && !emotions.empty()) ranks.expression_rank_cap = static_cast<int>(emotions.size()) + 1;
+    return ranks;
+}
+
+RankReason training_rank_reason(const Hosvd& hosvd, const RankChoice& ranks) {
+    RankReason reason;
+    reason.rule = ranks.person_rank > 0 && ranks.expression_rank > 0 ? "given" : "energy";
+    reason.summary = describe_rank_choice(hosvd, ranks);
+    return reason;
+}
+
+Model model_from_hosvd(const Dataset& labels, Hosvd hosvd, const Lambdas& lambdas, Eigen::MatrixXd core_gram, bool pursuit) {
+    Model model;
+    model.persons = labels.persons;
+    model.expressions = labels.expressions;
+    model.faces = labels.faces;
+    model.landmarks = labels.landmarks;
+    model.parts = labels.parts;
+    model.texture = labels.texture;
+    model.lambdas = lambdas;
+    model.hosvd = std::move(hosvd);
+    model.star = fit_pencil_of_lines(model.hosvd.expression_basis, model.expressions);
+    if (pursuit && model.star.available && model.expression_count() >= 2)
+        model.pursuit = projection_pursuit(model.hosvd.expression_basis, model.star.apathy);
+    if (core_gram.size() > 0) model.core_gram = std::move(core_gram);
+    else model.prepare();
+    return model;
+}
+
+Model train_model(const Dataset& data, const TrainOptions& options) {
+    validate_dataset(data, "dataset");
+    const RankChoice ranks = training_ranks(data.expressions, options.ranks);
+    Model model = model_from_hosvd(data, compute_hosvd(data.shapes, data.person_count(), data.expression_count(), ranks), options.lambdas);
+    model.rank_reason = training_rank_reason(model.hosvd, ranks);
+    return model;
+}
+
+Model train_model(const FactoredDataset& data, const TrainOptions& options) {
+    validate_dataset(data, "dataset");
+    const RankChoice ranks = training_ranks(data.labels.expressions, options.ranks);
+    Model model = model_from_hosvd(
+        data.labels, compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks),
+        options.lambdas);
+    model.rank_reason = training_rank_reason(model.hosvd, ranks);
+    return model;
+}
+
+}  // namespace apathy

@@ -1,0 +1,46 @@
+// Embedding apathy: train a star-shaped model on the built-in real-face cohort, read each
+// person's face at the point of apathy, and make one new expression, through the installed
+// umbrella header and the apathy::core target alone.
+//
+//   embed [OUT.obj]   prints what it found; exits 1 when the model misses the cohort's truth.
+#include <apathy/apathy.hpp>
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) try {
+    // 20 persons x the 25 BU-3DFE expressions, drawn from the built-in ICT-FaceKit derivative with
+    // recorded parameters: each person's true apathy shape is known.
+    const apathy::IctCohort cohort = apathy::builtin_cohort(20);
+    // Ranks chosen by cross-validation (apathy::report), as `apathy train` chooses them.
+    const apathy::Model model = apathy::train_cross_validated(cohort.data, {}, /*ranks=*/true, /*lambdas=*/false).model;
+    std::printf("trained on %d persons x %d expressions, %d vertices: ranks %d x %d\n",
+                cohort.data.person_count(), cohort.data.expression_count(), cohort.data.vertex_count(),
+                model.hosvd.person_rank(), model.hosvd.expression_rank());
+
+    // The estimated apathy face against the truth, relative to how far the neutral face is from it.
+    double worst = 0, sum = 0;
+    for (int p = 0; p < model.person_count(); ++p) {
+        const Eigen::VectorXd estimate = model.synthesize(model.person_coefficients(p), model.apathy_coefficients());
+        const Eigen::VectorXd truth = cohort.apathy_shape(p);
+        const Eigen::VectorXd neutral = cohort.data.shape(p, model.neutral_index());
+        const double ratio = (estimate - truth).norm() / (neutral - truth).norm();
+        worst = std::max(worst, ratio);
+        sum += ratio;
+    }
+    const double mean = sum / model.person_count();
+    std::printf("apathy error / neutral distance: mean %.3f, worst person %.3f\n", mean, worst);
+
+    // A new expression on the star: happiness at strength 2.5, between the training levels 2 and 3.
+    const Eigen::VectorXd u3 = model.emotion_coefficients("happiness", 2.5);
+    const std::string read_back = apathy::classify_by_star(model, u3);
+    std::printf("happiness at 2.5 reads back as %s\n", read_back.c_str());
+    if (argc > 1) {
+        apathy::write_obj(argv[1], model.synthesize(model.person_coefficients(0), u3), model.faces, apathy::Existing::replace);
+        std::printf("wrote %s\n", argv[1]);
+    }
+    return mean <= 0.25 && read_back == "happiness" ? 0 : 1;
+} catch (const std::exception& e) {
+    std::fprintf(stderr, "embed: %s\n", e.what());
+    return 2;
+}

@@ -1,0 +1,344 @@
+#include "app_state.hpp"
+
+#include "apathy/error.hpp"
+#include "apathy/pts.hpp"
+#include "apathy/gltf_export.hpp"
+#include "apathy/photo_texture.hpp"
+#include "apathy/face_detection.hpp"
+#include "apathy/random.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace apathy::viewer {
+namespace {
+
+const Model& model_of(const AppState& s) {
+    if (!s.model) throw Error("viewer: no model loaded");
+    return *s.model;
+}
+
+/// The emotion slider follows the expression wherever it moved (axes, plot, a fit): the nearest
+/// line and the strength along it.
+void follow_expression(AppState& s) {
+    const Model& m = model_of(s);
+    if (!m.star.available) return;
+    const StarReading r = read_star(m.star, s.expression);
+    if (r.line < 0) return;
+    s.emotion = r.line;
+    s.strength = static_cast<float>(r.strength);
+}
+
+}  // namespace
+
+void frame_shape(Camera& camera, const Eigen::VectorXd& shape, double radius_share) {
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (Eigen::Index v = 0; v < shape.size() / 3; ++v) {
+        lo = lo.cwiseMin(shape.segment<3>(3 * v));
+        hi = hi.cwiseMax(shape.segment<3>(3 * v));
+    }
+    const Eigen::Vector3d centre = 0.5 * (lo + hi);
+    camera.frame(glm::vec3(centre.x(), centre.y(), centre.z()), static_cast<float>(radius_share * (hi - lo).norm()));
+}
+
+namespace {
+
+void apply_weights(AppState& s) {
+    const Model& m = model_of(s);
+    s.person = m.hosvd.person_basis.transpose() * s.person_weights;
+    s.person_dirty = true;
+}
+
+}  // namespace
+
+AppState make_state(std::shared_ptr<const Model> model, std::string source) {
+    AppState s;
+    s.model = std::move(model);
+    s.model_source = std::move(source);
+    const Model& m = *s.model;
+    select_person(s, 0);
+    s.morph_b = std::min(1, m.person_count() - 1);
+    if (m.star.available)
+        set_apathy(s);
+    else
+        s.expression = m.hosvd.expression_basis.colwise().mean().transpose();
+    frame_shape(s.camera, m.hosvd.mean_shape);
+    s.expression_dirty = s.person_dirty = true;
+    return s;
+}
+
+void reset_view(AppState& s) { frame_shape(s.camera, current_shape(s)); }
+
+bool shows_morph(const AppState& s) {
+    const Model& m = model_of(s);
+    if (s.person_weights.size() != m.person_count() || s.morph_a < 0 || s.morph_b < 0 || s.morph_a >= m.person_count() ||
+        s.morph_b >= m.person_count())
+        return false;
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(m.person_count());
+    w[s.morph_a] += 1 - s.morph_t;
+    w[s.morph_b] += s.morph_t;
+    return (w - s.person_weights).cwiseAbs().maxCoeff() < 1e-9;
+}
+
+void select_person(AppState& s, int person) {
+    const Model& m = model_of(s);
+    if (person < 0 || person >= m.person_count()) throw InputError("no person " + std::to_string(person));
+    s.person_weights = Eigen::VectorXd::Zero(m.person_count());
+    s.person_weights[person] = 1;
+    s.morph_a = person;
+    s.morph_t = 0;
+    apply_weights(s);
+}
+
+void set_person_weights(AppState& s, const Eigen::VectorXd& weights) {
+    const Model& m = model_of(s);
+    if (weights.size() != m.person_count() || !weights.allFinite()) throw InputError("person weights do not match the model");
+    const double sum = weights.sum();
+    if (std::abs(sum) < 1e-12) throw InputError("person weights sum to zero");
+    s.person_weights = weights / sum;
+    apply_weights(s);
+}
+
+void set_person_weight(AppState& s, int person, double weight) {
+    const Model& m = model_of(s);
+    if (person < 0 || person >= m.person_count()) throw InputError("no person " + std::to_string(person));
+    if (s.person_weights.size() != m.person_count()) s.person_weights = Eigen::VectorXd::Zero(m.person_count());
+    weight = std::clamp(weight, 0.0, 1.0);
+    const double others = s.person_weights.sum() - s.person_weights[person];
+    Eigen::VectorXd w = s.person_weights;
+    if (others > 1e-12)
+        w *= (1 - weight) / others;  // the rest keep their proportions
+    else if (m.person_count() > 1)
+        w.setConstant((1 - weight) / (m.person_count() - 1));
+    w[person] = weight;
+    s.person_weights = w;
+    apply_weights(s);
+}
+
+void morph_persons(AppState& s, int a, int b, float t) {
+    const Model& m = model_of(s);
+    if (a < 0 || b < 0 || a >= m.person_count() || b >= m.person_count()) throw InputError("no such person");
+    s.morph_a = a;
+    s.morph_b = b;
+    s.morph_t = std::clamp(t, 0.0f, 1.0f);
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(m.person_count());
+    w[a] += 1 - s.morph_t;
+    w[b] += s.morph_t;
+    s.person_weights = w;
+    apply_weights(s);
+}
+
+void random_person(AppState& s, uint64_t seed) {
+    const Model& m = model_of(s);
+    const Eigen::MatrixXd& U2 = m.hosvd.person_basis;
+    const Eigen::RowVectorXd mean = U2.colwise().mean();
+    const Eigen::MatrixXd centred = U2.rowwise() - mean;
+    Eigen::MatrixXd covariance = centred.transpose() * centred / std::max<Eigen::Index>(1, U2.rows() - 1);
+    covariance.diagonal().array() += 1e-12;
+    const Eigen::MatrixXd root = covariance.llt().matrixL();
+    Random random(seed);
+    Eigen::VectorXd z(U2.cols());
+    for (Eigen::Index i = 0; i < z.size(); ++i) z[i] = random.normal();
+    s.person = mean.transpose() + root * z;
+    s.person_weights.resize(0);  // no longer a mix of training persons
+    s.person_dirty = true;
+}
+
+int axis_count(const AppState& s) { return static_cast<int>(model_of(s).pursuit.axes.cols()); }
+
+double axis_value(const AppState& s, int axis) { return model_of(s).expression_to_axes(s.expression)[axis]; }
+
+void set_axis(AppState& s, int axis, double value) {
+    const Model& m = model_of(s);
+    Eigen::VectorXd c = m.expression_to_axes(s.expression);
+    if (axis < 0 || axis >= c.size()) throw InputError("no axis " + std::to_string(axis));
+    c[axis] = value;
+    s.expression = m.axes_to_expression(c);
+    s.expression_dirty = true;
+    follow_expression(s);
+}
+
+void axis_range(const AppState& s, int axis, float& lo, float& hi) {
+    const Model& m = model_of(s);
+    double a = 0, b = 0;  // apathy (0) is always inside
+    for (int j = 0; j < m.expression_count(); ++j) {
+        const double c = m.expression_to_axes(m.expression_coefficients(j))[axis];
+        a = std::min(a, c);
+        b = std::max(b, c);
+    }
+    const double margin = 0.5 * (b - a);
+    lo = static_cast<float>(a - margin);
+    hi = static_cast<float>(b + margin);
+}
+
+void set_emotion_strength(AppState& s, int emotion, float strength) {
+    const Model& m = model_of(s);
+    if (emotion < 0 || emotion >= static_cast<int>(m.star.lines.size())) throw InputError("no emotion line " + std::to_string(emotion));
+    s.emotion = emotion;
+    s.strength = strength;
+    s.expression = m.star.point(emotion, strength);
+    s.expression_dirty = true;
+}
+
+void set_apathy(AppState& s) {
+    s.expression = model_of(s).apathy_coefficients();
+    s.strength = 0;
+    s.expression_dirty = true;
+}
+
+void set_training_expression(AppState& s, int expression) {
+    const Model& m = model_of(s);
+    if (expression < 0 || expression >= m.expression_count()) throw InputError("no expression " + std::to_string(expression));
+    s.expression = m.expression_coefficients(expression);
+    const auto& label = m.expressions[static_cast<size_t>(expression)];
+    const int line = m.star.line_of(label.emotion);
+    if (line >= 0) {
+        s.emotion = line;
+        s.strength = static_cast<float>(label.level);
+    }
+    s.expression_dirty = true;
+}
+
+void set_neutral(AppState& s) {
+    const int n = model_of(s).neutral_index();
+    if (n < 0) throw InputError("this model has no neutral expression");
+    set_training_expression(s, n);
+}
+
+void set_plot_point(AppState& s, int dim_x, int dim_y, double x, double y) {
+    if (dim_x < 0 || dim_y < 0 || dim_x >= s.expression.size() || dim_y >= s.expression.size()) throw InputError("no such plot axis");
+    s.expression[dim_x] = x;
+    s.expression[dim_y] = y;
+    s.expression_dirty = true;
+    follow_expression(s);
+}
+
+int training_dot_at(const AppState& s, int dim_x, int dim_y, double x, double y, double radius_x, double radius_y) {
+    const Eigen::MatrixXd& U3 = model_of(s).hosvd.expression_basis;
+    if (dim_x < 0 || dim_y < 0 || dim_x >= U3.cols() || dim_y >= U3.cols()) return -1;
+    int best = -1;
+    double best_distance = 1;  // in units of the radius: inside the ellipse only
+    for (Eigen::Index j = 0; j < U3.rows(); ++j) {
+        const double dx = (U3(j, dim_x) - x) / radius_x, dy = (U3(j, dim_y) - y) / radius_y;
+        const double d = std::sqrt(dx * dx + dy * dy);
+        if (d <= best_distance) best_distance = d, best = static_cast<int>(j);
+    }
+    return best;
+}
+
+StarReading current_reading(const AppState& s) { return read_star(model_of(s).star, s.expression); }
+
+Eigen::VectorXd current_shape(const AppState& s) { return model_of(s).synthesize(s.person, s.expression); }
+
+void open_photo(AppState& s, const std::string& image_path, const std::string& pts_path) {
+    try {
+        PhotoFit photo;
+        photo.path = image_path;
+        photo.image = read_image(image_path);
+        if (!pts_path.empty()) {
+            photo.points = read_pts(pts_path);
+            photo.points_from = pts_path;
+        } else {
+            photo.faces = detect_faces(photo.image, image_path);
+            photo.points = face_landmarks(photo.image, photo.faces, 0, image_path).landmarks;
+            photo.points_from = "dlib";
+        }
+        photo.generation = s.photo.generation + 1;
+        s.photo = std::move(photo);
+        s.status = "opened " + image_path + " (" + std::to_string(s.photo.points.cols()) + " landmarks from " + s.photo.points_from + ")";
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
+
+void fit_photo(AppState& s) {
+    if (s.photo.points.cols() == 0) {
+        s.error = "open a photo first";
+        return;
+    }
+    try {
+        const LandmarkFit fit = fit_landmarks(*s.model, s.photo.points);
+        s.photo.camera = fit.camera;
+        s.photo.reprojection_error_px = fit.reprojection_error_px;
+        s.photo.fitted = s.photo.shown = true;
+        s.photo.fitted_shape = s.model->synthesize(fit.shape.u2, fit.shape.u3);
+        s.photo.texture = extract_texture(*s.model, s.photo.fitted_shape, fit.camera, s.photo.image, 0).vertex_colours;
+        ++s.photo.texture_generation;
+        s.photo.edited_stale = true;
+        s.person = fit.shape.u2;
+        s.person_weights = fit.shape.p2;
+        s.expression = fit.shape.u3;
+        s.person_dirty = s.expression_dirty = true;
+        follow_expression(s);
+        char line[160];
+        std::snprintf(line, sizeof line, "fitted: reprojection error %.2f px", fit.reprojection_error_px);
+        s.status = line;
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
+
+void hide_photo(AppState& s) { s.photo.shown = false; }
+
+void choose_photo_face(AppState& s, int face) {
+    if (face == s.photo.face || face < 0 || face >= static_cast<int>(s.photo.faces.size())) return;
+    try {
+        s.photo.points = face_landmarks(s.photo.image, s.photo.faces, face, s.photo.path).landmarks;
+        s.photo.face = face;
+        s.photo.fitted = s.photo.shown = s.photo.textured = s.photo.edit = false;
+        s.status = "face " + std::to_string(face) + " chosen: fit to use it";
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
+
+void update_photo_edit(AppState& s) {
+    if (!s.photo.edit || !s.photo.fitted) return;
+    if (!s.photo.edited_stale && !s.person_dirty && !s.expression_dirty && s.photo.edited.width > 0) return;
+    try {
+        s.photo.edited = edit_photo(*s.model, s.photo.fitted_shape, current_shape(s), s.photo.camera, s.photo.image);
+        s.photo.edited_stale = false;
+        ++s.photo.generation;
+    } catch (const Error& e) {
+        s.error = e.what();
+        s.photo.edit = false;
+    }
+}
+
+void export_edited_photo(AppState& s, const std::string& path, Existing existing) {
+    try {
+        if (!s.photo.fitted) throw InputError("fit a photo first");
+        update_photo_edit(s);  // the edit shown, unless the shape changed since it was drawn
+        const bool shown = s.photo.edit && s.photo.edited.width > 0;
+        write_png(shown ? s.photo.edited : edit_photo(*s.model, s.photo.fitted_shape, current_shape(s), s.photo.camera, s.photo.image),
+                  path, existing);
+        s.status = "saved " + path;
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
+
+/// The training person whose weight is (about) one, or "person mix".
+static std::string person_name(const AppState& s) {
+    Eigen::Index best = 0;
+    if (s.person_weights.size() == s.model->person_count() && s.person_weights.maxCoeff(&best) > 1 - 1e-9)
+        return s.model->persons[static_cast<size_t>(best)];
+    return "person mix";
+}
+
+void export_gltf(AppState& s, const std::string& path, bool axes, Existing existing) {
+    try {
+        BlendshapeOptions options;
+        options.axes = axes;
+        options.name = person_name(s);
+        const Blendshapes shapes = make_blendshapes(*s.model, s.person, options);
+        write_glb(path, *s.model, shapes, existing);
+        s.status = "wrote " + path + " (" + std::to_string(shapes.targets.size()) + " morph targets)";
+    } catch (const Error& e) {
+        s.error = e.what();
+    }
+}
+
+}  // namespace apathy::viewer
