@@ -160,147 +160,112 @@ FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, d
     return fit_reduced(model, {model.core_gram, projection, target_energy, model.shape_scale()}, method, options, prop1_fit);
 }
 
-FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options,
-                      const FitResult* prop1_fit) {
-    const Eigen::VectorXd& projection = target.projection;
-    const double target_energy = target.energy;
-    const Eigen::MatrixXd& U2 = model.hosvd.person_basis;
-    const Eigen::MatrixXd& U3 = model.hosvd.expression_basis;
-    if (target.gram.rows() != U2.cols() * U3.cols() || target.gram.cols() != target.gram.rows())
-        throw Error("fit: Gram matrix size does not match the model");
-    const ReducedProblem problem{target.gram, projection, target_energy, U2.cols(), U3.cols()};
-    if (projection.size() != U2.cols() * U3.cols()) throw Error("fit: projection size does not match the model");
-    if (method == FitMethod::prop2 && model.pursuit.axes.size() == 0)
-        throw InputError("prop2 needs the apathy-centred basis, which this model lacks (no emotion levels)");
+namespace {
 
-    const double scale = target.prior_scale;
-    const Lambdas& l = model.lambdas;
-    const bool regularised = method != FitMethod::baseline;
-    const WeightPrior person_prior(U2, regularised ? l.person_tikhonov * scale : 0, regularised ? l.person_sum * scale : 0);
-    const WeightPrior expression_prior(U3, l.expression_tikhonov * scale, l.expression_sum * scale);
-    const double axes_tikhonov = l.expression_tikhonov * scale;
-
-    FitResult result;
-    result.method = method;
-    Eigen::VectorXd axes;
-    FitResult prop1_start;
-    if (method == FitMethod::prop2) {
-        // Start where prop1 ends: from apathy with the mean person, the joint problem on the
-        // apathy-centred axes has poor local minima (expression-transfer errors above 2 in
-        // one fit in ten on the built-in cohort).
-        // The same target's prop1 fit (a landmark fit's, not a dense one's: target.gram, not core_gram).
-        prop1_start = prop1_fit ? *prop1_fit : fit_reduced(model, target, FitMethod::prop1, options);
-        axes = model.expression_to_axes(prop1_start.u3);
-        result.u3 = prop1_start.u3;
-    } else {
-        result.u3 = U3.transpose() * Eigen::VectorXd::Constant(U3.rows(), 1.0 / static_cast<double>(U3.rows()));
+// One fit of Eq. 2 in the core space, in the order it runs: a start (start), a few sweeps of
+// alternating least squares (alternate), Levenberg-Marquardt until it converges (descend), and
+// the result's derived fields (finish). The energy never increases from one step to the next.
+class ReducedFit {
+public:
+    ReducedFit(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options)
+        : model_(model),
+          U2_(model.hosvd.person_basis),
+          U3_(model.hosvd.expression_basis),
+          problem_{target.gram, target.projection, target.energy, U2_.cols(), U3_.cols()},
+          method_(method),
+          options_(options),
+          regularised_(method != FitMethod::baseline),
+          person_prior_(U2_, regularised_ ? model.lambdas.person_tikhonov * target.prior_scale : 0,
+                        regularised_ ? model.lambdas.person_sum * target.prior_scale : 0),
+          expression_prior_(U3_, model.lambdas.expression_tikhonov * target.prior_scale,
+                            model.lambdas.expression_sum * target.prior_scale),
+          axes_tikhonov_(model.lambdas.expression_tikhonov * target.prior_scale),
+          person_row_scale_(U2_.norm() / std::sqrt(static_cast<double>(U2_.rows()))),
+          expression_row_scale_(U3_.norm() / std::sqrt(static_cast<double>(U3_.rows()))) {
+        result_.method = method;
     }
-    result.u2 = U2.transpose() * Eigen::VectorXd::Constant(U2.rows(), 1.0 / static_cast<double>(U2.rows()));
-    if (method == FitMethod::prop2) result.u2 = prop1_start.u2;
-    if (method == FitMethod::baseline) {
-        // From the mean rows, unregularised ALS tends to stall in the valleys of the
-        // ill-conditioned Eq. 2 (relative errors of 0.3 on exact data). It starts instead from
-        // the training expression whose rank-one fit (with u2 solved for) explains w best.
-        double best = std::numeric_limits<double>::infinity();
-        Eigen::MatrixXd A0;
-        Eigen::VectorXd b0;
-        for (Eigen::Index j = 0; j < U3.rows(); ++j) {
-            const Eigen::VectorXd u3 = U3.row(j).transpose();
-            problem.person_system(u3, A0, b0);
-            const Eigen::VectorXd u2 = least_squares(A0, b0);
-            const double e = problem.shape_energy(u2, u3);
-            if (e < best) {
-                best = e;
-                result.u2 = u2;
-                result.u3 = u3;
-            }
-        }
-    }
-    auto total_energy = [&]() {
-        double e = problem.shape_energy(result.u2, result.u3);
-        if (method == FitMethod::baseline) return e;
-        e += person_prior.energy(person_prior.weights(result.u2));
-        if (method == FitMethod::prop1) e += expression_prior.energy(expression_prior.weights(result.u3));
-        if (method == FitMethod::prop2) e += axes_tikhonov * axes.squaredNorm();
-        return e;
-    };
 
-    const double person_row_scale = U2.norm() / std::sqrt(static_cast<double>(U2.rows()));
-    const double expression_row_scale = U3.norm() / std::sqrt(static_cast<double>(U3.rows()));
-    // Eq. 2 is invariant under (a u2, u3 / a); without a prior ALS drifts along that valley
-    // towards huge u2 and tiny u3 and stalls, and where Levenberg-Marquardt stops along it depends
-    // on rounding. Rebalancing to the training rows' scale leaves the shape, hence the energy,
-    // unchanged, and makes the split (and so the transfer errors) a function of the shape alone.
-    auto rebalance = [&] {
-        const double n2 = result.u2.norm() / person_row_scale, n3 = result.u3.norm() / expression_row_scale;
-        if (n2 > 0 && n3 > 0) {
-            const double a = std::sqrt(n3 / n2);
-            result.u2 *= a;
-            result.u3 /= a;
+    // prop1 and the baseline start from the mean training person; prop1 from the mean training
+    // expression, prop2 where `prop1_start` (the same target's prop1 fit) ends, the baseline from
+    // the best rank-one fit of a training expression.
+    void start(const FitResult* prop1_start) {
+        result_.u2 = U2_.transpose() * Eigen::VectorXd::Constant(U2_.rows(), 1.0 / static_cast<double>(U2_.rows()));
+        if (method_ == FitMethod::prop2) {
+            // From apathy with the mean person, the joint problem on the apathy-centred axes has
+            // poor local minima (expression-transfer errors above 2 in one fit in ten on the
+            // built-in cohort).
+            axes_ = model_.expression_to_axes(prop1_start->u3);
+            result_.u3 = prop1_start->u3;
+            result_.u2 = prop1_start->u2;
+        } else {
+            result_.u3 = U3_.transpose() * Eigen::VectorXd::Constant(U3_.rows(), 1.0 / static_cast<double>(U3_.rows()));
         }
-    };
-    Eigen::MatrixXd A;
-    Eigen::VectorXd b;
-    double previous = total_energy();
+        if (method_ == FitMethod::baseline) start_baseline();
+        previous_ = total_energy();
+    }
+
     // ALS (exact block minimisers) makes fast progress at first but crawls along the bilinear
-    // valley (hundreds of sweeps on the built-in cohort); after a few sweeps a damped
-    // Gauss-Newton (Levenberg-Marquardt) step on (u2, u3) jointly finishes in a handful.
-    // Steps that would raise the energy are rejected, so the energy never increases.
-    const int als_sweeps = std::min(options.max_iterations, 3);
-    bool converged = false;
-    for (result.iterations = 1; result.iterations <= als_sweeps; ++result.iterations) {
-        problem.person_system(result.u3, A, b);
-        result.u2 = regularised ? person_prior.solve(A, b) : least_squares(A, b);
-        result.energy.push_back(total_energy());
+    // valley (hundreds of sweeps on the built-in cohort): a few sweeps, then descend(). True when
+    // the sweeps already converged.
+    bool alternate() {
+        const int sweeps = std::min(options_.max_iterations, 3);
+        Eigen::MatrixXd A;
+        Eigen::VectorXd b;
+        for (result_.iterations = 1; result_.iterations <= sweeps; ++result_.iterations) {
+            problem_.person_system(result_.u3, A, b);
+            result_.u2 = regularised_ ? person_prior_.solve(A, b) : least_squares(A, b);
+            result_.energy.push_back(total_energy());
 
-        problem.expression_system(result.u2, A, b);
-        if (method == FitMethod::baseline) {
-            result.u3 = least_squares(A, b);
-        } else if (method == FitMethod::prop1) {
-            result.u3 = expression_prior.solve(A, b);
-        } else {  // prop2: u3 = a + U3~ c, Tikhonov on c
-            const Eigen::MatrixXd& T = model.pursuit.axes;
-            Eigen::MatrixXd system = T.transpose() * A * T;
-            system.diagonal().array() += axes_tikhonov;
-            axes = system.ldlt().solve(T.transpose() * (b - A * model.star.apathy));
-            result.u3 = model.star.apathy + T * axes;
+            problem_.expression_system(result_.u2, A, b);
+            if (method_ == FitMethod::baseline) {
+                result_.u3 = least_squares(A, b);
+            } else if (method_ == FitMethod::prop1) {
+                result_.u3 = expression_prior_.solve(A, b);
+            } else {  // prop2: u3 = a + U3~ c, Tikhonov on c
+                const Eigen::MatrixXd& T = model_.pursuit.axes;
+                Eigen::MatrixXd system = T.transpose() * A * T;
+                system.diagonal().array() += axes_tikhonov_;
+                axes_ = system.ldlt().solve(T.transpose() * (b - A * model_.star.apathy));
+                result_.u3 = model_.star.apathy + T * axes_;
+            }
+            if (method_ == FitMethod::baseline) rebalance();
+            const double current = total_energy();
+            result_.energy.push_back(current);
+            if (previous_ - current <= options_.tolerance * std::max(previous_, 1e-300)) return true;
+            previous_ = current;
         }
-        if (method == FitMethod::baseline) rebalance();
-        const double current = total_energy();
-        result.energy.push_back(current);
-        if (previous - current <= options.tolerance * std::max(previous, 1e-300)) {
-            converged = true;
-            break;
-        }
-        previous = current;
+        return false;
     }
-    if (!converged) {
-        const Eigen::Index L2 = U2.cols(), L3 = U3.cols();
-        const bool on_axes = method == FitMethod::prop2;
-        const Eigen::MatrixXd& T = model.pursuit.axes;
+
+    // A damped Gauss-Newton (Levenberg-Marquardt) step on (u2, u3) jointly (on (u2, c) for prop2)
+    // until the energy stops falling; steps that would raise it are rejected.
+    void descend() {
+        const Eigen::Index L2 = U2_.cols(), L3 = U3_.cols();
+        const bool on_axes = method_ == FitMethod::prop2;
+        const Eigen::MatrixXd& T = model_.pursuit.axes;
         Eigen::MatrixXd prior = Eigen::MatrixXd::Zero(L2 + L3, L2 + L3);  // u^T Q u - 2 q^T u
         Eigen::VectorXd prior_linear = Eigen::VectorXd::Zero(L2 + L3);
-        if (regularised) {
-            prior.topLeftCorner(L2, L2) = person_prior.quadratic();
-            prior_linear.head(L2) = person_prior.linear();
+        if (regularised_) {
+            prior.topLeftCorner(L2, L2) = person_prior_.quadratic();
+            prior_linear.head(L2) = person_prior_.linear();
         }
-        if (method == FitMethod::prop1) {
-            prior.bottomRightCorner(L3, L3) = expression_prior.quadratic();
-            prior_linear.tail(L3) = expression_prior.linear();
+        if (method_ == FitMethod::prop1) {
+            prior.bottomRightCorner(L3, L3) = expression_prior_.quadratic();
+            prior_linear.tail(L3) = expression_prior_.linear();
         }
-        if (on_axes) prior.bottomRightCorner(L3, L3).diagonal().array() += axes_tikhonov;
+        if (on_axes) prior.bottomRightCorner(L3, L3).diagonal().array() += axes_tikhonov_;
         auto parameters = [&] {
             Eigen::VectorXd theta(L2 + L3);
-            theta << result.u2, (on_axes ? axes : result.u3);
+            theta << result_.u2, (on_axes ? axes_ : result_.u3);
             return theta;
         };
         auto set_parameters = [&](const Eigen::VectorXd& theta) {
-            result.u2 = theta.head(L2);
+            result_.u2 = theta.head(L2);
             if (on_axes) {
-                axes = theta.tail(L3);
-                result.u3 = model.star.apathy + T * axes;
+                axes_ = theta.tail(L3);
+                result_.u3 = model_.star.apathy + T * axes_;
             } else {
-                result.u3 = theta.tail(L3);
+                result_.u3 = theta.tail(L3);
             }
         };
         Eigen::MatrixXd S;
@@ -310,9 +275,10 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
         // |S_ii|) grows with the square of the data's scale and spent the first ten steps of a fit
         // of millimetre data shrinking itself.
         double damping = 1e-3, floor = 0;
-        for (; result.iterations <= options.max_iterations; ++result.iterations) {
+        bool converged = false;
+        for (; result_.iterations <= options_.max_iterations; ++result_.iterations) {
             const Eigen::VectorXd theta = parameters();
-            problem.joint_system(result.u2, result.u3, S, G);
+            problem_.joint_system(result_.u2, result_.u3, S, G);
             if (on_axes) {  // chain rule through u3 = a + T c
                 S.rightCols(L3) = S.rightCols(L3) * T;
                 S.bottomRows(L3) = T.transpose() * S.bottomRows(L3);
@@ -327,12 +293,12 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
                 damped.diagonal().array() += damping * (S.diagonal().cwiseAbs().array() + floor);
                 set_parameters(theta - damped.ldlt().solve(G));
                 const double current = total_energy();
-                if (std::isfinite(current) && current < previous) {
+                if (std::isfinite(current) && current < previous_) {
                     accepted = true;
                     damping = std::max(damping / 3, 1e-15);
-                    result.energy.push_back(current);
-                    const bool done = previous - current <= options.tolerance * std::max(previous, 1e-300);
-                    previous = current;
+                    result_.energy.push_back(current);
+                    const bool done = previous_ - current <= options_.tolerance * std::max(previous_, 1e-300);
+                    previous_ = current;
                     if (done) converged = true;
                 } else {
                     damping *= 4;
@@ -345,16 +311,100 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
             if (converged) break;
         }
     }
-    result.iterations = std::min(result.iterations, options.max_iterations);
-    if (method == FitMethod::baseline) rebalance();
 
-    if (regularised) result.p2 = person_prior.weights(result.u2);
-    if (method == FitMethod::prop1) result.p3 = expression_prior.weights(result.u3);
-    if (model.pursuit.axes.size() > 0) result.axes = model.expression_to_axes(result.u3);
-    result.relative_error =
-        target_energy > 0 ? std::sqrt(problem.shape_energy(result.u2, result.u3) / target_energy) : 0.0;
-    result.reading = read_star(model.star, result.u3);
-    return result;
+    FitResult finish() {
+        result_.iterations = std::min(result_.iterations, options_.max_iterations);
+        if (method_ == FitMethod::baseline) rebalance();
+        if (regularised_) result_.p2 = person_prior_.weights(result_.u2);
+        if (method_ == FitMethod::prop1) result_.p3 = expression_prior_.weights(result_.u3);
+        if (model_.pursuit.axes.size() > 0) result_.axes = model_.expression_to_axes(result_.u3);
+        result_.relative_error = problem_.target_energy > 0
+                                     ? std::sqrt(problem_.shape_energy(result_.u2, result_.u3) / problem_.target_energy)
+                                     : 0.0;
+        result_.reading = read_star(model_.star, result_.u3);
+        return std::move(result_);
+    }
+
+private:
+    // From the mean rows, unregularised ALS tends to stall in the valleys of the ill-conditioned
+    // Eq. 2 (relative errors of 0.3 on exact data). It starts instead from the training expression
+    // whose rank-one fit (with u2 solved for) explains w best.
+    void start_baseline() {
+        double best = std::numeric_limits<double>::infinity();
+        Eigen::MatrixXd A;
+        Eigen::VectorXd b;
+        for (Eigen::Index j = 0; j < U3_.rows(); ++j) {
+            const Eigen::VectorXd u3 = U3_.row(j).transpose();
+            problem_.person_system(u3, A, b);
+            const Eigen::VectorXd u2 = least_squares(A, b);
+            const double e = problem_.shape_energy(u2, u3);
+            if (e < best) {
+                best = e;
+                result_.u2 = u2;
+                result_.u3 = u3;
+            }
+        }
+    }
+
+    double total_energy() const {
+        double e = problem_.shape_energy(result_.u2, result_.u3);
+        if (method_ == FitMethod::baseline) return e;
+        e += person_prior_.energy(person_prior_.weights(result_.u2));
+        if (method_ == FitMethod::prop1) e += expression_prior_.energy(expression_prior_.weights(result_.u3));
+        if (method_ == FitMethod::prop2) e += axes_tikhonov_ * axes_.squaredNorm();
+        return e;
+    }
+
+    // Eq. 2 is invariant under (a u2, u3 / a); without a prior ALS drifts along that valley
+    // towards huge u2 and tiny u3 and stalls, and where Levenberg-Marquardt stops along it depends
+    // on rounding. Rebalancing to the training rows' scale leaves the shape, hence the energy,
+    // unchanged, and makes the split (and so the transfer errors) a function of the shape alone.
+    void rebalance() {
+        const double n2 = result_.u2.norm() / person_row_scale_, n3 = result_.u3.norm() / expression_row_scale_;
+        if (n2 > 0 && n3 > 0) {
+            const double a = std::sqrt(n3 / n2);
+            result_.u2 *= a;
+            result_.u3 /= a;
+        }
+    }
+
+    const Model& model_;
+    const Eigen::MatrixXd& U2_;
+    const Eigen::MatrixXd& U3_;
+    const ReducedProblem problem_;
+    const FitMethod method_;
+    const FitOptions& options_;
+    const bool regularised_;
+    const WeightPrior person_prior_, expression_prior_;
+    const double axes_tikhonov_;
+    const double person_row_scale_, expression_row_scale_;
+    FitResult result_;
+    Eigen::VectorXd axes_;  // prop2's apathy-centred coordinates c (u3 = a + U3~ c)
+    double previous_ = 0;   // the energy after the last accepted step
+};
+
+}  // namespace
+
+FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options,
+                      const FitResult* prop1_fit) {
+    const Eigen::Index L2 = model.hosvd.person_rank(), L3 = model.hosvd.expression_rank();
+    if (target.gram.rows() != L2 * L3 || target.gram.cols() != target.gram.rows())
+        throw Error("fit: Gram matrix size does not match the model");
+    if (target.projection.size() != L2 * L3) throw Error("fit: projection size does not match the model");
+    if (method == FitMethod::prop2 && model.pursuit.axes.size() == 0)
+        throw InputError("prop2 needs the apathy-centred basis, which this model lacks (no emotion levels)");
+
+    // prop2 starts from the same target's prop1 fit (a landmark fit's, not a dense one's:
+    // target.gram, not core_gram), the caller's when it has one.
+    FitResult prop1_start;
+    if (method == FitMethod::prop2 && !prop1_fit) {
+        prop1_start = fit_reduced(model, target, FitMethod::prop1, options);
+        prop1_fit = &prop1_start;
+    }
+    ReducedFit fit(model, target, method, options);
+    fit.start(prop1_fit);
+    if (!fit.alternate()) fit.descend();
+    return fit.finish();
 }
 
 FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod method, const FitOptions& options) {
