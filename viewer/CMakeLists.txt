@@ -57,9 +57,14 @@ add_library(apathy_headless STATIC programs/headless.cpp programs/offscreen.cpp)
 target_include_directories(apathy_headless PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/programs)
 target_link_libraries(apathy_headless PUBLIC apathy_render_gl apathy_viewer_ui PkgConfig::OSMESA)
 
+# What both programs do before they draw: the model options, the starting state, failures.
+add_library(apathy_viewer_startup STATIC programs/startup.cpp)
+target_include_directories(apathy_viewer_startup PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/programs)
+target_link_libraries(apathy_viewer_startup PUBLIC apathy_viewer_logic apathy_app PRIVATE CLI11::CLI11)
+
 add_executable(apathy-render programs/render_main.cpp)
-target_link_libraries(apathy-render PRIVATE apathy_headless apathy_app CLI11::CLI11)
+target_link_libraries(apathy-render PRIVATE apathy_headless apathy_viewer_startup CLI11::CLI11)
 
 add_executable(apathy-viewer programs/viewer_main.cpp)
-target_link_libraries(apathy-viewer PRIVATE apathy_render_gl apathy_viewer_ui apathy_app glfw OpenGL::GL CLI11::CLI11)
+target_link_libraries(apathy-viewer PRIVATE apathy_render_gl apathy_viewer_ui apathy_viewer_startup glfw OpenGL::GL CLI11::CLI11)
 install(TARGETS apathy-viewer apathy-render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,11 +1,12 @@
 // apathy-render: headless images through OSMesa (no display): one state, or the paper's grids.
 #include "headless.hpp"
 #include "scene.hpp"
+#include "startup.hpp"
+
+#include "sources.hpp"
 
 #include "apathy/error.hpp"
-#include "exit_codes.hpp"
 #include "apathy/photo_texture.hpp"
-#include "sources.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -61,13 +62,12 @@ int write_edited_photos(AppState& state, const std::string& morph_to, int frames
 
 int main(int argc, char** argv) {
     CLI::App app{"apathy-render: render a face model to PNG without a display (OSMesa)", "apathy-render"};
-    std::string model_path, data, scene_path, out, size, grid, view = "front", fit_path, photo_path, morph_to;
+    StartOptions start;
+    std::string out, size, grid, view = "front", fit_path, photo_path, morph_to;
     int frames = 10, face = 0;
     ShapeRequest request;
     bool wireframe = false, landmarks = false, heat_map = false, force = false, textured = false, edit = false;
-    app.add_option("--model", model_path, "Model file");
-    app.add_option("--data", data, "Dataset folder or 'builtin' (the default when neither is given)");
-    app.add_option("--scene", scene_path, "Scene JSON saved by the viewer (model, state, camera, display)");
+    add_start_options(app, start);
     app.add_option("--person", request.person, "Training person ID");
     app.add_option("--person-weights", request.person_weights, "Weighted mix, e.g. p000=0.5,p001=0.5");
     app.add_option("--expression", request.expression, "Training expression, e.g. happiness_3");
@@ -103,13 +103,9 @@ int main(int argc, char** argv) {
     const Existing existing = force ? Existing::replace : Existing::keep;
     try {
         if (morph_to.empty()) refuse_existing({out}, existing);  // before loading or training anything
-        Scene scene;
-        const bool has_scene = !scene_path.empty();
-        if (has_scene) scene = load_scene(scene_path);
-        const std::string source = pick_source(model_path, data, scene.model_source);
-        auto model = std::make_shared<const Model>(load_source(source));
-        AppState state = make_state(model, source);
-        if (has_scene) apply_scene(state, scene);
+        AppState state = start_state(start);
+        const std::shared_ptr<const Model> model = state.model;
+        const bool has_scene = !start.scene_path.empty();
         LandmarkFitFile fit;
         if (!fit_path.empty()) {
             fit = read_landmark_fit(fit_path, face);
@@ -162,14 +158,7 @@ int main(int argc, char** argv) {
         write_png(image, out, existing);
         std::cout << "wrote " << out << " (" << image.width << "x" << image.height << ")\n";
         return 0;
-    } catch (const FileExistsError& e) {
-        std::cerr << "apathy-render: " << e.what() << " (--force replaces it)\n";
-        return cli::exit_code_of(e);
-    } catch (const Error& e) {
-        std::cerr << "apathy-render: " << e.what() << "\n";
-        return cli::exit_code_of(e);
     } catch (const std::exception& e) {
-        std::cerr << "apathy-render: internal error: " << e.what() << "\n";
-        return 1;
+        return report_failure("apathy-render", e);
     }
 }

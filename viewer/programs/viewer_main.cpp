@@ -7,9 +7,11 @@
 #include "thumbnails.hpp"
 #include "ui.hpp"
 
+#include "startup.hpp"
+
 #include "apathy/error.hpp"
-#include "exit_codes.hpp"
 #include "apathy/mesh_io.hpp"
+#include "exit_codes.hpp"
 #include "sources.hpp"
 
 #include <CLI/CLI.hpp>
@@ -24,6 +26,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 using namespace apathy;
 using namespace apathy::viewer;
@@ -120,20 +123,254 @@ std::string export_error(const Error& e) {
 extern "C" int __lsan_is_turned_off() { return 1; }
 #endif
 
-int main(int argc, char** argv) {
-    CLI::App app{"apathy-viewer: explore a star-shaped tensor face model live", "apathy-viewer"};
-    std::string model_path, data, scene_path, screenshot, photo, photo_points;
-    bool fit_photo_now = false, force = false;
+namespace {
+
+struct ViewerOptions {
+    StartOptions start;
+    std::string screenshot;    ///< --screenshot: render this PNG after `frames` frames and exit
     int frames = 3;
-    app.add_option("--model", model_path, "Model file");
-    app.add_option("--data", data, "Dataset folder or 'builtin' (the default: the built-in cohort)");
-    app.add_option("--scene", scene_path, "Scene JSON to restore (saved from the Export panel)");
-    app.add_option("--screenshot", screenshot, "Render the full window with its UI to this PNG and exit");
-    app.add_option("--frames", frames, "Frames to render before --screenshot (default 3)")->check(CLI::Range(1, 1000));
-    app.add_option("--photo", photo, "Open a photo in the Fit photo panel (its landmarks found with dlib)");
-    app.add_option("--photo-landmarks", photo_points, "The photo's 68 landmarks as a .pts file instead");
-    app.add_flag("--fit-photo", fit_photo_now, "Fit the photo at start");
-    app.add_flag("--force", force, "With --screenshot: replace the PNG if it exists (without it that is an error)");
+    bool force = false;        ///< replace --screenshot's PNG
+    std::string photo, photo_points;
+    bool fit_photo_now = false;
+};
+
+// The window's frame loop: input, panels, the face, the panels' requests, one frame at a time.
+class ViewerWindow {
+public:
+    ViewerWindow(GLFWwindow* window, AppState state, const ViewerOptions& options)
+        : window_(window), state_(std::move(state)), options_(options), recent_(RecentFiles::default_store()),
+          frames_left_(options.frames) {
+        ui_.photo_path = options.photo;  // the panel shows what --photo opened
+        ui_.photo_points_path = options.photo_points;
+        ui_.recent = &recent_;
+        ui_.zenity = have_zenity();
+        ui_.thumbnail = [this](int p, unsigned& t, float& u0, float& v0, float& u1, float& v1) {
+            return thumbnails_.tile(p, t, u0, v0, u1, v1);
+        };
+    }
+
+    // Until the window closes, or --screenshot is written: the exit code.
+    int run() {
+        auto last_frame = std::chrono::steady_clock::now();
+        while (!glfwWindowShouldClose(window_)) {
+            wait_for_events();
+            follow_content_scale();
+            ImGui_ImplOpenGL3_NewFrame();
+            ImGui_ImplGlfw_NewFrame();
+            ImGui::NewFrame();
+            glfwGetFramebufferSize(window_, &fb_w_, &fb_h_);
+            glfwGetWindowSize(window_, &win_w_, &win_h_);
+            read_mouse();
+            apply_keys();
+            draw_panels();
+            update_face();
+            draw_frame();
+            carry_out_requests();
+            if (!options_.screenshot.empty() && --frames_left_ <= 0) return write_screenshot_and_exit();
+            glfwSwapBuffers(window_);
+            const auto now = std::chrono::steady_clock::now();
+            ui_.fps = 1.0f / std::max(1e-3f, std::chrono::duration<float>(now - last_frame).count());
+            last_frame = now;
+        }
+        return 0;
+    }
+
+private:
+    // Idle when nothing changes; a few extra frames after input let ImGui settle.
+    void wait_for_events() {
+        if (options_.screenshot.empty() && redraws_ <= 0) glfwWaitEvents();
+        else glfwPollEvents();
+        redraws_ = std::max(redraws_ - 1, 0);
+        if (options_.screenshot.empty() && redraws_ == 0) redraws_ = 2;
+    }
+
+    // Fonts and sizes follow the monitor's content scale (a DPI change moves the window).
+    void follow_content_scale() {
+        float scale_x = 1, scale_y = 1;
+        glfwGetWindowContentScale(window_, &scale_x, &scale_y);
+        if (scale_x > 0 && std::abs(scale_x - applied_scale_) > 1e-3f) {
+            ImGui::GetStyle().ScaleAllSizes(scale_x / applied_scale_);
+            ImGui::GetIO().FontGlobalScale = scale_x;
+            applied_scale_ = ui_.dpi_scale = scale_x;
+        }
+    }
+
+    // Drags orbit (left) and pan (right, middle) the camera, the wheel zooms, unless ImGui has the mouse.
+    void read_mouse() {
+        double mx, my;
+        glfwGetCursorPos(window_, &mx, &my);
+        const int buttons[3] = {GLFW_MOUSE_BUTTON_LEFT, GLFW_MOUSE_BUTTON_RIGHT, GLFW_MOUSE_BUTTON_MIDDLE};
+        for (int i = 0; i < 3; ++i) {
+            const bool down = glfwGetMouseButton(window_, buttons[i]) == GLFW_PRESS;
+            if ((down && !was_down_[i]) || g_pressed[i]) {  // a new press: the drag starts where it went down
+                last_x_ = g_pressed[i] ? g_press_x[i] : mx;
+                last_y_ = g_pressed[i] ? g_press_y[i] : my;
+            }
+            was_down_[i] = down;
+            g_pressed[i] = false;
+        }
+        if (!ImGui::GetIO().WantCaptureMouse) {
+            const float dx = static_cast<float>(mx - last_x_), dy = static_cast<float>(my - last_y_);
+            if (was_down_[0]) state_.camera.orbit(dx, dy);
+            if (was_down_[1] || was_down_[2]) state_.camera.pan(dx, dy, static_cast<float>(win_h_));
+            if (g_scroll != 0) state_.camera.zoom(g_scroll);
+        }
+        g_scroll = 0;
+        last_x_ = mx;
+        last_y_ = my;
+    }
+
+    void apply_keys() {
+        const KeyPresses keys = g_keys;
+        g_keys = KeyPresses{};
+        if (keys.screenshot > 0) ui_.requests.screenshot = true;
+        if (keys.toggle_ui) state_.display.show_ui = !state_.display.show_ui;
+        if (keys.frame) reset_view(state_);
+        if (keys.help) ui_.show_help = !ui_.show_help;
+        // Undo and redo apply before this frame is drawn (and before a screenshot pressed with them).
+        if (keys.undo && !history_.undo(state_)) state_.status = "nothing to undo";
+        if (keys.redo && !history_.redo(state_)) state_.status = "nothing to redo";
+        if (keys.open) open_file_browser(ui_, FileBrowser::Purpose::open_model);
+        if (keys.quit) glfwSetWindowShouldClose(window_, GLFW_TRUE);
+        if (keys.dismiss) {  // the frontmost thing closes: the error, else the help, else the browser
+            if (!state_.error.empty()) state_.error.clear();
+            else if (ui_.show_help) ui_.show_help = false;
+            else ui_.browser.open = false;
+        }
+        extra_screenshots_ = std::max(0, keys.screenshot - 1);  // two taps within one frame: two files
+    }
+
+    void draw_panels() {
+        int vx, vw;
+        view_rect(state_, ui_, win_w_, 1.0f, vx, vw);
+        ui_.view_x = static_cast<float>(vx), ui_.view_y = 0;
+        ui_.view_width = static_cast<float>(vw), ui_.view_height = static_cast<float>(win_h_);
+        ui_.undo_steps = history_.undo_steps();
+        ui_.redo_steps = history_.redo_steps();
+        const ImGuiIO& io = ImGui::GetIO();
+        if (state_.display.show_ui) draw_ui(state_, ui_);
+        else if (state_.display.heat_map) draw_heat_legend(state_.display.heat_max_mm, io.DisplaySize.x, io.DisplaySize.y);
+        ImGui::Render();
+    }
+
+    // A slider drag updates the mesh in the same frame. A few person thumbnails a frame, until all
+    // are made (then the loop idles again); none in the first frame, so the window shows the face
+    // as soon as it can.
+    void update_face() {
+        try {
+            view_.sync(state_);
+        } catch (const Error& e) {
+            state_.error = e.what();
+        }
+        if (state_.display.show_ui && frame_number_ > 0 && thumbnails_.update(state_.model, 4)) redraws_ = std::max(redraws_, 2);
+        ++frame_number_;
+    }
+
+    // The face between the panels, then the panels over it; a screenshot without the panels is
+    // taken between the two.
+    void draw_frame() {
+        const float pixel_ratio = win_w_ > 0 ? static_cast<float>(fb_w_) / static_cast<float>(win_w_) : 1.0f;
+        int vx, vw;
+        view_rect(state_, ui_, fb_w_, pixel_ratio, vx, vw);
+        glViewport(0, 0, fb_w_, fb_h_);
+        glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        view_.draw(state_, vx, 0, vw, fb_h_, false);
+        if (ui_.requests.screenshot && !ui_.requests.screenshot_with_ui) {
+            try {
+                save_screenshots();
+            } catch (const Error& e) {
+                state_.error = export_error(e);
+            }
+            ui_.requests.screenshot = false;
+        }
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    }
+
+    void save_screenshots() {
+        do {
+            const std::string written = write_numbered(ui_.paths.screenshot, ui_.paths.existing(),
+                                                       [&](const std::string& path, Existing e) { save_window(fb_w_, fb_h_, path, e); });
+            state_.status = "saved " + written;
+        } while (extra_screenshots_-- > 0);
+    }
+
+    // The panels' one-shot requests (exports, opening, undo); a failed one leaves the state as it was.
+    void carry_out_requests() {
+        UiRequests& r = ui_.requests;
+        try {
+            if (r.screenshot) save_screenshots();
+            if (r.export_obj) {
+                const Eigen::VectorXd shape = current_shape(state_);
+                state_.status = "wrote " + write_numbered(ui_.paths.mesh, ui_.paths.existing(), [&](const std::string& path, Existing e) {
+                    write_obj(path, shape, state_.model->faces, e);
+                });
+            }
+            if (r.export_gltf)
+                write_numbered(ui_.paths.gltf, ui_.paths.existing(),
+                               [&](const std::string& path, Existing e) { export_gltf(state_, path, r.gltf_axes, e); });
+            if (r.save_scene)
+                state_.status = "saved " + write_numbered(ui_.paths.scene, ui_.paths.existing(),
+                                                          [&](const std::string& path, Existing e) { save_scene(state_, path, e); });
+            if (r.load) {
+                open_path(state_, ui_.paths.load);
+                recent_.add(ui_.paths.load);
+            }
+            if (r.export_edited_photo)
+                write_numbered(ui_.paths.edited_photo, ui_.paths.existing(),
+                               [&](const std::string& path, Existing e) { export_edited_photo(state_, path, e); });
+            if (r.undo && !history_.undo(state_)) state_.status = "nothing to undo";
+            if (r.redo && !history_.redo(state_)) state_.status = "nothing to redo";
+        } catch (const Error& e) {
+            state_.error = export_error(e);
+        } catch (const std::exception& e) {
+            state_.error = e.what();
+        }
+        // A whole drag is one undo step: the face is recorded once the mouse is released.
+        if (!ImGui::IsAnyMouseDown() && !r.undo && !r.redo) history_.commit(state_);
+        UiRequests next;  // one-shot requests cleared, the panel's boxes kept
+        next.screenshot_with_ui = r.screenshot_with_ui;
+        next.gltf_axes = r.gltf_axes;
+        r = next;
+    }
+
+    int write_screenshot_and_exit() {
+        try {
+            save_window(fb_w_, fb_h_, options_.screenshot, options_.force ? Existing::replace : Existing::keep);
+            std::cout << "wrote " << options_.screenshot << " (" << fb_w_ << "x" << fb_h_ << ")\n";
+            return 0;
+        } catch (const Error& e) {
+            std::cerr << "apathy-viewer: " << e.what() << "\n";
+            return cli::exit_code_of(e);
+        }
+    }
+
+    GLFWwindow* window_;
+    AppState state_;
+    const ViewerOptions& options_;
+    MeshView view_;
+    PersonThumbnails thumbnails_;
+    History history_;
+    RecentFiles recent_;
+    UiContext ui_;
+    int fb_w_ = 0, fb_h_ = 0, win_w_ = 0, win_h_ = 0;  // this frame's framebuffer and window sizes
+    double last_x_ = 0, last_y_ = 0;
+    bool was_down_[3] = {false, false, false};
+    float applied_scale_ = 1;
+    int frames_left_, redraws_ = 3, extra_screenshots_ = 0;
+    long frame_number_ = 0;
+};
+
+// Parses the command line: an exit code when the program should stop (help, a bad option).
+std::optional<int> parse_options(int argc, char** argv, ViewerOptions& o) {
+    CLI::App app{"apathy-viewer: explore a star-shaped tensor face model live", "apathy-viewer"};
+    add_start_options(app, o.start);
+    app.add_option("--screenshot", o.screenshot, "Render the full window with its UI to this PNG and exit");
+    app.add_option("--frames", o.frames, "Frames to render before --screenshot (default 3)")->check(CLI::Range(1, 1000));
+    app.add_option("--photo", o.photo, "Open a photo in the Fit photo panel (its landmarks found with dlib)");
+    app.add_option("--photo-landmarks", o.photo_points, "The photo's 68 landmarks as a .pts file instead");
+    app.add_flag("--fit-photo", o.fit_photo_now, "Fit the photo at start");
+    app.add_flag("--force", o.force, "With --screenshot: replace the PNG if it exists (without it that is an error)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -142,33 +379,27 @@ int main(int argc, char** argv) {
         std::cerr << "apathy-viewer: " << e.what() << " (see apathy-viewer --help)\n";
         return 2;
     }
+    return std::nullopt;
+}
 
-    const Existing screenshot_existing = force ? Existing::replace : Existing::keep;
-    AppState state;
-    try {
-        if (!screenshot.empty()) refuse_existing({screenshot}, screenshot_existing);
-        Scene scene;
-        if (!scene_path.empty()) scene = load_scene(scene_path);
-        const std::string source = pick_source(model_path, data, scene.model_source);
-        state = make_state(load_shared(source), source);
-        if (!scene_path.empty()) apply_scene(state, scene);
-        if (!photo.empty()) {
-            open_photo(state, photo, photo_points);
-            if (!state.error.empty()) throw InputError(state.error);
-            if (fit_photo_now) fit_photo(state);
-            if (!state.error.empty()) throw InputError(state.error);
-        }
-    } catch (const FileExistsError& e) {
-        std::cerr << "apathy-viewer: " << e.what() << " (--force replaces it)\n";
-        return cli::exit_code_of(e);
-    } catch (const Error& e) {
-        std::cerr << "apathy-viewer: " << e.what() << "\n";
-        return cli::exit_code_of(e);
+// The state the window opens on, with --photo opened (and fitted with --fit-photo).
+AppState initial_state(const ViewerOptions& o) {
+    if (!o.screenshot.empty()) refuse_existing({o.screenshot}, o.force ? Existing::replace : Existing::keep);
+    AppState state = start_state(o.start);
+    if (!o.photo.empty()) {
+        open_photo(state, o.photo, o.photo_points);
+        if (!state.error.empty()) throw InputError(state.error);
+        if (o.fit_photo_now) fit_photo(state);
+        if (!state.error.empty()) throw InputError(state.error);
     }
+    return state;
+}
 
+// An OpenGL 3.3 core window with Dear ImGui on it, or nullptr (having said why).
+GLFWwindow* open_window() {
     if (!glfwInit()) {
         std::cerr << "apathy-viewer: no display (GLFW could not initialise; try xvfb-run, or apathy-render)\n";
-        return 1;
+        return nullptr;
     }
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
@@ -178,7 +409,7 @@ int main(int argc, char** argv) {
     if (!window) {
         std::cerr << "apathy-viewer: could not open an OpenGL 3.3 core window\n";
         glfwTerminate();
-        return 1;
+        return nullptr;
     }
     glfwMakeContextCurrent(window);
     glfwSwapInterval(1);
@@ -192,189 +423,35 @@ int main(int argc, char** argv) {
     ImGui::StyleColorsDark();
     ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains the callbacks above
     ImGui_ImplOpenGL3_Init("#version 330");
+    return window;
+}
 
-    int exit_code = 0;
-    {
-        MeshView view;
-        PersonThumbnails thumbnails;
-        History history;
-        RecentFiles recent(RecentFiles::default_store());
-        UiContext ui;
-        ui.photo_path = photo;  // the panel shows what --photo opened
-        ui.photo_points_path = photo_points;
-        ui.recent = &recent;
-        ui.zenity = have_zenity();
-        ui.thumbnail = [&thumbnails](int p, unsigned& t, float& u0, float& v0, float& u1, float& v1) { return thumbnails.tile(p, t, u0, v0, u1, v1); };
-        double last_x = 0, last_y = 0;
-        bool was_down[3] = {false, false, false};
-        float applied_scale = 1;
-        int frames_left = frames, redraws = 3;
-        long frame_number = 0;
-        auto last_frame = std::chrono::steady_clock::now();
-        while (!glfwWindowShouldClose(window)) {
-            // Idle when nothing changes; a few extra frames after input let ImGui settle.
-            if (screenshot.empty() && redraws <= 0) glfwWaitEvents();
-            else glfwPollEvents();
-            redraws = std::max(redraws - 1, 0);
-            if (screenshot.empty() && redraws == 0) redraws = 2;
-
-            // Fonts and sizes follow the monitor's content scale (a DPI change moves the window).
-            float scale_x = 1, scale_y = 1;
-            glfwGetWindowContentScale(window, &scale_x, &scale_y);
-            if (scale_x > 0 && std::abs(scale_x - applied_scale) > 1e-3f) {
-                ImGui::GetStyle().ScaleAllSizes(scale_x / applied_scale);
-                ImGui::GetIO().FontGlobalScale = scale_x;
-                applied_scale = ui.dpi_scale = scale_x;
-            }
-
-            ImGui_ImplOpenGL3_NewFrame();
-            ImGui_ImplGlfw_NewFrame();
-            ImGui::NewFrame();
-            const ImGuiIO& io = ImGui::GetIO();
-            double mx, my;
-            glfwGetCursorPos(window, &mx, &my);
-            int fb_w, fb_h, win_w, win_h;
-            glfwGetFramebufferSize(window, &fb_w, &fb_h);
-            glfwGetWindowSize(window, &win_w, &win_h);
-            const float pixel_ratio = win_w > 0 ? static_cast<float>(fb_w) / static_cast<float>(win_w) : 1.0f;
-            const int buttons[3] = {GLFW_MOUSE_BUTTON_LEFT, GLFW_MOUSE_BUTTON_RIGHT, GLFW_MOUSE_BUTTON_MIDDLE};
-            for (int i = 0; i < 3; ++i) {
-                const bool down = glfwGetMouseButton(window, buttons[i]) == GLFW_PRESS;
-                if ((down && !was_down[i]) || g_pressed[i]) {  // a new press: the drag starts where it went down
-                    last_x = g_pressed[i] ? g_press_x[i] : mx;
-                    last_y = g_pressed[i] ? g_press_y[i] : my;
-                }
-                was_down[i] = down;
-                g_pressed[i] = false;
-            }
-            if (!io.WantCaptureMouse) {  // the camera ignores the mouse while ImGui uses it
-                const float dx = static_cast<float>(mx - last_x), dy = static_cast<float>(my - last_y);
-                if (was_down[0]) state.camera.orbit(dx, dy);
-                if (was_down[1] || was_down[2]) state.camera.pan(dx, dy, static_cast<float>(win_h));
-                if (g_scroll != 0) state.camera.zoom(g_scroll);
-            }
-            g_scroll = 0;
-            last_x = mx;
-            last_y = my;
-            const KeyPresses keys = g_keys;
-            g_keys = KeyPresses{};
-            if (keys.screenshot > 0) ui.requests.screenshot = true;
-            if (keys.toggle_ui) state.display.show_ui = !state.display.show_ui;
-            if (keys.frame) reset_view(state);
-            if (keys.help) ui.show_help = !ui.show_help;
-            // Undo and redo apply before this frame is drawn (and before a screenshot pressed with them).
-            if (keys.undo && !history.undo(state)) state.status = "nothing to undo";
-            if (keys.redo && !history.redo(state)) state.status = "nothing to redo";
-            if (keys.open) open_file_browser(ui, FileBrowser::Purpose::open_model);
-            if (keys.quit) glfwSetWindowShouldClose(window, GLFW_TRUE);
-            if (keys.dismiss) {  // the frontmost thing closes: the error, else the help, else the browser
-                if (!state.error.empty()) state.error.clear();
-                else if (ui.show_help) ui.show_help = false;
-                else ui.browser.open = false;
-            }
-            int extra_screenshots = std::max(0, keys.screenshot - 1);  // two taps within one frame: two files
-
-            {
-                int vx, vw;
-                view_rect(state, ui, win_w, 1.0f, vx, vw);
-                ui.view_x = static_cast<float>(vx), ui.view_y = 0;
-                ui.view_width = static_cast<float>(vw), ui.view_height = static_cast<float>(win_h);
-            }
-            ui.undo_steps = history.undo_steps();
-            ui.redo_steps = history.redo_steps();
-            if (state.display.show_ui) draw_ui(state, ui);
-            else if (state.display.heat_map) draw_heat_legend(state.display.heat_max_mm, io.DisplaySize.x, io.DisplaySize.y);
-            ImGui::Render();
-
-            // A slider drag updates the mesh in the same frame.
-            try {
-                view.sync(state);
-            } catch (const Error& e) {
-                state.error = e.what();
-            }
-            // A few person thumbnails a frame, until all are made (then the loop idles again); none in
-            // the first frame, so the window shows the face as soon as it can.
-            if (state.display.show_ui && frame_number > 0 && thumbnails.update(state.model, 4)) redraws = std::max(redraws, 2);
-            ++frame_number;
-            int vx, vw;
-            view_rect(state, ui, fb_w, pixel_ratio, vx, vw);
-            glViewport(0, 0, fb_w, fb_h);
-            glClearColor(0.16f, 0.17f, 0.19f, 1.0f);
-            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-            view.draw(state, vx, 0, vw, fb_h, false);
-            const bool screenshot_without_ui = ui.requests.screenshot && !ui.requests.screenshot_with_ui;
-            auto save_screenshot = [&] {
-                do {
-                    const std::string written = write_numbered(ui.paths.screenshot, ui.paths.existing(),
-                                                               [&](const std::string& path, Existing e) { save_window(fb_w, fb_h, path, e); });
-                    state.status = "saved " + written;
-                } while (extra_screenshots-- > 0);
-            };
-            if (screenshot_without_ui) {
-                try {
-                    save_screenshot();
-                } catch (const Error& e) {
-                    state.error = export_error(e);
-                }
-                ui.requests.screenshot = false;
-            }
-            ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-
-            try {
-                if (ui.requests.screenshot) save_screenshot();
-                if (ui.requests.export_obj) {
-                    const Eigen::VectorXd shape = current_shape(state);
-                    state.status = "wrote " + write_numbered(ui.paths.mesh, ui.paths.existing(), [&](const std::string& path, Existing e) {
-                        write_obj(path, shape, state.model->faces, e);
-                    });
-                }
-                if (ui.requests.export_gltf)
-                    write_numbered(ui.paths.gltf, ui.paths.existing(),
-                                   [&](const std::string& path, Existing e) { export_gltf(state, path, ui.requests.gltf_axes, e); });
-                if (ui.requests.save_scene)
-                    state.status = "saved " + write_numbered(ui.paths.scene, ui.paths.existing(),
-                                                             [&](const std::string& path, Existing e) { save_scene(state, path, e); });
-                if (ui.requests.load) {
-                    open_path(state, ui.paths.load);
-                    recent.add(ui.paths.load);
-                }
-                if (ui.requests.export_edited_photo)
-                    write_numbered(ui.paths.edited_photo, ui.paths.existing(),
-                                   [&](const std::string& path, Existing e) { export_edited_photo(state, path, e); });
-                if (ui.requests.undo && !history.undo(state)) state.status = "nothing to undo";
-                if (ui.requests.redo && !history.redo(state)) state.status = "nothing to redo";
-            } catch (const Error& e) {
-                state.error = export_error(e);  // the state stays as it was
-            } catch (const std::exception& e) {
-                state.error = e.what();
-            }
-            // A whole drag is one undo step: the face is recorded once the mouse is released.
-            if (!ImGui::IsAnyMouseDown() && !ui.requests.undo && !ui.requests.redo) history.commit(state);
-            UiRequests next;  // one-shot requests cleared, the panel's boxes kept
-            next.screenshot_with_ui = ui.requests.screenshot_with_ui;
-            next.gltf_axes = ui.requests.gltf_axes;
-            ui.requests = next;
-
-            if (!screenshot.empty() && --frames_left <= 0) {
-                try {
-                    save_window(fb_w, fb_h, screenshot, screenshot_existing);
-                    std::cout << "wrote " << screenshot << " (" << fb_w << "x" << fb_h << ")\n";
-                } catch (const Error& e) {
-                    std::cerr << "apathy-viewer: " << e.what() << "\n";
-                    exit_code = cli::exit_code_of(e);
-                }
-                break;
-            }
-            glfwSwapBuffers(window);
-            const auto now = std::chrono::steady_clock::now();
-            ui.fps = 1.0f / std::max(1e-3f, std::chrono::duration<float>(now - last_frame).count());
-            last_frame = now;
-        }
-    }
+void close_window(GLFWwindow* window) {
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
     glfwDestroyWindow(window);
     glfwTerminate();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    ViewerOptions options;
+    if (const std::optional<int> stop = parse_options(argc, argv, options)) return *stop;
+    AppState state;
+    try {
+        state = initial_state(options);
+    } catch (const std::exception& e) {
+        return report_failure("apathy-viewer", e);
+    }
+    GLFWwindow* window = open_window();
+    if (!window) return 1;
+    int exit_code = 0;
+    {
+        ViewerWindow viewer(window, std::move(state), options);  // its GL objects go before the context
+        exit_code = viewer.run();
+    }
+    close_window(window);
     return exit_code;
 }
