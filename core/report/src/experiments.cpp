@@ -172,6 +172,62 @@ void append(std::map<std::string, std::vector<double>>& all, const std::vector<s
             if (done[static_cast<size_t>(k)][i]) all[fit_method_name(kMethods[k])].push_back(fold[static_cast<size_t>(k)][i]);
 }
 
+// The folds' outcomes gathered into the evaluation's figures: errors per method, and the
+// confusion of each classification rule.
+class EvaluationTally {
+public:
+    explicit EvaluationTally(const Dataset& labels) : labels_(labels), class_labels_(class_labels(labels.expressions)) {
+        for (const auto& rule : kRules) {
+            classes_[rule].labels = class_labels_;
+            classes_[rule].confusion.assign(class_labels_.size(), std::vector<int>(class_labels_.size(), 0));
+        }
+    }
+
+    // A held-out person: its fit errors, expression-transfer errors and the expressions it was read as.
+    void add_person_fold(const FoldOutcome& out, bool transfer, bool classify) {
+        append(fit_errors_, out.fit, out.done);
+        if (transfer) append(expression_errors_, out.transfer, out.done);
+        if (!classify) return;
+        for (size_t r = 0; r < kRules.size(); ++r)
+            for (size_t e = 0; e < labels_.expressions.size(); ++e)
+                if (!out.predicted[r][e].empty())
+                    ++classes_[kRules[r]].confusion[label_index(labels_.expressions[e].emotion)][label_index(out.predicted[r][e])];
+    }
+    // A held-out expression: its fit errors and person-transfer errors.
+    void add_expression_fold(const FoldOutcome& out) {
+        append(fit_errors_, out.fit, out.done);
+        append(person_errors_, out.transfer, out.done);
+    }
+
+    void write_to(Evaluation& out, bool transfer, bool classify) {
+        if (transfer)
+            for (const auto& [name, errors] : fit_errors_)
+                out.transfer[name] = {summarise(errors), summarise(person_errors_[name]), summarise(expression_errors_[name])};
+        if (classify)
+            for (auto& [rule, c] : classes_) {
+                int correct = 0, total = 0;
+                for (size_t i = 0; i < c.confusion.size(); ++i)
+                    for (size_t j = 0; j < c.confusion.size(); ++j) total += c.confusion[i][j], correct += i == j ? c.confusion[i][j] : 0;
+                if (total == 0) continue;
+                c.accuracy = static_cast<double>(correct) / total;
+                out.classification[rule] = c;
+            }
+    }
+
+private:
+    // FoldOutcome::predicted's rows: the three fits' centroid readings, then prop1's star reading.
+    inline static const std::vector<std::string> kRules = {"baseline", "prop1", "prop2", "apathy_angular"};
+
+    size_t label_index(const std::string& l) const {
+        return static_cast<size_t>(std::find(class_labels_.begin(), class_labels_.end(), l) - class_labels_.begin());
+    }
+
+    const Dataset& labels_;
+    const std::vector<std::string> class_labels_;
+    std::map<std::string, std::vector<double>> fit_errors_, person_errors_, expression_errors_;
+    std::map<std::string, Classification> classes_;
+};
+
 Evaluation evaluate_folds(const Dataset& labels, const folds::FoldMaker& maker, const EvaluationOptions& o) {
     const int P = labels.person_count(), E = labels.expression_count();
     LambdaCurve curve;
@@ -183,18 +239,7 @@ Evaluation evaluate_folds(const Dataset& labels, const folds::FoldMaker& maker, 
     std::vector<char> is_lambda_fold(static_cast<size_t>(P), 0);
     for (int f = 0; f < curve.folds; ++f) is_lambda_fold[static_cast<size_t>(lambda_fold_person(f, curve.folds, P))] = 1;
 
-    std::map<std::string, std::vector<double>> fit_errors, person_errors, expression_errors;
-    const std::vector<std::string> labels_of_classes = class_labels(labels.expressions);
-    std::map<std::string, Classification> classes;
-    const std::vector<std::string> rules = {"baseline", "prop1", "prop2", "apathy_angular"};
-    for (const auto& rule : rules) {
-        classes[rule].labels = labels_of_classes;
-        classes[rule].confusion.assign(labels_of_classes.size(), std::vector<int>(labels_of_classes.size(), 0));
-    }
-    auto label_index = [&](const std::string& l) {
-        return static_cast<size_t>(std::find(labels_of_classes.begin(), labels_of_classes.end(), l) - labels_of_classes.begin());
-    };
-
+    EvaluationTally tally(labels);
     if (o.transfer || o.classify)  // leave one person out: expression transfer, classification
         folds::for_each_fold<FoldOutcome>(
             P, maker.parallel, "leave-one-person-out", o.progress, o.cancel,
@@ -205,15 +250,8 @@ Evaluation evaluate_folds(const Dataset& labels, const folds::FoldMaker& maker, 
                 return out;
             },
             [&](int, FoldOutcome& out) {
-                append(fit_errors, out.fit, out.done);
-                if (o.transfer) append(expression_errors, out.transfer, out.done);
+                tally.add_person_fold(out, o.transfer, o.classify);
                 for (size_t g = 0; g < out.lambda_errors.size(); ++g) curve.error[g] += out.lambda_errors[g] / curve.folds;
-                if (o.classify)
-                    for (size_t r = 0; r < rules.size(); ++r)
-                        for (int e = 0; e < E; ++e)
-                            if (!out.predicted[r][static_cast<size_t>(e)].empty())
-                                ++classes[rules[r]].confusion[label_index(labels.expressions[static_cast<size_t>(e)].emotion)]
-                                                             [label_index(out.predicted[r][static_cast<size_t>(e)])];
             });
     if (o.transfer)  // leave one expression out: person transfer
         folds::for_each_fold<FoldOutcome>(
@@ -222,30 +260,15 @@ Evaluation evaluate_folds(const Dataset& labels, const folds::FoldMaker& maker, 
                 return fit_held_out(maker.make(folds::without_expression(P, E, e), folds::columns_of_expression(labels, e)), HeldOut::expression,
                                     false, o.fit);
             },
-            [&](int, FoldOutcome& out) {
-                append(fit_errors, out.fit, out.done);
-                append(person_errors, out.transfer, out.done);
-            });
+            [&](int, FoldOutcome& out) { tally.add_expression_fold(out); });
     if (o.progress) o.progress("done", 1, 1);
-    if (!o.transfer) fit_errors.clear();
 
     Evaluation out;
     if (o.lambda) {
         finish_lambda_curve(curve);
         out.lambda = curve;
     }
-    if (o.transfer)
-        for (const auto& [name, errors] : fit_errors)
-            out.transfer[name] = {summarise(errors), summarise(person_errors[name]), summarise(expression_errors[name])};
-    if (o.classify)
-        for (auto& [rule, c] : classes) {
-            int correct = 0, total = 0;
-            for (size_t i = 0; i < c.confusion.size(); ++i)
-                for (size_t j = 0; j < c.confusion.size(); ++j) total += c.confusion[i][j], correct += i == j ? c.confusion[i][j] : 0;
-            if (total == 0) continue;
-            c.accuracy = static_cast<double>(correct) / total;
-            out.classification[rule] = c;
-        }
+    tally.write_to(out, o.transfer, o.classify);
     return out;
 }
 
