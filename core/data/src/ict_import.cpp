@@ -92,6 +92,58 @@ IctCohort import_ict(const std::string& facekit_dir, const IctImportOptions& o) 
     return cohort;
 }
 
+namespace {
+
+// The cohort's labels: persons p000.., the neutral and the 24 BU-3DFE expressions, the kit's mesh.
+Dataset cohort_labels(const FaceKit& kit, int persons) {
+    Dataset labels;
+    char id[16];
+    for (int p = 0; p < persons; ++p) {
+        std::snprintf(id, sizeof id, "p%03d", p);
+        labels.persons.push_back(id);
+    }
+    labels.expressions.push_back({"neutral", 0});
+    for (const char* emotion : kBu3dfeEmotions)
+        for (int level = 1; level <= 4; ++level) labels.expressions.push_back({emotion, level});
+    labels.faces = kit.faces;
+    labels.landmarks["ibug68"] = kit.landmarks;
+    labels.parts = kit.parts;
+    labels.texture = {kit.uv, kit.face_uv};
+    return labels;
+}
+
+// One person's recorded parameters, drawn in a fixed order (identity, strength curve, each
+// emotion's intensity and unit mix, the neutral's units) so a seed gives the same cohort.
+IctPerson draw_person(Random& rng, const EmotionRecipe& recipe, Eigen::Index identity_modes, const std::string& id) {
+    IctPerson person;
+    person.id = id;
+    for (Eigen::Index i = 0; i < identity_modes; ++i) person.identity.push_back(rng.normal(0, recipe.identity_sd));
+    person.curve_exponent = rng.uniform(recipe.curve_low, recipe.curve_high);
+    for (const auto& [emotion, units] : recipe.emotions) {
+        person.intensity[emotion] = rng.normal(1, recipe.intensity_sd);
+        for (const auto& [unit, activation] : units) person.mix[emotion][unit] = std::max(0.0, 1 + rng.normal(0, recipe.mix_sd));
+    }
+    for (const auto& [unit, range] : recipe.neutral) person.neutral[unit] = rng.uniform(range.first, range.second);
+    return person;
+}
+
+// The person's expression as coefficients over the kit's expression shapes: the neutral's units, or
+// the emotion's units at the person's strength for the level, times the person's mix.
+Eigen::VectorXd expression_of(const IctPerson& person, const ExpressionLabel& label, const EmotionRecipe& recipe,
+                              const std::map<std::string, Eigen::VectorXd>& unit_weights, Eigen::Index shape_count) {
+    Eigen::VectorXd expression = Eigen::VectorXd::Zero(shape_count);
+    if (label.is_neutral()) {
+        for (const auto& [unit, a] : person.neutral) expression += a * unit_weights.at(unit);
+        return expression;
+    }
+    const double strength = person.intensity.at(label.emotion) * std::pow(label.level / 4.0, person.curve_exponent);
+    for (const auto& [unit, activation] : recipe.emotions.at(label.emotion))
+        expression += strength * activation * person.mix.at(label.emotion).at(unit) * unit_weights.at(unit);
+    return expression;
+}
+
+}  // namespace
+
 IctCohort draw_face_cohort(const FaceKit& kit, const IctImportOptions& o) {
     if (o.persons < 1) throw InputError("--persons must be 1 or more");
     const EmotionRecipe& recipe = o.recipe;
@@ -107,56 +159,25 @@ IctCohort draw_face_cohort(const FaceKit& kit, const IctImportOptions& o) {
     IctCohort out;
     out.identity_modes = static_cast<int>(I);
     FactoredDataset& data = out.data;
-    Dataset& labels = data.labels;
-    char id[16];
-    for (int p = 0; p < o.persons; ++p) {
-        std::snprintf(id, sizeof id, "p%03d", p);
-        labels.persons.push_back(id);
-    }
-    labels.expressions.push_back({"neutral", 0});
-    for (const char* emotion : kBu3dfeEmotions)
-        for (int level = 1; level <= 4; ++level) labels.expressions.push_back({emotion, level});
-    labels.faces = kit.faces;
-    labels.landmarks["ibug68"] = kit.landmarks;
-    labels.parts = kit.parts;
-    labels.texture = {kit.uv, kit.face_uv};
+    data.labels = cohort_labels(kit, o.persons);
     data.offset = kit.neutral;
     data.basis.resize(kit.neutral.size(), I + kit.shapes.cols());
     advise_huge_pages(data.basis.data(), static_cast<size_t>(data.basis.size()) * sizeof(double));
     data.basis << kit.identity, kit.shapes;
-    const int P = o.persons, E = labels.expression_count();
+    const int P = o.persons, E = data.labels.expression_count();
     data.coefficients = Eigen::MatrixXd::Zero(data.basis.cols(), static_cast<Eigen::Index>(P) * E);
 
     Random rng(o.seed);
     for (int p = 0; p < P; ++p) {
-        IctPerson person;
-        person.id = labels.persons[static_cast<size_t>(p)];
-        Eigen::VectorXd identity(I);
-        for (Eigen::Index i = 0; i < I; ++i) {
-            identity[i] = rng.normal(0, recipe.identity_sd);
-            person.identity.push_back(identity[i]);
-        }
-        person.curve_exponent = rng.uniform(recipe.curve_low, recipe.curve_high);
-        for (const auto& [emotion, units] : recipe.emotions) {
-            person.intensity[emotion] = rng.normal(1, recipe.intensity_sd);
-            for (const auto& [unit, activation] : units) person.mix[emotion][unit] = std::max(0.0, 1 + rng.normal(0, recipe.mix_sd));
-        }
-        for (const auto& [unit, range] : recipe.neutral) person.neutral[unit] = rng.uniform(range.first, range.second);
+        IctPerson person = draw_person(rng, recipe, I, data.labels.persons[static_cast<size_t>(p)]);
+        const Eigen::Map<const Eigen::VectorXd> identity(person.identity.data(), I);
         for (int e = 0; e < E; ++e) {
-            const ExpressionLabel& label = labels.expressions[static_cast<size_t>(e)];
-            Eigen::VectorXd expression = Eigen::VectorXd::Zero(kit.shapes.cols());
-            if (label.is_neutral()) {
-                for (const auto& [unit, a] : person.neutral) expression += a * unit_weights[unit];
-            } else {
-                const double strength = person.intensity[label.emotion] * std::pow(label.level / 4.0, person.curve_exponent);
-                for (const auto& [unit, activation] : recipe.emotions.at(label.emotion))
-                    expression += strength * activation * person.mix[label.emotion][unit] * unit_weights[unit];
-            }
-            auto column = data.coefficients.col(labels.column(p, e));
+            auto column = data.coefficients.col(data.labels.column(p, e));
             column.head(I) = identity;
-            column.tail(kit.shapes.cols()) = expression;
+            column.tail(kit.shapes.cols()) =
+                expression_of(person, data.labels.expressions[static_cast<size_t>(e)], recipe, unit_weights, kit.shapes.cols());
         }
-        out.people.push_back(person);
+        out.people.push_back(std::move(person));
     }
     return out;
 }
