@@ -48,7 +48,7 @@ void BM_train(benchmark::State& state) {
     const long resident_before = apathy::bench::status_kib("VmRSS:");
     for (auto _ : state) {
         apathy::Model model = apathy::train_model(data);
-        benchmark::DoNotOptimize(model.hosvd.projected.data());
+        benchmark::DoNotOptimize(model.hosvd().projected.data());
     }
     const double tensor_mib = static_cast<double>(data.shapes.size()) * sizeof(double) / (1024.0 * 1024.0);
     const double peak_mib = static_cast<double>(apathy::bench::status_kib("VmHWM:")) / 1024.0;
@@ -134,7 +134,7 @@ BENCHMARK(BM_evaluate_cohort)->Unit(benchmark::kSecond)->Iterations(1);
 // `train --lambdas cv` (cross-validation, then the training) <= 2 s.
 double seconds_per_training(const apathy::Dataset& data) {
     const auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < 5; ++i) benchmark::DoNotOptimize(apathy::train_model(data).hosvd.projected.data());
+    for (int i = 0; i < 5; ++i) benchmark::DoNotOptimize(apathy::train_model(data).hosvd().projected.data());
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 5;
 }
 
@@ -160,7 +160,7 @@ void BM_train_lambdas_cv_paper_sized(benchmark::State& state) {
         const apathy::LambdaCurve curve = apathy::cross_validate_lambdas(paper_sized().data, options);
         options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = curve.best;
         apathy::Model model = apathy::train_model(paper_sized().data, options);
-        benchmark::DoNotOptimize(model.hosvd.projected.data());
+        benchmark::DoNotOptimize(model.hosvd().projected.data());
     }
 }
 BENCHMARK(BM_train_lambdas_cv_paper_sized)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
@@ -173,7 +173,7 @@ void BM_train_ranks_cv_paper_sized(benchmark::State& state) {
     for (auto _ : state) {
         const apathy::CrossValidatedTraining trained = apathy::train_cross_validated(paper_sized().data, {}, true, false);
         L2 = trained.model.person_rank(), L3 = trained.model.expression_rank();
-        benchmark::DoNotOptimize(trained.model.hosvd.projected.data());
+        benchmark::DoNotOptimize(trained.model.hosvd().projected.data());
     }
     state.counters["L2"] = L2;
     state.counters["L3"] = L3;
@@ -242,7 +242,7 @@ void BM_train_first_from_objs(benchmark::State& state) {
     for (auto _ : state) {
         std::filesystem::remove(std::filesystem::path(folder) / ".apathy-cache.npz");
         apathy::Model model = apathy::train_model(apathy::read_dataset(folder));  // writes the cache
-        benchmark::DoNotOptimize(model.hosvd.projected.data());
+        benchmark::DoNotOptimize(model.hosvd().projected.data());
     }
 }
 BENCHMARK(BM_train_first_from_objs)->Unit(benchmark::kMillisecond)->Iterations(3);
@@ -254,7 +254,7 @@ void BM_train_second_from_cache(benchmark::State& state) {
         apathy::DatasetReadInfo info;
         apathy::Model model = apathy::train_model(apathy::read_dataset(folder, {}, &info));
         if (!info.from_cache) state.SkipWithError("the cache was not used");
-        benchmark::DoNotOptimize(model.hosvd.projected.data());
+        benchmark::DoNotOptimize(model.hosvd().projected.data());
     }
 }
 BENCHMARK(BM_train_second_from_cache)->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -27,7 +27,7 @@ void BM_train_200x47x20000(benchmark::State& state) {
         apathy::Model model = apathy::train_model(data);
         person_rank = model.person_rank();
         expression_rank = model.expression_rank();
-        benchmark::DoNotOptimize(model.hosvd.projected.data());
+        benchmark::DoNotOptimize(model.hosvd().projected.data());
     }
     const double tensor_mib = static_cast<double>(data.shapes.size()) * sizeof(double) / (1024.0 * 1024.0);
     const double peak_mib = static_cast<double>(apathy::bench::status_kib("VmHWM:")) / 1024.0;

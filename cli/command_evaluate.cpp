@@ -56,9 +56,9 @@ nlohmann::json space_json(const Model& m) {
     nlohmann::json space;
     space["person_rank"] = m.person_rank();
     space["expression_rank"] = m.expression_rank();
-    space["person_spectrum"] = values_of(m.hosvd.person_spectrum);
-    space["expression_spectrum"] = values_of(m.hosvd.expression_spectrum);
-    space["kept_energy_fraction"] = m.hosvd.total_energy > 0 ? m.hosvd.kept_energy() / m.hosvd.total_energy : 1.0;
+    space["person_spectrum"] = values_of(m.hosvd().person_spectrum);
+    space["expression_spectrum"] = values_of(m.hosvd().expression_spectrum);
+    space["kept_energy_fraction"] = m.hosvd().total_energy > 0 ? m.hosvd().kept_energy() / m.hosvd().total_energy : 1.0;
     for (int j = 0; j < m.expression_count(); ++j)
         space["expressions"].push_back({{"name", m.expressions[static_cast<size_t>(j)].name()},
                                         {"emotion", m.expressions[static_cast<size_t>(j)].emotion},
@@ -83,7 +83,7 @@ std::string space_markdown(const Model& m) {
     md << "## Expression space (the model trained on all the data)\n\n";
     std::snprintf(line, sizeof line, "Ranks: L2 = %d persons, L3 = %d expressions; the truncated model keeps %.2f%% of the energy.\n\n",
                   m.person_rank(), m.expression_rank(),
-                  100 * (m.hosvd.total_energy > 0 ? m.hosvd.kept_energy() / m.hosvd.total_energy : 1.0));
+                  100 * (m.hosvd().total_energy > 0 ? m.hosvd().kept_energy() / m.hosvd().total_energy : 1.0));
     md << line;
     if (!m.star.available) {
         md << "No emotion has two or more levels, so the star-shape features (lines, apathy) are unavailable.\n\n";

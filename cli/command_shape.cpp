@@ -76,7 +76,7 @@ void register_fit(CLI::App& app, Action& run) {
             FitResult fit = fit_shape(model, mesh.positions, method);
             // The training person whose coefficients are nearest to the fitted u2.
             Eigen::Index nearest_person = 0;
-            (model.hosvd.person_basis.rowwise() - fit.u2.transpose()).rowwise().squaredNorm().minCoeff(&nearest_person);
+            (model.hosvd().person_basis.rowwise() - fit.u2.transpose()).rowwise().squaredNorm().minCoeff(&nearest_person);
             const std::string& emotion = fit.reading.emotion;
             if (o->json) {
                 nlohmann::json j;

@@ -31,12 +31,12 @@ json model_summary(const Model& m) {
     s["triangle_count"] = m.faces.cols();
     s["ranks"] = {{"person", m.person_rank()},
                   {"expression", m.expression_rank()},
-                  {"person_energy_kept", kept_fraction(m.hosvd.person_spectrum, m.person_rank())},
-                  {"expression_energy_kept", kept_fraction(m.hosvd.expression_spectrum, m.expression_rank())},
+                  {"person_energy_kept", kept_fraction(m.hosvd().person_spectrum, m.person_rank())},
+                  {"expression_energy_kept", kept_fraction(m.hosvd().expression_spectrum, m.expression_rank())},
                   {"rule", m.rank_reason.rule},
                   {"why", m.rank_reason.summary}};
-    s["person_spectrum"] = to_json(m.hosvd.person_spectrum);
-    s["expression_spectrum"] = to_json(m.hosvd.expression_spectrum);
+    s["person_spectrum"] = to_json(m.hosvd().person_spectrum);
+    s["expression_spectrum"] = to_json(m.hosvd().expression_spectrum);
     s["star_available"] = m.star.available;
     if (m.star.available) {
         s["apathy"] = to_json(m.star.apathy);
@@ -74,8 +74,8 @@ std::string model_summary_text(const Model& m) {
                   m.expression_count(), m.vertex_count(), static_cast<long>(m.faces.cols()));
     out << buffer;
     std::snprintf(buffer, sizeof buffer, "ranks: person L2 = %d (%.2f%% of mode-2 energy), expression L3 = %d (%.2f%%)\n",
-                  m.person_rank(), 100 * kept_fraction(m.hosvd.person_spectrum, m.person_rank()), m.expression_rank(),
-                  100 * kept_fraction(m.hosvd.expression_spectrum, m.expression_rank()));
+                  m.person_rank(), 100 * kept_fraction(m.hosvd().person_spectrum, m.person_rank()), m.expression_rank(),
+                  100 * kept_fraction(m.hosvd().expression_spectrum, m.expression_rank()));
     out << buffer << "ranks chosen by " << m.rank_reason.rule << ": " << m.rank_reason.summary << "\n";
     if (!m.star.available) {
         out << "star: unavailable (no emotion has two or more levels)\n";

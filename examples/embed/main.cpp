@@ -16,7 +16,7 @@ int main(int argc, char** argv) try {
     const apathy::Model model = apathy::train_cross_validated(cohort.data, {}, /*ranks=*/true, /*lambdas=*/false).model;
     std::printf("trained on %d persons x %d expressions, %d vertices: ranks %d x %d\n",
                 cohort.data.person_count(), cohort.data.expression_count(), cohort.data.vertex_count(),
-                model.hosvd.person_rank(), model.hosvd.expression_rank());
+                model.person_rank(), model.expression_rank());
 
     // The estimated apathy face against the truth, relative to how far the neutral face is from it.
     double worst = 0, sum = 0;

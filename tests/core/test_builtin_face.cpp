@@ -116,12 +116,12 @@ TEST_CASE("factored training equals dense training on a small real-face cohort (
     const Model dense = train_model(cohort.data.dense(), options);
     REQUIRE(factored.person_rank() == dense.person_rank());
     REQUIRE(factored.expression_rank() == dense.expression_rank());
-    CHECK(relative_difference(factored.hosvd.mean_shape, dense.hosvd.mean_shape) < 1e-9);
-    CHECK(relative_difference(factored.hosvd.person_basis, dense.hosvd.person_basis) < 1e-9);
-    CHECK(relative_difference(factored.hosvd.expression_basis, dense.hosvd.expression_basis) < 1e-9);
-    CHECK(relative_difference(factored.hosvd.projected, dense.hosvd.projected) < 1e-9);
-    CHECK(relative_difference(factored.hosvd.expression_spectrum, dense.hosvd.expression_spectrum) < 1e-9);
-    CHECK(std::abs(factored.hosvd.total_energy - dense.hosvd.total_energy) < 1e-9 * dense.hosvd.total_energy);
+    CHECK(relative_difference(factored.hosvd().mean_shape, dense.hosvd().mean_shape) < 1e-9);
+    CHECK(relative_difference(factored.hosvd().person_basis, dense.hosvd().person_basis) < 1e-9);
+    CHECK(relative_difference(factored.hosvd().expression_basis, dense.hosvd().expression_basis) < 1e-9);
+    CHECK(relative_difference(factored.hosvd().projected, dense.hosvd().projected) < 1e-9);
+    CHECK(relative_difference(factored.hosvd().expression_spectrum, dense.hosvd().expression_spectrum) < 1e-9);
+    CHECK(std::abs(factored.hosvd().total_energy - dense.hosvd().total_energy) < 1e-9 * dense.hosvd().total_energy);
     REQUIRE(factored.star.available);
     CHECK(relative_difference(factored.star.apathy, dense.star.apathy) < 1e-9);
     CHECK(factored.parts.of_vertex == builtin_face().parts.of_vertex);

@@ -53,8 +53,8 @@ void check_reproduces(const Model& m, const Dataset& data, double tolerance) {
 }
 
 bool model_is_finite(const Model& m) {
-    return m.hosvd.projected.allFinite() && m.hosvd.person_basis.allFinite() && m.hosvd.expression_basis.allFinite() &&
-           m.hosvd.mean_shape.allFinite() && (!m.star.available || m.star.apathy.allFinite());
+    return m.hosvd().projected.allFinite() && m.hosvd().person_basis.allFinite() && m.hosvd().expression_basis.allFinite() &&
+           m.hosvd().mean_shape.allFinite() && (!m.star.available || m.star.apathy.allFinite());
 }
 
 // The planted tensor's full ranks (1 + person_dims persons at most, 1 + 6 emotions), so a

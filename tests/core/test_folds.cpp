@@ -26,12 +26,12 @@ void check_same_fold(const folds::Fold& gram, const folds::Fold& direct, double 
     REQUIRE(g.person_rank() == d.person_rank());
     REQUIRE(g.expression_rank() == d.expression_rank());
     CHECK(g.persons == d.persons);
-    CHECK(relative_difference(g.hosvd.person_spectrum, d.hosvd.person_spectrum) < tolerance);
-    CHECK(relative_difference(g.hosvd.expression_spectrum, d.hosvd.expression_spectrum) < tolerance);
-    CHECK(std::abs(g.hosvd.total_energy - d.hosvd.total_energy) < tolerance * d.hosvd.total_energy);
-    CHECK(relative_difference(g.hosvd.person_basis, d.hosvd.person_basis) < tolerance);
-    CHECK(relative_difference(g.hosvd.expression_basis, d.hosvd.expression_basis) < tolerance);
-    CHECK(relative_difference(g.core_gram, d.core_gram) < tolerance);
+    CHECK(relative_difference(g.hosvd().person_spectrum, d.hosvd().person_spectrum) < tolerance);
+    CHECK(relative_difference(g.hosvd().expression_spectrum, d.hosvd().expression_spectrum) < tolerance);
+    CHECK(std::abs(g.hosvd().total_energy - d.hosvd().total_energy) < tolerance * d.hosvd().total_energy);
+    CHECK(relative_difference(g.hosvd().person_basis, d.hosvd().person_basis) < tolerance);
+    CHECK(relative_difference(g.hosvd().expression_basis, d.hosvd().expression_basis) < tolerance);
+    CHECK(relative_difference(g.core_gram(), d.core_gram()) < tolerance);
     CHECK(relative_difference(gram.projections, direct.projections) < tolerance);
     CHECK(relative_difference(gram.energies, direct.energies) < tolerance);
     REQUIRE(g.star.available == d.star.available);

@@ -74,7 +74,7 @@ TEST_CASE("scaled-orthographic camera from exact correspondences is recovered ex
     const OrthoCamera truth = OrthoCamera::from_angles(25, -10, 5, 2.5, {320, 240});
     Eigen::Matrix3Xd X(3, 68);
     const auto& landmarks = m.landmarks.at("ibug68");
-    for (int i = 0; i < 68; ++i) X.col(i) = m.hosvd.mean_shape.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)]));
+    for (int i = 0; i < 68; ++i) X.col(i) = m.hosvd().mean_shape.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)]));
     Eigen::Matrix2Xd x(2, 68);
     for (int i = 0; i < 68; ++i) x.col(i) = truth.project(X.col(i));
     const OrthoCamera c = estimate_camera(X, x);
@@ -102,7 +102,7 @@ TEST_CASE("a cohort face seen by a known camera (yaw -40..40 degrees) with 1 px 
     for (const int person : {0, 3}) {
         CAPTURE(person);
         const Eigen::VectorXd truth = s.cohort.data.shape(person, expression);
-        const double mean_error = aligned_rms_mm(m.hosvd.mean_shape, truth);
+        const double mean_error = aligned_rms_mm(m.hosvd().mean_shape, truth);
         double shape_error_sum = 0;
         int read_as_happiness = 0;
         for (const double yaw : {-40.0, -20.0, 0.0, 20.0, 40.0}) {

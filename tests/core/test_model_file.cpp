@@ -39,11 +39,11 @@ TEST_CASE("model save/load round-trips exactly") {
     const Model loaded = load_model(path);
     CHECK(loaded.persons == model.persons);
     CHECK(loaded.expressions.size() == model.expressions.size());
-    CHECK(loaded.hosvd.mean_shape == model.hosvd.mean_shape);
-    CHECK(loaded.hosvd.person_basis == model.hosvd.person_basis);
-    CHECK(loaded.hosvd.expression_basis == model.hosvd.expression_basis);
-    CHECK(loaded.hosvd.projected == model.hosvd.projected);
-    CHECK(loaded.hosvd.total_energy == model.hosvd.total_energy);
+    CHECK(loaded.hosvd().mean_shape == model.hosvd().mean_shape);
+    CHECK(loaded.hosvd().person_basis == model.hosvd().person_basis);
+    CHECK(loaded.hosvd().expression_basis == model.hosvd().expression_basis);
+    CHECK(loaded.hosvd().projected == model.hosvd().projected);
+    CHECK(loaded.hosvd().total_energy == model.hosvd().total_energy);
     CHECK(loaded.faces == model.faces);
     CHECK(loaded.landmarks == model.landmarks);
     CHECK(loaded.star.apathy == model.star.apathy);
@@ -55,7 +55,7 @@ TEST_CASE("model save/load round-trips exactly") {
     }
     CHECK(loaded.pursuit.axes == model.pursuit.axes);
     CHECK(loaded.pursuit.to_axes == model.pursuit.to_axes);
-    CHECK(loaded.core_gram == model.core_gram);
+    CHECK(loaded.core_gram() == model.core_gram());
     // Saving the loaded model gives the same bytes.
     CHECK(model_bytes(loaded) == model_bytes(model));
     std::filesystem::remove(path);
@@ -83,4 +83,19 @@ TEST_CASE("foreign, truncated, corrupt and wrong-version model files are clear e
     other.add_raw("header.json", "{\"format\": \"something-else\", \"version\": 1}");
     check_rejected(other.finish(), "not an apathy model");
     CHECK_THROWS_AS(load_model("/nonexistent/model.npz"), InputError);
+}
+
+TEST_CASE("a model's core Gram follows its HOSVD: set_hosvd is the only way to change either") {
+    Model model = small_model();
+    Hosvd doubled = model.hosvd();
+    doubled.projected *= 2;  // a different core: its Gram is four times the old one
+    const Eigen::MatrixXd old_gram = model.core_gram();
+    model.set_hosvd(doubled);
+    CHECK((model.core_gram() - 4 * old_gram).norm() <= 1e-12 * old_gram.norm());
+    // The Gram the folds supply is taken as given, when its size fits.
+    const Eigen::MatrixXd given = Eigen::MatrixXd::Identity(old_gram.rows(), old_gram.cols());
+    model.set_hosvd(doubled, given);
+    CHECK(model.core_gram() == given);
+    CHECK_THROWS_AS(model.set_hosvd(doubled, Eigen::MatrixXd::Identity(2, 2)), Error);
+    CHECK(model.core_gram() == given);  // a refused HOSVD leaves the model as it was
 }

@@ -63,9 +63,9 @@ TEST_CASE("person panel: pick, mix with weights that keep summing to one, morph 
     CHECK(s.person.allFinite());
     CHECK(s.person_weights.size() == 0);
     // Plausible: about as far from the mean person as the training persons are.
-    const Eigen::RowVectorXd mean = m.hosvd.person_basis.colwise().mean();
+    const Eigen::RowVectorXd mean = m.hosvd().person_basis.colwise().mean();
     double spread = 0;
-    for (int p = 0; p < m.person_count(); ++p) spread = std::max(spread, (m.hosvd.person_basis.row(p) - mean).norm());
+    for (int p = 0; p < m.person_count(); ++p) spread = std::max(spread, (m.hosvd().person_basis.row(p) - mean).norm());
     CHECK((s.person.transpose() - mean).norm() < 3 * spread);
 }
 

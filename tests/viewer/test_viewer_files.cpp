@@ -99,7 +99,7 @@ TEST_CASE("the emotion slider follows the axes and the plot, and the morph's A a
     CHECK(s.strength == doctest::Approx(current_reading(s).strength));
     CHECK(std::abs(s.strength - fear_strength) < 0.5);
     // The plot: a click on a training dot finds it; far from every dot finds none.
-    const Eigen::MatrixXd& U3 = model->hosvd.expression_basis;
+    const Eigen::MatrixXd& U3 = model->hosvd().expression_basis;
     const int anger_2 = model->expression_index("anger_2");
     CHECK(training_dot_at(s, 0, 1, U3(anger_2, 0), U3(anger_2, 1), 1e-6, 1e-6) == anger_2);
     CHECK(training_dot_at(s, 0, 1, 1e3, 1e3, 1e-3, 1e-3) == -1);

@@ -58,7 +58,7 @@ bool PersonThumbnails::update(const std::shared_ptr<const Model>& shared, int bu
     }
     if (next_ >= static_cast<int>(done_.size())) return false;  // all made: no GL work this frame
     const Eigen::VectorXd expression =
-        model.star.available ? model.star.apathy : Eigen::VectorXd(model.hosvd.expression_basis.colwise().mean().transpose());
+        model.star.available ? model.star.apathy : Eigen::VectorXd(model.hosvd().expression_basis.colwise().mean().transpose());
     const DisplayOptions display;  // shaded, no wireframe, no landmarks
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
     for (; budget > 0 && next_ < static_cast<int>(done_.size()); --budget, ++next_) {

@@ -47,7 +47,7 @@ namespace {
 
 void apply_weights(AppState& s) {
     const Model& m = model_of(s);
-    s.person = m.hosvd.person_basis.transpose() * s.person_weights;
+    s.person = m.hosvd().person_basis.transpose() * s.person_weights;
     s.person_dirty = true;
 }
 
@@ -63,8 +63,8 @@ AppState make_state(std::shared_ptr<const Model> model, std::string source) {
     if (m.star.available)
         set_apathy(s);
     else
-        s.expression = m.hosvd.expression_basis.colwise().mean().transpose();
-    frame_shape(s.camera, m.hosvd.mean_shape);
+        s.expression = m.hosvd().expression_basis.colwise().mean().transpose();
+    frame_shape(s.camera, m.hosvd().mean_shape);
     s.expression_dirty = s.person_dirty = true;
     return s;
 }
@@ -132,7 +132,7 @@ void morph_persons(AppState& s, int a, int b, float t) {
 
 void random_person(AppState& s, uint64_t seed) {
     const Model& m = model_of(s);
-    const Eigen::MatrixXd& U2 = m.hosvd.person_basis;
+    const Eigen::MatrixXd& U2 = m.hosvd().person_basis;
     const Eigen::RowVectorXd mean = U2.colwise().mean();
     const Eigen::MatrixXd centred = U2.rowwise() - mean;
     Eigen::MatrixXd covariance = centred.transpose() * centred / std::max<Eigen::Index>(1, U2.rows() - 1);
@@ -216,7 +216,7 @@ void set_plot_point(AppState& s, int dim_x, int dim_y, double x, double y) {
 }
 
 int training_dot_at(const AppState& s, int dim_x, int dim_y, double x, double y, double radius_x, double radius_y) {
-    const Eigen::MatrixXd& U3 = model_of(s).hosvd.expression_basis;
+    const Eigen::MatrixXd& U3 = model_of(s).hosvd().expression_basis;
     if (dim_x < 0 || dim_y < 0 || dim_x >= U3.cols() || dim_y >= U3.cols()) return -1;
     int best = -1;
     double best_distance = 1;  // in units of the radius: inside the ellipse only

@@ -41,7 +41,7 @@ void plot_panel(AppState& s, UiContext& ui) {
     const int dx = std::clamp(ui.plot_x, 0, dims - 1), dy = std::clamp(ui.plot_y, 0, dims - 1);
 
     // The view holds the training expressions, apathy and each line to 1.15 x its last level.
-    const Eigen::MatrixXd& U3 = m.hosvd.expression_basis;
+    const Eigen::MatrixXd& U3 = m.hosvd().expression_basis;
     double x0 = U3.col(dx).minCoeff(), x1 = U3.col(dx).maxCoeff(), y0 = U3.col(dy).minCoeff(), y1 = U3.col(dy).maxCoeff();
     auto include = [&](double x, double y) { x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y); };
     if (m.star.available) {

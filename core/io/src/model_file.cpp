@@ -40,7 +40,7 @@ RankReason rank_reason_from_json(const json& j) {
 }  // namespace
 
 std::string model_bytes(const Model& model) {
-    const Hosvd& h = model.hosvd;
+    const Hosvd& h = model.hosvd();
     json header;
     header["format"] = "apathy-model";
     header["version"] = kModelFormatVersion;
@@ -131,7 +131,7 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
         const Eigen::Index n3 = 3 * vertices;
         const Eigen::Index L2 = header.at("person_rank").get<Eigen::Index>();
         const Eigen::Index L3 = header.at("expression_rank").get<Eigen::Index>();
-        Hosvd& h = model.hosvd;
+        Hosvd h;
         h.total_energy = header.at("total_energy").get<double>();
         h.mean_shape = npz.vector("mean_shape", n3);
         h.person_basis = npz.matrix("person_basis", P, L2);
@@ -139,6 +139,7 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
         h.projected = npz.matrix("core", n3, L2 * L3);
         h.person_spectrum = npz.vector("person_spectrum", P);
         h.expression_spectrum = npz.vector("expression_spectrum", E);
+        model.set_hosvd(std::move(h));
         model.faces = npz.triangles("faces");
         if (model.faces.size() > 0 && (model.faces.minCoeff() < 0 || model.faces.maxCoeff() >= n3 / 3))
             throw InputError(source, "face index out of range");
@@ -198,7 +199,6 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
     } catch (const json::exception& e) {
         throw InputError(source, std::string("corrupt model header: ") + e.what());
     }
-    model.prepare();
     return model;
 }
 

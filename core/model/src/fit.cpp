@@ -151,13 +151,13 @@ double projected_relative_error(const Model& m, const Eigen::VectorXd& projectio
                                 const Eigen::VectorXd& u3) {
     if (target_energy <= 0) return 0;
     const Eigen::VectorXd k = core_kron(u2, u3);
-    const double error = k.dot(m.core_gram * k) - 2 * projection.dot(k) + target_energy;
+    const double error = k.dot(m.core_gram() * k) - 2 * projection.dot(k) + target_energy;
     return std::sqrt(std::max(0.0, error) / target_energy);
 }
 
 FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
                         FitMethod method, const FitOptions& options, const FitResult* prop1_fit) {
-    return fit_reduced(model, {model.core_gram, projection, target_energy, model.shape_scale()}, method, options, prop1_fit);
+    return fit_reduced(model, {model.core_gram(), projection, target_energy, model.shape_scale()}, method, options, prop1_fit);
 }
 
 namespace {
@@ -169,8 +169,8 @@ class ReducedFit {
 public:
     ReducedFit(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options)
         : model_(model),
-          U2_(model.hosvd.person_basis),
-          U3_(model.hosvd.expression_basis),
+          U2_(model.hosvd().person_basis),
+          U3_(model.hosvd().expression_basis),
           problem_{target.gram, target.projection, target.energy, U2_.cols(), U3_.cols()},
           method_(method),
           options_(options),
@@ -387,7 +387,7 @@ private:
 
 FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options,
                       const FitResult* prop1_fit) {
-    const Eigen::Index L2 = model.hosvd.person_rank(), L3 = model.hosvd.expression_rank();
+    const Eigen::Index L2 = model.hosvd().person_rank(), L3 = model.hosvd().expression_rank();
     if (target.gram.rows() != L2 * L3 || target.gram.cols() != target.gram.rows())
         throw Error("fit: Gram matrix size does not match the model");
     if (target.projection.size() != L2 * L3) throw Error("fit: projection size does not match the model");
@@ -408,12 +408,12 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
 }
 
 FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod method, const FitOptions& options) {
-    if (shape.size() != model.hosvd.mean_shape.size())
+    if (shape.size() != model.hosvd().mean_shape.size())
         throw InputError("shape has " + std::to_string(shape.size() / 3) + " vertices, the model " +
                          std::to_string(model.vertex_count()));
     if (!shape.allFinite()) throw InputError("shape has a non-finite coordinate");
-    const Eigen::VectorXd target = shape - model.hosvd.mean_shape;
-    const Eigen::VectorXd projection = model.hosvd.projected.transpose() * target;
+    const Eigen::VectorXd target = shape - model.hosvd().mean_shape;
+    const Eigen::VectorXd projection = model.hosvd().projected.transpose() * target;
     return fit_projected(model, projection, target.squaredNorm(), method, options);
 }
 

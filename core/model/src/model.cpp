@@ -10,7 +10,7 @@ namespace apathy {
 
 double Model::shape_scale() const {
     const double count = static_cast<double>(std::max(1, person_count() * expression_count()));
-    return std::max(hosvd.total_energy / count, 1e-300);
+    return std::max(hosvd_.total_energy / count, 1e-300);
 }
 
 int Model::person_index(const std::string& id) const {
@@ -35,10 +35,10 @@ int Model::neutral_index() const {
     return -1;
 }
 
-Eigen::VectorXd Model::person_coefficients(int person) const { return hosvd.person_basis.row(person).transpose(); }
+Eigen::VectorXd Model::person_coefficients(int person) const { return hosvd_.person_basis.row(person).transpose(); }
 
 Eigen::VectorXd Model::expression_coefficients(int expression) const {
-    return hosvd.expression_basis.row(expression).transpose();
+    return hosvd_.expression_basis.row(expression).transpose();
 }
 
 Eigen::VectorXd Model::person_mix(const std::vector<std::pair<std::string, double>>& weights) const {
@@ -82,18 +82,27 @@ Eigen::VectorXd Model::expression_to_axes(const Eigen::VectorXd& u3) const {
 Eigen::VectorXd Model::synthesize(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
     if (u2.size() != person_rank() || u3.size() != expression_rank())
         throw InputError("coefficient sizes do not match the model's ranks");
-    Eigen::VectorXd shape = hosvd.mean_shape + contract(hosvd.projected, u2, u3);
+    Eigen::VectorXd shape = hosvd_.mean_shape + contract(hosvd_.projected, u2, u3);
     // Far-out coefficients (a strength of 1e300, say) would give a shape no reader accepts.
     if (!shape.allFinite() || shape.cwiseAbs().maxCoeff() > kMaxCoordinate)
         throw InputError("the shape is out of range (|x| <= 1e7 mm): the coefficients are too large");
     return shape;
 }
 
-void Model::prepare() {
-    core_gram.resize(hosvd.projected.cols(), hosvd.projected.cols());
-    core_gram.setZero();
-    core_gram.selfadjointView<Eigen::Lower>().rankUpdate(hosvd.projected.transpose());
-    core_gram = core_gram.selfadjointView<Eigen::Lower>();
+void Model::set_hosvd(Hosvd hosvd, Eigen::MatrixXd core_gram) {
+    // r = L2 L3 (a fold's HOSVD has no projected core M: it never forms it).
+    const Eigen::Index r = hosvd.person_basis.cols() * hosvd.expression_basis.cols();
+    if (core_gram.size() > 0 && (core_gram.rows() != r || core_gram.cols() != r))
+        throw Error("model: the core Gram matrix does not match the HOSVD's ranks");
+    hosvd_ = std::move(hosvd);
+    if (core_gram.size() > 0) {
+        core_gram_ = std::move(core_gram);
+        return;
+    }
+    core_gram_.resize(hosvd_.projected.cols(), hosvd_.projected.cols());
+    core_gram_.setZero();
+    core_gram_.selfadjointView<Eigen::Lower>().rankUpdate(hosvd_.projected.transpose());
+    core_gram_ = core_gram_.selfadjointView<Eigen::Lower>();
 }
 
 RankChoice training_ranks(const std::vector<ExpressionLabel>& expressions, const RankChoice& requested) {
@@ -121,12 +130,10 @@ Model model_from_hosvd(const Dataset& labels, Hosvd hosvd, const Lambdas& lambda
     model.parts = labels.parts;
     model.texture = labels.texture;
     model.lambdas = lambdas;
-    model.hosvd = std::move(hosvd);
-    model.star = fit_pencil_of_lines(model.hosvd.expression_basis, model.expressions);
+    model.set_hosvd(std::move(hosvd), std::move(core_gram));
+    model.star = fit_pencil_of_lines(model.hosvd().expression_basis, model.expressions);
     if (pursuit && model.star.available && model.expression_count() >= 2)
-        model.pursuit = projection_pursuit(model.hosvd.expression_basis, model.star.apathy);
-    if (core_gram.size() > 0) model.core_gram = std::move(core_gram);
-    else model.prepare();
+        model.pursuit = projection_pursuit(model.hosvd().expression_basis, model.star.apathy);
     return model;
 }
 
@@ -134,7 +141,7 @@ Model train_model(const Dataset& data, const TrainOptions& options) {
     validate_dataset(data, "dataset");
     const RankChoice ranks = training_ranks(data.expressions, options.ranks);
     Model model = model_from_hosvd(data, compute_hosvd(data.shapes, data.person_count(), data.expression_count(), ranks), options.lambdas);
-    model.rank_reason = training_rank_reason(model.hosvd, ranks);
+    model.rank_reason = training_rank_reason(model.hosvd(), ranks);
     return model;
 }
 
@@ -144,7 +151,7 @@ Model train_model(const FactoredDataset& data, const TrainOptions& options) {
     Model model = model_from_hosvd(
         data.labels, compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks),
         options.lambdas);
-    model.rank_reason = training_rank_reason(model.hosvd, ranks);
+    model.rank_reason = training_rank_reason(model.hosvd(), ranks);
     return model;
 }
 

@@ -13,7 +13,7 @@ Morpher::Morpher(const Model& model) : model_(model) {}
 void Morpher::set_person(const Eigen::VectorXd& u2) {
     const Eigen::Index L2 = model_.person_rank(), L3 = model_.expression_rank();
     if (u2.size() != L2) throw InputError("person coefficients do not match the model's rank");
-    const Eigen::MatrixXd& M = model_.hosvd.projected;
+    const Eigen::MatrixXd& M = model_.hosvd().projected;
     person_basis_.setZero(M.rows(), L3);
     for (Eigen::Index l3 = 0; l3 < L3; ++l3) person_basis_.col(l3).noalias() = M.middleCols(l3 * L2, L2) * u2;
 }
@@ -21,7 +21,7 @@ void Morpher::set_person(const Eigen::VectorXd& u2) {
 void Morpher::set_expression(const Eigen::VectorXd& u3) {
     if (person_basis_.size() == 0) throw Error("Morpher: set_person before set_expression");
     if (u3.size() != person_basis_.cols()) throw InputError("expression coefficients do not match the model's rank");
-    shape_ = model_.hosvd.mean_shape;
+    shape_ = model_.hosvd().mean_shape;
     shape_.noalias() += person_basis_ * u3;
     positions_ = shape_.cast<float>();
     compute_vertex_normals(shape_, model_.faces, normals_);

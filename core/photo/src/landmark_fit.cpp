@@ -24,13 +24,13 @@ struct VertexRows {
 
     VertexRows(const Model& m, std::vector<int> list) : vertices(std::move(list)), slot_of(static_cast<size_t>(m.vertex_count()), -1) {
         const Eigen::Index n = static_cast<Eigen::Index>(vertices.size());
-        basis.resize(3 * n, m.hosvd.projected.cols());
+        basis.resize(3 * n, m.hosvd().projected.cols());
         mean.resize(3 * n);
         for (Eigen::Index i = 0; i < n; ++i) {
             const int v = vertices[static_cast<size_t>(i)];
             slot_of[static_cast<size_t>(v)] = static_cast<int>(i);
-            basis.middleRows(3 * i, 3) = m.hosvd.projected.middleRows(3 * static_cast<Eigen::Index>(v), 3);
-            mean.segment(3 * i, 3) = m.hosvd.mean_shape.segment(3 * static_cast<Eigen::Index>(v), 3);
+            basis.middleRows(3 * i, 3) = m.hosvd().projected.middleRows(3 * static_cast<Eigen::Index>(v), 3);
+            mean.segment(3 * i, 3) = m.hosvd().mean_shape.segment(3 * static_cast<Eigen::Index>(v), 3);
         }
     }
     /// Every listed vertex's position for coefficients k (3n), in one product.
@@ -114,7 +114,7 @@ OrthoCamera estimate_camera(const Eigen::Matrix3Xd& X, const Eigen::Matrix2Xd& x
 
 std::vector<std::vector<int>> contour_candidates(const Model& m, const std::vector<int>& landmarks) {
     if (landmarks.size() != 68) return {};
-    const auto position = [&](int v) { return Eigen::Vector3d(m.hosvd.mean_shape.segment<3>(3 * static_cast<Eigen::Index>(v))); };
+    const auto position = [&](int v) { return Eigen::Vector3d(m.hosvd().mean_shape.segment<3>(3 * static_cast<Eigen::Index>(v))); };
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
     double low = std::numeric_limits<double>::infinity(), high = -low;
     for (int v : landmarks) {
@@ -178,7 +178,7 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
     active.erase(std::unique(active.begin(), active.end()), active.end());
     const VertexRows rows(m, active);
 
-    const Eigen::Index n = points.cols(), r = m.hosvd.projected.cols();
+    const Eigen::Index n = points.cols(), r = m.hosvd().projected.cols();
     const double training_shapes = static_cast<double>(std::max(1, m.person_count() * m.expression_count()));
     LandmarkFit fit;
     Eigen::VectorXd k = Eigen::VectorXd::Zero(r);  // the mean shape to begin with

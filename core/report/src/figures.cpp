@@ -173,8 +173,8 @@ Figure mode_spectra_figure(const Model& m) {
         const Eigen::VectorXd& spectrum;
         int rank;
         const char *title, *symbol;
-    } modes[] = {{m.hosvd.person_spectrum, m.person_rank(), "mode 2 (persons)", "L2"},
-                 {m.hosvd.expression_spectrum, m.expression_rank(), "mode 3 (expressions)", "L3"}};
+    } modes[] = {{m.hosvd().person_spectrum, m.person_rank(), "mode 2 (persons)", "L2"},
+                 {m.hosvd().expression_spectrum, m.expression_rank(), "mode 3 (expressions)", "L3"}};
     for (int k = 0; k < 2; ++k) {
         const auto& mode = modes[k];
         const double total = std::max(mode.spectrum.sum(), 1e-300);

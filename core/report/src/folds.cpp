@@ -154,11 +154,11 @@ Fold truncate_fold(const Fold& fold, int L2, int L3, bool pursuit) {
     Eigen::MatrixXd core_gram(r, r), projections(r, fold.projections.cols());
     for (Eigen::Index i = 0; i < r; ++i) {
         projections.row(i) = fold.projections.row(kept[static_cast<size_t>(i)]);
-        for (Eigen::Index j = 0; j < r; ++j) core_gram(i, j) = m.core_gram(kept[static_cast<size_t>(i)], kept[static_cast<size_t>(j)]);
+        for (Eigen::Index j = 0; j < r; ++j) core_gram(i, j) = m.core_gram()(kept[static_cast<size_t>(i)], kept[static_cast<size_t>(j)]);
     }
-    Hosvd h = m.hosvd;
-    h.person_basis = m.hosvd.person_basis.leftCols(L2);
-    h.expression_basis = m.hosvd.expression_basis.leftCols(L3);
+    Hosvd h = m.hosvd();
+    h.person_basis = m.hosvd().person_basis.leftCols(L2);
+    h.expression_basis = m.hosvd().expression_basis.leftCols(L3);
     h.projected.resize(0, 0);
     Dataset labels;
     labels.persons = m.persons;
@@ -191,12 +191,12 @@ Fold direct_fold(const Dataset& data, const FoldSpec& spec, const std::vector<Ei
 
     Fold fold;
     fold.model = train_model(buffer, options);
-    const Eigen::MatrixXd& M = fold.model.hosvd.projected;
+    const Eigen::MatrixXd& M = fold.model.hosvd().projected;
     fold.projections.resize(M.cols(), static_cast<Eigen::Index>(held.size()));
     fold.energies.resize(static_cast<Eigen::Index>(held.size()));
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < static_cast<long>(held.size()); ++i) {
-        const Eigen::VectorXd target = data.shapes.col(held[static_cast<size_t>(i)]) - fold.model.hosvd.mean_shape;
+        const Eigen::VectorXd target = data.shapes.col(held[static_cast<size_t>(i)]) - fold.model.hosvd().mean_shape;
         fold.projections.col(i) = M.transpose() * target;
         fold.energies[i] = target.squaredNorm();
     }

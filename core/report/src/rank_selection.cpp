@@ -238,7 +238,7 @@ RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions& 
     std::vector<int> expression_ranks;
     for (int r = 2; r <= max_expression; ++r) expression_ranks.push_back(r);
     RankChoice energy = training_ranks(labels.expressions, RankChoice{});
-    const int start = nearest(person_ranks, rank_for_energy(set.person_folds.front().model.hosvd.person_spectrum, energy.person_energy));
+    const int start = nearest(person_ranks, rank_for_energy(set.person_folds.front().model.hosvd().person_spectrum, energy.person_energy));
     scorer.expect(static_cast<int>(expression_ranks.size() + person_ranks.size()) + 1);
     int L3 = best_along(scorer, expression_ranks, start, false, search.tolerance);
     const int L2 = best_along(scorer, person_ranks, L3, true, search.tolerance);

@@ -31,7 +31,6 @@ struct TrainOptions {
 struct Model {
     std::vector<std::string> persons;
     std::vector<ExpressionLabel> expressions;
-    Hosvd hosvd;
     Eigen::Matrix3Xi faces;
     LandmarkSets landmarks;
     VertexParts parts;     ///< the head's parts, for materials (empty when the data had none)
@@ -41,15 +40,21 @@ struct Model {
     Lambdas lambdas;
     RankReason rank_reason;  ///< how L2 and L3 were chosen (train_model: "energy" or "given")
 
-    /// Derived at training and at load, never stored: the Gram matrix M^T M of the projected
-    /// core, so a fit costs one pass over M (for M^T w) plus small L2/L3-sized solves.
-    Eigen::MatrixXd core_gram;
+    /// The HOSVD: W0, U2, U3, the projected core M and the spectra.
+    const Hosvd& hosvd() const { return hosvd_; }
+    /// Derived from the HOSVD whenever it is set, never stored: the Gram matrix M^T M of the
+    /// projected core, so a fit costs one pass over M (for M^T w) plus small L2/L3-sized solves.
+    const Eigen::MatrixXd& core_gram() const { return core_gram_; }
+    /// Sets the HOSVD and with it the core Gram: `core_gram` when given (cross-validation folds
+    /// compute it from the shapes' Gram matrix and never form M; Error unless r x r), else M^T M.
+    /// The only way to change either, so the two cannot disagree.
+    void set_hosvd(Hosvd hosvd, Eigen::MatrixXd core_gram = {});
 
     int person_count() const { return static_cast<int>(persons.size()); }
     int expression_count() const { return static_cast<int>(expressions.size()); }
-    int vertex_count() const { return static_cast<int>(hosvd.mean_shape.size() / 3); }
-    int person_rank() const { return hosvd.person_rank(); }
-    int expression_rank() const { return hosvd.expression_rank(); }
+    int vertex_count() const { return static_cast<int>(hosvd_.mean_shape.size() / 3); }
+    int person_rank() const { return hosvd_.person_rank(); }
+    int expression_rank() const { return hosvd_.expression_rank(); }
     /// Mean squared norm of a mean-corrected training shape; absolute lambda = relative * this.
     double shape_scale() const;
 
@@ -77,8 +82,9 @@ struct Model {
     /// coefficients u3: W0 + M x2 u2^T x3 u3^T (Eq. 2).
     Eigen::VectorXd synthesize(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const;
 
-    /// Recomputes core_gram; train_model and load_model call it.
-    void prepare();
+private:
+    Hosvd hosvd_;
+    Eigen::MatrixXd core_gram_;
 };
 
 /// The ranks training asks the HOSVD for: `requested`, with the automatic expression rank capped at
@@ -90,7 +96,7 @@ RankChoice training_ranks(const std::vector<ExpressionLabel>& expressions, const
 RankReason training_rank_reason(const Hosvd& hosvd, const RankChoice& ranks);
 
 /// A model from its HOSVD and the labels of the data it came from: the star, the pursuit basis and
-/// core_gram, which is M^T M from hosvd.projected or, when given, `core_gram` (cross-validation
+/// core_gram(), which is M^T M from hosvd.projected or, when given, `core_gram` (cross-validation
 /// folds compute it from the shapes' Gram matrix and never form M). Without `pursuit` the model has
 /// no apathy-centred axes (for rank cross-validation, which needs none).
 Model model_from_hosvd(const Dataset& labels, Hosvd hosvd, const Lambdas& lambdas, Eigen::MatrixXd core_gram = {}, bool pursuit = true);
