@@ -74,7 +74,7 @@ Image render_grid(AppState& state, Grid grid, int cell_width, int cell_height) {
     }
     for (int r = 0; r < rows; ++r)
         draw_label(8, static_cast<float>(header + r * cell_height + cell_height / 2 - 8), row_names[static_cast<size_t>(r)],
-                   grid == Grid::emotions ? emotion_color(row_names[static_cast<size_t>(r)]) : 0xFFFFFFFF);
+                   grid == Grid::emotions ? emotion_colour(row_names[static_cast<size_t>(r)]) : 0xFFFFFFFF);
     draw_label(8, 6, grid == Grid::axes ? "apathy-centred axes" : "emotion lines", 0xFFB0B0B0);
     imgui.end_frame();
     return context.read();

@@ -184,7 +184,7 @@ void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const Di
         glDrawElements(GL_TRIANGLES, triangle_index_count_, GL_UNSIGNED_INT, nullptr);
         if (display.wireframe) {
             glUniform1i(uniform(program_, "mode"), 2);
-            glUniform3f(uniform(program_, "flat_color"), 0.42f, 0.36f, 0.33f);  // a shade darker than skin: lines, not a net
+            glUniform3f(uniform(program_, "flat_colour"), 0.42f, 0.36f, 0.33f);  // a shade darker than skin: lines, not a net
             glUniform1f(uniform(program_, "depth_bias"), 2e-4f);
             glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
             glDrawElements(GL_TRIANGLES, triangle_index_count_, GL_UNSIGNED_INT, nullptr);
@@ -192,7 +192,7 @@ void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const Di
         }
     } else {  // a point set: every vertex as a point, flat (points have no normals to shade by)
         glUniform1i(uniform(program_, "mode"), display.heat_map ? 1 : 2);
-        glUniform3f(uniform(program_, "flat_color"), 0.86f, 0.70f, 0.60f);
+        glUniform3f(uniform(program_, "flat_colour"), 0.86f, 0.70f, 0.60f);
         glUniform1f(uniform(program_, "depth_bias"), 0.0f);
         glUniform1f(uniform(program_, "point_size"), 4.0f);
         glDrawArrays(GL_POINTS, 0, vertex_count_);
@@ -200,7 +200,7 @@ void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const Di
     }
     if (display.landmarks && landmark_count_ > 0) {
         glUniform1i(uniform(program_, "mode"), 2);
-        glUniform3f(uniform(program_, "flat_color"), 0.95f, 0.25f, 0.20f);
+        glUniform3f(uniform(program_, "flat_colour"), 0.95f, 0.25f, 0.20f);
         glUniform1f(uniform(program_, "depth_bias"), 1e-3f);
         glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, landmark_buffer_);
         glDrawElements(GL_POINTS, landmark_count_, GL_UNSIGNED_INT, nullptr);

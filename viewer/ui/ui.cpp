@@ -62,7 +62,7 @@ void expression_panel(AppState& s, UiContext& ui) {
     if (m.neutral_index() >= 0 && ImGui::Button("neutral")) guarded(s, [&] { set_neutral(s); });
     for (size_t k = 0; k < m.star.lines.size(); ++k) {
         ImGui::PushID(static_cast<int>(k));
-        ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(emotion_color(m.star.lines[k].emotion)), "%-9s", m.star.lines[k].emotion.c_str());
+        ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(emotion_colour(m.star.lines[k].emotion)), "%-9s", m.star.lines[k].emotion.c_str());
         for (size_t i = 0; i < m.star.lines[k].levels.size(); ++i) {
             ImGui::SameLine();
             char label[8];
@@ -313,13 +313,13 @@ void draw_photo_landmarks(const AppState& s, const UiContext& ui) {
 
 }  // namespace
 
-unsigned emotion_color(const std::string& emotion) {
+unsigned emotion_colour(const std::string& emotion) {
     const Rgb c = emotion_rgb_on_dark(emotion);
     return IM_COL32(c.red, c.green, c.blue, 255);
 }
 
-void draw_label(float x, float y, const std::string& text, unsigned color) {
-    ImGui::GetForegroundDrawList()->AddText(ImVec2(x, y), color, text.c_str());
+void draw_label(float x, float y, const std::string& text, unsigned colour) {
+    ImGui::GetForegroundDrawList()->AddText(ImVec2(x, y), colour, text.c_str());
 }
 
 void draw_heat_legend(float max_mm, float width, float height) {

@@ -78,7 +78,7 @@ struct UiContext {
 
 /// The emotion's colour from core's table (apathy/emotions.hpp), lifted for the dark panels,
 /// RGBA packed for ImGui.
-unsigned emotion_color(const std::string& emotion);
+unsigned emotion_colour(const std::string& emotion);
 
 /// All panels, the heat-map legend and the error popup, for one frame (between ImGui::NewFrame
 /// and ImGui::Render). Panel widths are fixed so screenshots are stable.
@@ -91,7 +91,7 @@ void open_file_browser(UiContext& ui, FileBrowser::Purpose purpose);
 const std::vector<std::pair<std::string, std::string>>& shortcut_list();
 
 /// Text labels drawn over the 3D view (the headless grids use it), at pixel positions.
-void draw_label(float x, float y, const std::string& text, unsigned color = 0xFFFFFFFF);
+void draw_label(float x, float y, const std::string& text, unsigned colour = 0xFFFFFFFF);
 /// The heat map's colour scale, 0 .. max mm, at the lower right of a width x height view.
 void draw_heat_legend(float max_mm, float width, float height);
 

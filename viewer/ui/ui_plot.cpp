@@ -109,10 +109,10 @@ void plot_panel(AppState& s, UiContext& ui) {
             const double far = line.positions.back() * 1.15;
             draw->AddLine(to_screen(m.star.apathy[dx], m.star.apathy[dy]),
                           to_screen(m.star.apathy[dx] + far * line.direction[dx], m.star.apathy[dy] + far * line.direction[dy]),
-                          emotion_color(line.emotion), 1.5f);
+                          emotion_colour(line.emotion), 1.5f);
         }
     for (int j = 0; j < m.expression_count(); ++j)
-        draw->AddCircleFilled(to_screen(U3(j, dx), U3(j, dy)), 4, emotion_color(m.expressions[static_cast<size_t>(j)].emotion));
+        draw->AddCircleFilled(to_screen(U3(j, dx), U3(j, dy)), 4, emotion_colour(m.expressions[static_cast<size_t>(j)].emotion));
     if (m.star.available) draw->AddCircleFilled(to_screen(m.star.apathy[dx], m.star.apathy[dy]), 5.5f, IM_COL32(230, 40, 40, 255));
     draw->PopClipRect();
     // The current expression: a white ring, or an arrow at the edge pointing to where it went.
@@ -139,9 +139,9 @@ void plot_panel(AppState& s, UiContext& ui) {
         ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(colour), "%s", text);
     };
     if (m.star.available)
-        for (const auto& line : m.star.lines) legend_item(emotion_color(line.emotion), line.emotion.c_str());
+        for (const auto& line : m.star.lines) legend_item(emotion_colour(line.emotion), line.emotion.c_str());
     legend_item(IM_COL32(230, 40, 40, 255), "apathy");
-    legend_item(emotion_color("neutral"), "neutral");
+    legend_item(emotion_colour("neutral"), "neutral");
     ImGui::PushTextWrapPos(0);
     ImGui::TextDisabled("white ring: now (an arrow at the edge when it is off the plot). Click a dot to pick that expression; "
                         "click or drag elsewhere to move there.");
