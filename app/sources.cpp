@@ -3,13 +3,13 @@
 #include "apathy/cohort.hpp"
 #include "apathy/dataset_io.hpp"
 #include "apathy/error.hpp"
+#include "apathy/ict_import.hpp"
 #include "apathy/layouts.hpp"
 #include "apathy/model_file.hpp"
-#include "apathy/ict_import.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <vector>
 

@@ -52,8 +52,8 @@ struct ShapeRequest {
     std::string expression;      ///< --expression LABEL
     std::string emotion;         ///< --emotion NAME (with strength)
     double strength = 0;
-    bool apathy = false;         ///< --apathy
-    std::string axes;            ///< --axes c1,c2,...
+    bool apathy = false;  ///< --apathy
+    std::string axes;     ///< --axes c1,c2,...
 };
 
 /// u2 for the request, or `fallback` when it names no person (empty fallback: InputError).

@@ -4,15 +4,15 @@
 #include "bench_memory.hpp"
 
 #include "apathy/cohort.hpp"
-#include "apathy/dataset_io.hpp"
 #include "apathy/dataset.hpp"
+#include "apathy/dataset_io.hpp"
 #include "apathy/experiments.hpp"
 #include "apathy/fit.hpp"
-#include "bench_gltf.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/planted.hpp"
 #include "apathy/rank_selection.hpp"
+#include "bench_gltf.hpp"
 
 #include <benchmark/benchmark.h>
 #include <chrono>
@@ -202,7 +202,8 @@ void BM_fit_landmarks(benchmark::State& state) {
     const auto& landmarks = model.landmarks.at("ibug68");
     const auto seen = apathy::visible_landmark_vertices(shape, landmarks, apathy::contour_candidates(model, landmarks), camera);
     Eigen::Matrix2Xd points(2, 68);
-    for (int i = 0; i < 68; ++i) points.col(i) = camera.project(shape.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)])));
+    for (int i = 0; i < 68; ++i)
+        points.col(i) = camera.project(shape.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)])));
     points += Eigen::Matrix2Xd::Random(2, 68);  // up to 1 px
     int iterations = 0;
     for (auto _ : state) {

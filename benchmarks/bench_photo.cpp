@@ -31,7 +31,8 @@ const FittedPhoto& fitted_photo() {
         const Image full = read_image(path);
         out.photo = Image{512, 512, std::vector<uint8_t>(512 * 512 * 4)};
         for (int y = 0; y < 512; ++y)  // the 512 x 512 square around the face
-            std::copy_n(&full.rgba[(static_cast<size_t>(y + 250) * full.width + 26) * 4], 512 * 4, &out.photo.rgba[static_cast<size_t>(y) * 512 * 4]);
+            std::copy_n(&full.rgba[(static_cast<size_t>(y + 250) * full.width + 26) * 4], 512 * 4,
+                        &out.photo.rgba[static_cast<size_t>(y) * 512 * 4]);
         out.model = train_on_data("builtin");
         out.fit = fit_landmarks(out.model, detect_face_landmarks(out.photo, "crop").landmarks);
         out.shape = out.model.synthesize(out.fit.shape.u2, out.fit.shape.u3);

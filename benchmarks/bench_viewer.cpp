@@ -10,14 +10,14 @@
 #include "offscreen.hpp"
 #include "ui.hpp"
 
-#include "sources.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/morph.hpp"
+#include "sources.hpp"
 
 #include <GL/gl.h>
 #include <benchmark/benchmark.h>
-#include <filesystem>
 #include <imgui.h>
+#include <filesystem>
 
 using namespace apathy;
 using namespace apathy::viewer;
@@ -94,4 +94,3 @@ void BM_detect_face_640x480(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_detect_face_640x480)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-

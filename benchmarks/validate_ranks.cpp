@@ -57,7 +57,8 @@ Outcome measure(const Cohort& c, bool cross_validate) {
     for (int p = 0; p < P; ++p) {
         const Eigen::VectorXd truth = c.true_apathy(p);
         const Eigen::VectorXd neutral = c.is_factored() ? c.factored.shape(p, 0) : Eigen::VectorXd(c.dense.shape(p, 0));
-        out.apathy_ratio += (model.synthesize(model.person_coefficients(p), model.star.apathy) - truth).norm() / (neutral - truth).norm() / P;
+        out.apathy_ratio +=
+            (model.synthesize(model.person_coefficients(p), model.star.apathy) - truth).norm() / (neutral - truth).norm() / P;
     }
     EvaluationOptions evaluation;
     evaluation.transfer = false;
@@ -89,7 +90,8 @@ int main() {
     std::vector<Cohort> cohorts;
     {
         auto builtin = std::make_shared<IctCohort>(builtin_cohort());
-        cohorts.push_back({"built-in (head, 24,591 vertices), 100 persons", builtin->data, {}, [builtin](int p) { return builtin->apathy_shape(p); }});
+        cohorts.push_back(
+            {"built-in (head, 24,591 vertices), 100 persons", builtin->data, {}, [builtin](int p) { return builtin->apathy_shape(p); }});
     }
     {
         PlantedSpec spec;
@@ -98,7 +100,8 @@ int main() {
         spec.person_dims = 4;
         spec.noise = 0.05;
         auto planted = std::make_shared<PlantedDataset>(make_planted_dataset(spec));
-        cohorts.push_back({"planted (ranks 5 x 7), 30 persons, noise 0.05", {}, planted->data, [planted](int p) { return planted->apathy_shape(p); }});
+        cohorts.push_back(
+            {"planted (ranks 5 x 7), 30 persons, noise 0.05", {}, planted->data, [planted](int p) { return planted->apathy_shape(p); }});
     }
     const char* kit = std::getenv("ICT_FACEKIT_DIR");
     if (kit) {
@@ -123,11 +126,13 @@ int main() {
             }
             auto cohort = std::make_shared<IctCohort>(import_ict(kit, options));
             char name[200];
-            std::snprintf(name, sizeof name, "ICT face (9,409 vertices), %s, %d persons, noise %g mm, seed %llu", options.recipe.name.c_str(),
-                          r.persons, r.noise, static_cast<unsigned long long>(r.seed));
+            std::snprintf(name, sizeof name, "ICT face (9,409 vertices), %s, %d persons, noise %g mm, seed %llu",
+                          options.recipe.name.c_str(), r.persons, r.noise, static_cast<unsigned long long>(r.seed));
             Cohort c{name, {}, {}, [cohort](int p) { return cohort->apathy_shape(p); }};
-            if (r.noise > 0) c.dense = with_noise(cohort->data, r.noise, r.seed);
-            else c.factored = cohort->data;
+            if (r.noise > 0)
+                c.dense = with_noise(cohort->data, r.noise, r.seed);
+            else
+                c.factored = cohort->data;
             cohorts.push_back(std::move(c));
         }
     } else {
@@ -138,8 +143,8 @@ int main() {
     for (const Cohort& c : cohorts)
         for (const bool cv : {false, true}) {
             const Outcome o = measure(c, cv);
-            std::printf("| %s | %s | %d x %d | %.3f | %.3f | %.3f | %.1f |\n", cv ? "" : c.name.c_str(), cv ? "cv" : "energy", o.person_rank,
-                        o.expression_rank, o.apathy_ratio, o.prop1, o.star, o.seconds);
+            std::printf("| %s | %s | %d x %d | %.3f | %.3f | %.3f | %.1f |\n", cv ? "" : c.name.c_str(), cv ? "cv" : "energy",
+                        o.person_rank, o.expression_rank, o.apathy_ratio, o.prop1, o.star, o.seconds);
             std::fflush(stdout);
         }
     return 0;

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <omp.h>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -24,7 +25,6 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
-#include <omp.h>
 #include <set>
 #include <sstream>
 
@@ -35,7 +35,9 @@ std::atomic<bool> g_interrupted{false};
 
 extern "C" void on_interrupt(int) { g_interrupted = true; }
 
-nlohmann::json summary_json(const ErrorSummary& s) { return {{"mean", s.mean}, {"median", s.median}, {"p90", s.p90}, {"n", s.values.size()}}; }
+nlohmann::json summary_json(const ErrorSummary& s) {
+    return {{"mean", s.mean}, {"median", s.median}, {"p90", s.p90}, {"n", s.values.size()}};
+}
 
 const std::set<std::string> kExperiments = {"transfer", "classify", "lambda", "space"};
 
@@ -69,8 +71,11 @@ nlohmann::json space_json(const Model& m) {
         space["apathy"] = values_of(m.star.apathy);
         space["star_residual"] = m.star.residual;
         for (const EmotionLine& line : m.star.lines)
-            space["lines"].push_back({{"emotion", line.emotion}, {"direction", values_of(line.direction)}, {"levels", line.levels},
-                                      {"positions", line.positions}, {"residual", line.residual}});
+            space["lines"].push_back({{"emotion", line.emotion},
+                                      {"direction", values_of(line.direction)},
+                                      {"levels", line.levels},
+                                      {"positions", line.positions},
+                                      {"residual", line.residual}});
         if (m.neutral_index() >= 0)
             space["neutral_distance_to_apathy"] = (m.expression_coefficients(m.neutral_index()) - m.star.apathy).norm();
     }
@@ -91,7 +96,8 @@ std::string space_markdown(const Model& m) {
     }
     md << "| emotion line | RMS residual | last level position |\n| --- | --- | --- |\n";
     for (const EmotionLine& l : m.star.lines) {
-        std::snprintf(line, sizeof line, "| %s | %.4g | %.4g |\n", l.emotion.c_str(), l.residual, l.positions.empty() ? 0.0 : l.positions.back());
+        std::snprintf(line, sizeof line, "| %s | %.4g | %.4g |\n", l.emotion.c_str(), l.residual,
+                      l.positions.empty() ? 0.0 : l.positions.back());
         md << line;
     }
     std::snprintf(line, sizeof line, "\nStar residual (all points) %.4g.", m.star.residual);
@@ -109,19 +115,26 @@ std::string space_markdown(const Model& m) {
 nlohmann::json ranks_json(const RankReason& reason, int person_rank, int expression_rank) {
     nlohmann::json scores = nlohmann::json::array();
     for (const RankScore& s : reason.scores)
-        scores.push_back({{"person_rank", s.person_rank}, {"expression_rank", s.expression_rank},
-                          {"expression_transfer", s.expression_transfer}, {"person_transfer", s.person_transfer},
-                          {"star_transfer", s.star_transfer}, {"centroid_error", s.centroid_error}, {"star_error", s.star_error},
+        scores.push_back({{"person_rank", s.person_rank},
+                          {"expression_rank", s.expression_rank},
+                          {"expression_transfer", s.expression_transfer},
+                          {"person_transfer", s.person_transfer},
+                          {"star_transfer", s.star_transfer},
+                          {"centroid_error", s.centroid_error},
+                          {"star_error", s.star_error},
                           {"score", s.score}});
-    return {{"rule", reason.rule}, {"person_rank", person_rank}, {"expression_rank", expression_rank}, {"why", reason.summary},
+    return {{"rule", reason.rule},
+            {"person_rank", person_rank},
+            {"expression_rank", expression_rank},
+            {"why", reason.summary},
             {"scores", scores}};
 }
 
 std::string ranks_markdown(const RankReason& reason, int person_rank, int expression_rank) {
     std::ostringstream md;
     char line[512];
-    std::snprintf(line, sizeof line, "## Ranks\n\nL2 = %d, L3 = %d, chosen by %s: %s.\n\n", person_rank, expression_rank, reason.rule.c_str(),
-                  reason.summary.c_str());
+    std::snprintf(line, sizeof line, "## Ranks\n\nL2 = %d, L3 = %d, chosen by %s: %s.\n\n", person_rank, expression_rank,
+                  reason.rule.c_str(), reason.summary.c_str());
     md << line;
     if (reason.scores.empty()) return md.str();
     md << "Cross-validated errors of each pair tried (prop1 fits of held-out shapes; (s) the star's prediction of held-out "
@@ -152,8 +165,8 @@ std::string markdown(const Evaluation& ev, const std::string& source, double sec
               "| --- | --- | --- | --- | --- | --- | --- |\n";
         for (const auto& [model, t] : ev.transfer) {
             std::snprintf(line, sizeof line, "| %s | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f |\n", model.c_str(), t.fit.mean,
-                          t.person_transfer.mean, t.person_transfer.median, t.expression_transfer.mean,
-                          t.expression_transfer.median, t.expression_transfer.p90);
+                          t.person_transfer.mean, t.person_transfer.median, t.expression_transfer.mean, t.expression_transfer.median,
+                          t.expression_transfer.p90);
             md << line;
         }
         md << "\n![Fig. 5](fig5_errors.svg)\n\n";
@@ -164,7 +177,8 @@ std::string markdown(const Evaluation& ev, const std::string& source, double sec
             std::snprintf(line, sizeof line, "| %g | %.4f |\n", ev.lambda.grid[g], ev.lambda.error[g]);
             md << line;
         }
-        std::snprintf(line, sizeof line, "\nChosen: %g (%d folds). `apathy train --lambdas cv` uses the same procedure.\n\n", ev.lambda.best, ev.lambda.folds);
+        std::snprintf(line, sizeof line, "\nChosen: %g (%d folds). `apathy train --lambdas cv` uses the same procedure.\n\n",
+                      ev.lambda.best, ev.lambda.folds);
         md << line << "![lambda curve](fig_lambda.svg)\n\n";
     }
     if (!ev.classification.empty()) {
@@ -209,7 +223,8 @@ std::vector<std::string> report_files(const std::string& folder, const std::set<
 }  // namespace
 
 void register_evaluate(CLI::App& app, Action& run) {
-    auto* cmd = app.add_subcommand("evaluate", "The paper's experiments: transfer errors (Fig. 5), classification (Sec. VII), lambdas, the expression space (Fig. 1)");
+    auto* cmd = app.add_subcommand(
+        "evaluate", "The paper's experiments: transfer errors (Fig. 5), classification (Sec. VII), lambdas, the expression space (Fig. 1)");
     struct Options {
         std::string data, out, experiments = "transfer,classify,lambda,space";
         int jobs = 0;
@@ -265,10 +280,14 @@ void register_evaluate(CLI::App& app, Action& run) {
                 if (options.transfer || options.classify || options.lambda || options.ranks)
                     ev = factored ? evaluate(builtin, options) : evaluate(dense, options);
                 TrainOptions final_options = options.train;
-                if (ev.ranks) final_options.ranks.person_rank = ev.ranks->person_rank, final_options.ranks.expression_rank = ev.ranks->expression_rank;
+                if (ev.ranks)
+                    final_options.ranks.person_rank = ev.ranks->person_rank,
+                    final_options.ranks.expression_rank = ev.ranks->expression_rank;
                 full = factored ? train_model(builtin, final_options) : train_model(dense, final_options);
-                if (ev.ranks) full->rank_reason = ev.ranks->reason;
-                else if (factored && o->ranks.text.empty()) full->rank_reason = builtin_rank_reason();
+                if (ev.ranks)
+                    full->rank_reason = ev.ranks->reason;
+                else if (factored && o->ranks.text.empty())
+                    full->rank_reason = builtin_rank_reason();
             } catch (const Error& e) {
                 std::fprintf(stderr, "\n");
                 if (g_interrupted) throw Interrupted();
@@ -291,8 +310,10 @@ void register_evaluate(CLI::App& app, Action& run) {
             for (const auto& [rule, c] : ev.classification)
                 report["classification"][rule] = {{"accuracy", c.accuracy}, {"labels", c.labels}, {"confusion", c.confusion}};
             if (options.lambda)
-                report["lambda"] = {{"grid", ev.lambda.grid}, {"expression_transfer_error", ev.lambda.error},
-                                    {"best", ev.lambda.best}, {"folds", ev.lambda.folds}};
+                report["lambda"] = {{"grid", ev.lambda.grid},
+                                    {"expression_transfer_error", ev.lambda.error},
+                                    {"best", ev.lambda.best},
+                                    {"folds", ev.lambda.folds}};
             if (chosen.count("space")) report["space"] = space_json(*full);
             report["ranks"] = ranks_json(full->rank_reason, full->person_rank(), full->expression_rank());
 
@@ -314,8 +335,10 @@ void register_evaluate(CLI::App& app, Action& run) {
             if (options.lambda) figure(lambda_curve_figure(ev.lambda), "fig_lambda");
             if (ev.ranks) figure(rank_curves_figure(*ev.ranks), "fig_ranks");
             report["figures"] = figures;
-            std::string md = markdown(ev, o->data, seconds) + "\n" + ranks_markdown(full->rank_reason, full->person_rank(), full->expression_rank());
-            if (chosen.count("space")) md += "\n" + space_markdown(*full) + "![Fig. 1](fig1_expression_space.svg)\n\n![mode spectra](fig_mode_spectra.svg)\n";
+            std::string md =
+                markdown(ev, o->data, seconds) + "\n" + ranks_markdown(full->rank_reason, full->person_rank(), full->expression_rank());
+            if (chosen.count("space"))
+                md += "\n" + space_markdown(*full) + "![Fig. 1](fig1_expression_space.svg)\n\n![mode spectra](fig_mode_spectra.svg)\n";
             write_file_atomically(folder + "report.json", report.dump(2) + "\n", existing);
             write_file_atomically(folder + "report.md", md, existing);
             std::cout << md;

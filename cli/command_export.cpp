@@ -9,8 +9,8 @@
 namespace apathy::cli {
 
 void register_export_gltf(CLI::App& app, Action& run) {
-    auto* cmd = app.add_subcommand("export-gltf",
-                                   "Write a person's apathy face with one morph target per emotion (weight 1 = strength 4) as .glb");
+    auto* cmd =
+        app.add_subcommand("export-gltf", "Write a person's apathy face with one morph target per emotion (weight 1 = strength 4) as .glb");
     struct Options {
         std::string model, data, out;
         ShapeRequest request;
@@ -35,8 +35,7 @@ void register_export_gltf(CLI::App& app, Action& run) {
             options.name = o->request.person.empty() ? "person mix" : o->request.person;
             const Blendshapes shapes = make_blendshapes(model, u2, options);
             write_glb(o->out, model, shapes, existing_policy(o->force));
-            std::cout << "wrote " << o->out << " (" << model.vertex_count() << " vertices, " << shapes.targets.size()
-                      << " morph targets:";
+            std::cout << "wrote " << o->out << " (" << model.vertex_count() << " vertices, " << shapes.targets.size() << " morph targets:";
             for (const std::string& name : shapes.target_names) std::cout << " " << name;
             std::cout << ")\n";
             return 0;

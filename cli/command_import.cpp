@@ -30,7 +30,8 @@ void register_face_asset(CLI::App* import, Action& run) {
             write_file_atomically(o->out, bytes, existing_policy(o->force));
             const FaceKit kit = read_face_asset(bytes, o->out);
             std::printf("wrote %s: %zu bytes, %d vertices, %d triangles, %zu identity modes, %zu expression shapes\n", o->out.c_str(),
-                        bytes.size(), kit.vertex_count(), static_cast<int>(kit.faces.cols()), kit.identity_names.size(), kit.shape_names.size());
+                        bytes.size(), kit.vertex_count(), static_cast<int>(kit.faces.cols()), kit.identity_names.size(),
+                        kit.shape_names.size());
             return 0;
         };
     });
@@ -41,7 +42,8 @@ void register_face_asset(CLI::App* import, Action& run) {
 void register_import(CLI::App& app, Action& run) {
     auto* cmd = app.add_subcommand("import", "Build a dataset from a public face model");
     cmd->require_subcommand(1);
-    auto* ict = cmd->add_subcommand("ict", "A cohort from an ICT-FaceKit checkout: random identities, the 25 BU-3DFE expressions by an emotion recipe");
+    auto* ict = cmd->add_subcommand(
+        "ict", "A cohort from an ICT-FaceKit checkout: random identities, the 25 BU-3DFE expressions by an emotion recipe");
     struct Options {
         std::string facekit, out, region = "face", recipe;
         int persons = 20;
@@ -54,8 +56,9 @@ void register_import(CLI::App& app, Action& run) {
     ict->add_option("--out", o->out, "Dataset folder to write (manifest.csv, OBJ files, landmarks.json, truth/)")->required();
     ict->add_option("--persons", o->persons, "Persons to draw (default 20)")->check(CLI::Range(1, 100000));
     ict->add_option("--seed", o->seed, "Random seed (default 1); the same seed gives the same files");
-    ict->add_option("--region", o->region,
-                    "face (9,409 vertices, default), narrow (6,706), head (24,591: face, head, sockets, gums, teeth, eyeballs) or full (26,719)")
+    ict->add_option(
+           "--region", o->region,
+           "face (9,409 vertices, default), narrow (6,706), head (24,591: face, head, sockets, gums, teeth, eyeballs) or full (26,719)")
         ->check(CLI::IsMember({"face", "narrow", "head", "full"}));
     ict->add_option("--recipe", o->recipe, "Emotion recipe JSON (default: the built-in ict-bu3dfe, assets/recipes/ict-bu3dfe.json)");
     add_force_flag(ict, o->force);

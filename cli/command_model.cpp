@@ -1,14 +1,14 @@
 // `apathy train` and `apathy info`: build a model from data, and describe one.
+#include "apathy/dataset_io.hpp"
 #include "commands.hpp"
 #include "sources.hpp"
-#include "apathy/dataset_io.hpp"
 #include "summary.hpp"
 
-#include "apathy/experiments.hpp"
 #include "apathy/error.hpp"
+#include "apathy/experiments.hpp"
 #include "apathy/ict_import.hpp"
-#include "apathy/rank_selection.hpp"
 #include "apathy/model_file.hpp"
+#include "apathy/rank_selection.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -16,7 +16,6 @@
 #include <iostream>
 
 namespace apathy::cli {
-
 
 void add_rank_option(CLI::App* cmd, RankOption& option) {
     cmd->add_option("--ranks", option.text,
@@ -58,9 +57,9 @@ void register_train(CLI::App& app, Action& run) {
     add_force_flag(cmd, o->force);
     add_rank_option(cmd, o->ranks);
     cmd->add_option("--person-rank", o->person_rank, "Person rank L2 (the other by --ranks energy)")->check(CLI::PositiveNumber);
-    cmd->add_option("--expression-rank", o->expression_rank, "Expression rank L3 (the other by --ranks energy)")->check(CLI::PositiveNumber);
-    cmd->add_option("--lambdas", o->lambdas,
-                    "default (relative Tikhonov 1e-3) or cv: leave-one-person-out cross-validation on a log grid")
+    cmd->add_option("--expression-rank", o->expression_rank, "Expression rank L3 (the other by --ranks energy)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--lambdas", o->lambdas, "default (relative Tikhonov 1e-3) or cv: leave-one-person-out cross-validation on a log grid")
         ->check(CLI::IsMember({"default", "cv"}));
     cmd->callback([&run, o] {
         run = [o] {
@@ -98,8 +97,10 @@ void register_train(CLI::App& app, Action& run) {
             if (trained.lambdas)
                 std::printf("lambdas by cross-validation over %d held-out persons: Tikhonov %g (relative)\n", trained.lambdas->folds,
                             trained.lambdas->best);
-            if (info.from_cache) std::printf("read %s from its cache\n", o->data.c_str());
-            else if (!info.cache_note.empty()) std::printf("rebuilt the cache of %s: %s\n", o->data.c_str(), info.cache_note.c_str());
+            if (info.from_cache)
+                std::printf("read %s from its cache\n", o->data.c_str());
+            else if (!info.cache_note.empty())
+                std::printf("rebuilt the cache of %s: %s\n", o->data.c_str(), info.cache_note.c_str());
             if (!info.imputed.empty()) std::printf("imputed %zu missing shapes\n", info.imputed.size());
             save_model(trained.model, o->out, existing_policy(o->force));
             std::cout << model_summary_text(trained.model) << "wrote " << o->out << "\n";

@@ -6,7 +6,6 @@
 #include "commands.hpp"
 
 #include "apathy/atomic_file.hpp"
-#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/figures.hpp"
@@ -14,6 +13,7 @@
 #include "apathy/mesh_io.hpp"
 #include "apathy/morph.hpp"
 #include "apathy/photo_texture.hpp"
+#include "apathy/pts.hpp"
 #include "sources.hpp"
 
 #include <nlohmann/json.hpp>
@@ -78,8 +78,8 @@ std::vector<FaceToFit> faces_to_fit(const Options& o, const Model& model, const 
         FaceToFit f{read_pts(o.landmarks), o.landmarks};
         const auto set = model.landmarks.find("ibug68");
         if (set != model.landmarks.end() && f.points.cols() != static_cast<Eigen::Index>(set->second.size()))
-            throw InputError(o.landmarks, std::to_string(f.points.cols()) + " points, the model's ibug68 set has " +
-                                              std::to_string(set->second.size()));
+            throw InputError(o.landmarks,
+                             std::to_string(f.points.cols()) + " points, the model's ibug68 set has " + std::to_string(set->second.size()));
         return {f};
     }
     const std::vector<FaceBox> boxes = detect_faces(photo, o.image);
@@ -90,7 +90,8 @@ std::vector<FaceToFit> faces_to_fit(const Options& o, const Model& model, const 
     } else {
         char* end = nullptr;
         const long index = std::strtol(o.face.c_str(), &end, 10);
-        if (o.face.empty() || *end != '\0' || index < 0) throw InputError("--face must be a face number (0 = most confident) or 'all', not '" + o.face + "'");
+        if (o.face.empty() || *end != '\0' || index < 0)
+            throw InputError("--face must be a face number (0 = most confident) or 'all', not '" + o.face + "'");
         chosen.push_back(static_cast<int>(index));
     }
     std::vector<FaceToFit> out;
@@ -128,7 +129,8 @@ int fit_photo(const Options& o) {
     for (int k = 0; k < static_cast<int>(faces.size()); ++k) {
         if (!o.mesh.empty()) outputs.push_back(for_face(o.mesh, k, several));
         if (!o.textured_mesh.empty())
-            for (const std::string& p : textured_obj_paths(for_face(o.textured_mesh, k, several), !model.texture.empty())) outputs.push_back(p);
+            for (const std::string& p : textured_obj_paths(for_face(o.textured_mesh, k, several), !model.texture.empty()))
+                outputs.push_back(p);
         for (const MorphFrame& frame : frame_plan(k, Eigen::VectorXd::Zero(model.expression_rank()))) outputs.push_back(frame.file);
     }
     refuse_existing(outputs, existing);
@@ -178,18 +180,19 @@ int fit_photo(const Options& o) {
         if (face.detected)
             std::printf("face %d of %d: box %d,%d %dx%d, confidence %.3f\n", face.face.index, face.face.faces_found, face.face.box.left,
                         face.face.box.top, face.face.box.width, face.face.box.height, face.face.box.confidence);
-        std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit\n", angles[0], angles[1], angles[2], fit.camera.scale);
+        std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit\n", angles[0], angles[1], angles[2],
+                    fit.camera.scale);
         std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
                     static_cast<int>(face.points.cols()), fit.iterations);
         if (model.star.available && fit.shape.reading.line >= 0)
-            std::printf("nearest emotion %s at strength %.3f\n", fit.shape.reading.emotion.c_str(),
-                        fit.shape.reading.strength);
+            std::printf("nearest emotion %s at strength %.3f\n", fit.shape.reading.emotion.c_str(), fit.shape.reading.strength);
         results.push_back({fit, record});
     }
     if (!o.overlay.empty()) write_png(overlay, o.overlay, existing);
     // One face: RESULT.json is its result; --face all: the list, most confident first.
-    write_file_atomically(o.out, o.face == "all" ? landmark_fits_json(model, results) : landmark_fit_json(model, results[0].first, results[0].second),
-                          existing);
+    write_file_atomically(
+        o.out, o.face == "all" ? landmark_fits_json(model, results) : landmark_fit_json(model, results[0].first, results[0].second),
+        existing);
     std::printf("wrote %s\n", o.out.c_str());
     return 0;
 }
@@ -202,20 +205,26 @@ void register_fit_landmarks(CLI::App& app, Action& run) {
     cmd->add_option("--model", o->model, "Model file");
     cmd->add_option("--data", o->data, "Train in memory on a dataset folder or 'builtin' instead");
     cmd->add_option("--landmarks", o->landmarks, "68 points in the iBUG .pts format (pixels)");
-    cmd->add_option("--image", o->image,
-                    std::string("Photo (PNG, JPEG): ") +
-                        (face_detection_available() ? "its faces and their 68 points are found with dlib, unless --landmarks gives them; the texture's and overlay's source"
-                                                    : "this build has no dlib, so give --landmarks; the texture's and overlay's source"));
-    cmd->add_option("--face", o->face, "Which detected face: 0 = most confident (default), 1, ..., or 'all' (RESULT.json then holds a list)");
+    cmd->add_option(
+        "--image", o->image,
+        std::string("Photo (PNG, JPEG): ") +
+            (face_detection_available()
+                 ? "its faces and their 68 points are found with dlib, unless --landmarks gives them; the texture's and overlay's source"
+                 : "this build has no dlib, so give --landmarks; the texture's and overlay's source"));
+    cmd->add_option("--face", o->face,
+                    "Which detected face: 0 = most confident (default), 1, ..., or 'all' (RESULT.json then holds a list)");
     cmd->add_flag("--list-faces", o->list_faces, "Print the detected faces' boxes and confidences, most confident first, and exit");
     cmd->add_flag("--json", o->json, "With --list-faces: print JSON");
     cmd->add_option("--method", o->method, "prop1 (Eq. 5) or prop2 (on the apathy-centred axes)")->check(CLI::IsMember({"prop1", "prop2"}));
-    cmd->add_option("--out", o->out, "RESULT.json: camera, coefficients, reprojection_error_px, emotion, strength, the face's box and confidence");
+    cmd->add_option("--out", o->out,
+                    "RESULT.json: camera, coefficients, reprojection_error_px, emotion, strength, the face's box and confidence");
     cmd->add_flag("--fixed-contour", o->fixed_contour,
-                  "Keep the jaw points (0-16) on their vertices instead of sliding them to the silhouette (for points that are projected model vertices, not a detector's)");
+                  "Keep the jaw points (0-16) on their vertices instead of sliding them to the silhouette (for points that are projected "
+                  "model vertices, not a detector's)");
     cmd->add_option("--mesh", o->mesh, "Write the fitted mesh as OBJ");
     cmd->add_option("--textured-mesh", o->textured_mesh,
-                    "Write the fitted mesh coloured from the photo where it is seen (Fig. 6b): OBJ + .mtl + PNG texture in the model's UV layout (per-vertex colours without one)");
+                    "Write the fitted mesh coloured from the photo where it is seen (Fig. 6b): OBJ + .mtl + PNG texture in the model's UV "
+                    "layout (per-vertex colours without one)");
     cmd->add_option("--overlay", o->overlay, "Write a PNG of the landmarks and the projected fitted mesh over the photo");
     cmd->add_option("--morph-to", o->morph_to, "Training expressions to morph to from the fit, e.g. happiness_4,sadness_4");
     cmd->add_option("--frames", o->frames, "Frames per morph, the fit and the target included (default 10)")->check(CLI::Range(2, 1000));

@@ -71,8 +71,8 @@ void register_fit(CLI::App& app, Action& run) {
             Model model = load_or_train(o->model, o->data);
             Mesh mesh = read_obj(o->shape);
             if (mesh.vertex_count() != model.vertex_count())
-                throw InputError(o->shape, std::to_string(mesh.vertex_count()) + " vertices, the model has " +
-                                               std::to_string(model.vertex_count()));
+                throw InputError(o->shape,
+                                 std::to_string(mesh.vertex_count()) + " vertices, the model has " + std::to_string(model.vertex_count()));
             FitResult fit = fit_shape(model, mesh.positions, method);
             // The training person whose coefficients are nearest to the fitted u2.
             Eigen::Index nearest_person = 0;
@@ -100,12 +100,12 @@ void register_fit(CLI::App& app, Action& run) {
                 }
                 std::cout << j.dump(2) << "\n";
             } else {
-                std::printf("method %s: relative error %.6g after %d iterations\n", fit_method_name(method),
-                            fit.relative_error, fit.iterations);
+                std::printf("method %s: relative error %.6g after %d iterations\n", fit_method_name(method), fit.relative_error,
+                            fit.iterations);
                 std::printf("nearest person %s\n", model.persons[static_cast<size_t>(nearest_person)].c_str());
                 if (fit.reading.line >= 0)
-                    std::printf("nearest emotion %s at strength %.3f (distance to its line %.4g)\n", emotion.c_str(),
-                                fit.reading.strength, fit.reading.distance);
+                    std::printf("nearest emotion %s at strength %.3f (distance to its line %.4g)\n", emotion.c_str(), fit.reading.strength,
+                                fit.reading.distance);
             }
             return 0;
         };

@@ -73,8 +73,8 @@ std::string model_summary_text(const Model& m) {
     std::snprintf(buffer, sizeof buffer, "%d persons x %d expressions, %d vertices, %ld triangles\n", m.person_count(),
                   m.expression_count(), m.vertex_count(), static_cast<long>(m.faces.cols()));
     out << buffer;
-    std::snprintf(buffer, sizeof buffer, "ranks: person L2 = %d (%.2f%% of mode-2 energy), expression L3 = %d (%.2f%%)\n",
-                  m.person_rank(), 100 * kept_fraction(m.hosvd().person_spectrum, m.person_rank()), m.expression_rank(),
+    std::snprintf(buffer, sizeof buffer, "ranks: person L2 = %d (%.2f%% of mode-2 energy), expression L3 = %d (%.2f%%)\n", m.person_rank(),
+                  100 * kept_fraction(m.hosvd().person_spectrum, m.person_rank()), m.expression_rank(),
                   100 * kept_fraction(m.hosvd().expression_spectrum, m.expression_rank()));
     out << buffer << "ranks chosen by " << m.rank_reason.rule << ": " << m.rank_reason.summary << "\n";
     if (!m.star.available) {
@@ -86,8 +86,8 @@ std::string model_summary_text(const Model& m) {
         std::snprintf(buffer, sizeof buffer, " %.4f", m.star.apathy[i]);
         out << buffer;
     }
-    std::snprintf(buffer, sizeof buffer, "\nneutral's distance to apathy: %.4f; RMS line residual: %.5f\n",
-                  neutral_distance(m), m.star.residual);
+    std::snprintf(buffer, sizeof buffer, "\nneutral's distance to apathy: %.4f; RMS line residual: %.5f\n", neutral_distance(m),
+                  m.star.residual);
     out << buffer;
     out << "emotion lines (position of each level along the line, residual):\n";
     for (const auto& line : m.star.lines) {

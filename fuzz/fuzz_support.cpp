@@ -2,9 +2,9 @@
 
 #include "../core/io/src/checksums.hpp"
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 

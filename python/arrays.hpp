@@ -4,9 +4,9 @@
 // a copy (the array owns the moved vector) and inputs are read in place when already float64.
 #include "apathy/error.hpp"
 
-#include <Eigen/Core>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <Eigen/Core>
 
 #include <string>
 #include <utility>
@@ -20,7 +20,8 @@ using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecas
 inline py::array_t<double> owning_array(Eigen::VectorXd&& values, py::ssize_t rows, py::ssize_t columns) {
     auto* owned = new Eigen::VectorXd(std::move(values));
     py::capsule free_when_done(owned, [](void* p) { delete static_cast<Eigen::VectorXd*>(p); });
-    return py::array_t<double>({rows, columns}, {columns * static_cast<py::ssize_t>(sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
+    return py::array_t<double>({rows, columns},
+                               {columns * static_cast<py::ssize_t>(sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
                                owned->data(), free_when_done);
 }
 
@@ -45,7 +46,8 @@ inline std::string shape_text(const py::array& a) {
 
 /// The (rows, columns) array as a read-only map of its row-major values; InputError naming `what`
 /// when it has another shape. rows < 0 accepts any number of rows.
-inline Eigen::Map<const Eigen::VectorXd> matrix_values(const DoubleArray& a, py::ssize_t rows, py::ssize_t columns, const std::string& what) {
+inline Eigen::Map<const Eigen::VectorXd> matrix_values(const DoubleArray& a, py::ssize_t rows, py::ssize_t columns,
+                                                       const std::string& what) {
     if (a.ndim() != 2 || a.shape(1) != columns || (rows >= 0 && a.shape(0) != rows))
         throw InputError(what + ": expected an array of shape (" + (rows >= 0 ? std::to_string(rows) : std::string("N")) + ", " +
                          std::to_string(columns) + "), got " + shape_text(a));

@@ -77,64 +77,95 @@ Eigen::VectorXd expression_of(const Model& model, const py::object& expression, 
 
 void bind_results(py::module_& m) {
     py::class_<Fit>(m, "Fit", "The result of Model.fit: coefficients, weights, error and the nearest emotion.")
-        .def_property_readonly("method", [](const Fit& f) { return fit_method_name(f.result.method); }, "baseline, prop1 or prop2.")
-        .def_property_readonly("person_coefficients", [](const Fit& f) { return owning_vector(Eigen::VectorXd(f.result.u2)); },
-                               "u2 (L2 values): pass to Model.synthesize(person_coefficients=...).")
-        .def_property_readonly("expression_coefficients", [](const Fit& f) { return owning_vector(Eigen::VectorXd(f.result.u3)); },
-                               "u3 (L3 values): pass to Model.synthesize(expression_coefficients=...).")
-        .def_property_readonly("person_weights", [](const Fit& f) { return optional_vector(f.result.p2); },
-                               "Weights over the training persons (model.persons order; prop1 and prop2), None for baseline.")
-        .def_property_readonly("expression_weights", [](const Fit& f) { return optional_vector(f.result.p3); },
-                               "Weights over the training expressions (prop1), else None.")
-        .def_property_readonly("axes", [](const Fit& f) { return optional_vector(f.result.axes); },
-                               "Apathy-centred axis coordinates of the expression, or None when the model has no axes.")
-        .def_property_readonly("relative_error", [](const Fit& f) { return f.result.relative_error; },
-                               "Eq. 7: |fitted - shape| / |shape - mean shape|.")
-        .def_property_readonly("emotion", [](const Fit& f) { return f.emotion; }, "The nearest emotion line's name (None without a star).")
-        .def_property_readonly("strength", [](const Fit& f) { return f.result.reading.strength; },
-                               "Strength along that line: 0 apathy, 1..4 the training levels, < 0 the conjugate side.")
-        .def_property_readonly("line_distance", [](const Fit& f) { return f.result.reading.distance; },
-                               "Distance of the expression from that line, in expression coordinates.")
-        .def_property_readonly("iterations", [](const Fit& f) { return f.result.iterations; }, "Alternating least-squares steps.")
+        .def_property_readonly(
+            "method", [](const Fit& f) { return fit_method_name(f.result.method); }, "baseline, prop1 or prop2.")
+        .def_property_readonly(
+            "person_coefficients", [](const Fit& f) { return owning_vector(Eigen::VectorXd(f.result.u2)); },
+            "u2 (L2 values): pass to Model.synthesize(person_coefficients=...).")
+        .def_property_readonly(
+            "expression_coefficients", [](const Fit& f) { return owning_vector(Eigen::VectorXd(f.result.u3)); },
+            "u3 (L3 values): pass to Model.synthesize(expression_coefficients=...).")
+        .def_property_readonly(
+            "person_weights", [](const Fit& f) { return optional_vector(f.result.p2); },
+            "Weights over the training persons (model.persons order; prop1 and prop2), None for baseline.")
+        .def_property_readonly(
+            "expression_weights", [](const Fit& f) { return optional_vector(f.result.p3); },
+            "Weights over the training expressions (prop1), else None.")
+        .def_property_readonly(
+            "axes", [](const Fit& f) { return optional_vector(f.result.axes); },
+            "Apathy-centred axis coordinates of the expression, or None when the model has no axes.")
+        .def_property_readonly(
+            "relative_error", [](const Fit& f) { return f.result.relative_error; }, "Eq. 7: |fitted - shape| / |shape - mean shape|.")
+        .def_property_readonly(
+            "emotion", [](const Fit& f) { return f.emotion; }, "The nearest emotion line's name (None without a star).")
+        .def_property_readonly(
+            "strength", [](const Fit& f) { return f.result.reading.strength; },
+            "Strength along that line: 0 apathy, 1..4 the training levels, < 0 the conjugate side.")
+        .def_property_readonly(
+            "line_distance", [](const Fit& f) { return f.result.reading.distance; },
+            "Distance of the expression from that line, in expression coordinates.")
+        .def_property_readonly(
+            "iterations", [](const Fit& f) { return f.result.iterations; }, "Alternating least-squares steps.")
         .def("__repr__", [](const Fit& f) {
-            return "<apathy.Fit " + std::string(fit_method_name(f.result.method)) + " relative_error=" +
-                   std::to_string(f.result.relative_error) + " emotion=" + f.emotion.value_or("None") +
+            return "<apathy.Fit " + std::string(fit_method_name(f.result.method)) +
+                   " relative_error=" + std::to_string(f.result.relative_error) + " emotion=" + f.emotion.value_or("None") +
                    " strength=" + std::to_string(f.result.reading.strength) + ">";
         });
 
-    py::class_<OrthoCamera>(m, "Camera", "Scaled orthographic camera: image = scale * [1 0 0; 0 -1 0] * rotation * X + translation (pixels, y down).")
-        .def_property_readonly("rotation", [](const OrthoCamera& c) {
-            Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r = c.rotation;
-            return owning_array(Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(r.data(), 9)), 3, 3);
-        }, "3 x 3 rotation matrix.")
-        .def_property_readonly("scale", [](const OrthoCamera& c) { return c.scale; }, "Pixels per millimetre.")
-        .def_property_readonly("translation", [](const OrthoCamera& c) { return owning_vector(Eigen::VectorXd(c.translation)); },
-                               "Pixel offset (2 values).")
-        .def_property_readonly("yaw_pitch_roll", [](const OrthoCamera& c) {
-            const Eigen::Vector3d a = c.yaw_pitch_roll();
-            return py::make_tuple(a[0], a[1], a[2]);
-        }, "Degrees; rotation = Rz(roll) Rx(pitch) Ry(yaw), yaw turns the face to the image's right.")
-        .def("project", [](const OrthoCamera& c, const DoubleArray& points) {
-            const auto values = matrix_values(points, -1, 3, "project: points");
-            Eigen::VectorXd out(values.size() / 3 * 2);
-            for (Eigen::Index i = 0; i < values.size() / 3; ++i) out.segment<2>(2 * i) = c.project(values.segment<3>(3 * i));
-            return owning_array(std::move(out), static_cast<py::ssize_t>(values.size() / 3), 2);
-        }, py::arg("points"), "Projects (N, 3) model points to (N, 2) pixels.");
+    py::class_<OrthoCamera>(m, "Camera",
+                            "Scaled orthographic camera: image = scale * [1 0 0; 0 -1 0] * rotation * X + translation (pixels, y down).")
+        .def_property_readonly(
+            "rotation",
+            [](const OrthoCamera& c) {
+                Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r = c.rotation;
+                return owning_array(Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(r.data(), 9)), 3, 3);
+            },
+            "3 x 3 rotation matrix.")
+        .def_property_readonly(
+            "scale", [](const OrthoCamera& c) { return c.scale; }, "Pixels per millimetre.")
+        .def_property_readonly(
+            "translation", [](const OrthoCamera& c) { return owning_vector(Eigen::VectorXd(c.translation)); }, "Pixel offset (2 values).")
+        .def_property_readonly(
+            "yaw_pitch_roll",
+            [](const OrthoCamera& c) {
+                const Eigen::Vector3d a = c.yaw_pitch_roll();
+                return py::make_tuple(a[0], a[1], a[2]);
+            },
+            "Degrees; rotation = Rz(roll) Rx(pitch) Ry(yaw), yaw turns the face to the image's right.")
+        .def(
+            "project",
+            [](const OrthoCamera& c, const DoubleArray& points) {
+                const auto values = matrix_values(points, -1, 3, "project: points");
+                Eigen::VectorXd out(values.size() / 3 * 2);
+                for (Eigen::Index i = 0; i < values.size() / 3; ++i) out.segment<2>(2 * i) = c.project(values.segment<3>(3 * i));
+                return owning_array(std::move(out), static_cast<py::ssize_t>(values.size() / 3), 2);
+            },
+            py::arg("points"), "Projects (N, 3) model points to (N, 2) pixels.");
 
     py::class_<PhotoFit>(m, "LandmarkFit", "The result of Model.fit_landmarks: the camera, and the face as a Fit.")
-        .def_property_readonly("camera", [](const PhotoFit& f) { return f.result.camera; }, "The fitted Camera.")
-        .def_property_readonly("shape", [](const PhotoFit& f) { return f.shape; }, "The person and expression fit (a Fit).")
-        .def_property_readonly("person_coefficients", [](const PhotoFit& f) { return owning_vector(Eigen::VectorXd(f.result.shape.u2)); }, "u2.")
-        .def_property_readonly("expression_coefficients", [](const PhotoFit& f) { return owning_vector(Eigen::VectorXd(f.result.shape.u3)); }, "u3.")
-        .def_property_readonly("person_weights", [](const PhotoFit& f) { return optional_vector(f.result.shape.p2); },
-                               "Weights over the training persons, or None.")
-        .def_property_readonly("emotion", [](const PhotoFit& f) { return f.shape.emotion; }, "Nearest emotion (None without a star).")
-        .def_property_readonly("strength", [](const PhotoFit& f) { return f.result.shape.reading.strength; }, "Strength along it.")
-        .def_property_readonly("reprojection_error_px", [](const PhotoFit& f) { return f.result.reprojection_error_px; },
-                               "RMS distance of the projected landmark vertices from the points, in pixels.")
-        .def_property_readonly("vertices", [](const PhotoFit& f) { return f.result.vertices; },
-                               "The vertex matched to each landmark (jaw points slide along the contour).")
-        .def_property_readonly("iterations", [](const PhotoFit& f) { return f.result.iterations; }, "Camera/shape rounds.")
+        .def_property_readonly(
+            "camera", [](const PhotoFit& f) { return f.result.camera; }, "The fitted Camera.")
+        .def_property_readonly(
+            "shape", [](const PhotoFit& f) { return f.shape; }, "The person and expression fit (a Fit).")
+        .def_property_readonly(
+            "person_coefficients", [](const PhotoFit& f) { return owning_vector(Eigen::VectorXd(f.result.shape.u2)); }, "u2.")
+        .def_property_readonly(
+            "expression_coefficients", [](const PhotoFit& f) { return owning_vector(Eigen::VectorXd(f.result.shape.u3)); }, "u3.")
+        .def_property_readonly(
+            "person_weights", [](const PhotoFit& f) { return optional_vector(f.result.shape.p2); },
+            "Weights over the training persons, or None.")
+        .def_property_readonly(
+            "emotion", [](const PhotoFit& f) { return f.shape.emotion; }, "Nearest emotion (None without a star).")
+        .def_property_readonly(
+            "strength", [](const PhotoFit& f) { return f.result.shape.reading.strength; }, "Strength along it.")
+        .def_property_readonly(
+            "reprojection_error_px", [](const PhotoFit& f) { return f.result.reprojection_error_px; },
+            "RMS distance of the projected landmark vertices from the points, in pixels.")
+        .def_property_readonly(
+            "vertices", [](const PhotoFit& f) { return f.result.vertices; },
+            "The vertex matched to each landmark (jaw points slide along the contour).")
+        .def_property_readonly(
+            "iterations", [](const PhotoFit& f) { return f.result.iterations; }, "Camera/shape rounds.")
         .def("__repr__", [](const PhotoFit& f) {
             return "<apathy.LandmarkFit reprojection_error_px=" + std::to_string(f.result.reprojection_error_px) +
                    " emotion=" + f.shape.emotion.value_or("None") + " strength=" + std::to_string(f.result.shape.reading.strength) + ">";
@@ -146,33 +177,49 @@ void bind_results(py::module_& m) {
 void bind_model(py::module_& m) {
     bind_results(m);
     py::class_<Model, ModelPtr>(m, "Model", "A trained star-shaped tensor face model (apathy.train, apathy.load_model).")
-        .def_property_readonly("persons", [](const Model& model) { return model.persons; }, "Training person IDs, sorted.")
-        .def_property_readonly("expressions", [](const Model& model) {
-            std::vector<std::string> names;
-            for (const ExpressionLabel& e : model.expressions) names.push_back(e.name());
-            return names;
-        }, "Training expression labels: neutral_0 first, then emotion_level by emotion and level.")
-        .def_property_readonly("emotions", [](const Model& model) {
-            std::vector<std::string> names;
-            for (const EmotionLine& line : model.star.lines) names.push_back(line.emotion);
-            return names;
-        }, "The emotions with a fitted line through the point of apathy.")
+        .def_property_readonly(
+            "persons", [](const Model& model) { return model.persons; }, "Training person IDs, sorted.")
+        .def_property_readonly(
+            "expressions",
+            [](const Model& model) {
+                std::vector<std::string> names;
+                for (const ExpressionLabel& e : model.expressions) names.push_back(e.name());
+                return names;
+            },
+            "Training expression labels: neutral_0 first, then emotion_level by emotion and level.")
+        .def_property_readonly(
+            "emotions",
+            [](const Model& model) {
+                std::vector<std::string> names;
+                for (const EmotionLine& line : model.star.lines) names.push_back(line.emotion);
+                return names;
+            },
+            "The emotions with a fitted line through the point of apathy.")
         .def_property_readonly("vertex_count", &Model::vertex_count, "N, the vertices of every shape.")
-        .def_property_readonly("ranks", [](const Model& model) { return py::make_tuple(model.person_rank(), model.expression_rank()); },
-                               "(L2, L3): the person and expression ranks of the HOSVD.")
-        .def_property_readonly("faces", [](py::object self) {
-            const Model& model = self.cast<const Model&>();
-            // The model's own triangle memory (3 x T column-major is (T, 3) row-major), read-only, kept alive by the model.
-            py::array_t<int> faces({static_cast<py::ssize_t>(model.faces.cols()), py::ssize_t{3}},
-                                   {static_cast<py::ssize_t>(3 * sizeof(int)), static_cast<py::ssize_t>(sizeof(int))}, model.faces.data(), self);
-            py::detail::array_proxy(faces.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-            return faces;
-        }, "Triangles as a read-only (T, 3) int32 array of vertex indices.")
-        .def_property_readonly("landmarks", [](const Model& model) {
-            py::dict sets;
-            for (const auto& [name, vertices] : model.landmarks) sets[py::str(name)] = py::array_t<int>(static_cast<py::ssize_t>(vertices.size()), vertices.data());
-            return sets;
-        }, "Named landmark sets, e.g. {'ibug68': array of 68 vertex indices}.")
+        .def_property_readonly(
+            "ranks", [](const Model& model) { return py::make_tuple(model.person_rank(), model.expression_rank()); },
+            "(L2, L3): the person and expression ranks of the HOSVD.")
+        .def_property_readonly(
+            "faces",
+            [](py::object self) {
+                const Model& model = self.cast<const Model&>();
+                // The model's own triangle memory (3 x T column-major is (T, 3) row-major), read-only, kept alive by the model.
+                py::array_t<int> faces({static_cast<py::ssize_t>(model.faces.cols()), py::ssize_t{3}},
+                                       {static_cast<py::ssize_t>(3 * sizeof(int)), static_cast<py::ssize_t>(sizeof(int))},
+                                       model.faces.data(), self);
+                py::detail::array_proxy(faces.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+                return faces;
+            },
+            "Triangles as a read-only (T, 3) int32 array of vertex indices.")
+        .def_property_readonly(
+            "landmarks",
+            [](const Model& model) {
+                py::dict sets;
+                for (const auto& [name, vertices] : model.landmarks)
+                    sets[py::str(name)] = py::array_t<int>(static_cast<py::ssize_t>(vertices.size()), vertices.data());
+                return sets;
+            },
+            "Named landmark sets, e.g. {'ibug68': array of 68 vertex indices}.")
         .def(
             "synthesize",
             [](const Model& model, const py::object& person, const py::object& person_weights, const py::object& person_coefficients,

@@ -3,12 +3,12 @@
 #include "bindings.hpp"
 
 #include "apathy/atomic_file.hpp"
-#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/image.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/model_file.hpp"
+#include "apathy/pts.hpp"
 #include "sources.hpp"
 
 #include <pybind11/stl.h>
@@ -129,8 +129,8 @@ model's vertex order, in millimetres.
                 found = detect_face_landmarks(read_image(image_path), image_path, face);
             }
             py::dict out;
-            out["points"] = owning_array(Eigen::Map<Eigen::VectorXd>(found.landmarks.data(), found.landmarks.size()),
-                                         found.landmarks.cols(), 2);
+            out["points"] =
+                owning_array(Eigen::Map<Eigen::VectorXd>(found.landmarks.data(), found.landmarks.size()), found.landmarks.cols(), 2);
             out["box"] = py::make_tuple(found.box.left, found.box.top, found.box.width, found.box.height);
             out["confidence"] = found.box.confidence;
             out["faces_found"] = found.faces_found;
@@ -146,8 +146,7 @@ InputError when there is no such face, or when this build has no dlib.)");
         "train",
         [](const py::object& dataset, const std::optional<std::vector<std::string>>& expressions,
            const std::optional<std::vector<std::string>>& persons, const py::object& faces,
-           const std::map<std::string, std::vector<int>>& landmarks, std::optional<int> person_rank,
-           std::optional<int> expression_rank) {
+           const std::map<std::string, std::vector<int>>& landmarks, std::optional<int> person_rank, std::optional<int> expression_rank) {
             const TrainOptions options = train_options(person_rank, expression_rank);
             if (py::isinstance<py::str>(dataset)) {
                 const std::string source = dataset.cast<std::string>();

@@ -3,8 +3,8 @@
 // signature kFuzzSignature (fuzz_cache_seeds writes them), so mutations reach the arrays.
 #include "../fuzz_target.hpp"
 
-#include "cache_signature.hpp"
 #include "../../core/io/src/dataset_cache.hpp"
+#include "cache_signature.hpp"
 
 void fuzz_one(const std::string& bytes) {
     fuzz_file(".apathy-cache.npz", bytes);

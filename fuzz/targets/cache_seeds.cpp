@@ -1,7 +1,7 @@
 // Writes the cache target's seed corpus: caches of a planted dataset, with and without faces
 // and landmarks, recorded with kFuzzSignature. Usage: fuzz_cache_seeds OUTPUT_FOLDER
-#include "cache_signature.hpp"
 #include "../../core/io/src/dataset_cache.hpp"
+#include "cache_signature.hpp"
 
 #include "apathy/planted.hpp"
 

@@ -8,7 +8,6 @@ void fuzz_one(const std::string& bytes) {
     const std::string path = fuzz_file("shape.obj", bytes);
     try {
         apathy::read_obj(path);
-    } catch (const apathy::Error&) {
-    }
+    } catch (const apathy::Error&) {}
     apathy::read_obj_positions(path);
 }

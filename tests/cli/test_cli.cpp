@@ -2,9 +2,8 @@
 #include "cli_run.hpp"
 
 #include "apathy/cohort.hpp"
-#include "apathy/dataset_io.hpp"
-#include "apathy/pts.hpp"
 #include "apathy/dataset.hpp"
+#include "apathy/dataset_io.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/face_kit.hpp"
 #include "apathy/ict_import.hpp"
@@ -13,6 +12,7 @@
 #include "apathy/mesh_io.hpp"
 #include "apathy/model_file.hpp"
 #include "apathy/planted.hpp"
+#include "apathy/pts.hpp"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -50,8 +50,8 @@ TEST_CASE("train, info, synth and fit end to end") {
     CHECK(h3.faces == w.planted.data.faces);
     REQUIRE(run("synth --model " + model + " --person p003 --apathy --out " + w.at("a.obj")).code == 0);
     CHECK((read_obj(w.at("a.obj")).positions - w.planted.apathy_shape(3)).cwiseAbs().maxCoeff() < 1e-4);
-    REQUIRE(run("synth --model " + model + " --person-weights p001=0.5,p002=0.5 --emotion surprise --strength 5 --out " +
-                w.at("mix.obj")).code == 0);
+    REQUIRE(run("synth --model " + model + " --person-weights p001=0.5,p002=0.5 --emotion surprise --strength 5 --out " + w.at("mix.obj"))
+                .code == 0);
     Eigen::VectorXd x_mix = 0.5 * (w.planted.person_factors.row(1) + w.planted.person_factors.row(2)).transpose();
     Eigen::VectorXd y(7);
     y << 1, w.planted.apathy + 5 * w.planted.directions.col(5);
@@ -98,7 +98,8 @@ TEST_CASE("bad input: one line naming the file, exit code 2") {
     expect_bad(run("synth --model " + model + " --person p001 --expression joy_9 --out " + w.at("x.obj")), "unknown expression 'joy_9'");
     expect_bad(run("synth --model " + model + " --person p001 --emotion joy --strength 1 --out " + w.at("x.obj")), "unknown emotion 'joy'");
     expect_bad(run("synth --model " + model + " --person-weights p001=abc --apathy --out " + w.at("x.obj")), "not a finite number");
-    expect_bad(run("synth --model " + model + " --person p001 --apathy --out /nonexistent/dir/x.obj"), "/nonexistent/dir/x.obj: cannot write");
+    expect_bad(run("synth --model " + model + " --person p001 --apathy --out /nonexistent/dir/x.obj"),
+               "/nonexistent/dir/x.obj: cannot write");
     std::ofstream(w.at("small.obj")) << "v 0 0 0\nv 1 1 1\nv 2 2 2\n";
     expect_bad(run("fit --model " + model + " --shape " + w.at("small.obj")), w.at("small.obj") + ": 3 vertices, the model has 64");
     expect_bad(run("fit --model " + model + " --shape " + w.at("none.obj")), w.at("none.obj") + ": file not found");
@@ -124,8 +125,8 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
           report["transfer"]["baseline"]["expression_transfer"]["mean"].get<double>());
     CHECK(fs::exists(w.at("report/report.md")));
     // Every figure, as SVG and as a PNG that decodes.
-    const std::vector<std::string> figures = {"fig1_expression_space", "fig_mode_spectra", "fig5_errors", "fig_confusion", "fig_lambda",
-                                              "fig_ranks"};
+    const std::vector<std::string> figures = {"fig1_expression_space", "fig_mode_spectra", "fig5_errors",
+                                              "fig_confusion",         "fig_lambda",       "fig_ranks"};
     CHECK(report["figures"].get<std::vector<std::string>>() == figures);
     // The ranks, cross-validated by default: the chosen pair is one of those scored, and no pair
     // scored lower by more than the parsimony's 2%.
@@ -200,8 +201,7 @@ TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and e
     // As a detector marks them: the jaw points where the silhouette is (core's contour rule, on
     // the cohort's own mean shape), and, for --fixed-contour, the landmark vertices themselves.
     const Model cohort_model = train_model(cohort.data);
-    const std::vector<int> seen =
-        visible_landmark_vertices(truth, landmarks, contour_candidates(cohort_model, landmarks), camera);
+    const std::vector<int> seen = visible_landmark_vertices(truth, landmarks, contour_candidates(cohort_model, landmarks), camera);
     Eigen::Matrix2Xd fixed(2, 68);
     for (int i = 0; i < 68; ++i) {
         points.col(i) = camera.project(truth.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)])));
@@ -231,7 +231,8 @@ TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and e
     const Image overlay = read_image(w.at("overlay.png"));  // no photo: a white canvas holding the points
     CHECK(overlay.width >= static_cast<int>(points.row(0).maxCoeff()));
 
-    REQUIRE(run("fit-landmarks --model " + model + " --landmarks " + w.at("fixed.pts") + " --fixed-contour --out " + w.at("f.json")).code == 0);
+    REQUIRE(run("fit-landmarks --model " + model + " --landmarks " + w.at("fixed.pts") + " --fixed-contour --out " + w.at("f.json")).code ==
+            0);
     std::ifstream fixed_in(w.at("f.json"));
     const auto f = nlohmann::json::parse(fixed_in);
     CHECK(std::abs(f["camera"]["yaw_pitch_roll_degrees"][0].get<double>() + 25) < 4);
@@ -245,18 +246,21 @@ TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and e
         CHECK(r.err.find(fragment) != std::string::npos);
     };
     std::ofstream(w.at("bad.pts")) << "version: 1\nn_points: 68\n{\n1 2\n3 oops\n";
-    expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("bad.pts") + " --out " + w.at("x.json")), w.at("bad.pts") + ":5:");
+    expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("bad.pts") + " --out " + w.at("x.json")),
+               w.at("bad.pts") + ":5:");
     std::ofstream(w.at("few.pts")) << "version: 1\nn_points: 2\n{\n1 2\n3 4\n}\n";
     expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("few.pts") + " --out " + w.at("x.json")),
                w.at("few.pts") + ": 2 points, the model's ibug68 set has 68");
-    expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("face.pts") + " --out " + w.at("x.json") + " --morph-to joy_9"),
-               "joy_9");
+    expect_bad(
+        run("fit-landmarks --model " + model + " --landmarks " + w.at("face.pts") + " --out " + w.at("x.json") + " --morph-to joy_9"),
+        "joy_9");
     expect_bad(run("fit-landmarks --model " + model + " --out " + w.at("x.json")), "--landmarks");
     expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("none.pts") + " --out " + w.at("x.json")), w.at("none.pts"));
     CHECK(!fs::exists(w.at("x.json")));
 }
 
-TEST_CASE("import ict: a folder that is not a kit and a recipe naming a missing shape exit 2 with one line, a kit imports and trains twice") {
+TEST_CASE(
+    "import ict: a folder that is not a kit and a recipe naming a missing shape exit 2 with one line, a kit imports and trains twice") {
     Workspace w;
     const Run not_kit = run("import ict --facekit " + w.at("nowhere") + " --out " + w.at("ict"));
     CHECK(not_kit.code == 2);
@@ -267,9 +271,11 @@ TEST_CASE("import ict: a folder that is not a kit and a recipe naming a missing 
         MESSAGE("skipped the kit part: set ICT_FACEKIT_DIR to an ICT-FaceKit checkout");
         return;
     }
-    std::ofstream(w.at("recipe.json")) << R"({"units": {"AU12": {"mouthGrin_L": 1}}, "emotions": {"anger": {"AU12": 1}, "disgust": {"AU12": 1},
+    std::ofstream(w.at("recipe.json"))
+        << R"({"units": {"AU12": {"mouthGrin_L": 1}}, "emotions": {"anger": {"AU12": 1}, "disgust": {"AU12": 1},
         "fear": {"AU12": 1}, "happiness": {"AU12": 1}, "sadness": {"AU12": 1}, "surprise": {"AU12": 1}}})";
-    const Run bad = run(std::string("import ict --facekit ") + kit + " --out " + w.at("ict") + " --persons 2 --recipe " + w.at("recipe.json"));
+    const Run bad =
+        run(std::string("import ict --facekit ") + kit + " --out " + w.at("ict") + " --persons 2 --recipe " + w.at("recipe.json"));
     CHECK(bad.code == 2);
     CHECK(line_count(bad.err) == 1);
     CHECK(bad.err.find(w.at("recipe.json") + ": names shape 'mouthGrin_L'") != std::string::npos);

@@ -7,9 +7,9 @@
 #include "apathy/mesh_io.hpp"
 #include "apathy/model_file.hpp"
 
+#include <spawn.h>
 #include <chrono>
 #include <csignal>
-#include <spawn.h>
 #include <thread>
 
 extern char** environ;

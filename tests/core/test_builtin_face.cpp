@@ -57,7 +57,8 @@ TEST_CASE("built-in face asset: the head's parts, the kit's shapes and landmarks
     // Every part is there, in the kit's vertex ranges: teeth [17039:21450], the eyes after them.
     std::map<std::string, int> count;
     for (int part : face.parts.of_vertex) ++count[face.parts.names[static_cast<size_t>(part)]];
-    for (const char* part : {"skin", "lips", "mouth", "eye_socket", "gums", "teeth", "sclera", "iris", "pupil"}) CHECK_MESSAGE(count[part] > 0, part);
+    for (const char* part : {"skin", "lips", "mouth", "eye_socket", "gums", "teeth", "sclera", "iris", "pupil"})
+        CHECK_MESSAGE(count[part] > 0, part);
     CHECK(count["teeth"] == 4412);
     CHECK(count["gums"] == 2977);
     CHECK(count["mouth"] == 2046);

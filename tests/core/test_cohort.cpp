@@ -1,19 +1,19 @@
 // The built-in cohort: determinism, counts, mesh sanity, and that the core finds the planted
 // ground truth (apathy shapes, emotion labels) on it.
+#include "../../core/data/src/cohort_face.hpp"
 #include "apathy/cohort.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"
-#include "../../core/data/src/cohort_face.hpp"
 
-#include <Eigen/Geometry>
 #include <doctest/doctest.h>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
-#include <unistd.h>
 
 using namespace apathy;
 namespace fs = std::filesystem;
@@ -117,8 +117,7 @@ TEST_CASE("cohort: no degenerate or flipped triangles in any sample") {
     for (int p = 0; p < 100; ++p) {
         const Eigen::VectorXd apathy = c.apathy_shapes.col(p);  // once: a column passed as VectorXd is a copy per call
         int inward = 0;
-        for (Eigen::Index f = 0; f < faces.cols(); ++f)
-            inward += normal_of(apathy, faces.col(f)).dot(normal_of(base, faces.col(f))) <= 0;
+        for (Eigen::Index f = 0; f < faces.cols(); ++f) inward += normal_of(apathy, faces.col(f)).dot(normal_of(base, faces.col(f))) <= 0;
         CHECK(inward == 0);
     }
 }
@@ -146,7 +145,7 @@ TEST_CASE("cohort: the mouth is closed at apathy and open at surprise level 4, t
     const Eigen::Vector2d hinge(cohort::kHingeY * anatomy.face_height, cohort::kHingeZ * anatomy.face_depth);
     const double before = (rest.col(chin).tail<2>() - hinge).norm(), after = (moved.col(chin).tail<2>() - hinge).norm();
     CHECK(after == doctest::Approx(before).epsilon(1e-12));
-    CHECK(moved(1, chin) < rest(1, chin) - 10);    // the chin goes down
+    CHECK(moved(1, chin) < rest(1, chin) - 10);               // the chin goes down
     CHECK(moved(0, chin) == doctest::Approx(rest(0, chin)));  // about a left-right axis
 }
 

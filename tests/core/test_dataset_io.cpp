@@ -1,15 +1,15 @@
 #include "apathy/atomic_file.hpp"
-#include "apathy/dataset_io.hpp"
 #include "apathy/dataset.hpp"
+#include "apathy/dataset_io.hpp"
 #include "apathy/error.hpp"
 #include "apathy/mesh_io.hpp"
 #include "apathy/planted.hpp"
 
 #include <doctest/doctest.h>
 
+#include <sys/stat.h>
 #include <filesystem>
 #include <fstream>
-#include <sys/stat.h>
 
 using namespace apathy;
 namespace fs = std::filesystem;
@@ -106,9 +106,7 @@ TEST_CASE("every bad dataset input is one clear error naming the file (and line)
     CHECK(error_of(t.str()) == (t.path / "p001_anger_1.obj").string() + ":1: vertex coordinate is not finite");
 
     fresh();
-    {
-        std::ofstream(manifest, std::ios::app) << "p000_anger_1.obj,p000,anger,1\n";
-    }
+    { std::ofstream(manifest, std::ios::app) << "p000_anger_1.obj,p000,anger,1\n"; }
     CHECK(error_of(t.str()) == manifest + ":17: duplicate shape for person p000, anger_1");
 
     fresh();
@@ -251,7 +249,8 @@ TEST_CASE("imputation recovers planted shapes removed from a dataset") {
     while (std::getline(in, line)) {
         bool drop = false;
         for (auto [p, e] : removed)
-            drop |= line.rfind(truth.persons[static_cast<size_t>(p)] + "_" + truth.expressions[static_cast<size_t>(e)].name() + ".obj,", 0) == 0;
+            drop |= line.rfind(truth.persons[static_cast<size_t>(p)] + "_" + truth.expressions[static_cast<size_t>(e)].name() + ".obj,",
+                               0) == 0;
         if (!drop) kept += line + "\n";
     }
     in.close();
@@ -267,7 +266,8 @@ TEST_CASE("imputation recovers planted shapes removed from a dataset") {
     for (auto [p, e] : removed) {
         const double error = (completed.shape(p, e) - truth.shape(p, e)).norm() / std::sqrt(truth.shapes.rows() / 3.0);
         MESSAGE("imputed " << truth.persons[static_cast<size_t>(p)] << " " << truth.expressions[static_cast<size_t>(e)].name()
-                           << ": RMS error " << error << " mm per vertex (shape spread " << scale / std::sqrt(truth.shapes.rows() / 3.0) << ")");
+                           << ": RMS error " << error << " mm per vertex (shape spread " << scale / std::sqrt(truth.shapes.rows() / 3.0)
+                           << ")");
         CHECK(error < 0.01 * scale / std::sqrt(truth.shapes.rows() / 3.0));
     }
 }

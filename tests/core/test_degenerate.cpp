@@ -3,7 +3,6 @@
 // a NaN or a hang.
 #include "apathy/dataset.hpp"
 #include "apathy/dataset_io.hpp"
-#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/experiments.hpp"
 #include "apathy/fit.hpp"
@@ -12,12 +11,13 @@
 #include "apathy/model.hpp"
 #include "apathy/model_file.hpp"
 #include "apathy/planted.hpp"
+#include "apathy/pts.hpp"
 
 #include <doctest/doctest.h>
 
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 using namespace apathy;
 namespace fs = std::filesystem;
@@ -149,8 +149,8 @@ TEST_CASE("negative and large coordinates train exactly, and beyond 1e7 every re
     std::ofstream(s.at("negative.obj")) << "v -1e6 -2.5 -0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\n";
     CHECK(read_obj(s.at("negative.obj")).positions[0] == -1e6);
 
-    CHECK_THROWS_WITH_AS(parse_pts("version: 1\nn_points: 1\n{\n1e12 3\n}\n", "far.pts"), doctest::Contains("far.pts:4: point out of range"),
-                         InputError);
+    CHECK_THROWS_WITH_AS(parse_pts("version: 1\nn_points: 1\n{\n1e12 3\n}\n", "far.pts"),
+                         doctest::Contains("far.pts:4: point out of range"), InputError);
     CHECK_THROWS_WITH_AS(parse_pts("version: 1\nn_points: -4\n{\n}\n", "negative.pts"), doctest::Contains("negative.pts:2:"), InputError);
     CHECK_THROWS_WITH_AS(parse_pts("version: 1\nn_points: 99999999999999999999\n{\n}\n", "many.pts"), doctest::Contains("many.pts:2:"),
                          InputError);
@@ -158,6 +158,7 @@ TEST_CASE("negative and large coordinates train exactly, and beyond 1e7 every re
 
     std::ofstream(s.at("manifest.csv")) << "file,person,emotion,level\nnegative.obj,p0,neutral,0\nnegative.obj,p0,anger,-2\n";
     CHECK_THROWS_WITH_AS(read_dataset(s.path.string()), doctest::Contains("manifest.csv:3: level '-2'"), InputError);
-    std::ofstream(s.at("manifest.csv")) << "file,person,emotion,level\nnegative.obj,p0,neutral,0\nnegative.obj,p0,anger,99999999999999999999\n";
+    std::ofstream(s.at("manifest.csv"))
+        << "file,person,emotion,level\nnegative.obj,p0,neutral,0\nnegative.obj,p0,anger,99999999999999999999\n";
     CHECK_THROWS_WITH_AS(read_dataset(s.path.string()), doctest::Contains("manifest.csv:3: level"), InputError);
 }

@@ -85,7 +85,8 @@ TEST_CASE("lambda cross-validation: on exact planted data the weakest prior wins
     for (size_t g = 1; g < exact.error.size(); ++g) CHECK(exact.error[g] >= exact.error[0] - 1e-9);
     const LambdaCurve noisy = cross_validate_lambdas(planted(0.5), train, 4);
     for (double e : noisy.error) CHECK(std::isfinite(e));
-    CHECK(noisy.error.back() > noisy.error[static_cast<size_t>(std::find(noisy.grid.begin(), noisy.grid.end(), noisy.best) - noisy.grid.begin())]);
+    CHECK(noisy.error.back() >
+          noisy.error[static_cast<size_t>(std::find(noisy.grid.begin(), noisy.grid.end(), noisy.best) - noisy.grid.begin())]);
 }
 
 TEST_CASE("lambdas from the evaluation's own folds equal a separate cross-validation") {
@@ -114,17 +115,20 @@ std::map<std::string, double> differences(const Evaluation& a, const Evaluation&
     for (const auto& [method, tb] : b.transfer) {
         const TransferErrors& ta = a.transfer.at(method);
         const std::pair<std::string, std::pair<const ErrorSummary*, const ErrorSummary*>> kinds[] = {
-            {"fit", {&ta.fit, &tb.fit}}, {"person_transfer", {&ta.person_transfer, &tb.person_transfer}},
+            {"fit", {&ta.fit, &tb.fit}},
+            {"person_transfer", {&ta.person_transfer, &tb.person_transfer}},
             {"expression_transfer", {&ta.expression_transfer, &tb.expression_transfer}}};
         for (const auto& [kind, pair] : kinds) {
             REQUIRE(pair.first->values.size() == pair.second->values.size());
             REQUIRE(!pair.second->values.empty());
             double& worst = out[method + " " + kind];
-            for (size_t i = 0; i < pair.second->values.size(); ++i) worst = std::max(worst, std::abs(pair.first->values[i] - pair.second->values[i]));
+            for (size_t i = 0; i < pair.second->values.size(); ++i)
+                worst = std::max(worst, std::abs(pair.first->values[i] - pair.second->values[i]));
         }
     }
     REQUIRE(a.lambda.error.size() == b.lambda.error.size());
-    for (size_t g = 0; g < b.lambda.error.size(); ++g) out["lambda"] = std::max(out["lambda"], std::abs(a.lambda.error[g] - b.lambda.error[g]));
+    for (size_t g = 0; g < b.lambda.error.size(); ++g)
+        out["lambda"] = std::max(out["lambda"], std::abs(a.lambda.error[g] - b.lambda.error[g]));
     return out;
 }
 
@@ -178,7 +182,9 @@ TEST_CASE("folds in the span of the data (one Gram matrix) give the evaluation o
         const LambdaCurve alone = cross_validate_lambdas(data, options.train, 4, {}, nullptr, FoldEngine::direct);
         const LambdaCurve alone_gram = cross_validate_lambdas(data, options.train, 4);
         for (size_t g = 0; g < alone.error.size(); ++g) CHECK(std::abs(alone.error[g] - direct.lambda.error[g]) < 1e-12);
-        for (size_t g = 0; g < alone.error.size(); ++g) CHECK(std::abs(alone_gram.error[g] - alone.error[g]) <= std::max(1e-8, 10 * std::abs(direct_perturbed.lambda.error[g] - direct.lambda.error[g])));
+        for (size_t g = 0; g < alone.error.size(); ++g)
+            CHECK(std::abs(alone_gram.error[g] - alone.error[g]) <=
+                  std::max(1e-8, 10 * std::abs(direct_perturbed.lambda.error[g] - direct.lambda.error[g])));
     }
 }
 

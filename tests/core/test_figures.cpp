@@ -25,7 +25,8 @@ Box ink_box(const Image& image) {
     Box b;
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x)
-            if (!is_white(pixel(image, x, y))) b.x0 = std::min(b.x0, x), b.y0 = std::min(b.y0, y), b.x1 = std::max(b.x1, x), b.y1 = std::max(b.y1, y);
+            if (!is_white(pixel(image, x, y)))
+                b.x0 = std::min(b.x0, x), b.y0 = std::min(b.y0, y), b.x1 = std::max(b.x1, x), b.y1 = std::max(b.y1, y);
     return b;
 }
 
@@ -65,11 +66,11 @@ TEST_CASE("raster text: horizontal text is wide, vertical text is tall, anchors 
     const Box a = ink_box(across.raster()), v = ink_box(up.raster()), e = ink_box(ending.raster());
     CHECK(a.x1 - a.x0 > 4 * (a.y1 - a.y0));
     CHECK(v.y1 - v.y0 > 4 * (v.x1 - v.x0));
-    CHECK(a.x0 >= 99);      // starts at the anchor
-    CHECK(a.y1 <= 102);     // sits on the baseline
+    CHECK(a.x0 >= 99);        // starts at the anchor
+    CHECK(a.y1 <= 102);       // sits on the baseline
     CHECK(a.y0 >= 100 - 12);  // about the cap height above it
-    CHECK(e.x1 <= 101);     // ends at the anchor
-    CHECK(v.y1 <= 101);     // vertical text reads upwards from the anchor
+    CHECK(e.x1 <= 101);       // ends at the anchor
+    CHECK(v.y1 <= 101);       // vertical text reads upwards from the anchor
 }
 
 TEST_CASE("SVG: one element per primitive, text escaped, same size as the raster") {

@@ -44,8 +44,7 @@ TEST_CASE("every method's energy never increases, and converges") {
             CAPTURE(e);
             const FitResult fit = fit_shape(f.model, f.planted.data.shape(held, e), method);
             REQUIRE(fit.energy.size() >= 2);
-            for (size_t i = 1; i < fit.energy.size(); ++i)
-                CHECK(fit.energy[i] <= fit.energy[i - 1] * (1 + 1e-12) + 1e-9);
+            for (size_t i = 1; i < fit.energy.size(); ++i) CHECK(fit.energy[i] <= fit.energy[i - 1] * (1 + 1e-12) + 1e-9);
             CHECK(fit.iterations < 500);
             CHECK(fit.relative_error < 0.05);
         }
@@ -76,7 +75,7 @@ TEST_CASE("prop1 and prop2 on a new person: the fitted person's apathy shape is 
     const Eigen::VectorXd truth = f.planted.apathy_shape(held);
     for (FitMethod method : {FitMethod::prop1, FitMethod::prop2}) {
         const std::string name = fit_method_name(method);
-            CAPTURE(name);
+        CAPTURE(name);
         for (int e : {4, 12, 20}) {
             const FitResult fit = fit_shape(f.model, f.planted.data.shape(held, e), method);
             const Eigen::VectorXd apathy = f.model.synthesize(fit.u2, f.model.apathy_coefficients());

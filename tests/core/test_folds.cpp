@@ -46,8 +46,8 @@ std::vector<Eigen::Index> columns(const Dataset& d, const folds::FoldSpec& spec)
     std::vector<Eigen::Index> held;  // every cohort column outside the fold
     for (int e = 0; e < d.expression_count(); ++e)
         for (int p = 0; p < d.person_count(); ++p) {
-            const bool kept = std::count(spec.persons.begin(), spec.persons.end(), p) &&
-                              std::count(spec.expressions.begin(), spec.expressions.end(), e);
+            const bool kept =
+                std::count(spec.persons.begin(), spec.persons.end(), p) && std::count(spec.expressions.begin(), spec.expressions.end(), e);
             if (!kept) held.push_back(d.column(p, e));
         }
     return held;
@@ -75,7 +75,8 @@ TEST_CASE("a fold from the Gram matrix equals retraining on the fold's shapes (p
         for (const folds::FoldSpec& fold : {folds::without_person(10, 25, 0), folds::without_person(10, 25, 7),
                                             folds::without_expression(10, 25, 0), folds::without_expression(10, 25, 13)}) {
             const auto held = columns(data, fold);
-            check_same_fold(folds::gram_fold(gram, fold, held, options), folds::direct_fold(data, fold, held, options, buffer), 1e-10, true);
+            check_same_fold(folds::gram_fold(gram, fold, held, options), folds::direct_fold(data, fold, held, options, buffer), 1e-10,
+                            true);
         }
 }
 

@@ -95,7 +95,8 @@ TEST_CASE("glTF: the base is the person's planted apathy face, and weight 1 of e
         for (int level = 1; level <= 4; ++level) {
             const Eigen::VectorXd truth = e.planted.shape_at(person, e.planted.apathy + level * direction);
             CHECK(max_abs(base + (level / 4.0) * delta - truth) < 1e-5 * size);
-            const double weight = e.gltf.meshes[0].extras.Get("apathy").Get("levelWeights").Get(emotion).Get(std::to_string(level)).GetNumberAsDouble();
+            const double weight =
+                e.gltf.meshes[0].extras.Get("apathy").Get("levelWeights").Get(emotion).Get(std::to_string(level)).GetNumberAsDouble();
             CHECK(weight == doctest::Approx(level / 4.0).epsilon(1e-6));
         }
         // Beyond the line's end and on the conjugate side, as the star extrapolates.
@@ -130,7 +131,8 @@ TEST_CASE("glTF: base + target equals synthesize to float32 precision, normals a
             CHECK(e.gltf.meshes[0].extras.Get("targetNames").Get(k).Get<std::string>() == "axis_" + std::to_string(k - 5));
         }
         CHECK(max_abs(base + delta - model.synthesize(u2, u3)) <= 4e-7 * size);
-        const tinygltf::Accessor& accessor = e.gltf.accessors.at(static_cast<size_t>(primitive.targets[static_cast<size_t>(k)].at("POSITION")));
+        const tinygltf::Accessor& accessor =
+            e.gltf.accessors.at(static_cast<size_t>(primitive.targets[static_cast<size_t>(k)].at("POSITION")));
         REQUIRE(accessor.minValues.size() == 3);
         for (int c = 0; c < 3; ++c) {
             double lo = delta[c], hi = delta[c];

@@ -11,8 +11,8 @@ double reconstruction_error(const Eigen::MatrixXd& shapes, const Hosvd& h, int P
     double sum = 0;
     for (int e = 0; e < E; ++e)
         for (int p = 0; p < P; ++p) {
-            Eigen::VectorXd w = h.mean_shape +
-                                contract(h.projected, h.person_basis.row(p).transpose(), h.expression_basis.row(e).transpose());
+            Eigen::VectorXd w =
+                h.mean_shape + contract(h.projected, h.person_basis.row(p).transpose(), h.expression_basis.row(e).transpose());
             sum += (w - shapes.col(p + P * e)).squaredNorm();
         }
     return sum;

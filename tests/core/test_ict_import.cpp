@@ -80,7 +80,8 @@ TEST_CASE("ICT-FaceKit cohort: the star holds and the model recovers each person
 }
 
 TEST_CASE("ICT-FaceKit import: a recipe naming a missing shape, a bad recipe and a folder that is not a kit are clear errors") {
-    CHECK_THROWS_WITH_AS(import_ict("/nonexistent-kit", {}), "/nonexistent-kit: not an ICT-FaceKit checkout (no FaceXModel/ folder)", InputError);
+    CHECK_THROWS_WITH_AS(import_ict("/nonexistent-kit", {}), "/nonexistent-kit: not an ICT-FaceKit checkout (no FaceXModel/ folder)",
+                         InputError);
     CHECK_THROWS_WITH_AS(parse_recipe("{\"units\": {}, \"emotions\": {\"joy\": {}}}", "r.json"),
                          "r.json: emotion 'joy' is not one of the six BU-3DFE emotions", InputError);
     CHECK_THROWS_WITH_AS(parse_recipe("{\"units\": {\"AU1\": {\"x\": 1}}, \"emotions\": {\"anger\": {\"AU9\": 1}}}", "r.json"),

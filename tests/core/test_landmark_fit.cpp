@@ -1,13 +1,13 @@
 // Fitting to 2D landmarks: the built-in cohort's shapes seen by known cameras.
 #include "apathy/cohort.hpp"
-#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/landmark_fit.hpp"
+#include "apathy/pts.hpp"
 #include "apathy/random.hpp"
 
+#include <doctest/doctest.h>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <doctest/doctest.h>
 
 #include <cmath>
 
@@ -74,7 +74,8 @@ TEST_CASE("scaled-orthographic camera from exact correspondences is recovered ex
     const OrthoCamera truth = OrthoCamera::from_angles(25, -10, 5, 2.5, {320, 240});
     Eigen::Matrix3Xd X(3, 68);
     const auto& landmarks = m.landmarks.at("ibug68");
-    for (int i = 0; i < 68; ++i) X.col(i) = m.hosvd().mean_shape.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)]));
+    for (int i = 0; i < 68; ++i)
+        X.col(i) = m.hosvd().mean_shape.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)]));
     Eigen::Matrix2Xd x(2, 68);
     for (int i = 0; i < 68; ++i) x.col(i) = truth.project(X.col(i));
     const OrthoCamera c = estimate_camera(X, x);
@@ -115,14 +116,14 @@ TEST_CASE("a cohort face seen by a known camera (yaw -40..40 degrees) with 1 px 
             const double scale_error = std::abs(fit.camera.scale / camera.scale - 1);
             const double shape_error = aligned_rms_mm(shape, truth);
             const std::string emotion = m.star.lines[static_cast<size_t>(fit.shape.reading.line)].emotion;
-            MESSAGE(std::string(person == 0 ? "unseen" : "training") << " person, yaw " << yaw << ": rotation error " << rotation_error
-                                                          << " deg, scale error " << 100 * scale_error << "%, reprojection "
-                                                          << fit.reprojection_error_px << " px, aligned shape RMS " << shape_error
-                                                          << " mm (mean shape " << mean_error << " mm), " << emotion << " at strength "
-                                                          << fit.shape.reading.strength << ", " << fit.iterations << " iterations");
+            MESSAGE(std::string(person == 0 ? "unseen" : "training")
+                    << " person, yaw " << yaw << ": rotation error " << rotation_error << " deg, scale error " << 100 * scale_error
+                    << "%, reprojection " << fit.reprojection_error_px << " px, aligned shape RMS " << shape_error << " mm (mean shape "
+                    << mean_error << " mm), " << emotion << " at strength " << fit.shape.reading.strength << ", " << fit.iterations
+                    << " iterations");
             CHECK(rotation_error < 4.0);
             CHECK(scale_error < 0.08);
-            CHECK(fit.reprojection_error_px < 2.5);  // 1 px per axis is 1.41 px RMS
+            CHECK(fit.reprojection_error_px < 2.5);                       // 1 px per axis is 1.41 px RMS
             CHECK(shape_error < (person == 0 ? 1.1 : 0.8) * mean_error);  // no view much worse than knowing nothing
             shape_error_sum += shape_error;
             if (emotion == "happiness" && std::abs(fit.shape.reading.strength - 3) < 1.0) ++read_as_happiness;
@@ -168,5 +169,6 @@ TEST_CASE("fit-landmarks results round-trip through RESULT.json") {
     CHECK((file.camera.rotation - fit.camera.rotation).norm() < 1e-12);
     CHECK(file.camera.scale == fit.camera.scale);
     CHECK(file.reprojection_error_px == fit.reprojection_error_px);
-    CHECK_THROWS_WITH_AS(parse_landmark_fit("{\"camera\": 1}", "bad.json"), doctest::Contains("bad.json: not a fit-landmarks result"), InputError);
+    CHECK_THROWS_WITH_AS(parse_landmark_fit("{\"camera\": 1}", "bad.json"), doctest::Contains("bad.json: not a fit-landmarks result"),
+                         InputError);
 }

@@ -1,7 +1,7 @@
 // BU-3DFE and FaceWarehouse folders, written as those databases lay them out from planted data
 // whose every shape is known.
-#include "apathy/error.hpp"
 #include "apathy/dataset_io.hpp"
+#include "apathy/error.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/layouts.hpp"
 #include "apathy/mesh_io.hpp"
@@ -10,10 +10,10 @@
 
 #include <doctest/doctest.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 using namespace apathy;
 namespace fs = std::filesystem;
@@ -30,7 +30,7 @@ struct Folder {
 };
 
 const char* code_of(const std::string& emotion) {
-    static const std::map<std::string, std::string> codes = {{"neutral", "NE"}, {"anger", "AN"},     {"disgust", "DI"}, {"fear", "FE"},
+    static const std::map<std::string, std::string> codes = {{"neutral", "NE"},   {"anger", "AN"},   {"disgust", "DI"}, {"fear", "FE"},
                                                              {"happiness", "HA"}, {"sadness", "SA"}, {"surprise", "SU"}};
     return codes.at(emotion).c_str();
 }
@@ -94,14 +94,12 @@ TEST_CASE("BU-3DFE: bad names, bad point files and missing scans are one clear e
     Folder f("apathy_bu3dfe_bad");
     write_bu3dfe(truth, f.path, false);
     const fs::path scan = f.path / "F0002" / "F0002_HA03WH_F3D.bnd";
-    {
-        std::ofstream(scan) << "1 2 3\n4 five 6\n";
-    }
-    CHECK_THROWS_WITH_AS(read_any_dataset(f.path.string()), (scan.string() + ":2: expected numbers ('x y z' or 'index x y z')").c_str(), InputError);
-    {
-        std::ofstream(scan) << "1 2 3\n";
-    }
-    CHECK_THROWS_WITH_AS(read_any_dataset(f.path.string()), (scan.string() + ": 1 points, a BU-3DFE landmark file has 83").c_str(), InputError);
+    { std::ofstream(scan) << "1 2 3\n4 five 6\n"; }
+    CHECK_THROWS_WITH_AS(read_any_dataset(f.path.string()), (scan.string() + ":2: expected numbers ('x y z' or 'index x y z')").c_str(),
+                         InputError);
+    { std::ofstream(scan) << "1 2 3\n"; }
+    CHECK_THROWS_WITH_AS(read_any_dataset(f.path.string()), (scan.string() + ": 1 points, a BU-3DFE landmark file has 83").c_str(),
+                         InputError);
     fs::remove(scan);
     CHECK_THROWS_WITH_AS(read_any_dataset(f.path.string()), doctest::Contains("1 of 150 shapes missing: F0002 happiness_3"), InputError);
     DatasetReadOptions impute;

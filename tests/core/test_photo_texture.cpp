@@ -10,13 +10,13 @@
 
 #include <doctest/doctest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
-#include <unistd.h>
 
 using namespace apathy;
 namespace fs = std::filesystem;
@@ -52,7 +52,8 @@ std::vector<AnnotatedFace> annotated_faces() {
             std::smatch m;
             if (std::regex_search(line, m, image)) current = m[1];
             if (std::regex_search(line, m, box)) {
-                faces.push_back({current, {std::stoi(m[2]), std::stoi(m[1]), std::stoi(m[3]), std::stoi(m[4]), 0}, Eigen::Matrix2Xd(2, 68)});
+                faces.push_back(
+                    {current, {std::stoi(m[2]), std::stoi(m[1]), std::stoi(m[3]), std::stoi(m[4]), 0}, Eigen::Matrix2Xd(2, 68)});
             }
             if (std::regex_search(line, m, part)) faces.back().points.col(std::stoi(m[1])) << std::stod(m[2]), std::stod(m[3]);
         }
@@ -99,7 +100,8 @@ TEST_CASE("texture: the planted photo's colour where the face is seen, the part'
     for (Eigen::Index v = 0; v < model.vertex_count(); ++v) {
         if (!texture.seen[static_cast<size_t>(v)]) continue;
         const Eigen::Vector2d at = camera.project(shape.segment<3>(3 * v));
-        worst = std::max({worst, std::abs(texture.vertex_colours(0, v) - at.x() / 511), std::abs(texture.vertex_colours(1, v) - at.y() / 511)});
+        worst =
+            std::max({worst, std::abs(texture.vertex_colours(0, v) - at.x() / 511), std::abs(texture.vertex_colours(1, v) - at.y() / 511)});
         ++checked;
     }
     MESSAGE(checked << " vertices seen; worst colour error " << worst << " (1/255 = 0.0039)");
@@ -111,7 +113,8 @@ TEST_CASE("texture: the planted photo's colour where the face is seen, the part'
     std::map<std::string, int> seen;
     for (const std::string part : {"teeth", "gums", "mouth", "head"})
         for (int v : model.parts.vertices_of(part)) seen[part] += texture.seen[static_cast<size_t>(v)];
-    MESSAGE("seen: teeth " << seen["teeth"] << " of 4412, gums " << seen["gums"] << ", mouth " << seen["mouth"] << ", head " << seen["head"]);
+    MESSAGE("seen: teeth " << seen["teeth"] << " of 4412, gums " << seen["gums"] << ", mouth " << seen["mouth"] << ", head "
+                           << seen["head"]);
     CHECK(seen["teeth"] < 110);  // 2.5%: the front incisors between the parted lips, no more
     CHECK(seen["gums"] == 0);
     CHECK(seen["mouth"] == 0);
@@ -132,7 +135,7 @@ TEST_CASE("rasterize: the nearer of two overlapping triangles wins, pixel centre
     faces << 0, 3, 1, 4, 2, 5;
     const OrthoCamera camera = OrthoCamera::from_angles(0, 0, 0, 1, {0, 10});  // x right, y down from 10
     const Raster r = rasterize(shape, faces, camera, 12, 12);
-    CHECK(r.at(1, 8) == 1);   // inside both: the nearer
+    CHECK(r.at(1, 8) == 1);  // inside both: the nearer
     CHECK(r.at(11, 11) == -1);
     CHECK(r.at(0, 10) == 1);  // the corner (0, 0) -> pixel (0, 10)
     CHECK(r.at(9, 1) == -1);  // outside the hypotenuse
@@ -153,8 +156,9 @@ TEST_CASE("real photos: faces ranked by confidence match the annotated ones, and
         relative.push_back(fit.reprojection_error_px / face.box.width);
     }
     MESSAGE("43 annotated faces (boxes " << 37 << "-" << 180 << " px): reprojection error median " << quantile(errors, 0.5) << " px, p90 "
-                                         << quantile(errors, 0.9) << ", max " << quantile(errors, 1.0) << "; relative to the box width median "
-                                         << quantile(relative, 0.5) << ", max " << quantile(relative, 1.0));
+                                         << quantile(errors, 0.9) << ", max " << quantile(errors, 1.0)
+                                         << "; relative to the box width median " << quantile(relative, 0.5) << ", max "
+                                         << quantile(relative, 1.0));
     CHECK(quantile(relative, 0.5) < 0.04);
     CHECK(quantile(relative, 1.0) < 0.12);
     if (!face_detection_available()) {
@@ -198,7 +202,9 @@ TEST_CASE("photo edit on real photos: a round trip returns the photo, and the ba
         for (size_t i = 0; i < photo.rgba.size(); i += 4) {
             if (!same.image.rgba[i + 3]) continue;
             int worst = 0;
-            for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(int(same.image.rgba[i + static_cast<size_t>(c)]) - int(photo.rgba[i + static_cast<size_t>(c)])));
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst,
+                                 std::abs(int(same.image.rgba[i + static_cast<size_t>(c)]) - int(photo.rgba[i + static_cast<size_t>(c)])));
             off += worst > 2;
             ++covered;
         }
@@ -220,9 +226,12 @@ TEST_CASE("photo edit on real photos: a round trip returns the photo, and the ba
                         near = cover.at(nx, ny) >= 0;
                     }
                 const size_t i = 4 * (static_cast<size_t>(y) * photo.width + x);
-                const bool differs = edited.rgba[i] != photo.rgba[i] || edited.rgba[i + 1] != photo.rgba[i + 1] || edited.rgba[i + 2] != photo.rgba[i + 2];
-                if (cover.at(x, y) >= 0) changed_inside += differs;
-                else if (!near) changed_far += differs;
+                const bool differs =
+                    edited.rgba[i] != photo.rgba[i] || edited.rgba[i + 1] != photo.rgba[i + 1] || edited.rgba[i + 2] != photo.rgba[i + 2];
+                if (cover.at(x, y) >= 0)
+                    changed_inside += differs;
+                else if (!near)
+                    changed_far += differs;
             }
         MESSAGE("surprise 4: " << changed_inside << " pixels changed on the face, " << changed_far << " far from it");
         CHECK(changed_inside > 200);
@@ -252,6 +261,7 @@ TEST_CASE("textured OBJ: an atlas with vt where the model has UVs, per-vertex co
     }
     CHECK(coloured == procedural.vertex_count());
     CHECK(vt == 0);
-    CHECK_THROWS_AS(write_textured_obj((d / "plain.obj").string(), shape, procedural.faces, plain), FileExistsError);  // never replaced unasked
+    CHECK_THROWS_AS(write_textured_obj((d / "plain.obj").string(), shape, procedural.faces, plain),
+                    FileExistsError);  // never replaced unasked
     fs::remove_all(d);
 }

@@ -37,10 +37,10 @@ TEST_CASE("projection pursuit recovers planted independent directions (symmetric
     Eigen::MatrixXd x(samples, n);
     for (int s = 0; s < samples; ++s) {
         Eigen::VectorXd source(n);
-        source[0] = random.uniform(-1, 1);                                   // sub-Gaussian
+        source[0] = random.uniform(-1, 1);                                                    // sub-Gaussian
         source[1] = std::log(random.uniform() + 1e-300) * (random.uniform() < 0.5 ? 1 : -1);  // Laplace
-        source[2] = random.uniform() < 0.1 ? random.normal() * 3 : 0.0;     // sparse
-        source[3] = random.uniform() < 0.5 ? 1.0 : -1.0;                    // binary
+        source[2] = random.uniform() < 0.1 ? random.normal() * 3 : 0.0;                       // sparse
+        source[3] = random.uniform() < 0.5 ? 1.0 : -1.0;                                      // binary
         x.row(s) = (centre + mixing * source).transpose();
     }
     const PursuitBasis basis = projection_pursuit(x, centre);

@@ -38,7 +38,8 @@ TEST_CASE("cross-validated ranks on a planted tensor: its person rank, and a sta
     REQUIRE(chosen.reason.scores.size() > 10);
     for (const RankScore& s : chosen.reason.scores) {
         CHECK(s.score >= chosen.best.score);
-        if (s.person_rank < 5 || s.expression_rank < 7) CHECK_MESSAGE(s.score > chosen.best.score * 1.02, s.person_rank << " x " << s.expression_rank);
+        if (s.person_rank < 5 || s.expression_rank < 7)
+            CHECK_MESSAGE(s.score > chosen.best.score * 1.02, s.person_rank << " x " << s.expression_rank);
     }
     TrainOptions options;
     options.ranks.person_rank = chosen.person_rank, options.ranks.expression_rank = chosen.expression_rank;
@@ -58,7 +59,8 @@ TEST_CASE("cross-validated ranks on a planted tensor: its person rank, and a sta
     CHECK(at->star_error <= 0.10);
 }
 
-TEST_CASE("train_cross_validated: the reason for the ranks travels with the model through its file, and small cohorts fall back to energy") {
+TEST_CASE(
+    "train_cross_validated: the reason for the ranks travels with the model through its file, and small cohorts fall back to energy") {
     const Dataset data = planted(12, 3, 0.05).data;
     const CrossValidatedTraining trained = train_cross_validated(data, {}, true, true);
     REQUIRE(trained.ranks);

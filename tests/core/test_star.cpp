@@ -101,10 +101,10 @@ TEST_CASE("trained on planted shapes: the point of apathy gives each person's pl
             for (int k : {0, 3, 5})
                 for (double s : {2.5, 6.0, -1.5}) {
                     const Eigen::VectorXd eta = planted.apathy + s * planted.directions.col(k);
-                    const Eigen::VectorXd shape = model.synthesize(model.person_coefficients(p),
-                                                                   model.emotion_coefficients(emotion_name(k), s));
-                    CHECK(relative(shape - planted.shape_at(p, planted.apathy), planted.shape_at(p, eta) - planted.shape_at(p, planted.apathy)) <=
-                          (noise == 0 ? 1e-6 : 0.05));
+                    const Eigen::VectorXd shape =
+                        model.synthesize(model.person_coefficients(p), model.emotion_coefficients(emotion_name(k), s));
+                    CHECK(relative(shape - planted.shape_at(p, planted.apathy),
+                                   planted.shape_at(p, eta) - planted.shape_at(p, planted.apathy)) <= (noise == 0 ? 1e-6 : 0.05));
                 }
         }
         // Neutral is not apathy.

@@ -18,7 +18,8 @@ int longest_run(const apathy::Image& image, int r, int g, int b) {
     for (int y = 0; y < image.height; ++y)
         for (int x = 0, run = 0; x < image.width; ++x) {
             const size_t i = 4 * (static_cast<size_t>(y) * static_cast<size_t>(image.width) + static_cast<size_t>(x));
-            const bool near = std::abs(image.rgba[i] - r) <= 8 && std::abs(image.rgba[i + 1] - g) <= 8 && std::abs(image.rgba[i + 2] - b) <= 8;
+            const bool near =
+                std::abs(image.rgba[i] - r) <= 8 && std::abs(image.rgba[i + 1] - g) <= 8 && std::abs(image.rgba[i + 2] - b) <= 8;
             run = near ? run + 1 : 0;
             if (run > best) best = run, best_x = x - run + 1, best_y = y;
         }

@@ -1,11 +1,11 @@
 #pragma once
 // Runs a shell command as a user would, keeping its exit code and stderr (stdout is dropped).
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace apathy::test {
 

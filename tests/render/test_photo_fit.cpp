@@ -9,11 +9,11 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
-#include <unistd.h>
 
 using namespace apathy::viewer;
 namespace fs = std::filesystem;
@@ -43,16 +43,16 @@ TEST_CASE("photo fit: a rendered cohort face is found, fitted with the view's ya
     // The renderer's orbit camera: front (yaw 0), and three-quarter (the eye 40 degrees round
     // to the face's left, 8 up), so the face turns by -40 in the fit's convention.
     REQUIRE(run(kRender + " --person p004 --expression happiness_3 --size 640x480 --out " + (d / "front.png").string()).code == 0);
-    REQUIRE(run(kRender + " --person p004 --expression happiness_3 --view three-quarter --size 640x480 --out " +
-                (d / "turned.png").string()).code == 0);
+    REQUIRE(
+        run(kRender + " --person p004 --expression happiness_3 --view three-quarter --size 640x480 --out " + (d / "turned.png").string())
+            .code == 0);
     for (const auto& view : {std::pair<std::string, double>{"front", 0.0}, {"turned", -40.0}}) {
         const std::string& name = view.first;  // (a structured binding cannot be captured in C++17)
         const double yaw = view.second;
         CAPTURE(name);
         const fs::path result = d / (name + ".json");
-        const Run fit = run(kCli + " fit-landmarks --data builtin --image " + (d / (name + ".png")).string() + " --out " +
-                            result.string() + " --overlay " + (d / (name + "_overlay.png")).string() + " --mesh " +
-                            (d / (name + ".obj")).string());
+        const Run fit = run(kCli + " fit-landmarks --data builtin --image " + (d / (name + ".png")).string() + " --out " + result.string() +
+                            " --overlay " + (d / (name + "_overlay.png")).string() + " --mesh " + (d / (name + ".obj")).string());
         CAPTURE(fit.err);
         REQUIRE(fit.code == 0);
         const auto r = read_json(result);
@@ -69,11 +69,13 @@ TEST_CASE("photo fit: a rendered cohort face is found, fitted with the view's ya
     }
     // Over the photo through the fitted camera, and morph frames (Fig. 7).
     REQUIRE(run(kRender + " --fit " + (d / "front.json").string() + " --photo " + (d / "front.png").string() + " --out " +
-                (d / "over.png").string()).code == 0);
+                (d / "over.png").string())
+                .code == 0);
     const Image over = read_image((d / "over.png").string());
     CHECK(over.width == 640);
     REQUIRE(run(kRender + " --fit " + (d / "front.json").string() + " --morph-to happiness_4,sadness_4 --frames 3 --size 160x120 --out " +
-                (d / "frames").string()).code == 0);
+                (d / "frames").string())
+                .code == 0);
     for (const char* f : {"happiness_4_000.png", "happiness_4_002.png", "sadness_4_002.png"}) CHECK(fs::exists(d / "frames" / f));
     // The viewer's panel, at start.
     const Run viewer = run("xvfb-run -a -s '-screen 0 1280x720x24' " + kViewer + " --photo " + (d / "front.png").string() +
@@ -88,11 +90,15 @@ TEST_CASE("photo fit: an image with no face, and one that does not load, are one
     apathy::Image blank{64, 48, std::vector<uint8_t>(64 * 48 * 4, 200)};
     write_png(blank, (d / "blank.png").string());
     std::ofstream(d / "broken.png") << "not a png";
-    const Run no_face = run(kCli + " fit-landmarks --data builtin --image " + (d / "blank.png").string() + " --out " + (d / "r.json").string());
+    const Run no_face =
+        run(kCli + " fit-landmarks --data builtin --image " + (d / "blank.png").string() + " --out " + (d / "r.json").string());
     CHECK(no_face.code == 2);
-    if (apathy::face_detection_available()) CHECK(no_face.err.find((d / "blank.png").string() + ": no face found") != std::string::npos);
-    else CHECK(no_face.err.find("no face detection") != std::string::npos);
-    const Run broken = run(kCli + " fit-landmarks --data builtin --image " + (d / "broken.png").string() + " --out " + (d / "r.json").string());
+    if (apathy::face_detection_available())
+        CHECK(no_face.err.find((d / "blank.png").string() + ": no face found") != std::string::npos);
+    else
+        CHECK(no_face.err.find("no face detection") != std::string::npos);
+    const Run broken =
+        run(kCli + " fit-landmarks --data builtin --image " + (d / "broken.png").string() + " --out " + (d / "r.json").string());
     CHECK(broken.code == 2);
     CHECK(broken.err.find((d / "broken.png").string() + ": not an image stb can read") != std::string::npos);
     CHECK(!fs::exists(d / "r.json"));
@@ -118,8 +124,8 @@ TEST_CASE("real photo from the command line: faces listed by confidence, every f
     CHECK(faces[0]["confidence"].get<double>() >= faces[1]["confidence"].get<double>());
     CHECK(faces[1]["confidence"].get<double>() >= faces[2]["confidence"].get<double>());
     // --face all: a list in RESULT.json, each with its box and confidence; a face number too far is one line.
-    const Run all = run(kCli + " fit-landmarks --data builtin --image " + photo.string() + " --face all --out " + (d / "all.json").string() +
-                        " --overlay " + (d / "all.png").string());
+    const Run all = run(kCli + " fit-landmarks --data builtin --image " + photo.string() + " --face all --out " +
+                        (d / "all.json").string() + " --overlay " + (d / "all.png").string());
     CAPTURE(all.err);
     REQUIRE(all.code == 0);
     const auto results = read_json(d / "all.json");

@@ -27,8 +27,8 @@ std::shared_ptr<const Model> cohort_model() {
 }
 
 struct Difference {
-    double mean = 0;       ///< mean absolute channel difference, 0..255
-    double changed = 0;    ///< fraction of pixels with a channel off by more than 16
+    double mean = 0;     ///< mean absolute channel difference, 0..255
+    double changed = 0;  ///< fraction of pixels with a channel off by more than 16
 };
 
 Difference compare(const Image& a, const Image& b, Image& diff) {
@@ -182,6 +182,6 @@ TEST_CASE("a points-only dataset (BU-3DFE feature points) renders as points in t
         lit += r > 90;
     }
     MESSAGE(skin << " skin-tone pixels of " << lit << " bright ones");
-    CHECK(skin > 81 * 4);       // 81 points of several pixels each
+    CHECK(skin > 81 * 4);         // 81 points of several pixels each
     CHECK(skin >= lit * 9 / 10);  // and nothing else bright: flat points, no shaded surface
 }

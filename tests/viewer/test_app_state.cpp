@@ -3,16 +3,16 @@
 #include "scene.hpp"
 
 #include "apathy/cohort.hpp"
-#include "apathy/pts.hpp"
 #include "apathy/error.hpp"
 #include "apathy/gltf_export.hpp"
 #include "apathy/planted.hpp"
+#include "apathy/pts.hpp"
 #include "sources.hpp"
 
 #include <doctest/doctest.h>
 #include <unistd.h>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 
 using namespace apathy;
 using namespace apathy::viewer;
@@ -182,7 +182,8 @@ TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders 
     const auto& landmarks = s.model->landmarks.at("ibug68");
     const auto seen = visible_landmark_vertices(truth, landmarks, contour_candidates(*s.model, landmarks), camera);
     Eigen::Matrix2Xd points(2, 68);
-    for (int i = 0; i < 68; ++i) points.col(i) = camera.project(truth.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)])));
+    for (int i = 0; i < 68; ++i)
+        points.col(i) = camera.project(truth.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)])));
     std::ofstream(dir / "photo.pts") << pts_text(points);
 
     open_photo(s, (dir / "nowhere.png").string(), (dir / "photo.pts").string());

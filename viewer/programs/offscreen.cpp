@@ -14,9 +14,19 @@ struct OffscreenContext::Impl {
 
 OffscreenContext::OffscreenContext(int width, int height) : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
     if (width < 1 || height < 1 || width > 8192 || height > 8192) throw InputError("image size must be 1..8192 pixels a side");
-    const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 8,
-                              OSMESA_PROFILE, OSMESA_CORE_PROFILE, OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                              OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              24,
+                              OSMESA_STENCIL_BITS,
+                              8,
+                              OSMESA_PROFILE,
+                              OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              3,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              3,
+                              0};
     impl_->context = OSMesaCreateContextAttribs(attributes, nullptr);
     if (!impl_->context) throw Error("OSMesa could not create an OpenGL 3.3 core context");
     impl_->buffer.resize(static_cast<size_t>(width) * height * 4);

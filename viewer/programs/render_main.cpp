@@ -53,8 +53,8 @@ int write_edited_photos(AppState& state, const std::string& morph_to, int frames
         std::cout << "wrote " << out << " (" << state.photo.image.width << "x" << state.photo.image.height << ", edited)\n";
         return 0;
     }
-    const std::vector<std::string> files = write_morph_frames(model, state.expression, morph_to, frames, out, existing,
-                                                              [&](const Eigen::VectorXd& u3) { return edited(u3); });
+    const std::vector<std::string> files =
+        write_morph_frames(model, state.expression, morph_to, frames, out, existing, [&](const Eigen::VectorXd& u3) { return edited(u3); });
     std::cout << "wrote " << files.size() << " edited frames to " << out << "\n";
     return 0;
 }
@@ -89,11 +89,13 @@ std::optional<int> parse_options(int argc, char** argv, RenderOptions& o) {
     app.add_flag("--edit", o.edit,
                  "With --fit and --photo: the photo itself edited to the expression given (--expression, --emotion/--strength, ...; "
                  "none: the fitted one) or, with --morph-to, a frame sequence of edited photos");
-    app.add_option("--morph-to", o.morph_to, "With --fit: training expressions to morph to, e.g. happiness_4,sadness_4 (--out is a folder)");
+    app.add_option("--morph-to", o.morph_to,
+                   "With --fit: training expressions to morph to, e.g. happiness_4,sadness_4 (--out is a folder)");
     app.add_option("--frames", o.frames, "Frames per morph (default 10)")->check(CLI::Range(2, 1000));
     app.add_option("--out", o.out, "PNG file to write (a folder with --morph-to)")->required();
     app.add_option("--size", o.size, "WIDTHxHEIGHT of the image (default 1024x768), or of each cell with --grid (default 200x240)");
-    app.add_option("--view", o.view, "Camera preset: front, side or three-quarter")->check(CLI::IsMember({"front", "side", "three-quarter"}));
+    app.add_option("--view", o.view, "Camera preset: front, side or three-quarter")
+        ->check(CLI::IsMember({"front", "side", "three-quarter"}));
     app.add_flag("--wireframe", o.wireframe, "Wireframe overlay");
     app.add_flag("--landmarks", o.landmarks, "Show the landmark points");
     app.add_flag("--heat-map", o.heat_map, "Colour by distance from the person's apathy shape");

@@ -14,12 +14,12 @@
 #include "exit_codes.hpp"
 #include "sources.hpp"
 
-#include <CLI/CLI.hpp>
 #include <GL/gl.h>
 #include <GLFW/glfw3.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -73,7 +73,9 @@ void on_mouse_button(GLFWwindow* window, int button, int action, int) {
 }
 
 /// The window's pixels as drawn so far, to a PNG: every screenshot of the program goes through here.
-void save_window(int width, int height, const std::string& path, Existing existing) { write_png(read_framebuffer(width, height), path, existing); }
+void save_window(int width, int height, const std::string& path, Existing existing) {
+    write_png(read_framebuffer(width, height), path, existing);
+}
 
 /// True when zenity (the desktop's file dialog) is on PATH.
 bool have_zenity() { return std::system("command -v zenity >/dev/null 2>&1") == 0; }
@@ -127,9 +129,9 @@ namespace {
 
 struct ViewerOptions {
     StartOptions start;
-    std::string screenshot;    ///< --screenshot: render this PNG after `frames` frames and exit
+    std::string screenshot;  ///< --screenshot: render this PNG after `frames` frames and exit
     int frames = 3;
-    bool force = false;        ///< replace --screenshot's PNG
+    bool force = false;  ///< replace --screenshot's PNG
     std::string photo, photo_points;
     bool fit_photo_now = false;
 };
@@ -138,7 +140,10 @@ struct ViewerOptions {
 class ViewerWindow {
 public:
     ViewerWindow(GLFWwindow* window, AppState state, const ViewerOptions& options)
-        : window_(window), state_(std::move(state)), options_(options), recent_(RecentFiles::default_store()),
+        : window_(window),
+          state_(std::move(state)),
+          options_(options),
+          recent_(RecentFiles::default_store()),
           frames_left_(options.frames) {
         ui_.photo_path = options.photo;  // the panel shows what --photo opened
         ui_.photo_points_path = options.photo_points;
@@ -178,8 +183,10 @@ public:
 private:
     // Idle when nothing changes; a few extra frames after input let ImGui settle.
     void wait_for_events() {
-        if (options_.screenshot.empty() && redraws_ <= 0) glfwWaitEvents();
-        else glfwPollEvents();
+        if (options_.screenshot.empty() && redraws_ <= 0)
+            glfwWaitEvents();
+        else
+            glfwPollEvents();
         redraws_ = std::max(redraws_ - 1, 0);
         if (options_.screenshot.empty() && redraws_ == 0) redraws_ = 2;
     }
@@ -233,9 +240,12 @@ private:
         if (keys.open) open_file_browser(ui_, FileBrowser::Purpose::open_model);
         if (keys.quit) glfwSetWindowShouldClose(window_, GLFW_TRUE);
         if (keys.dismiss) {  // the frontmost thing closes: the error, else the help, else the browser
-            if (!state_.error.empty()) state_.error.clear();
-            else if (ui_.show_help) ui_.show_help = false;
-            else ui_.browser.open = false;
+            if (!state_.error.empty())
+                state_.error.clear();
+            else if (ui_.show_help)
+                ui_.show_help = false;
+            else
+                ui_.browser.open = false;
         }
         extra_screenshots_ = std::max(0, keys.screenshot - 1);  // two taps within one frame: two files
     }
@@ -248,8 +258,10 @@ private:
         ui_.undo_steps = history_.undo_steps();
         ui_.redo_steps = history_.redo_steps();
         const ImGuiIO& io = ImGui::GetIO();
-        if (state_.display.show_ui) draw_ui(state_, ui_);
-        else if (state_.display.heat_map) draw_heat_legend(state_.display.heat_max_mm, io.DisplaySize.x, io.DisplaySize.y);
+        if (state_.display.show_ui)
+            draw_ui(state_, ui_);
+        else if (state_.display.heat_map)
+            draw_heat_legend(state_.display.heat_max_mm, io.DisplaySize.x, io.DisplaySize.y);
         ImGui::Render();
     }
 
@@ -303,8 +315,8 @@ private:
             if (r.export_obj) {
                 const Eigen::VectorXd shape = current_shape(state_);
                 state_.status = "wrote " + write_numbered(ui_.paths.mesh, ui_.paths.existing(), [&](const std::string& path, Existing e) {
-                    write_obj(path, shape, state_.model->faces, e);
-                });
+                                    write_obj(path, shape, state_.model->faces, e);
+                                });
             }
             if (r.export_gltf)
                 write_numbered(ui_.paths.gltf, ui_.paths.existing(),

@@ -25,8 +25,10 @@ void MeshView::sync(AppState& s) {
     const bool textured = s.photo.textured && s.photo.fitted && s.photo.texture.cols() == m.vertex_count();
     const uint64_t wanted = textured ? s.photo.texture_generation : 0;
     if (wanted != texture_generation_) {
-        if (textured) renderer_.set_materials(photo_materials(s.photo.texture), true);
-        else renderer_.set_materials(vertex_materials(m.parts, m.vertex_count()));
+        if (textured)
+            renderer_.set_materials(photo_materials(s.photo.texture), true);
+        else
+            renderer_.set_materials(vertex_materials(m.parts, m.vertex_count()));
         texture_generation_ = wanted;
     }
     if (!s.person_dirty && !s.expression_dirty && heat_was_on_ == s.display.heat_map) return;

@@ -71,7 +71,8 @@ Renderer::Renderer() {
 }
 
 Renderer::~Renderer() {
-    const unsigned buffers[] = {position_buffer_, normal_buffer_, heat_buffer_, triangle_buffer_, landmark_buffer_, albedo_buffer_, specular_buffer_};
+    const unsigned buffers[] = {position_buffer_, normal_buffer_, heat_buffer_,    triangle_buffer_,
+                                landmark_buffer_, albedo_buffer_, specular_buffer_};
     glDeleteBuffers(7, buffers);
     glDeleteVertexArrays(1, &vao_);
     glDeleteVertexArrays(1, &empty_vao_);
@@ -90,8 +91,7 @@ void Renderer::set_topology(const Eigen::Matrix3Xi& faces, int vertex_count, con
     triangle_index_count_ = static_cast<int>(faces.size());
     glBindVertexArray(0);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, landmark_buffer_);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(landmarks.size() * sizeof(int)), landmarks.data(),
-                 GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(landmarks.size() * sizeof(int)), landmarks.data(), GL_STATIC_DRAW);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
     landmark_count_ = static_cast<int>(landmarks.size());
     const Eigen::VectorXf zeros = Eigen::VectorXf::Zero(3 * vertex_count);
@@ -154,8 +154,8 @@ void Renderer::draw(const Camera& camera, const DisplayOptions& display, int x, 
     draw(camera.view(), camera.projection(static_cast<float>(width) / std::max(height, 1)), display, x, y, width, height, clear, 1.0f);
 }
 
-void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const DisplayOptions& display, int x, int y, int width,
-                    int height, bool clear, float opacity) {
+void Renderer::draw(const glm::mat4& view, const glm::mat4& projection, const DisplayOptions& display, int x, int y, int width, int height,
+                    bool clear, float opacity) {
     if (clear) this->clear();
     glViewport(x, y, width, height);
     glEnable(GL_DEPTH_TEST);

@@ -32,8 +32,8 @@ public:
     void draw(const Camera& camera, const DisplayOptions& display, int x, int y, int width, int height, bool clear = true);
     /// The same with explicit matrices (the photo fit's camera); opacity below 1 blends over
     /// what is already drawn.
-    void draw(const glm::mat4& view, const glm::mat4& projection, const DisplayOptions& display, int x, int y, int width,
-              int height, bool clear, float opacity);
+    void draw(const glm::mat4& view, const glm::mat4& projection, const DisplayOptions& display, int x, int y, int width, int height,
+              bool clear, float opacity);
     /// Clears the whole framebuffer to the background colour.
     void clear();
     /// Uploads a photo (RGBA, top row first) and draws it over a viewport.

@@ -1,10 +1,10 @@
 #include "app_state.hpp"
 
 #include "apathy/error.hpp"
-#include "apathy/pts.hpp"
+#include "apathy/face_detection.hpp"
 #include "apathy/gltf_export.hpp"
 #include "apathy/photo_texture.hpp"
-#include "apathy/face_detection.hpp"
+#include "apathy/pts.hpp"
 #include "apathy/random.hpp"
 
 #include <Eigen/Cholesky>

@@ -20,8 +20,8 @@ namespace apathy::viewer {
 struct DisplayOptions {
     bool wireframe = false;
     bool landmarks = false;
-    bool heat_map = false;       ///< colour by distance from the person's apathy shape
-    float heat_max_mm = 6;       ///< top of the heat-map scale
+    bool heat_map = false;  ///< colour by distance from the person's apathy shape
+    float heat_max_mm = 6;  ///< top of the heat-map scale
     bool show_ui = true;
 };
 
@@ -32,9 +32,9 @@ struct DisplayOptions {
 struct PhotoFit {
     std::string path;
     Image image;
-    std::vector<FaceBox> faces;    ///< dlib's, most confident first (empty with a .pts file)
-    int face = 0;                  ///< the chosen one
-    Eigen::Matrix2Xd points;       ///< 2 x 68, pixels (from a .pts file or dlib)
+    std::vector<FaceBox> faces;  ///< dlib's, most confident first (empty with a .pts file)
+    int face = 0;                ///< the chosen one
+    Eigen::Matrix2Xd points;     ///< 2 x 68, pixels (from a .pts file or dlib)
     std::string points_from;
     bool fitted = false, shown = false, textured = false, edit = false;
     OrthoCamera camera;
@@ -43,13 +43,13 @@ struct PhotoFit {
     Eigen::Matrix3Xf texture;      ///< per-vertex colours from the photo (3 x N)
     Image edited;                  ///< the photo edited to the current shape (while `edit`)
     bool edited_stale = true;
-    uint64_t generation = 0;       ///< changes with the image shown, so the renderer re-uploads it
+    uint64_t generation = 0;  ///< changes with the image shown, so the renderer re-uploads it
     uint64_t texture_generation = 0;
 };
 
 struct AppState {
     std::shared_ptr<const Model> model;
-    std::string model_source;        ///< a model path, a dataset folder, or "builtin"
+    std::string model_source;  ///< a model path, a dataset folder, or "builtin"
 
     // Person: the coefficients u2, and the weights over training persons that made them
     // (empty after a random person).
@@ -60,13 +60,13 @@ struct AppState {
 
     // Expression: the coefficients u3 (the truth), and the emotion slider's state.
     Eigen::VectorXd expression;
-    int emotion = 0;                 ///< index into model->star.lines
+    int emotion = 0;  ///< index into model->star.lines
     float strength = 0;
 
     DisplayOptions display;
     Camera camera;
     PhotoFit photo;
-    std::string error;               ///< shown in the window; the state stays as it was
+    std::string error;  ///< shown in the window; the state stays as it was
     std::string status;
 
     // What changed since the mesh was last updated (libigl-style dirty flags).

@@ -9,10 +9,10 @@ namespace apathy::viewer {
 
 struct Camera {
     glm::vec3 target{0, 0, 0};
-    float distance = 400;       ///< mm from the target
-    float yaw = 0, pitch = 0;   ///< radians; yaw 0 looks at the face from the front (+z)
+    float distance = 400;      ///< mm from the target
+    float yaw = 0, pitch = 0;  ///< radians; yaw 0 looks at the face from the front (+z)
     float fov_degrees = 30;
-    float scene_radius = 100;   ///< size of what is shown, for clipping planes and presets
+    float scene_radius = 100;  ///< size of what is shown, for clipping planes and presets
 
     glm::mat4 view() const;
     glm::mat4 projection(float aspect) const;
@@ -33,7 +33,6 @@ struct Camera {
 /// View and projection that show the model as a fitted scaled-orthographic camera saw it in a
 /// photo of photo_width x photo_height pixels (the viewport must have the photo's aspect).
 /// The view puts the face far down -z so the shader's eye direction is the camera's.
-void photo_view(const OrthoCamera& camera, int photo_width, int photo_height, float scene_radius, glm::mat4& view,
-                glm::mat4& projection);
+void photo_view(const OrthoCamera& camera, int photo_width, int photo_height, float scene_radius, glm::mat4& view, glm::mat4& projection);
 
 }  // namespace apathy::viewer

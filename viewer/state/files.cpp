@@ -98,8 +98,8 @@ std::vector<DirectoryEntry> list_directory(const std::string& folder, const std:
             continue;
         }
         const bool wanted = extensions.empty() || std::any_of(extensions.begin(), extensions.end(), [&](const std::string& ext) {
-            return name.size() >= ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0;
-        });
+                                return name.size() >= ext.size() && name.compare(name.size() - ext.size(), ext.size(), ext) == 0;
+                            });
         if (wanted) files.push_back({name, false, static_cast<unsigned long long>(it->file_size(kind_error))});
     }
     auto by_name = [](const DirectoryEntry& a, const DirectoryEntry& b) { return a.name < b.name; };

@@ -9,8 +9,8 @@ bool same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return a.size() 
 
 bool History::Face::operator==(const Face& o) const {
     return model == o.model && model_source == o.model_source && same(person, o.person) && same(person_weights, o.person_weights) &&
-           morph_a == o.morph_a && morph_b == o.morph_b && morph_t == o.morph_t && same(expression, o.expression) &&
-           emotion == o.emotion && strength == o.strength;
+           morph_a == o.morph_a && morph_b == o.morph_b && morph_t == o.morph_t && same(expression, o.expression) && emotion == o.emotion &&
+           strength == o.strength;
 }
 
 History::Face History::face_of(const AppState& s) {

@@ -34,11 +34,18 @@ std::string scene_json(const AppState& s) {
     j["person"] = {{"u2", values_of(s.person)}, {"weights", values_of(s.person_weights)}};
     j["expression"] = {{"u3", values_of(s.expression)}};
     const Camera& c = s.camera;
-    j["camera"] = {{"target", {c.target.x, c.target.y, c.target.z}}, {"distance", c.distance}, {"yaw", c.yaw},
-                   {"pitch", c.pitch}, {"fov_degrees", c.fov_degrees}, {"scene_radius", c.scene_radius}};
+    j["camera"] = {{"target", {c.target.x, c.target.y, c.target.z}},
+                   {"distance", c.distance},
+                   {"yaw", c.yaw},
+                   {"pitch", c.pitch},
+                   {"fov_degrees", c.fov_degrees},
+                   {"scene_radius", c.scene_radius}};
     const DisplayOptions& d = s.display;
-    j["display"] = {{"wireframe", d.wireframe}, {"landmarks", d.landmarks}, {"heat_map", d.heat_map},
-                    {"heat_max_mm", d.heat_max_mm}, {"show_ui", d.show_ui}};
+    j["display"] = {{"wireframe", d.wireframe},
+                    {"landmarks", d.landmarks},
+                    {"heat_map", d.heat_map},
+                    {"heat_max_mm", d.heat_max_mm},
+                    {"show_ui", d.show_ui}};
     return j.dump(2) + "\n";
 }
 
@@ -59,8 +66,8 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     try {  // every access: a field of the wrong type is json::type_error
         if (!j.is_object() || j.value("format", "") != "apathy-scene") throw InputError(source, "not an apathy scene file");
         if (j.value("version", -1) != kSceneVersion)
-            throw InputError(source, "scene version " + std::to_string(j.value("version", -1)) + "; this build reads " +
-                                         std::to_string(kSceneVersion));
+            throw InputError(
+                source, "scene version " + std::to_string(j.value("version", -1)) + "; this build reads " + std::to_string(kSceneVersion));
         scene.model_source = j.at("model").get<std::string>();
         scene.person = json_vector(j.at("person").at("u2"));
         scene.person_weights = json_vector(j.at("person").at("weights"));
@@ -83,8 +90,7 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     } catch (const json::exception& e) {
         throw InputError(source, std::string("malformed scene: ") + e.what());
     }
-    if (!scene.person.allFinite() || !scene.expression.allFinite() || !std::isfinite(scene.camera.distance) ||
-        scene.camera.distance <= 0)
+    if (!scene.person.allFinite() || !scene.expression.allFinite() || !std::isfinite(scene.camera.distance) || scene.camera.distance <= 0)
         throw InputError(source, "scene holds non-finite or invalid numbers");
     return scene;
 }

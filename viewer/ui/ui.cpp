@@ -8,9 +8,9 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <numeric>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <vector>
 
 namespace apathy::viewer {
@@ -62,7 +62,8 @@ void expression_panel(AppState& s, UiContext& ui) {
     if (m.neutral_index() >= 0 && ImGui::Button("neutral")) guarded(s, [&] { set_neutral(s); });
     for (size_t k = 0; k < m.star.lines.size(); ++k) {
         ImGui::PushID(static_cast<int>(k));
-        ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(emotion_colour(m.star.lines[k].emotion)), "%-9s", m.star.lines[k].emotion.c_str());
+        ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(emotion_colour(m.star.lines[k].emotion)), "%-9s",
+                           m.star.lines[k].emotion.c_str());
         for (size_t i = 0; i < m.star.lines[k].levels.size(); ++i) {
             ImGui::SameLine();
             char label[8];
@@ -123,7 +124,8 @@ void person_panel(AppState& s, UiContext& ui) {
         const bool scroll = current >= 0 && current != ui.scrolled_to_person;
         if (scroll) {  // another action picked this person: bring the row into view once
             const auto at = std::find(shown.begin(), shown.end(), current);
-            if (at != shown.end()) ImGui::SetScrollY(static_cast<float>(at - shown.begin()) * (row + ImGui::GetStyle().ItemSpacing.y) - row);
+            if (at != shown.end())
+                ImGui::SetScrollY(static_cast<float>(at - shown.begin()) * (row + ImGui::GetStyle().ItemSpacing.y) - row);
             ui.scrolled_to_person = current;
         }
         while (clipper.Step())
@@ -181,13 +183,15 @@ void person_panel(AppState& s, UiContext& ui) {
             // The persons in the mix, heaviest first, then the first few others to add.
             std::vector<int> order(static_cast<size_t>(m.person_count()));
             std::iota(order.begin(), order.end(), 0);
-            std::stable_sort(order.begin(), order.end(), [&](int x, int y) { return std::abs(s.person_weights[x]) > std::abs(s.person_weights[y]); });
+            std::stable_sort(order.begin(), order.end(),
+                             [&](int x, int y) { return std::abs(s.person_weights[x]) > std::abs(s.person_weights[y]); });
             int listed = 0;
             for (int p : order) {
                 if (listed >= 10) break;
                 ++listed;
                 float w = static_cast<float>(s.person_weights[p]);
-                if (ImGui::SliderFloat(m.persons[static_cast<size_t>(p)].c_str(), &w, 0, 1, "%.3f")) guarded(s, [&] { set_person_weight(s, p, w); });
+                if (ImGui::SliderFloat(m.persons[static_cast<size_t>(p)].c_str(), &w, 0, 1, "%.3f"))
+                    guarded(s, [&] { set_person_weight(s, p, w); });
             }
             caption("the 10 heaviest weights; they always sum to one");
         }
@@ -237,7 +241,9 @@ void export_panel(AppState& s, UiContext& ui) {
     ImGui::SameLine();
     ImGui::Checkbox("with axes", &ui.requests.gltf_axes);
     if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("the current person's apathy face, one morph target per emotion (weight 1 = strength 4),\nand with axes the apathy-centred pursuit axes too");
+        ImGui::SetTooltip(
+            "the current person's apathy face, one morph target per emotion (weight 1 = strength 4),\nand with axes the apathy-centred "
+            "pursuit axes too");
     path_field("scene", ui.paths.scene);
     if (ImGui::Button("save scene")) ui.requests.save_scene = true;
     ImGui::PushTextWrapPos(0);
@@ -307,8 +313,9 @@ void draw_photo_landmarks(const AppState& s, const UiContext& ui) {
     const float top = ui.view_y + (ui.view_height - s.photo.image.height * scale) / 2;
     ImDrawList* list = ImGui::GetBackgroundDrawList();
     for (Eigen::Index i = 0; i < s.photo.points.cols(); ++i)
-        list->AddCircleFilled(ImVec2(left + static_cast<float>(s.photo.points(0, i)) * scale, top + static_cast<float>(s.photo.points(1, i)) * scale),
-                              2.5f, IM_COL32(40, 220, 60, 255));
+        list->AddCircleFilled(
+            ImVec2(left + static_cast<float>(s.photo.points(0, i)) * scale, top + static_cast<float>(s.photo.points(1, i)) * scale), 2.5f,
+            IM_COL32(40, 220, 60, 255));
 }
 
 }  // namespace
@@ -325,8 +332,7 @@ void draw_label(float x, float y, const std::string& text, unsigned colour) {
 void draw_heat_legend(float max_mm, float width, float height) {
     ImDrawList* draw = ImGui::GetForegroundDrawList();
     const float w = 200, h = 14, x = width - w - 24, y = height - 44;
-    for (int i = 0; i < 50; ++i)
-        draw->AddRectFilled(ImVec2(x + w * i / 50, y), ImVec2(x + w * (i + 1) / 50 + 1, y + h), turbo(i / 49.0f));
+    for (int i = 0; i < 50; ++i) draw->AddRectFilled(ImVec2(x + w * i / 50, y), ImVec2(x + w * (i + 1) / 50 + 1, y + h), turbo(i / 49.0f));
     char text[64];
     std::snprintf(text, sizeof text, "0 mm   distance from apathy   %.1f mm", max_mm);
     draw->AddText(ImVec2(x - 10, y + h + 3), IM_COL32(230, 230, 230, 255), text);
@@ -356,7 +362,8 @@ void error_popup(AppState& s, const ImVec2& display) {
         ImGui::TextUnformatted(s.error.c_str());
         ImGui::PopTextWrapPos();
         ImGui::Spacing();
-        const bool key = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)) || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)) ||
+        const bool key = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)) ||
+                         ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)) ||
                          ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_KeyPadEnter));
         if (ImGui::Button("OK", ImVec2(120, 0)) || key || s.error.empty()) {
             s.error.clear();
@@ -373,7 +380,8 @@ void draw_ui(AppState& s, UiContext& ui) {
     left *= ui.dpi_scale, right *= ui.dpi_scale;
     // Panels resize from their inner edge (within a third of the window each) and collapse to
     // their title bar; the 3D view takes what they leave.
-    const ImVec2 min_size(std::min(180.0f * ui.dpi_scale, display.x / 3), display.y), max_size(std::max(display.x * 0.4f, min_size.x), display.y);
+    const ImVec2 min_size(std::min(180.0f * ui.dpi_scale, display.x / 3), display.y),
+        max_size(std::max(display.x * 0.4f, min_size.x), display.y);
     const ImGuiWindowFlags panel = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings;
     // A new window width lays the panels out afresh for it; otherwise the user's widths stay.
     const bool new_width = ui.laid_out_for_width != display.x;
@@ -388,7 +396,8 @@ void draw_ui(AppState& s, UiContext& ui) {
     if (!ui.left_collapsed) {
         ImGui::TextDisabled("%s", s.model_source.c_str());
         ImGui::PushTextWrapPos(0);
-        ImGui::Text("%d persons x %d expressions, %d vertices", s.model->person_count(), s.model->expression_count(), s.model->vertex_count());
+        ImGui::Text("%d persons x %d expressions, %d vertices", s.model->person_count(), s.model->expression_count(),
+                    s.model->vertex_count());
         ImGui::Text("ranks L2 = %d, L3 = %d by %s", s.model->person_rank(), s.model->expression_rank(), s.model->rank_reason.rule.c_str());
         ImGui::SameLine();
         ImGui::TextDisabled("(why?)");

@@ -24,7 +24,8 @@ struct UiRequests {
 };
 
 struct UiPaths {
-    std::string screenshot = "apathy.png", mesh = "apathy.obj", scene = "apathy-scene.json", load = "", edited_photo = "apathy-edited.png", gltf = "apathy.glb";
+    std::string screenshot = "apathy.png", mesh = "apathy.obj", scene = "apathy-scene.json", load = "", edited_photo = "apathy-edited.png",
+                gltf = "apathy.glb";
     bool replace_existing = false;  ///< the Export panel's "replace existing files" box (the CLI's --force)
     Existing existing() const { return replace_existing ? Existing::replace : Existing::keep; }
 };
@@ -38,8 +39,8 @@ struct FileBrowser {
     std::string folder;                   ///< shown folder (absolute)
     std::vector<std::string> extensions;  ///< e.g. {".npz", ".json"}; empty = every file
     std::vector<DirectoryEntry> entries;
-    std::string error;                    ///< why the folder cannot be listed, shown in the panel
-    std::string selected;                 ///< file name in `folder`
+    std::string error;     ///< why the folder cannot be listed, shown in the panel
+    std::string selected;  ///< file name in `folder`
 };
 
 /// Widths of the left (expression, person) and right (plot, view, photo, export) panels for a
@@ -54,7 +55,7 @@ struct UiContext {
     bool plot_dragging = false;  ///< a drag that began on the plot off the dots moves the expression
     uint64_t random_seed = 1;
     float fps = 0;
-    std::string photo_path, photo_points_path;  ///< the "Fit photo" panel's fields
+    std::string photo_path, photo_points_path;                      ///< the "Fit photo" panel's fields
     float view_x = 0, view_y = 0, view_width = 0, view_height = 0;  ///< the 3D view, window pixels from the top left
 
     /// The panels as drawn this frame (they resize from their inner edge and collapse to a
@@ -62,7 +63,7 @@ struct UiContext {
     float left_width = 0, right_width = 0;
     bool left_collapsed = false, right_collapsed = false;
     float laid_out_for_width = 0;  ///< the window width the panels were last laid out for
-    float dpi_scale = 1;  ///< the monitor's content scale (fonts and sizes follow it)
+    float dpi_scale = 1;           ///< the monitor's content scale (fonts and sizes follow it)
 
     char person_filter[64] = "";  ///< the Person panel's filter box
     int scrolled_to_person = -1;  ///< the list scrolls to the current person once when it changes

@@ -12,9 +12,12 @@ namespace {
 
 std::string& field_of(UiContext& ui, FileBrowser::Purpose purpose) {
     switch (purpose) {
-    case FileBrowser::Purpose::open_photo: return ui.photo_path;
-    case FileBrowser::Purpose::open_points: return ui.photo_points_path;
-    case FileBrowser::Purpose::open_model: break;
+        case FileBrowser::Purpose::open_photo:
+            return ui.photo_path;
+        case FileBrowser::Purpose::open_points:
+            return ui.photo_points_path;
+        case FileBrowser::Purpose::open_model:
+            break;
     }
     return ui.paths.load;
 }
@@ -23,12 +26,15 @@ std::string& field_of(UiContext& ui, FileBrowser::Purpose purpose) {
 void choose(AppState& s, UiContext& ui, FileBrowser::Purpose purpose, const std::string& path) {
     field_of(ui, purpose) = path;
     switch (purpose) {
-    case FileBrowser::Purpose::open_model: ui.requests.load = true; break;  // the host opens it (and remembers it)
-    case FileBrowser::Purpose::open_photo:
-        open_photo(s, path, ui.photo_points_path);
-        if (s.error.empty() && ui.recent) ui.recent->add(path);
-        break;
-    case FileBrowser::Purpose::open_points: break;  // used by the next "open photo"
+        case FileBrowser::Purpose::open_model:
+            ui.requests.load = true;
+            break;  // the host opens it (and remembers it)
+        case FileBrowser::Purpose::open_photo:
+            open_photo(s, path, ui.photo_points_path);
+            if (s.error.empty() && ui.recent) ui.recent->add(path);
+            break;
+        case FileBrowser::Purpose::open_points:
+            break;  // used by the next "open photo"
     }
 }
 
@@ -58,9 +64,12 @@ std::string zenity_choice(const char* title) {
 
 const char* title_of(FileBrowser::Purpose purpose) {
     switch (purpose) {
-    case FileBrowser::Purpose::open_photo: return "Open a photo";
-    case FileBrowser::Purpose::open_points: return "Open a .pts landmark file";
-    case FileBrowser::Purpose::open_model: break;
+        case FileBrowser::Purpose::open_photo:
+            return "Open a photo";
+        case FileBrowser::Purpose::open_points:
+            return "Open a .pts landmark file";
+        case FileBrowser::Purpose::open_model:
+            break;
     }
     return "Open a model, scene or dataset folder";
 }
@@ -72,9 +81,15 @@ void open_file_browser(UiContext& ui, FileBrowser::Purpose purpose) {
     b.open = true;
     b.purpose = purpose;
     switch (purpose) {
-    case FileBrowser::Purpose::open_model: b.extensions = {".npz", ".json"}; break;
-    case FileBrowser::Purpose::open_photo: b.extensions = {".jpg", ".jpeg", ".png", ".bmp", ".tga", ".gif", ".pnm", ".ppm"}; break;
-    case FileBrowser::Purpose::open_points: b.extensions = {".pts"}; break;
+        case FileBrowser::Purpose::open_model:
+            b.extensions = {".npz", ".json"};
+            break;
+        case FileBrowser::Purpose::open_photo:
+            b.extensions = {".jpg", ".jpeg", ".png", ".bmp", ".tga", ".gif", ".pnm", ".ppm"};
+            break;
+        case FileBrowser::Purpose::open_points:
+            b.extensions = {".pts"};
+            break;
     }
     std::error_code error;
     const std::string& current = field_of(ui, purpose);
@@ -129,8 +144,10 @@ void file_browser_window(AppState& s, UiContext& ui) {
     if (ImGui::BeginChild("entries", ImVec2(0, -footer), true)) {
         for (const DirectoryEntry& e : b.entries) {
             char label[600];
-            if (e.is_directory) std::snprintf(label, sizeof label, "%s/", e.name.c_str());
-            else std::snprintf(label, sizeof label, "%s  (%.1f MB)", e.name.c_str(), static_cast<double>(e.bytes) / 1e6);
+            if (e.is_directory)
+                std::snprintf(label, sizeof label, "%s/", e.name.c_str());
+            else
+                std::snprintf(label, sizeof label, "%s  (%.1f MB)", e.name.c_str(), static_cast<double>(e.bytes) / 1e6);
             if (ImGui::Selectable(label, e.name == b.selected, ImGuiSelectableFlags_AllowDoubleClick)) {
                 if (e.is_directory && (ImGui::IsMouseDoubleClicked(0) || b.purpose != FileBrowser::Purpose::open_model)) {
                     b.folder = (fs::path(b.folder) / e.name).string();
@@ -143,8 +160,9 @@ void file_browser_window(AppState& s, UiContext& ui) {
         }
     }
     ImGui::EndChild();
-    ImGui::TextDisabled("%s", b.purpose == FileBrowser::Purpose::open_model ? "a dataset folder: select it and press open; double-click enters it"
-                                                                           : "double-click a file to open it");
+    ImGui::TextDisabled("%s", b.purpose == FileBrowser::Purpose::open_model
+                                  ? "a dataset folder: select it and press open; double-click enters it"
+                                  : "double-click a file to open it");
     if (ImGui::Button("open") && !b.selected.empty()) chosen = (fs::path(b.folder) / b.selected).string();
     ImGui::SameLine();
     if (ImGui::Button("cancel")) b.open = false;

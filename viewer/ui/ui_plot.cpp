@@ -66,14 +66,17 @@ void plot_panel(AppState& s, UiContext& ui) {
                       origin.y + size.y - static_cast<float>((y - y0) / (y1 - y0)) * size.y);
     };
     const ImVec2 mouse = ImGui::GetIO().MousePos;
-    const double mouse_x = x0 + (mouse.x - origin.x) / size.x * (x1 - x0), mouse_y = y0 + (origin.y + size.y - mouse.y) / size.y * (y1 - y0);
+    const double mouse_x = x0 + (mouse.x - origin.x) / size.x * (x1 - x0),
+                 mouse_y = y0 + (origin.y + size.y - mouse.y) / size.y * (y1 - y0);
     if (ImGui::IsItemClicked(ImGuiMouseButton_Left)) {
         // A click on a training dot picks that expression; elsewhere it moves the current one there.
         const double rx = 7.0 / size.x * (x1 - x0), ry = 7.0 / size.y * (y1 - y0);
         const int dot = training_dot_at(s, dx, dy, mouse_x, mouse_y, rx, ry);
         ui.plot_dragging = dot < 0;
-        if (dot >= 0) guarded(s, [&] { set_training_expression(s, dot); });
-        else guarded(s, [&] { set_plot_point(s, dx, dy, mouse_x, mouse_y); });
+        if (dot >= 0)
+            guarded(s, [&] { set_training_expression(s, dot); });
+        else
+            guarded(s, [&] { set_plot_point(s, dx, dy, mouse_x, mouse_y); });
     } else if (ui.plot_dragging && ImGui::IsItemActive() && ImGui::IsMouseDragging(ImGuiMouseButton_Left, 0)) {
         guarded(s, [&] { set_plot_point(s, dx, dy, mouse_x, mouse_y); });
     }
@@ -123,7 +126,8 @@ void plot_panel(AppState& s, UiContext& ui) {
     } else {
         const float ax = now.x - inside.x, ay = now.y - inside.y, length = std::sqrt(ax * ax + ay * ay);
         const float ux = ax / length, uy = ay / length;
-        draw->AddTriangleFilled(ImVec2(inside.x + 6 * ux, inside.y + 6 * uy), ImVec2(inside.x - 5 * ux - 5 * uy, inside.y - 5 * uy + 5 * ux),
+        draw->AddTriangleFilled(ImVec2(inside.x + 6 * ux, inside.y + 6 * uy),
+                                ImVec2(inside.x - 5 * ux - 5 * uy, inside.y - 5 * uy + 5 * ux),
                                 ImVec2(inside.x - 5 * ux + 5 * uy, inside.y - 5 * uy - 5 * ux), IM_COL32(255, 255, 255, 255));
     }
     ImGui::SetCursorScreenPos(ImVec2(cursor.x, corner.y + margin_bottom));
@@ -143,8 +147,9 @@ void plot_panel(AppState& s, UiContext& ui) {
     legend_item(IM_COL32(230, 40, 40, 255), "apathy");
     legend_item(emotion_colour("neutral"), "neutral");
     ImGui::PushTextWrapPos(0);
-    ImGui::TextDisabled("white ring: now (an arrow at the edge when it is off the plot). Click a dot to pick that expression; "
-                        "click or drag elsewhere to move there.");
+    ImGui::TextDisabled(
+        "white ring: now (an arrow at the edge when it is off the plot). Click a dot to pick that expression; "
+        "click or drag elsewhere to move there.");
     ImGui::PopTextWrapPos();
 }
 

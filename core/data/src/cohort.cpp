@@ -5,8 +5,8 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
-#include "apathy/mesh_io.hpp"
 #include "apathy/memory.hpp"
+#include "apathy/mesh_io.hpp"
 #include "cohort_face.hpp"
 
 #include <nlohmann/json.hpp>
@@ -24,8 +24,7 @@ Performance draw_performance(Random& random) {
     for (const auto& [emotion, prototype] : emotion_prototypes()) {
         p.intensity[emotion] = cohort::clamped_normal(random, 1, 0.12);
         Activations mix{};
-        for (int u = 0; u < kActionUnitCount; ++u)
-            mix[static_cast<size_t>(u)] = std::max(0.0, 1 + 0.15 * random.normal());
+        for (int u = 0; u < kActionUnitCount; ++u) mix[static_cast<size_t>(u)] = std::max(0.0, 1 + 0.15 * random.normal());
         p.mix[emotion] = mix;
     }
     // Neutral is not apathy: BU-3DFE's neutrals carry parted lips, raised brows, a trace of a smile.
@@ -134,11 +133,20 @@ nlohmann::json truth_json(const Cohort& c) {
         const Anatomy& a = c.anatomy[p];
         const Performance& perf = c.performance[p];
         json entry;
-        entry["anatomy"] = {{"face_width", a.face_width},   {"face_height", a.face_height}, {"face_depth", a.face_depth},
-                            {"jaw_width", a.jaw_width},     {"chin", a.chin},               {"nose_length", a.nose_length},
-                            {"nose_width", a.nose_width},   {"nose_bridge", a.nose_bridge}, {"eye_spacing_mm", a.eye_spacing},
-                            {"eye_size", a.eye_size},       {"brow_height_mm", a.brow_height}, {"lip_thickness", a.lip_thickness},
-                            {"cheekbones", a.cheekbones},   {"low_frequency_mm", a.low_frequency}};
+        entry["anatomy"] = {{"face_width", a.face_width},
+                            {"face_height", a.face_height},
+                            {"face_depth", a.face_depth},
+                            {"jaw_width", a.jaw_width},
+                            {"chin", a.chin},
+                            {"nose_length", a.nose_length},
+                            {"nose_width", a.nose_width},
+                            {"nose_bridge", a.nose_bridge},
+                            {"eye_spacing_mm", a.eye_spacing},
+                            {"eye_size", a.eye_size},
+                            {"brow_height_mm", a.brow_height},
+                            {"lip_thickness", a.lip_thickness},
+                            {"cheekbones", a.cheekbones},
+                            {"low_frequency_mm", a.low_frequency}};
         entry["curve_exponent"] = perf.curve_exponent;
         entry["intensity"] = perf.intensity;
         json mix = json::object();

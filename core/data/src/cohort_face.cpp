@@ -109,8 +109,8 @@ FaceTemplate build_template() {
         if (t.lower_lip_copy[static_cast<size_t>(v)] || below)
             t.jaw[v] = lens;
         else
-            t.jaw[v] = smoothstep(kMouthHalfWidth - 1, kMouthHalfWidth + 14, ax) *
-                       (1 - 0.85 * gauss(ax - kMouthHalfWidth, 0, 9, 8)) * (1 - smoothstep(0, 28, y - t.mouth_y));
+            t.jaw[v] = smoothstep(kMouthHalfWidth - 1, kMouthHalfWidth + 14, ax) * (1 - 0.85 * gauss(ax - kMouthHalfWidth, 0, 9, 8)) *
+                       (1 - smoothstep(0, 28, y - t.mouth_y));
     }
     return t;
 }
@@ -142,14 +142,14 @@ double relief(double x, double y, const Anatomy& a, double mouth_y) {
     z -= 15 * gauss(ex, ey + 1, 17, 13);
     z += 10.5 * gauss(ex, ey, 11, 8.5);
     const double q = ex / 15, inside = std::max(0.0, 1 - q * q);
-    const double along = 1 - smoothstep(0.85, 1.15, std::abs(q));       // fades out past the corners
+    const double along = 1 - smoothstep(0.85, 1.15, std::abs(q));  // fades out past the corners
     const double upper = 5.5 * std::pow(inside, 0.7) - 0.6, lower = -4.0 * std::pow(inside, 0.7) + 0.4;
-    z += 2.0 * gauss(ex, ey, 6, 5);                          // cornea
-    z -= 3.0 * gauss(ex, ey - 10, 14, 4);                    // hollow between brow and upper lid
-    z -= 1.5 * gauss(ex + 2, ey + 9, 12, 3);                 // under the lower lid
+    z += 2.0 * gauss(ex, ey, 6, 5);           // cornea
+    z -= 3.0 * gauss(ex, ey - 10, 14, 4);     // hollow between brow and upper lid
+    z -= 1.5 * gauss(ex + 2, ey + 9, 12, 3);  // under the lower lid
     z += 1.8 * smoothstep(upper - 0.5, upper + 1.5, ey) * (1 - smoothstep(upper + 4, upper + 8, ey)) * along;
     z += 1.0 * smoothstep(lower + 0.5, lower - 1.0, ey) * (1 - smoothstep(lower - 3, lower - 6, ey)) * along;
-    z -= 1.8 * std::exp(-std::pow((ey - upper) / 1.4, 2)) * along;      // lid margins
+    z -= 1.8 * std::exp(-std::pow((ey - upper) / 1.4, 2)) * along;  // lid margins
     z -= 1.3 * std::exp(-std::pow((ey - lower) / 1.4, 2)) * along;
     z -= 0.8 * std::exp(-std::pow((ey - upper - 5.5) / 1.3, 2)) * along;  // upper lid fold
     // Nose: bridge to tip along the midline, a rounded tip, alar wings and nostril openings.

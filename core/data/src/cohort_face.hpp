@@ -21,12 +21,12 @@ constexpr double kHingeY = 2, kHingeZ = -35;
 
 struct FaceTemplate {
     int columns = 0, rows = 0;
-    Eigen::Matrix2Xd front;           ///< template front-view coordinates (X, Y), mm, per vertex
-    Eigen::Matrix3Xd base;            ///< base ellipsoid point (mm) per vertex
-    std::vector<char> lower_lip_copy; ///< 1 for the duplicated vertices on the lower side of the mouth slit
-    Eigen::VectorXd jaw;              ///< membership of the lower jaw in [0, 1] (rotates with AU26)
+    Eigen::Matrix2Xd front;            ///< template front-view coordinates (X, Y), mm, per vertex
+    Eigen::Matrix3Xd base;             ///< base ellipsoid point (mm) per vertex
+    std::vector<char> lower_lip_copy;  ///< 1 for the duplicated vertices on the lower side of the mouth slit
+    Eigen::VectorXd jaw;               ///< membership of the lower jaw in [0, 1] (rotates with AU26)
     Eigen::Matrix3Xi faces;
-    double mouth_y = kMouthY;         ///< Y of the grid row that carries the mouth slit, at the midline
+    double mouth_y = kMouthY;  ///< Y of the grid row that carries the mouth slit, at the midline
     int mouth_row = 0;
     std::vector<int> slit_upper, slit_lower;  ///< the slit's vertex pairs, left to right
     int vertex_count() const { return static_cast<int>(front.cols()); }
@@ -54,9 +54,7 @@ Eigen::Matrix3Xd expressive_face(const FaceTemplate& face, const Anatomy& anatom
 LandmarkSets face_landmarks(const FaceTemplate& face);
 
 /// A normal draw clipped at 2.5 standard deviations (every distribution of the cohort).
-inline double clamped_normal(Random& random, double mean, double sd) {
-    return mean + sd * std::max(-2.5, std::min(2.5, random.normal()));
-}
+inline double clamped_normal(Random& random, double mean, double sd) { return mean + sd * std::max(-2.5, std::min(2.5, random.normal())); }
 
 /// Smooth helpers shared by the face and its action units.
 inline double gauss(double dx, double dy, double sx, double sy) {

@@ -59,25 +59,42 @@ LandmarkSets face_landmarks(const FaceTemplate& face) {
         const Point p = contour(k / 16.0);
         ibug.push_back(at(p.x, p.y));
     }
-    for (double x : {-50.0, -41.0, -32.0, -23.0, -14.0}) ibug.push_back(at(x, brow_y(x)));  // 17-21
-    for (double x : {14.0, 23.0, 32.0, 41.0, 50.0}) ibug.push_back(at(x, brow_y(x)));       // 22-26
-    for (double y : {31.0, 21.0, 10.0, -5.0}) ibug.push_back(at(0, y));                      // 27-30 nose bridge
+    for (double x : {-50.0, -41.0, -32.0, -23.0, -14.0}) ibug.push_back(at(x, brow_y(x)));     // 17-21
+    for (double x : {14.0, 23.0, 32.0, 41.0, 50.0}) ibug.push_back(at(x, brow_y(x)));          // 22-26
+    for (double y : {31.0, 21.0, 10.0, -5.0}) ibug.push_back(at(0, y));                        // 27-30 nose bridge
     for (double x : {-11.0, -6.0, 0.0, 6.0, 11.0}) ibug.push_back(at(x, x == 0 ? -14 : -13));  // 31-35 nose base
     const double right = -kEyeX, left = kEyeX;
-    for (Point p : std::initializer_list<Point>{{right - 15, kEyeY}, {right - 5, upper_lid(right - 5)}, {right + 5, upper_lid(right + 5)},
-                                                {right + 15, kEyeY}, {right + 5, lower_lid(right + 5)}, {right - 5, lower_lid(right - 5)}})
+    for (Point p : std::initializer_list<Point>{{right - 15, kEyeY},
+                                                {right - 5, upper_lid(right - 5)},
+                                                {right + 5, upper_lid(right + 5)},
+                                                {right + 15, kEyeY},
+                                                {right + 5, lower_lid(right + 5)},
+                                                {right - 5, lower_lid(right - 5)}})
         ibug.push_back(at(p.x, p.y));  // 36-41 right eye
-    for (Point p : std::initializer_list<Point>{{left - 15, kEyeY}, {left - 5, upper_lid(left - 5)}, {left + 5, upper_lid(left + 5)},
-                                                {left + 15, kEyeY}, {left + 5, lower_lid(left + 5)}, {left - 5, lower_lid(left - 5)}})
+    for (Point p : std::initializer_list<Point>{{left - 15, kEyeY},
+                                                {left - 5, upper_lid(left - 5)},
+                                                {left + 5, upper_lid(left + 5)},
+                                                {left + 15, kEyeY},
+                                                {left + 5, lower_lid(left + 5)},
+                                                {left - 5, lower_lid(left - 5)}})
         ibug.push_back(at(p.x, p.y));  // 42-47 left eye
-    for (Point p : std::initializer_list<Point>{{-kMouthHalfWidth, m}, {-15, m + 5}, {-6, m + 8}, {0, m + 7.5}, {6, m + 8},
-                                                {15, m + 5}, {kMouthHalfWidth, m}, {15, m - 7}, {6, m - 10}, {0, m - 10.5},
-                                                {-6, m - 10}, {-15, m - 7}})
-        ibug.push_back(at(p.x, p.y));  // 48-59 outer lips
-    ibug.push_back(at(-kMouthHalfWidth + 3, m));  // 60 inner corner
+    for (Point p : std::initializer_list<Point>{{-kMouthHalfWidth, m},
+                                                {-15, m + 5},
+                                                {-6, m + 8},
+                                                {0, m + 7.5},
+                                                {6, m + 8},
+                                                {15, m + 5},
+                                                {kMouthHalfWidth, m},
+                                                {15, m - 7},
+                                                {6, m - 10},
+                                                {0, m - 10.5},
+                                                {-6, m - 10},
+                                                {-15, m - 7}})
+        ibug.push_back(at(p.x, p.y));                                                   // 48-59 outer lips
+    ibug.push_back(at(-kMouthHalfWidth + 3, m));                                        // 60 inner corner
     for (double x : {-8.0, 0.0, 8.0}) ibug.push_back(nearest_on_slit(face, x, false));  // 61-63 upper inner lip
-    ibug.push_back(at(kMouthHalfWidth - 3, m));  // 64 inner corner
-    for (double x : {8.0, 0.0, -8.0}) ibug.push_back(nearest_on_slit(face, x, true));  // 65-67 lower inner lip
+    ibug.push_back(at(kMouthHalfWidth - 3, m));                                         // 64 inner corner
+    for (double x : {8.0, 0.0, -8.0}) ibug.push_back(nearest_on_slit(face, x, true));   // 65-67 lower inner lip
 
     // BU-3DFE's 83: eyes (8 each), brows (10 each), nose (12), mouth (20), face contour (15).
     std::vector<int> bu;
@@ -91,12 +108,21 @@ LandmarkSets face_landmarks(const FaceTemplate& face) {
         for (double x : {14.0, 23.0, 32.0, 41.0, 50.0}) bu.push_back(at(sign * x, brow_y(x) + 3));
         for (double x : {50.0, 41.0, 32.0, 23.0, 14.0}) bu.push_back(at(sign * x, brow_y(x) - 3));
     }
-    for (Point p : std::initializer_list<Point>{{-7, 25}, {-9, 10}, {-12, -2}, {-15, -9}, {-11, -13}, {-5, -14},
-                                                {5, -14}, {11, -13}, {15, -9}, {12, -2}, {9, 10}, {7, 25}})
+    for (Point p : std::initializer_list<Point>{
+             {-7, 25}, {-9, 10}, {-12, -2}, {-15, -9}, {-11, -13}, {-5, -14}, {5, -14}, {11, -13}, {15, -9}, {12, -2}, {9, 10}, {7, 25}})
         bu.push_back(at(p.x, p.y));
-    for (Point p : std::initializer_list<Point>{{-kMouthHalfWidth, m}, {-17, m + 4}, {-9, m + 7.5}, {0, m + 7}, {9, m + 7.5},
-                                                {17, m + 4}, {kMouthHalfWidth, m}, {17, m - 6}, {9, m - 9.5}, {0, m - 10.5},
-                                                {-9, m - 9.5}, {-17, m - 6}})
+    for (Point p : std::initializer_list<Point>{{-kMouthHalfWidth, m},
+                                                {-17, m + 4},
+                                                {-9, m + 7.5},
+                                                {0, m + 7},
+                                                {9, m + 7.5},
+                                                {17, m + 4},
+                                                {kMouthHalfWidth, m},
+                                                {17, m - 6},
+                                                {9, m - 9.5},
+                                                {0, m - 10.5},
+                                                {-9, m - 9.5},
+                                                {-17, m - 6}})
         bu.push_back(at(p.x, p.y));
     for (double x : {-14.0, -6.0, 6.0, 14.0}) bu.push_back(nearest_on_slit(face, x, false));
     for (double x : {14.0, 6.0, -6.0, -14.0}) bu.push_back(nearest_on_slit(face, x, true));

@@ -1,7 +1,7 @@
 // The built-in face asset: a kit's head region quantised into a compressed .npz (see
 // assets/ict/README.md for the layout), and its reader.
-#include "apathy/error.hpp"
 #include "apathy/dataset_io.hpp"
+#include "apathy/error.hpp"
 #include "apathy/face_kit.hpp"
 #include "apathy/memory.hpp"
 #include "apathy/npz.hpp"
@@ -63,7 +63,8 @@ Eigen::Matrix3Xi int32_triangles(const NpyArray& a, Eigen::Index bound, const st
         throw InputError(source, std::string("face asset: array '") + name + "' is not an int32 (T, 3) array");
     Eigen::Matrix3Xi m(3, a.shape[0]);
     std::memcpy(m.data(), a.bytes.data(), a.bytes.size());
-    if (m.size() > 0 && (m.minCoeff() < 0 || m.maxCoeff() >= bound)) throw InputError(source, std::string("face asset: '") + name + "' index out of range");
+    if (m.size() > 0 && (m.minCoeff() < 0 || m.maxCoeff() >= bound))
+        throw InputError(source, std::string("face asset: '") + name + "' index out of range");
     return m;
 }
 
@@ -101,7 +102,9 @@ std::string build_face_asset(const std::string& facekit_dir) {
     npz.add("triangles", int32_rows(kit.faces));
     npz.add("triangle_uv", int32_rows(kit.face_uv));
     Eigen::MatrixXf uv = kit.uv.cast<float>();
-    npz.add("uv", NpyArray{"<f4", {uv.cols(), 2}, false, std::string(reinterpret_cast<const char*>(uv.data()), static_cast<size_t>(uv.size()) * 4)});
+    npz.add(
+        "uv",
+        NpyArray{"<f4", {uv.cols(), 2}, false, std::string(reinterpret_cast<const char*>(uv.data()), static_cast<size_t>(uv.size()) * 4)});
     return npz.finish();
 }
 
@@ -126,7 +129,8 @@ FaceKit read_face_asset(const std::string& bytes, const std::string& source) {
         const IntegerArray<int16_t> planar(displacements_array, "<i2", (I + S) * 3 * N, source, "displacements");
         kit.identity.resize(3 * N, I);
         kit.shapes.resize(3 * N, S);
-        for (Eigen::MatrixXd* m : {&kit.identity, &kit.shapes}) advise_huge_pages(m->data(), static_cast<size_t>(m->size()) * sizeof(double));
+        for (Eigen::MatrixXd* m : {&kit.identity, &kit.shapes})
+            advise_huge_pages(m->data(), static_cast<size_t>(m->size()) * sizeof(double));
         for (Eigen::Index k = 0; k < I + S; ++k) {
             double* column = k < I ? kit.identity.col(k).data() : kit.shapes.col(k - I).data();
             for (int64_t v = 0; v < N; ++v)

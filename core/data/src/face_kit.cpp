@@ -22,10 +22,14 @@ constexpr double kMillimetresPerKitUnit = 10;  // the kit is in centimetres
 
 int region_vertices(IctRegion region, int total) {
     switch (region) {
-        case IctRegion::face: return std::min(total, 9409);
-        case IctRegion::narrow: return std::min(total, 6706);
-        case IctRegion::head: return std::min(total, 24591);
-        case IctRegion::full: break;
+        case IctRegion::face:
+            return std::min(total, 9409);
+        case IctRegion::narrow:
+            return std::min(total, 6706);
+        case IctRegion::head:
+            return std::min(total, 24591);
+        case IctRegion::full:
+            break;
     }
     return total;
 }
@@ -96,8 +100,7 @@ bool inside_polygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Ve
     bool inside = false;
     for (size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
         const Eigen::Vector2d &a = polygon[i], &b = polygon[j];
-        if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-            inside = !inside;
+        if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) inside = !inside;
         if (distance_to_segment(p, a, b) < margin) return true;
     }
     return inside;
@@ -112,7 +115,9 @@ bool inside_polygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Ve
 VertexParts kit_parts(const std::vector<std::string>& material, const Eigen::VectorXd& neutral, const std::vector<int>& landmarks) {
     VertexParts parts;
     parts.names = {"skin", "lips", "head", "mouth", "eye_socket", "gums", "teeth", "sclera", "iris", "pupil", "other"};
-    auto id = [&](const char* name) { return static_cast<int>(std::find(parts.names.begin(), parts.names.end(), name) - parts.names.begin()); };
+    auto id = [&](const char* name) {
+        return static_cast<int>(std::find(parts.names.begin(), parts.names.end(), name) - parts.names.begin());
+    };
     const int n = static_cast<int>(material.size());
     parts.of_vertex.assign(static_cast<size_t>(n), id("other"));
     auto position = [&](int v) { return Eigen::Vector3d(neutral.segment<3>(3 * v)); };
@@ -219,8 +224,8 @@ FaceKit read_facekit(const std::string& facekit_dir, IctRegion region, const std
     auto delta_of = [&](const std::string& path) {
         ObjPositions shape = read_obj_positions(path);
         if (shape.positions.size() != neutral.positions.size())
-            throw InputError(path, std::to_string(shape.positions.size() / 3) + " vertices, the generic neutral mesh has " +
-                                       std::to_string(total));
+            throw InputError(
+                path, std::to_string(shape.positions.size() / 3) + " vertices, the generic neutral mesh has " + std::to_string(total));
         if (shape.face_hash != neutral.face_hash) throw InputError(path, "faces differ from generic_neutral_mesh.obj");
         return Eigen::VectorXd(kMillimetresPerKitUnit * (shape.positions - neutral.positions).head(3 * N));
     };
@@ -231,8 +236,10 @@ FaceKit read_facekit(const std::string& facekit_dir, IctRegion region, const std
     for (const auto& entry : fs::directory_iterator(kit)) {
         const std::string name = entry.path().stem().string();
         if (entry.path().extension() != ".obj" || name == "generic_neutral_mesh") continue;
-        if (std::regex_match(name, std::regex("identity[0-9]{3}"))) out.identity_names.push_back(name);
-        else if (shape_names.empty() || shape_names.count(name)) out.shape_names.push_back(name);
+        if (std::regex_match(name, std::regex("identity[0-9]{3}")))
+            out.identity_names.push_back(name);
+        else if (shape_names.empty() || shape_names.count(name))
+            out.shape_names.push_back(name);
     }
     std::sort(out.identity_names.begin(), out.identity_names.end());
     std::sort(out.shape_names.begin(), out.shape_names.end());

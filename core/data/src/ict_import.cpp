@@ -24,7 +24,6 @@ extern const char* const kDefaultIctRecipe;  // assets/recipes/ict-bu3dfe.json, 
 
 namespace {
 
-
 double finite_number(const nlohmann::json& j, const std::string& source, const std::string& where) {
     if (!j.is_number() || !std::isfinite(j.get<double>())) throw InputError(source, where + " must be a finite number");
     return j.get<double>();
@@ -44,10 +43,10 @@ EmotionRecipe parse_recipe(const std::string& text, const std::string& source) {
                 r.units[unit][shape] = finite_number(weight, source, "units." + unit + "." + shape);
         }
         for (const auto& [emotion, units] : j.at("emotions").items()) {
-            if (!is_bu3dfe_emotion(emotion))
-                throw InputError(source, "emotion '" + emotion + "' is not one of the six BU-3DFE emotions");
+            if (!is_bu3dfe_emotion(emotion)) throw InputError(source, "emotion '" + emotion + "' is not one of the six BU-3DFE emotions");
             for (const auto& [unit, activation] : units.items()) {
-                if (!r.units.count(unit)) throw InputError(source, "emotion " + emotion + " uses unit " + unit + ", which 'units' does not define");
+                if (!r.units.count(unit))
+                    throw InputError(source, "emotion " + emotion + " uses unit " + unit + ", which 'units' does not define");
                 r.emotions[emotion][unit] = finite_number(activation, source, "emotions." + emotion + "." + unit);
             }
         }
@@ -210,16 +209,22 @@ void write_ict_cohort(const IctCohort& cohort, const IctImportOptions& options, 
     write_dataset(cohort.data, folder, existing);
     nlohmann::json j;
     j["source"] = "ICT-FaceKit";
-    j["region"] = options.region == IctRegion::head ? "head" : options.region == IctRegion::narrow ? "narrow"
-                  : options.region == IctRegion::full ? "full" : "face";
+    j["region"] = options.region == IctRegion::head     ? "head"
+                  : options.region == IctRegion::narrow ? "narrow"
+                  : options.region == IctRegion::full   ? "full"
+                                                        : "face";
     j["recipe"] = options.recipe.name;
     j["seed"] = options.seed;
     j["identity_modes"] = cohort.identity_modes;
     j["units"] = "millimetres (the kit's centimetres x 10)";
     j["strength"] = "activation of unit u for emotion k at level l: recipe[k][u] * mix[k][u] * intensity[k] * (l / 4)^curve_exponent";
     for (const IctPerson& person : cohort.people)
-        j["persons"].push_back({{"id", person.id}, {"identity", person.identity}, {"curve_exponent", person.curve_exponent},
-                                {"intensity", person.intensity}, {"mix", person.mix}, {"neutral", person.neutral},
+        j["persons"].push_back({{"id", person.id},
+                                {"identity", person.identity},
+                                {"curve_exponent", person.curve_exponent},
+                                {"intensity", person.intensity},
+                                {"mix", person.mix},
+                                {"neutral", person.neutral},
                                 {"apathy", "truth/apathy_" + person.id + ".obj"}});
     write_truth(folder, ids, cohort.apathy_shapes(), cohort.data.labels.faces, j.dump(2) + "\n", existing);
 }

@@ -12,8 +12,6 @@ inline bool& checksums_verified() {
     static bool verified = true;
     return verified;
 }
-inline bool checksum_matches(uint32_t computed, uint32_t recorded) {
-    return computed == recorded || !checksums_verified();
-}
+inline bool checksum_matches(uint32_t computed, uint32_t recorded) { return computed == recorded || !checksums_verified(); }
 
 }  // namespace apathy::detail

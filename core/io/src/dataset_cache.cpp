@@ -14,13 +14,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cstring>
 #include <fcntl.h>
+#include <unistd.h>
+#include <zlib.h>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <unistd.h>
-#include <zlib.h>
 
 namespace apathy {
 namespace fs = std::filesystem;
@@ -81,7 +81,8 @@ public:
         const Entry& e = entry(name);
         std::string bytes(e.size, '\0');
         read_data(e, bytes.data(), 0, e.size);
-        if (!detail::checksum_matches(static_cast<uint32_t>(::crc32(0, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()))), e.crc))
+        if (!detail::checksum_matches(
+                static_cast<uint32_t>(::crc32(0, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()))), e.crc))
             throw InputError(path_, "checksum of " + name);
         return bytes;
     }
@@ -152,11 +153,16 @@ bool is_valid_utf8(const std::string& text) {
         const unsigned c = byte(i);
         int length = 0;
         unsigned second_lo = 0x80, second_hi = 0xBF;
-        if (c < 0x80) length = 1;
-        else if (c >= 0xC2 && c <= 0xDF) length = 2;
-        else if (c >= 0xE0 && c <= 0xEF) length = 3, second_lo = c == 0xE0 ? 0xA0 : 0x80, second_hi = c == 0xED ? 0x9F : 0xBF;
-        else if (c >= 0xF0 && c <= 0xF4) length = 4, second_lo = c == 0xF0 ? 0x90 : 0x80, second_hi = c == 0xF4 ? 0x8F : 0xBF;
-        else return false;
+        if (c < 0x80)
+            length = 1;
+        else if (c >= 0xC2 && c <= 0xDF)
+            length = 2;
+        else if (c >= 0xE0 && c <= 0xEF)
+            length = 3, second_lo = c == 0xE0 ? 0xA0 : 0x80, second_hi = c == 0xED ? 0x9F : 0xBF;
+        else if (c >= 0xF0 && c <= 0xF4)
+            length = 4, second_lo = c == 0xF0 ? 0x90 : 0x80, second_hi = c == 0xF4 ? 0x8F : 0xBF;
+        else
+            return false;
         if (length > 1 && (byte(i + 1) < second_lo || byte(i + 1) > second_hi)) return false;
         for (int k = 2; k < length; ++k)
             if (byte(i + static_cast<size_t>(k)) < 0x80 || byte(i + static_cast<size_t>(k)) > 0xBF) return false;

@@ -61,8 +61,7 @@ std::vector<ManifestRow> read_manifest(const std::string& manifest_path) {
             header_seen = true;
             continue;
         }
-        if (fields.size() != 4)
-            throw InputError(manifest_path, line_number, "expected 4 fields, found " + std::to_string(fields.size()));
+        if (fields.size() != 4) throw InputError(manifest_path, line_number, "expected 4 fields, found " + std::to_string(fields.size()));
         ManifestRow row;
         row.file = fields[0];
         row.person = fields[1];
@@ -71,8 +70,7 @@ std::vector<ManifestRow> read_manifest(const std::string& manifest_path) {
         if (row.file.empty() || row.person.empty() || row.expression.emotion.empty())
             throw InputError(manifest_path, line_number, "empty field");
         const std::string& level = fields[3];
-        if (level.empty() || level.size() > 3 ||
-            !std::all_of(level.begin(), level.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        if (level.empty() || level.size() > 3 || !std::all_of(level.begin(), level.end(), [](char c) { return c >= '0' && c <= '9'; }))
             throw InputError(manifest_path, line_number, "level '" + level + "' is not a non-negative integer");
         row.expression.level = std::stoi(level);
         if (row.expression.is_neutral() != (row.expression.level == 0))
@@ -166,8 +164,7 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
     std::set<std::pair<std::string, std::string>> seen;
     for (const auto& row : rows) {
         if (!seen.insert({row.person, row.expression.name()}).second)
-            throw InputError(manifest_path, row.line,
-                             "duplicate shape for person " + row.person + ", " + row.expression.name());
+            throw InputError(manifest_path, row.line, "duplicate shape for person " + row.person + ", " + row.expression.name());
         person_set.insert(row.person);
         if (std::find(labels.begin(), labels.end(), row.expression) == labels.end()) labels.push_back(row.expression);
     }
@@ -215,8 +212,7 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
     data.shapes.resize(rows3n, static_cast<Eigen::Index>(P) * E);
     advise_huge_pages(data.shapes.data(), static_cast<size_t>(data.shapes.size()) * sizeof(double));
     data.shapes.setZero();
-    data.shapes.col(data.column(index_of_person(rows[0].person), index_of_expression(rows[0].expression))) =
-        first.positions;
+    data.shapes.col(data.column(index_of_person(rows[0].person), index_of_expression(rows[0].expression))) = first.positions;
 
     std::exception_ptr failure;
     long failed_row = -1;
@@ -225,12 +221,11 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
         try {
             const auto& row = rows[static_cast<size_t>(r)];
             const std::string path = (fs::path(folder) / row.file).string();
-            if (!fs::exists(path))
-                throw InputError(path, "file not found (listed in manifest.csv line " + std::to_string(row.line) + ")");
+            if (!fs::exists(path)) throw InputError(path, "file not found (listed in manifest.csv line " + std::to_string(row.line) + ")");
             ObjPositions mesh = read_obj_positions(path);
             if (mesh.positions.size() != rows3n)
-                throw InputError(path, std::to_string(mesh.positions.size() / 3) + " vertices, expected " +
-                                           std::to_string(rows3n / 3) + " as in " + rows[0].file);
+                throw InputError(path, std::to_string(mesh.positions.size() / 3) + " vertices, expected " + std::to_string(rows3n / 3) +
+                                           " as in " + rows[0].file);
             if (mesh.face_hash != topology) throw InputError(path, "faces differ from those of " + rows[0].file + " (another topology)");
             data.shapes.col(data.column(index_of_person(row.person), index_of_expression(row.expression))) = mesh.positions;
         } catch (...) {
@@ -271,8 +266,7 @@ void write_dataset_files(const Dataset& data, const ShapeOf& shape_of, const std
         for (int e = 0; e < data.expression_count(); ++e) {
             const auto& label = data.expressions[static_cast<size_t>(e)];
             std::string file = data.persons[static_cast<size_t>(p)] + "_" + label.name() + ".obj";
-            manifest += file + "," + data.persons[static_cast<size_t>(p)] + "," + label.emotion + "," +
-                        std::to_string(label.level) + "\n";
+            manifest += file + "," + data.persons[static_cast<size_t>(p)] + "," + label.emotion + "," + std::to_string(label.level) + "\n";
             paths.push_back((fs::path(folder) / file).string());
             jobs.emplace_back(file, data.column(p, e));
         }
@@ -307,12 +301,14 @@ void write_dataset_files(const Dataset& data, const ShapeOf& shape_of, const std
 
 void write_dataset(const Dataset& data, const std::string& folder, Existing existing) {
     validate_dataset(data, folder);
-    write_dataset_files(data, [&](Eigen::Index column) { return data.shapes.col(column); }, folder, existing);
+    write_dataset_files(
+        data, [&](Eigen::Index column) { return data.shapes.col(column); }, folder, existing);
 }
 
 void write_dataset(const FactoredDataset& data, const std::string& folder, Existing existing) {
     validate_dataset(data, folder);
-    write_dataset_files(data.labels, [&](Eigen::Index column) { return data.shape(column); }, folder, existing);
+    write_dataset_files(
+        data.labels, [&](Eigen::Index column) { return data.shape(column); }, folder, existing);
 }
 
 std::vector<std::string> truth_paths(const std::string& folder, const std::vector<std::string>& persons) {

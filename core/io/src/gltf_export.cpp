@@ -138,8 +138,8 @@ std::string glb_bytes(const Model& model, const Blendshapes& shapes) {
         // The normal displacement is exact at weight 1 (the normals there minus the base's);
         // renderers interpolate it linearly, as they do every morph target.
         const Eigen::VectorXf normal_delta = unit_normals(shapes.base + target, model.faces) - base_normals;
-        targets.push_back({{"POSITION", glb.add_vec3(to_floats(target), true)},
-                           {"NORMAL", glb.add_vec3(float_vector(normal_delta), false)}});
+        targets.push_back(
+            {{"POSITION", glb.add_vec3(to_floats(target), true)}, {"NORMAL", glb.add_vec3(float_vector(normal_delta), false)}});
     }
 
     json level_weights = json::object();
@@ -154,10 +154,10 @@ std::string glb_bytes(const Model& model, const Blendshapes& shapes) {
     json primitive = {{"attributes", attributes}, {"indices", indices}, {"material", 0}, {"mode", kTriangles}};
     if (!targets.empty()) primitive["targets"] = targets;
     json mesh = {{"name", shapes.name}, {"primitives", json::array({primitive})}};
-    mesh["extras"] = {{"targetNames", shapes.target_names},
-                      {"apathy", {{"units", "millimetres; the node's scale of 0.001 gives metres"},
-                                  {"levelWeights", level_weights},
-                                  {"landmarks", landmarks}}}};
+    mesh["extras"] = {
+        {"targetNames", shapes.target_names},
+        {"apathy",
+         {{"units", "millimetres; the node's scale of 0.001 gives metres"}, {"levelWeights", level_weights}, {"landmarks", landmarks}}}};
     if (!targets.empty()) mesh["weights"] = std::vector<double>(shapes.targets.size(), 0.0);
 
     json material = {{"name", "head"},

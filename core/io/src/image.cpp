@@ -19,9 +19,7 @@ std::string png_bytes(const Image& image) {
     return out;
 }
 
-void write_png(const Image& image, const std::string& path, Existing existing) {
-    write_file_atomically(path, png_bytes(image), existing);
-}
+void write_png(const Image& image, const std::string& path, Existing existing) { write_file_atomically(path, png_bytes(image), existing); }
 
 namespace {
 
@@ -49,7 +47,8 @@ Image decode_image(const std::string& bytes, const std::string& source) {
     if (!stbi_info_from_memory(data, length, &w, &h, &channels)) {
         if (!format) throw InputError(source, "not an image stb can read (PNG, JPEG, BMP, GIF, TGA, PSD, HDR, PNM)");
         // (stb's own reason is the last format it tried, "unknown image type": not this one's.)
-        throw InputError(source, std::string("cannot read ") + format + " image: its header is truncated, corrupt or names an impossible size");
+        throw InputError(source,
+                         std::string("cannot read ") + format + " image: its header is truncated, corrupt or names an impossible size");
     }
     if (w <= 0 || h <= 0 || static_cast<long long>(w) * h > kMaxImagePixels)
         throw InputError(source, std::to_string(w) + " x " + std::to_string(h) + " pixels: more than the " +
@@ -57,8 +56,9 @@ Image decode_image(const std::string& bytes, const std::string& source) {
     unsigned char* pixels = stbi_load_from_memory(data, length, &w, &h, &channels, 4);
     if (!pixels) {
         const char* reason = stbi_failure_reason();
-        throw InputError(source, std::string("cannot read ") + (format ? format : "image") + " image: " +
-                                     (reason && *reason ? std::string(reason) + " (truncated or corrupt data)" : "truncated or corrupt data"));
+        throw InputError(source,
+                         std::string("cannot read ") + (format ? format : "image") + " image: " +
+                             (reason && *reason ? std::string(reason) + " (truncated or corrupt data)" : "truncated or corrupt data"));
     }
     Image image{w, h, std::vector<uint8_t>(pixels, pixels + static_cast<size_t>(w) * h * 4)};
     stbi_image_free(pixels);

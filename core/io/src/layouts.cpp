@@ -83,7 +83,8 @@ Eigen::VectorXd read_bnd(const std::string& path) {
         if (numbers.empty()) continue;
         if (numbers.size() != 3 && numbers.size() != 4) throw InputError(path, number, "expected 'x y z' or 'index x y z'");
         for (size_t k = numbers.size() - 3; k < numbers.size(); ++k) {
-            if (!std::isfinite(numbers[k]) || std::abs(numbers[k]) > kMaxCoordinate) throw InputError(path, number, "coordinate out of range");
+            if (!std::isfinite(numbers[k]) || std::abs(numbers[k]) > kMaxCoordinate)
+                throw InputError(path, number, "coordinate out of range");
             values.push_back(numbers[k]);
         }
     }
@@ -93,7 +94,7 @@ Eigen::VectorXd read_bnd(const std::string& path) {
 }
 
 Dataset read_bu3dfe(const std::string& folder, const DatasetReadOptions& options) {
-    static const std::map<std::string, std::string> codes = {{"NE", "neutral"}, {"AN", "anger"},     {"DI", "disgust"}, {"FE", "fear"},
+    static const std::map<std::string, std::string> codes = {{"NE", "neutral"},   {"AN", "anger"},   {"DI", "disgust"}, {"FE", "fear"},
                                                              {"HA", "happiness"}, {"SA", "sadness"}, {"SU", "surprise"}};
     const std::regex name_rule("([FM][0-9]{4})_([A-Z]{2})([0-9]{2})([A-Z]{2})_F3D\\.bnd");
     std::map<std::pair<std::string, std::string>, Eigen::VectorXd> shapes;
@@ -109,7 +110,8 @@ Dataset read_bu3dfe(const std::string& folder, const DatasetReadOptions& options
         std::smatch m;
         const std::string name = file.filename().string();
         if (!std::regex_match(name, m, name_rule)) throw InputError(file.string(), "not a BU-3DFE name (F0001_AN01WH_F3D.bnd)");
-        if (m[1] != file.parent_path().filename().string()) throw InputError(file.string(), "belongs to person " + m[1].str() + ", not to this folder");
+        if (m[1] != file.parent_path().filename().string())
+            throw InputError(file.string(), "belongs to person " + m[1].str() + ", not to this folder");
         const auto code = codes.find(m[2]);
         if (code == codes.end()) throw InputError(file.string(), "unknown expression code " + m[2].str() + " (NE, AN, DI, FE, HA, SA, SU)");
         const int level = std::stoi(m[3]);
@@ -181,9 +183,12 @@ Dataset read_facewarehouse(const std::string& folder, const DatasetReadOptions& 
 
 Dataset read_any_dataset(const std::string& folder, const DatasetReadOptions& options, DatasetReadInfo* info) {
     switch (detect_layout(folder)) {
-        case DatasetLayout::bu3dfe: return read_bu3dfe(folder, options);
-        case DatasetLayout::facewarehouse: return read_facewarehouse(folder, options);
-        case DatasetLayout::apathy: break;
+        case DatasetLayout::bu3dfe:
+            return read_bu3dfe(folder, options);
+        case DatasetLayout::facewarehouse:
+            return read_facewarehouse(folder, options);
+        case DatasetLayout::apathy:
+            break;
     }
     return read_dataset(folder, options, info);
 }

@@ -5,13 +5,13 @@
 
 #include <tiny_obj_loader.h>
 
+#include <sys/stat.h>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <sys/stat.h>
 #include <vector>
 
 namespace apathy {
@@ -45,12 +45,10 @@ ObjPositions scan_obj(const std::string& path, const std::string& text) {
                 if (cursor < end && *cursor == '+') ++cursor;
                 double value = 0;
                 const auto [after, error] = std::from_chars(cursor, end, value);
-                if (error == std::errc::result_out_of_range)
-                    throw InputError(path, line_number, "vertex coordinate is out of range");
+                if (error == std::errc::result_out_of_range) throw InputError(path, line_number, "vertex coordinate is out of range");
                 if (error != std::errc() || after == cursor) throw InputError(path, line_number, "vertex needs three numbers");
                 if (!std::isfinite(value)) throw InputError(path, line_number, "vertex coordinate is not finite");
-                if (std::abs(value) > kMaxCoordinate)
-                    throw InputError(path, line_number, "vertex coordinate is out of range (|x| <= 1e7)");
+                if (std::abs(value) > kMaxCoordinate) throw InputError(path, line_number, "vertex coordinate is out of range (|x| <= 1e7)");
                 positions.push_back(value);
                 cursor = after;
             }
@@ -148,8 +146,8 @@ std::string obj_text(const Eigen::Ref<const Eigen::VectorXd>& positions, const E
     return out;
 }
 
-void write_obj(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& positions,
-               const Eigen::Matrix3Xi& faces, Existing existing) {
+void write_obj(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& positions, const Eigen::Matrix3Xi& faces,
+               Existing existing) {
     write_file_atomically(path, obj_text(positions, faces), existing);
 }
 

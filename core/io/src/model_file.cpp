@@ -31,9 +31,10 @@ RankReason rank_reason_from_json(const json& j) {
     reason.rule = j.at("rule").get<std::string>();
     reason.summary = j.at("summary").get<std::string>();
     for (const json& s : j.at("scores"))
-        reason.scores.push_back({s.at("person_rank").get<int>(), s.at("expression_rank").get<int>(), s.at("expression_transfer").get<double>(),
-                                 s.at("person_transfer").get<double>(), s.at("centroid_error").get<double>(),
-                                 s.at("star_error").get<double>(), s.at("star_transfer").get<double>(), s.at("score").get<double>()});
+        reason.scores.push_back({s.at("person_rank").get<int>(), s.at("expression_rank").get<int>(),
+                                 s.at("expression_transfer").get<double>(), s.at("person_transfer").get<double>(),
+                                 s.at("centroid_error").get<double>(), s.at("star_error").get<double>(),
+                                 s.at("star_transfer").get<double>(), s.at("score").get<double>()});
     return reason;
 }
 
@@ -144,8 +145,8 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
         if (model.faces.size() > 0 && (model.faces.minCoeff() < 0 || model.faces.maxCoeff() >= n3 / 3))
             throw InputError(source, "face index out of range");
         const json& l = header.at("lambdas");
-        model.lambdas = {l.at("person_tikhonov").get<double>(), l.at("person_sum").get<double>(),
-                         l.at("expression_tikhonov").get<double>(), l.at("expression_sum").get<double>()};
+        model.lambdas = {l.at("person_tikhonov").get<double>(), l.at("person_sum").get<double>(), l.at("expression_tikhonov").get<double>(),
+                         l.at("expression_sum").get<double>()};
         for (auto it = header.at("landmarks").begin(); it != header.at("landmarks").end(); ++it) {
             auto indices = it.value().get<std::vector<int>>();
             for (int i : indices)
@@ -168,8 +169,7 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
         model.star.residual = star.at("residual").get<double>();
         if (model.star.available) {
             model.star.apathy = npz.vector("apathy", L3);
-            const Eigen::MatrixXd directions =
-                npz.matrix("line_directions", static_cast<Eigen::Index>(star.at("lines").size()), L3);
+            const Eigen::MatrixXd directions = npz.matrix("line_directions", static_cast<Eigen::Index>(star.at("lines").size()), L3);
             Eigen::Index k = 0;
             for (const auto& entry : star.at("lines")) {
                 EmotionLine line;
@@ -194,8 +194,10 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
             model.pursuit.sweeps = header.value("pursuit_sweeps", 0);
         }
         // Optional: a model written before ranks were cross-validated says nothing of its choice.
-        if (header.contains("rank_choice")) model.rank_reason = rank_reason_from_json(header.at("rank_choice"));
-        else model.rank_reason = {"unknown", "the model file does not say how its ranks were chosen", {}};
+        if (header.contains("rank_choice"))
+            model.rank_reason = rank_reason_from_json(header.at("rank_choice"));
+        else
+            model.rank_reason = {"unknown", "the model file does not say how its ranks were chosen", {}};
     } catch (const json::exception& e) {
         throw InputError(source, std::string("corrupt model header: ") + e.what());
     }

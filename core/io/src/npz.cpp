@@ -3,9 +3,9 @@
 #include "apathy/error.hpp"
 #include "checksums.hpp"
 
+#include <zlib.h>
 #include <algorithm>
 #include <charconv>
-#include <zlib.h>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -33,19 +33,18 @@ void put32(std::string& out, uint32_t v) {
     put16(out, v >> 16);
 }
 uint32_t get16(const std::string& s, size_t at) {
-    return static_cast<uint32_t>(static_cast<unsigned char>(s[at])) |
-           static_cast<uint32_t>(static_cast<unsigned char>(s[at + 1])) << 8;
+    return static_cast<uint32_t>(static_cast<unsigned char>(s[at])) | static_cast<uint32_t>(static_cast<unsigned char>(s[at + 1])) << 8;
 }
 uint32_t get32(const std::string& s, size_t at) { return get16(s, at) | get16(s, at + 2) << 16; }
 
-std::string npy_bytes(const std::string& dtype, const std::vector<int64_t>& shape, bool fortran,
-                      const void* data, size_t byte_count) {
+std::string npy_bytes(const std::string& dtype, const std::vector<int64_t>& shape, bool fortran, const void* data, size_t byte_count) {
     std::string dims;
     for (int64_t d : shape) dims += std::to_string(d) + ", ";
-    if (shape.size() > 1) dims.erase(dims.size() - 2);  // "(n,)" for 1-D, "(a, b)" otherwise
-    else if (!shape.empty()) dims.pop_back();
-    std::string header = "{'descr': '" + dtype + "', 'fortran_order': " + (fortran ? "True" : "False") +
-                         ", 'shape': (" + dims + "), }";
+    if (shape.size() > 1)
+        dims.erase(dims.size() - 2);  // "(n,)" for 1-D, "(a, b)" otherwise
+    else if (!shape.empty())
+        dims.pop_back();
+    std::string header = "{'descr': '" + dtype + "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': (" + dims + "), }";
     const size_t unpadded = 10 + header.size() + 1;
     header.append((64 - unpadded % 64) % 64, ' ');
     header.push_back('\n');
@@ -117,8 +116,8 @@ void NpzWriter::add(const std::string& name, const double* data, std::vector<int
 
 void NpzWriter::add_triangles(const std::string& name, const Eigen::Matrix3Xi& faces) {
     static_assert(sizeof(int) == 4, "int32 expected");
-    entries_.emplace_back(name + ".npy", npy_bytes("<i4", {faces.cols(), 3}, false, faces.data(),
-                                                   static_cast<size_t>(faces.size()) * sizeof(int)));
+    entries_.emplace_back(name + ".npy",
+                          npy_bytes("<i4", {faces.cols(), 3}, false, faces.data(), static_cast<size_t>(faces.size()) * sizeof(int)));
 }
 
 void NpzWriter::add(const std::string& name, const NpyArray& a) {
@@ -143,30 +142,53 @@ std::string NpzWriter::finish() const {
         const uint32_t method = deflate_ ? 8 : 0;
         // Local file header: stored (0) or deflated (8), no data descriptor, fixed 1980-01-01
         // timestamp so that the same model gives the same bytes.
-        put32(out, 0x04034b50); put16(out, 20); put16(out, 0); put16(out, method);
-        put16(out, 0); put16(out, 0x21);
-        put32(out, crc); put32(out, packed_size); put32(out, size);
-        put16(out, static_cast<uint32_t>(name.size())); put16(out, 0);
+        put32(out, 0x04034b50);
+        put16(out, 20);
+        put16(out, 0);
+        put16(out, method);
+        put16(out, 0);
+        put16(out, 0x21);
+        put32(out, crc);
+        put32(out, packed_size);
+        put32(out, size);
+        put16(out, static_cast<uint32_t>(name.size()));
+        put16(out, 0);
         out += name;
         out += body;
-        put32(directory, 0x02014b50); put16(directory, 20); put16(directory, 20); put16(directory, 0);
-        put16(directory, method); put16(directory, 0); put16(directory, 0x21);
-        put32(directory, crc); put32(directory, packed_size); put32(directory, size);
-        put16(directory, static_cast<uint32_t>(name.size())); put16(directory, 0); put16(directory, 0);
-        put16(directory, 0); put16(directory, 0); put32(directory, 0); put32(directory, offset);
+        put32(directory, 0x02014b50);
+        put16(directory, 20);
+        put16(directory, 20);
+        put16(directory, 0);
+        put16(directory, method);
+        put16(directory, 0);
+        put16(directory, 0x21);
+        put32(directory, crc);
+        put32(directory, packed_size);
+        put32(directory, size);
+        put16(directory, static_cast<uint32_t>(name.size()));
+        put16(directory, 0);
+        put16(directory, 0);
+        put16(directory, 0);
+        put16(directory, 0);
+        put32(directory, 0);
+        put32(directory, offset);
         directory += name;
     }
     const auto directory_offset = static_cast<uint32_t>(out.size());
     out += directory;
-    put32(out, 0x06054b50); put16(out, 0); put16(out, 0);
-    put16(out, static_cast<uint32_t>(entries_.size())); put16(out, static_cast<uint32_t>(entries_.size()));
-    put32(out, static_cast<uint32_t>(directory.size())); put32(out, directory_offset); put16(out, 0);
+    put32(out, 0x06054b50);
+    put16(out, 0);
+    put16(out, 0);
+    put16(out, static_cast<uint32_t>(entries_.size()));
+    put16(out, static_cast<uint32_t>(entries_.size()));
+    put32(out, static_cast<uint32_t>(directory.size()));
+    put32(out, directory_offset);
+    put16(out, 0);
     return out;
 }
 
 NpzReader::NpzReader(const std::string& bytes, std::string source) : source_(std::move(source)) {
-    if (bytes.size() < 4 || get32(bytes, 0) != 0x04034b50)
-        throw InputError(source_, "not an apathy model (not a .npz archive)");
+    if (bytes.size() < 4 || get32(bytes, 0) != 0x04034b50) throw InputError(source_, "not an apathy model (not a .npz archive)");
     if (bytes.size() < 22) throw InputError(source_, "truncated model file");
     // The end-of-central-directory record sits in the last 22 bytes (we write no comment).
     size_t end = std::string::npos;
@@ -179,8 +201,7 @@ NpzReader::NpzReader(const std::string& bytes, std::string source) : source_(std
     const uint32_t count = get16(bytes, end + 10);
     size_t at = get32(bytes, end + 16);
     for (uint32_t i = 0; i < count; ++i) {
-        if (at + 46 > bytes.size() || get32(bytes, at) != 0x02014b50)
-            throw InputError(source_, "corrupt model file (bad ZIP directory)");
+        if (at + 46 > bytes.size() || get32(bytes, at) != 0x02014b50) throw InputError(source_, "corrupt model file (bad ZIP directory)");
         const uint32_t method = get16(bytes, at + 10), crc = get32(bytes, at + 16);
         const uint32_t packed_size = get32(bytes, at + 20), size = get32(bytes, at + 24);
         const uint32_t name_length = get16(bytes, at + 28);
@@ -189,7 +210,8 @@ NpzReader::NpzReader(const std::string& bytes, std::string source) : source_(std
         if (at + 46 + name_length > bytes.size()) throw InputError(source_, "corrupt model file (bad ZIP directory)");
         const std::string name = bytes.substr(at + 46, name_length);
         if (method != 0 && method != 8)
-            throw InputError(source_, "entry '" + name + "' uses ZIP method " + std::to_string(method) + " (only stored and deflated are read)");
+            throw InputError(source_,
+                             "entry '" + name + "' uses ZIP method " + std::to_string(method) + " (only stored and deflated are read)");
         if (method == 0 && packed_size != size) throw InputError(source_, "corrupt model file (bad ZIP directory)");
         if (local + 30 > bytes.size() || get32(bytes, local) != 0x04034b50)
             throw InputError(source_, "corrupt model file (bad entry header)");
@@ -243,8 +265,7 @@ NpyArray NpzReader::array(const std::string& name) const {
         const auto [end, error] = std::from_chars(dim.data() + first, dim.data() + last + 1, value);
         // Every dimension a whole number, and their product no more than the bytes present
         // (checked as it grows, so a mutated shape cannot overflow it; found by fuzzing).
-        if (error != std::errc() || end != dim.data() + last + 1 || value < 0)
-            throw InputError(source_, where + " has a malformed shape");
+        if (error != std::errc() || end != dim.data() + last + 1 || value < 0) throw InputError(source_, where + " has a malformed shape");
         if (value > 0 && elements > payload / element_size / static_cast<size_t>(value))
             throw InputError(source_, where + " size does not match its shape");
         elements *= static_cast<size_t>(value);
@@ -261,8 +282,8 @@ Eigen::MatrixXd NpzReader::matrix(const std::string& name, Eigen::Index rows, Ei
         throw InputError(source_, "array '" + name + "' is not a Fortran-order float64 array");
     const Eigen::Index r = a.shape[0], c = r == 0 ? 0 : a.element_count() / r;
     if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols))
-        throw InputError(source_, "array '" + name + "' has shape " + std::to_string(r) + "x" + std::to_string(c) +
-                                      ", expected " + std::to_string(rows) + "x" + std::to_string(cols));
+        throw InputError(source_, "array '" + name + "' has shape " + std::to_string(r) + "x" + std::to_string(c) + ", expected " +
+                                      std::to_string(rows) + "x" + std::to_string(cols));
     Eigen::MatrixXd m(r, c);
     std::memcpy(m.data(), a.bytes.data(), a.bytes.size());
     return m;

@@ -17,9 +17,12 @@ FitMethod parse_fit_method(const std::string& name) {
 
 const char* fit_method_name(FitMethod method) {
     switch (method) {
-        case FitMethod::baseline: return "baseline";
-        case FitMethod::prop1: return "prop1";
-        case FitMethod::prop2: return "prop2";
+        case FitMethod::baseline:
+            return "baseline";
+        case FitMethod::prop1:
+            return "prop1";
+        case FitMethod::prop2:
+            return "prop2";
     }
     return "?";
 }
@@ -29,9 +32,9 @@ namespace {
 // ||M core_kron(u3,u2) - w||^2 = k^T H k - 2 g^T k + |w|^2 with H = M^T M and g = M^T w: every
 // quantity of the fit lives in the r = L2*L3 dimensional core space.
 struct ReducedProblem {
-    const Eigen::MatrixXd& gram;  // H
+    const Eigen::MatrixXd& gram;        // H
     const Eigen::VectorXd& projection;  // g
-    double target_energy;  // |w|^2
+    double target_energy;               // |w|^2
     Eigen::Index L2, L3;
 
     double shape_energy(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
@@ -123,9 +126,7 @@ struct WeightPrior {
         if (outside > 0) p += mu * (Eigen::VectorXd::Ones(basis.rows()) - basis * ones_in_basis);
         return p;
     }
-    double energy(const Eigen::VectorXd& p) const {
-        return tikhonov * p.squaredNorm() + sum_to_one * std::pow(p.sum() - 1, 2);
-    }
+    double energy(const Eigen::VectorXd& p) const { return tikhonov * p.squaredNorm() + sum_to_one * std::pow(p.sum() - 1, 2); }
     // The prior in u-space is u^T Q u - 2 q^T u + const.
     Eigen::MatrixXd quadratic() const {
         Eigen::MatrixXd Q = reduced_sum * ones_in_basis * ones_in_basis.transpose();
@@ -155,8 +156,8 @@ double projected_relative_error(const Model& m, const Eigen::VectorXd& projectio
     return std::sqrt(std::max(0.0, error) / target_energy);
 }
 
-FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
-                        FitMethod method, const FitOptions& options, const FitResult* prop1_fit) {
+FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy, FitMethod method,
+                        const FitOptions& options, const FitResult* prop1_fit) {
     return fit_reduced(model, {model.core_gram(), projection, target_energy, model.shape_scale()}, method, options, prop1_fit);
 }
 
@@ -177,8 +178,7 @@ public:
           regularised_(method != FitMethod::baseline),
           person_prior_(U2_, regularised_ ? model.lambdas.person_tikhonov * target.prior_scale : 0,
                         regularised_ ? model.lambdas.person_sum * target.prior_scale : 0),
-          expression_prior_(U3_, model.lambdas.expression_tikhonov * target.prior_scale,
-                            model.lambdas.expression_sum * target.prior_scale),
+          expression_prior_(U3_, model.lambdas.expression_tikhonov * target.prior_scale, model.lambdas.expression_sum * target.prior_scale),
           axes_tikhonov_(model.lambdas.expression_tikhonov * target.prior_scale),
           person_row_scale_(U2_.norm() / std::sqrt(static_cast<double>(U2_.rows()))),
           expression_row_scale_(U3_.norm() / std::sqrt(static_cast<double>(U3_.rows()))) {
@@ -318,9 +318,8 @@ public:
         if (regularised_) result_.p2 = person_prior_.weights(result_.u2);
         if (method_ == FitMethod::prop1) result_.p3 = expression_prior_.weights(result_.u3);
         if (model_.pursuit.axes.size() > 0) result_.axes = model_.expression_to_axes(result_.u3);
-        result_.relative_error = problem_.target_energy > 0
-                                     ? std::sqrt(problem_.shape_energy(result_.u2, result_.u3) / problem_.target_energy)
-                                     : 0.0;
+        result_.relative_error =
+            problem_.target_energy > 0 ? std::sqrt(problem_.shape_energy(result_.u2, result_.u3) / problem_.target_energy) : 0.0;
         result_.reading = read_star(model_.star, result_.u3);
         return std::move(result_);
     }
@@ -409,8 +408,7 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
 
 FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod method, const FitOptions& options) {
     if (shape.size() != model.hosvd().mean_shape.size())
-        throw InputError("shape has " + std::to_string(shape.size() / 3) + " vertices, the model " +
-                         std::to_string(model.vertex_count()));
+        throw InputError("shape has " + std::to_string(shape.size() / 3) + " vertices, the model " + std::to_string(model.vertex_count()));
     if (!shape.allFinite()) throw InputError("shape has a non-finite coordinate");
     const Eigen::VectorXd target = shape - model.hosvd().mean_shape;
     const Eigen::VectorXd projection = model.hosvd().projected.transpose() * target;

@@ -3,10 +3,10 @@
 #include "apathy/error.hpp"
 #include "apathy/memory.hpp"
 
+#include <omp.h>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cstdio>
-#include <omp.h>
 #include <vector>
 
 namespace apathy {
@@ -43,12 +43,11 @@ void sorted_eigen(const Eigen::MatrixXd& gram, Eigen::VectorXd& values, Eigen::M
     }
 }
 
-int choose_rank(int requested, const Eigen::VectorXd& spectrum, double energy, int cap, int mode_size,
-                const char* what) {
+int choose_rank(int requested, const Eigen::VectorXd& spectrum, double energy, int cap, int mode_size, const char* what) {
     if (requested > 0) {
         if (requested > mode_size)
-            throw InputError(std::string(what) + " rank " + std::to_string(requested) + " exceeds the " +
-                             std::to_string(mode_size) + " available");
+            throw InputError(std::string(what) + " rank " + std::to_string(requested) + " exceeds the " + std::to_string(mode_size) +
+                             " available");
         return requested;
     }
     int rank = rank_for_energy(spectrum, energy);
@@ -80,22 +79,24 @@ std::string describe_rank_choice(const Hosvd& h, const RankChoice& ranks) {
         return total > 0 ? spectrum.head(rank).sum() / total : 1.0;
     };
     std::string out = "L2 = " + std::to_string(h.person_rank());
-    if (ranks.person_rank > 0) out += " as asked for";
-    else out += ", the smallest holding " + percent(ranks.person_energy) + " of the mode-2 energy";
+    if (ranks.person_rank > 0)
+        out += " as asked for";
+    else
+        out += ", the smallest holding " + percent(ranks.person_energy) + " of the mode-2 energy";
     out += "; L3 = " + std::to_string(h.expression_rank());
     if (ranks.expression_rank > 0) return out + " as asked for";
     const int by_energy = rank_for_energy(h.expression_spectrum, ranks.expression_energy);
-    if (by_energy <= h.expression_rank()) return out + ", the smallest holding " + percent(ranks.expression_energy) + " of the mode-3 energy";
+    if (by_energy <= h.expression_rank())
+        return out + ", the smallest holding " + percent(ranks.expression_energy) + " of the mode-3 energy";
     return out + " (" + percent(kept(h.expression_spectrum, h.expression_rank())) + " of the mode-3 energy), capped at " +
-           (ranks.expression_rank_cap > 0 && h.expression_rank() == ranks.expression_rank_cap ? "emotions + 1" : "E - 1") +
-           " (" + percent(ranks.expression_energy) + " would take " + std::to_string(by_energy) + ")";
+           (ranks.expression_rank_cap > 0 && h.expression_rank() == ranks.expression_rank_cap ? "emotions + 1" : "E - 1") + " (" +
+           percent(ranks.expression_energy) + " would take " + std::to_string(by_energy) + ")";
 }
 
 double Hosvd::kept_energy() const { return projected.squaredNorm(); }
 
 Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int P, int E, const RankChoice& ranks) {
-    if (P < 1 || E < 1 || shapes.cols() != static_cast<Eigen::Index>(P) * E)
-        throw Error("HOSVD: shape matrix does not have P*E columns");
+    if (P < 1 || E < 1 || shapes.cols() != static_cast<Eigen::Index>(P) * E) throw Error("HOSVD: shape matrix does not have P*E columns");
     const Eigen::Index rows = shapes.rows();
     Eigen::VectorXd mean_shape(rows);  // row by row, so each chunk of pass 1 computes its own part
 
@@ -161,8 +162,8 @@ Eigen::MatrixXd isometric_coordinates(const Eigen::MatrixXd& basis, const Eigen:
     return root.asDiagonal() * (solver.eigenvectors().transpose() * coefficients);
 }
 
-Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients,
-                             int P, int E, const RankChoice& ranks) {
+Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients, int P, int E,
+                             const RankChoice& ranks) {
     if (P < 1 || E < 1 || coefficients.cols() != static_cast<Eigen::Index>(P) * E || coefficients.rows() != basis.cols() ||
         basis.rows() != offset.size())
         throw Error("HOSVD: factored shapes do not have P*E columns");

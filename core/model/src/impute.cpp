@@ -12,7 +12,8 @@ int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iter
     const int P = data.person_count(), E = data.expression_count();
     if (missing.size() != static_cast<size_t>(P) * E) throw Error("impute: mask size does not match the dataset");
     // Every person and every expression needs one real shape for the starting guess.
-    Eigen::MatrixXd person_mean = Eigen::MatrixXd::Zero(data.shapes.rows(), P), expression_mean = Eigen::MatrixXd::Zero(data.shapes.rows(), E);
+    Eigen::MatrixXd person_mean = Eigen::MatrixXd::Zero(data.shapes.rows(), P),
+                    expression_mean = Eigen::MatrixXd::Zero(data.shapes.rows(), E);
     Eigen::VectorXi person_count = Eigen::VectorXi::Zero(P), expression_count = Eigen::VectorXi::Zero(E);
     Eigen::VectorXd overall = Eigen::VectorXd::Zero(data.shapes.rows());
     int known = 0;
@@ -24,7 +25,8 @@ int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iter
                 overall += data.shape(p, e), ++known;
             }
     for (int p = 0; p < P; ++p)
-        if (person_count[p] == 0) throw InputError("cannot impute: person " + data.persons[static_cast<size_t>(p)] + " has no shapes at all");
+        if (person_count[p] == 0)
+            throw InputError("cannot impute: person " + data.persons[static_cast<size_t>(p)] + " has no shapes at all");
     for (int e = 0; e < E; ++e)
         if (expression_count[e] == 0)
             throw InputError("cannot impute: expression " + data.expressions[static_cast<size_t>(e)].name() + " has no shapes at all");
@@ -50,7 +52,8 @@ int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iter
         for (int e = 0; e < E; ++e)
             for (int p = 0; p < P; ++p) {
                 if (!missing[static_cast<size_t>(data.column(p, e))]) continue;
-                const Eigen::VectorXd guess = h.mean_shape + contract(h.projected, h.person_basis.row(p).transpose(), h.expression_basis.row(e).transpose());
+                const Eigen::VectorXd guess =
+                    h.mean_shape + contract(h.projected, h.person_basis.row(p).transpose(), h.expression_basis.row(e).transpose());
                 change += (guess - data.shapes.col(data.column(p, e))).squaredNorm();
                 data.shapes.col(data.column(p, e)) = guess;
                 ++count;

@@ -1,8 +1,8 @@
 #include "apathy/memory.hpp"
 
-#include <cstdint>
 #include <sys/mman.h>
 #include <unistd.h>
+#include <cstdint>
 
 namespace apathy {
 

@@ -37,9 +37,7 @@ int Model::neutral_index() const {
 
 Eigen::VectorXd Model::person_coefficients(int person) const { return hosvd_.person_basis.row(person).transpose(); }
 
-Eigen::VectorXd Model::expression_coefficients(int expression) const {
-    return hosvd_.expression_basis.row(expression).transpose();
-}
+Eigen::VectorXd Model::expression_coefficients(int expression) const { return hosvd_.expression_basis.row(expression).transpose(); }
 
 Eigen::VectorXd Model::person_mix(const std::vector<std::pair<std::string, double>>& weights) const {
     if (weights.empty()) throw InputError("person mix needs at least one ID=WEIGHT");
@@ -80,8 +78,7 @@ Eigen::VectorXd Model::expression_to_axes(const Eigen::VectorXd& u3) const {
 }
 
 Eigen::VectorXd Model::synthesize(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
-    if (u2.size() != person_rank() || u3.size() != expression_rank())
-        throw InputError("coefficient sizes do not match the model's ranks");
+    if (u2.size() != person_rank() || u3.size() != expression_rank()) throw InputError("coefficient sizes do not match the model's ranks");
     Eigen::VectorXd shape = hosvd_.mean_shape + contract(hosvd_.projected, u2, u3);
     // Far-out coefficients (a strength of 1e300, say) would give a shape no reader accepts.
     if (!shape.allFinite() || shape.cwiseAbs().maxCoeff() > kMaxCoordinate)
@@ -149,7 +146,8 @@ Model train_model(const FactoredDataset& data, const TrainOptions& options) {
     validate_dataset(data, "dataset");
     const RankChoice ranks = training_ranks(data.labels.expressions, options.ranks);
     Model model = model_from_hosvd(
-        data.labels, compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks),
+        data.labels,
+        compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks),
         options.lambdas);
     model.rank_reason = training_rank_reason(model.hosvd(), ranks);
     return model;

@@ -29,8 +29,7 @@ Eigen::MatrixXd moment_matrix(const Eigen::MatrixXd& v /* samples x n */) {
         for (Eigen::Index k = 0; k < n; ++k)
             for (Eigen::Index j = 0; j < n; ++j)
                 for (Eigen::Index i = 0; i < n; ++i)
-                    m(i + n * j, k + n * l) -= second(i, j) * second(k, l) + second(i, k) * second(j, l) +
-                                               second(i, l) * second(j, k);
+                    m(i + n * j, k + n * l) -= second(i, j) * second(k, l) + second(i, k) * second(j, l) + second(i, l) * second(j, k);
     return m;
 }
 

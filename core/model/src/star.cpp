@@ -32,7 +32,8 @@ Eigen::VectorXd top_eigenvector(const Eigen::MatrixXd& residuals) {
 // The points of a line about `centre`, as columns.
 Eigen::MatrixXd residuals_about(const EmotionLine& line, const Eigen::MatrixXd& x, const Eigen::VectorXd& centre) {
     Eigen::MatrixXd r(x.cols(), static_cast<Eigen::Index>(line.expressions.size()));
-    for (size_t i = 0; i < line.expressions.size(); ++i) r.col(static_cast<Eigen::Index>(i)) = x.row(line.expressions[i]).transpose() - centre;
+    for (size_t i = 0; i < line.expressions.size(); ++i)
+        r.col(static_cast<Eigen::Index>(i)) = x.row(line.expressions[i]).transpose() - centre;
     return r;
 }
 
@@ -112,8 +113,7 @@ double StarStructure::position_at(int k, double strength) const {
     const LevelScale sc = level_scale(lines.at(static_cast<size_t>(k)));
     if (strength <= 0) return strength / sc.slope;
     for (size_t i = 1; i < sc.s.size(); ++i)
-        if (strength <= sc.s[i])
-            return sc.t[i - 1] + (strength - sc.s[i - 1]) * (sc.t[i] - sc.t[i - 1]) / (sc.s[i] - sc.s[i - 1]);
+        if (strength <= sc.s[i]) return sc.t[i - 1] + (strength - sc.s[i - 1]) * (sc.t[i] - sc.t[i - 1]) / (sc.s[i] - sc.s[i - 1]);
     return sc.t.back() + (strength - sc.s.back()) / sc.slope;
 }
 
@@ -170,8 +170,7 @@ StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& x, const std::vector<Ex
         mean_level /= static_cast<double>(line.levels.size());
         double covariance = 0;
         for (size_t i = 0; i < line.levels.size(); ++i)
-            covariance += (line.levels[i] - mean_level) *
-                          line.direction.dot(x.row(line.expressions[i]).transpose() - star.apathy);
+            covariance += (line.levels[i] - mean_level) * line.direction.dot(x.row(line.expressions[i]).transpose() - star.apathy);
         if (covariance < 0) line.direction = -line.direction;
         double sum = 0;
         line.positions.clear();

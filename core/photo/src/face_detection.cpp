@@ -2,9 +2,9 @@
 
 #include "apathy/error.hpp"
 
-#include <cstdlib>
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #ifdef APATHY_HAVE_DLIB
@@ -106,7 +106,8 @@ DetectedFace face_landmarks(const Image& image, const std::vector<FaceBox>& face
     const double scale = std::min(box.width, box.height) < kSmallFace ? 2 : 1;
     if (scale == 2) dlib::pyramid_up(grey);
     const dlib::rectangle rect(static_cast<long>(box.left * scale), static_cast<long>(box.top * scale),
-                               static_cast<long>((box.left + box.width) * scale) - 1, static_cast<long>((box.top + box.height) * scale) - 1);
+                               static_cast<long>((box.left + box.width) * scale) - 1,
+                               static_cast<long>((box.top + box.height) * scale) - 1);
     const dlib::full_object_detection shape = predictor(grey, rect);
     if (shape.num_parts() != 68) throw InputError(source, "the shape predictor does not give 68 points");
     DetectedFace out;
@@ -126,8 +127,9 @@ DetectedFace detect_face_landmarks(const Image& image, const std::string& source
 
 namespace {
 [[noreturn]] void no_detection(const std::string& source) {
-    throw InputError(source, "this build has no face detection (rebuild with libdlib-dev and libdlib-data installed); "
-                             "give the 68 points as a .pts file with --landmarks");
+    throw InputError(source,
+                     "this build has no face detection (rebuild with libdlib-dev and libdlib-data installed); "
+                     "give the 68 points as a .pts file with --landmarks");
 }
 }  // namespace
 

@@ -73,9 +73,10 @@ Eigen::Vector2d OrthoCamera::project(const Eigen::Vector3d& x) const { return li
 
 OrthoCamera OrthoCamera::from_angles(double yaw, double pitch, double roll, double scale, Eigen::Vector2d translation) {
     OrthoCamera c;
-    c.rotation = (Eigen::AngleAxisd(roll / kDegrees, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch / kDegrees, Eigen::Vector3d::UnitX()) *
-                  Eigen::AngleAxisd(yaw / kDegrees, Eigen::Vector3d::UnitY()))
-                     .toRotationMatrix();
+    c.rotation =
+        (Eigen::AngleAxisd(roll / kDegrees, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch / kDegrees, Eigen::Vector3d::UnitX()) *
+         Eigen::AngleAxisd(yaw / kDegrees, Eigen::Vector3d::UnitY()))
+            .toRotationMatrix();
     c.scale = scale;
     c.translation = translation;
     return c;
@@ -159,8 +160,8 @@ std::vector<std::vector<int>> contour_candidates(const Model& m, const std::vect
 
 std::vector<int> visible_landmark_vertices(const Eigen::VectorXd& shape, const std::vector<int>& landmarks,
                                            const std::vector<std::vector<int>>& candidates, const OrthoCamera& camera) {
-    return choose_visible([&](int v) { return Eigen::Vector3d(shape.segment<3>(3 * static_cast<Eigen::Index>(v))); }, landmarks,
-                          candidates, camera);
+    return choose_visible([&](int v) { return Eigen::Vector3d(shape.segment<3>(3 * static_cast<Eigen::Index>(v))); }, landmarks, candidates,
+                          camera);
 }
 
 LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const LandmarkFitOptions& o) {

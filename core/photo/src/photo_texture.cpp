@@ -5,9 +5,9 @@
 #include "apathy/materials.hpp"
 #include "apathy/morph.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <array>
-#include <omp.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -149,7 +149,9 @@ struct PhotoView {
         const int x1 = std::min(x0 + 1, raster.width - 1), y1 = std::min(y0 + 1, raster.height - 1);
         float front = std::numeric_limits<float>::infinity();
         for (int py : {y0, y1})
-            for (int px : {x0, x1}) front = std::min(front, raster.depth[static_cast<size_t>(py) * static_cast<size_t>(raster.width) + static_cast<size_t>(px)]);
+            for (int px : {x0, x1})
+                front =
+                    std::min(front, raster.depth[static_cast<size_t>(py) * static_cast<size_t>(raster.width) + static_cast<size_t>(px)]);
         return depth >= front - tolerance;
     }
     bool vertex_seen(Eigen::Index v) const {
@@ -211,7 +213,8 @@ void dilate(Image& atlas, std::vector<char>& written) {
                     }
                 if (count == 0) continue;
                 found[static_cast<size_t>(omp_get_thread_num())].push_back(
-                    {i, {static_cast<uint8_t>(sum[0] / count), static_cast<uint8_t>(sum[1] / count), static_cast<uint8_t>(sum[2] / count)}});
+                    {i,
+                     {static_cast<uint8_t>(sum[0] / count), static_cast<uint8_t>(sum[1] / count), static_cast<uint8_t>(sum[2] / count)}});
             }
         for (const auto& list : found)
             for (const Texel& t : list) {
@@ -225,8 +228,8 @@ uint8_t to_byte(float v) { return static_cast<uint8_t>(std::clamp(v, 0.0f, 1.0f)
 
 // The atlas's charts: each triangle's UV tile (the floor of its centre's u), the eyes moved to a
 // tile of their own after the others.
-void paint_atlas(const Model& model, const PhotoView& view, const Image& photo,
-                 const Eigen::Matrix3Xf& materials, int tile_pixels, FaceTexture& out) {
+void paint_atlas(const Model& model, const PhotoView& view, const Image& photo, const Eigen::Matrix3Xf& materials, int tile_pixels,
+                 FaceTexture& out) {
     const TextureLayout& layout = model.texture;
     const Eigen::Index T = model.faces.cols();
     auto is_eye = [&](Eigen::Index t) {
@@ -240,11 +243,14 @@ void paint_atlas(const Model& model, const PhotoView& view, const Image& photo,
     for (Eigen::Index t = 0; t < T; ++t) {
         const double u = (layout.uv(0, layout.face_uv(0, t)) + layout.uv(0, layout.face_uv(1, t)) + layout.uv(0, layout.face_uv(2, t))) / 3;
         tile[static_cast<size_t>(t)] = std::max(0, static_cast<int>(std::floor(u)));
-        if (is_eye(t)) eyes = true;
-        else regular_tiles = std::max(regular_tiles, tile[static_cast<size_t>(t)] + 1);
+        if (is_eye(t))
+            eyes = true;
+        else
+            regular_tiles = std::max(regular_tiles, tile[static_cast<size_t>(t)] + 1);
     }
     const int tiles = regular_tiles + (eyes ? 1 : 0);
-    out.atlas = Image{tiles * tile_pixels, tile_pixels, std::vector<uint8_t>(static_cast<size_t>(tiles) * tile_pixels * tile_pixels * 4, 0)};
+    out.atlas =
+        Image{tiles * tile_pixels, tile_pixels, std::vector<uint8_t>(static_cast<size_t>(tiles) * tile_pixels * tile_pixels * 4, 0)};
     for (size_t i = 3; i < out.atlas.rgba.size(); i += 4) out.atlas.rgba[i] = 255;
     std::vector<char> written(static_cast<size_t>(tiles) * tile_pixels * tile_pixels, 0);
     std::vector<int> atlas_index(static_cast<size_t>(layout.uv.cols()) * static_cast<size_t>(tiles), -1);  // (model uv, tile) -> atlas uv
@@ -263,22 +269,25 @@ void paint_atlas(const Model& model, const PhotoView& view, const Image& photo,
                 atlas_uv.push_back(a);
             }
             out.atlas_face_uv(k, t) = index;
-            corners[static_cast<size_t>(t)][static_cast<size_t>(k)] =
-                Eigen::Vector2f(static_cast<float>(a.x() * out.atlas.width - 0.5), static_cast<float>((1 - a.y()) * out.atlas.height - 0.5));
+            corners[static_cast<size_t>(t)][static_cast<size_t>(k)] = Eigen::Vector2f(
+                static_cast<float>(a.x() * out.atlas.width - 0.5), static_cast<float>((1 - a.y()) * out.atlas.height - 0.5));
         }
     }
     for_row_bands(out.atlas.height, [&](int row_begin, int row_end) {
         for (Eigen::Index t = 0; t < T; ++t) {
             const Eigen::Vector3i f = model.faces.col(t);
-            const float face_facing = std::min({view.facing[static_cast<size_t>(f[0])], view.facing[static_cast<size_t>(f[1])], view.facing[static_cast<size_t>(f[2])]});
+            const float face_facing = std::min(
+                {view.facing[static_cast<size_t>(f[0])], view.facing[static_cast<size_t>(f[1])], view.facing[static_cast<size_t>(f[2])]});
             const bool takes_photo = view.takes_photo[static_cast<size_t>(f[0])] && view.takes_photo[static_cast<size_t>(f[1])] &&
                                      view.takes_photo[static_cast<size_t>(f[2])];
             const auto& c = corners[static_cast<size_t>(t)];
             scan_triangle(c[0], c[1], c[2], out.atlas.width, row_begin, row_end, [&](int x, int y, const Eigen::Vector3f& w) {
-                const Eigen::Vector3f p = w[0] * view.projected.col(f[0]) + w[1] * view.projected.col(f[1]) + w[2] * view.projected.col(f[2]);
+                const Eigen::Vector3f p =
+                    w[0] * view.projected.col(f[0]) + w[1] * view.projected.col(f[1]) + w[2] * view.projected.col(f[2]);
                 const bool seen = takes_photo && face_facing >= view.min_facing && view.unoccluded(p.x(), p.y(), p.z());
-                const Eigen::Vector3f colour = seen ? sample(photo, p.x(), p.y())
-                                                    : Eigen::Vector3f(w[0] * materials.col(f[0]) + w[1] * materials.col(f[1]) + w[2] * materials.col(f[2]));
+                const Eigen::Vector3f colour =
+                    seen ? sample(photo, p.x(), p.y())
+                         : Eigen::Vector3f(w[0] * materials.col(f[0]) + w[1] * materials.col(f[1]) + w[2] * materials.col(f[2]));
                 const size_t i = static_cast<size_t>(y) * static_cast<size_t>(out.atlas.width) + static_cast<size_t>(x);
                 for (int ch = 0; ch < 3; ++ch) out.atlas.rgba[4 * i + static_cast<size_t>(ch)] = to_byte(colour[ch]);
                 written[i] = 1;
@@ -291,7 +300,8 @@ void paint_atlas(const Model& model, const PhotoView& view, const Image& photo,
 }
 
 void check_inputs(const Model& model, const Eigen::VectorXd& shape, const Image& photo, const char* what) {
-    if (shape.size() != 3 * static_cast<Eigen::Index>(model.vertex_count())) throw Error(std::string(what) + ": shape does not match the model");
+    if (shape.size() != 3 * static_cast<Eigen::Index>(model.vertex_count()))
+        throw Error(std::string(what) + ": shape does not match the model");
     if (photo.width <= 0 || photo.height <= 0) throw InputError(std::string(what) + ": the photo is empty");
     if (model.faces.cols() == 0) throw InputError(std::string(what) + ": the model has no triangles (a point set)");
 }
@@ -398,13 +408,15 @@ PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted,
         const Eigen::Vector3i f = model.faces.col(t);
         // The same surface point at the fitted pose: where the photo showed it (the projective
         // texture coordinate), and whether it was in front there, tested at that very point.
-        const Eigen::Vector3f from = w[0] * source.projected.col(f[0]) + w[1] * source.projected.col(f[1]) + w[2] * source.projected.col(f[2]);
+        const Eigen::Vector3f from =
+            w[0] * source.projected.col(f[0]) + w[1] * source.projected.col(f[1]) + w[2] * source.projected.col(f[2]);
         const bool seen = source.takes_photo[static_cast<size_t>(f[0])] && source.unoccluded(from.x(), from.y(), from.z());
         const Eigen::Vector3f colour = seen ? sample(photo, from.x(), from.y())
                                             : Eigen::Vector3f(w[0] * shaded.col(f[0]) + w[1] * shaded.col(f[1]) + w[2] * shaded.col(f[2]));
         for (int c = 0; c < 3; ++c) out.image.rgba[4 * i + static_cast<size_t>(c)] = to_byte(colour[c]);
         out.image.rgba[4 * i + 3] = 255;
-        out.moved[i] = w[0] * moved[static_cast<size_t>(f[0])] + w[1] * moved[static_cast<size_t>(f[1])] + w[2] * moved[static_cast<size_t>(f[2])];
+        out.moved[i] =
+            w[0] * moved[static_cast<size_t>(f[0])] + w[1] * moved[static_cast<size_t>(f[1])] + w[2] * moved[static_cast<size_t>(f[2])];
     }
     return out;
 }

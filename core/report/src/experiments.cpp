@@ -257,8 +257,8 @@ Evaluation evaluate_folds(const Dataset& labels, const folds::FoldMaker& maker, 
         folds::for_each_fold<FoldOutcome>(
             E, maker.parallel, "leave-one-expression-out", o.progress, o.cancel,
             [&](int e) {
-                return fit_held_out(maker.make(folds::without_expression(P, E, e), folds::columns_of_expression(labels, e)), HeldOut::expression,
-                                    false, o.fit);
+                return fit_held_out(maker.make(folds::without_expression(P, E, e), folds::columns_of_expression(labels, e)),
+                                    HeldOut::expression, false, o.fit);
             },
             [&](int, FoldOutcome& out) { tally.add_expression_fold(out); });
     if (o.progress) o.progress("done", 1, 1);
@@ -284,7 +284,8 @@ LambdaCurve lambda_curve(const Dataset& labels, const folds::FoldMaker& maker, i
         curve.folds, maker.parallel, "lambda cross-validation", progress, cancel,
         [&](int f) {
             const int held = lambda_fold_person(f, curve.folds, P);
-            return lambda_errors(maker.make(folds::without_person(P, E, held), folds::columns_of_person(labels, held)), curve.grid, FitOptions{});
+            return lambda_errors(maker.make(folds::without_person(P, E, held), folds::columns_of_person(labels, held)), curve.grid,
+                                 FitOptions{});
         },
         [&](int, std::vector<double>& errors) {
             for (size_t g = 0; g < errors.size(); ++g) curve.error[g] += errors[g] / curve.folds;
@@ -304,7 +305,9 @@ void check_evaluable(const Dataset& labels) {
 namespace {
 
 folds::FoldMaker gram_maker(std::shared_ptr<folds::ShapeGram> gram, const TrainOptions& train) {
-    return {[gram, train](const folds::FoldSpec& spec, const std::vector<Eigen::Index>& held) { return folds::gram_fold(*gram, spec, held, train); },
+    return {[gram, train](const folds::FoldSpec& spec, const std::vector<Eigen::Index>& held) {
+                return folds::gram_fold(*gram, spec, held, train);
+            },
             true};
 }
 
@@ -323,12 +326,17 @@ Evaluation evaluate_any(const Data& data, const Dataset& labels, EvaluationOptio
     }
     std::shared_ptr<Dataset> dense;  // the direct engine's formed shapes of factored data, for the run
     folds::FoldMaker maker;
-    if (gram && o.engine == FoldEngine::gram) maker = gram_maker(gram, o.train);
-    else if constexpr (std::is_same_v<Data, FactoredDataset>) maker = folds::fold_maker(data, o.train, o.engine, gram, dense);
-    else maker = folds::fold_maker(data, o.train, o.engine, gram);
+    if (gram && o.engine == FoldEngine::gram)
+        maker = gram_maker(gram, o.train);
+    else if constexpr (std::is_same_v<Data, FactoredDataset>)
+        maker = folds::fold_maker(data, o.train, o.engine, gram, dense);
+    else
+        maker = folds::fold_maker(data, o.train, o.engine, gram);
     Evaluation out;
-    if (o.lambda && !o.transfer && !o.classify) out.lambda = lambda_curve(labels, maker, o.lambda_folds, o.progress, o.cancel);
-    else out = evaluate_folds(labels, maker, o);
+    if (o.lambda && !o.transfer && !o.classify)
+        out.lambda = lambda_curve(labels, maker, o.lambda_folds, o.progress, o.cancel);
+    else
+        out = evaluate_folds(labels, maker, o);
     out.ranks = ranks;
     return out;
 }
@@ -348,8 +356,9 @@ Evaluation evaluate(const FactoredDataset& data, const EvaluationOptions& o) {
 namespace folds {
 LambdaCurve cross_validate_lambdas(const ShapeGram& shapes, const TrainOptions& train, int max_folds, const Progress& progress,
                                    const std::atomic<bool>* cancel) {
-    const FoldMaker maker{[&shapes, train](const FoldSpec& spec, const std::vector<Eigen::Index>& held) { return gram_fold(shapes, spec, held, train); },
-                          true};
+    const FoldMaker maker{
+        [&shapes, train](const FoldSpec& spec, const std::vector<Eigen::Index>& held) { return gram_fold(shapes, spec, held, train); },
+        true};
     return lambda_curve(shapes.labels, maker, max_folds, progress, cancel);
 }
 }  // namespace folds

@@ -202,8 +202,7 @@ Figure mode_spectra_figure(const Model& m) {
 
 Figure error_distributions_figure(const std::map<std::string, TransferErrors>& transfer) {
     Figure f(900, 720);
-    f.text(450, 22, "Fig. 5: Eq. 7 errors as cumulative distributions (fraction of shapes with error <= x)", kInk, 11,
-           Anchor::middle);
+    f.text(450, 22, "Fig. 5: Eq. 7 errors as cumulative distributions (fraction of shapes with error <= x)", kInk, 11, Anchor::middle);
     const char* titles[] = {"(a) fit", "(b) person transfer", "(c) expression transfer", "(d) expression transfer, proposed models"};
     for (int panel = 0; panel < 4; ++panel) {
         auto values_of = [&](const TransferErrors& t) -> const std::vector<double>& {
@@ -247,8 +246,8 @@ Figure confusion_figure(const std::map<std::string, Classification>& classificat
                 const double share = row_total ? static_cast<double>(c.confusion[i][j]) / row_total : 0;
                 const Colour shade{static_cast<uint8_t>(255 - 220 * share), static_cast<uint8_t>(255 - 160 * share), 255};
                 f.rectangle(left + j * cell, top + i * cell, cell, cell, shade);
-                f.text(left + (j + 0.5) * cell, top + (i + 0.5) * cell + 4, std::to_string(c.confusion[i][j]),
-                       share > 0.6 ? kWhite : kInk, 8, Anchor::middle);
+                f.text(left + (j + 0.5) * cell, top + (i + 0.5) * cell + 4, std::to_string(c.confusion[i][j]), share > 0.6 ? kWhite : kInk,
+                       8, Anchor::middle);
             }
         }
         f.frame(left, top, cell * static_cast<double>(n), cell * static_cast<double>(n), kInk);
@@ -308,15 +307,20 @@ Figure rank_curves_figure(const RankSelection& ranks) {
         auto rank_of = [&](const RankScore* s) { return static_cast<double>(along_person ? s->person_rank : s->expression_rank); };
         double hi = 0;
         for (const RankScore* s : points) hi = std::max({hi, s->score, s->expression_transfer, s->person_transfer, s->star_transfer});
-        const Axes axes{70.0 + panel * 540, 50, 440, 300, rank_of(points.front()) - 0.5, rank_of(points.back()) + 0.5, 0, std::min(hi, 1.0) * 1.05};
-        axes.draw(f, along_person ? format("Person rank L2 (L3 = %g)", ranks.expression_rank) : format("Expression rank L3 (L2 = %g)", sweep_person_rank),
+        const Axes axes{70.0 + panel * 540,      50, 440, 300, rank_of(points.front()) - 0.5, rank_of(points.back()) + 0.5, 0,
+                        std::min(hi, 1.0) * 1.05};
+        axes.draw(f,
+                  along_person ? format("Person rank L2 (L3 = %g)", ranks.expression_rank)
+                               : format("Expression rank L3 (L2 = %g)", sweep_person_rank),
                   along_person ? "L2" : "L3", panel == 0 ? "cross-validated error" : "");
         for (size_t c = 0; c < 4; ++c) {
             std::vector<double> xs, ys;
-            for (const RankScore* s : points) xs.push_back(axes.px(rank_of(s))), ys.push_back(axes.py(std::min(s->*curves[c].value, axes.ymax)));
+            for (const RankScore* s : points)
+                xs.push_back(axes.px(rank_of(s))), ys.push_back(axes.py(std::min(s->*curves[c].value, axes.ymax)));
             f.polyline(xs, ys, curves[c].colour, c == 0 ? 2.5 : 1.5);
             for (size_t i = 0; i < xs.size(); ++i) f.circle(xs[i], ys[i], c == 0 ? 3.5 : 2.5, curves[c].colour);
-            if (panel == 0) f.text(axes.left + axes.width * 0.4, axes.top + 16 + 14 * static_cast<double>(c), curves[c].name, curves[c].colour, 9);
+            if (panel == 0)
+                f.text(axes.left + axes.width * 0.4, axes.top + 16 + 14 * static_cast<double>(c), curves[c].name, curves[c].colour, 9);
         }
         const double x = axes.px(along_person ? ranks.person_rank : ranks.expression_rank);
         f.line(x, axes.top, x, axes.top + axes.height, apathy_colour(), 1.5, true);

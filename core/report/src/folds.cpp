@@ -4,9 +4,9 @@
 #include "apathy/hosvd.hpp"
 #include "apathy/memory.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <numeric>
-#include <omp.h>
 
 namespace apathy::folds {
 namespace {
@@ -102,7 +102,8 @@ Fold gram_fold(const ShapeGram& shapes, const FoldSpec& spec, const std::vector<
         for (int j = 0; j <= i; ++j) {
             double sum = 0;
             for (int e : spec.expressions) {
-                const Eigen::Index ci = column(spec.persons[static_cast<size_t>(i)], e), cj = column(spec.persons[static_cast<size_t>(j)], e);
+                const Eigen::Index ci = column(spec.persons[static_cast<size_t>(i)], e),
+                                   cj = column(spec.persons[static_cast<size_t>(j)], e);
                 sum += G(ci, cj) - a[ci] - a[cj] + b;
             }
             g2(i, j) = g2(j, i) = sum;
@@ -111,7 +112,8 @@ Fold gram_fold(const ShapeGram& shapes, const FoldSpec& spec, const std::vector<
         for (int j = 0; j <= i; ++j) {
             double sum = 0;
             for (int p : spec.persons) {
-                const Eigen::Index ci = column(p, spec.expressions[static_cast<size_t>(i)]), cj = column(p, spec.expressions[static_cast<size_t>(j)]);
+                const Eigen::Index ci = column(p, spec.expressions[static_cast<size_t>(i)]),
+                                   cj = column(p, spec.expressions[static_cast<size_t>(j)]);
                 sum += G(ci, cj) - a[ci] - a[cj] + b;
             }
             g3(i, j) = g3(j, i) = sum;

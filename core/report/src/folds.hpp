@@ -35,9 +35,9 @@ FoldSpec without_person(int person_count, int expression_count, int person);
 FoldSpec without_expression(int person_count, int expression_count, int expression);
 
 struct Fold {
-    Model model;                 ///< trained on the kept grid; gram folds have no mean_shape or M
-    Eigen::MatrixXd projections; ///< L2*L3 x held: g of each held-out column asked for
-    Eigen::VectorXd energies;    ///< |w - W0|^2 of each
+    Model model;                  ///< trained on the kept grid; gram folds have no mean_shape or M
+    Eigen::MatrixXd projections;  ///< L2*L3 x held: g of each held-out column asked for
+    Eigen::VectorXd energies;     ///< |w - W0|^2 of each
 };
 
 /// The cohort's shapes centred on their mean, as their Gram matrix (P*E square, Dataset column

@@ -26,11 +26,16 @@ std::string hex(Colour c) {
 std::string escape_xml(const std::string& text) {
     std::string out;
     for (char ch : text) {
-        if (ch == '&') out += "&amp;";
-        else if (ch == '<') out += "&lt;";
-        else if (ch == '>') out += "&gt;";
-        else if (ch == '"') out += "&quot;";
-        else out += ch;
+        if (ch == '&')
+            out += "&amp;";
+        else if (ch == '<')
+            out += "&lt;";
+        else if (ch == '>')
+            out += "&gt;";
+        else if (ch == '"')
+            out += "&quot;";
+        else
+            out += ch;
     }
     return out;
 }
@@ -60,8 +65,10 @@ struct Canvas {
     }
     void segment(double x0, double y0, double x1, double y1, double half_width, Colour c) {
         const double dx = x1 - x0, dy = y1 - y0, length2 = dx * dx + dy * dy;
-        const int ia = static_cast<int>(std::floor(std::min(x0, x1) - half_width)), ib = static_cast<int>(std::ceil(std::max(x0, x1) + half_width));
-        const int ja = static_cast<int>(std::floor(std::min(y0, y1) - half_width)), jb = static_cast<int>(std::ceil(std::max(y0, y1) + half_width));
+        const int ia = static_cast<int>(std::floor(std::min(x0, x1) - half_width)),
+                  ib = static_cast<int>(std::ceil(std::max(x0, x1) + half_width));
+        const int ja = static_cast<int>(std::floor(std::min(y0, y1) - half_width)),
+                  jb = static_cast<int>(std::ceil(std::max(y0, y1) + half_width));
         for (int j = std::max(0, ja); j <= std::min(h - 1, jb); ++j)
             for (int i = std::max(0, ia); i <= std::min(w - 1, ib); ++i) {
                 const double px = i + 0.5 - x0, py = j + 0.5 - y0;
@@ -103,37 +110,37 @@ void Figure::text(double x, double y, const std::string& text, Colour colour, do
 
 std::string Figure::svg() const {
     std::ostringstream s;
-    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_ << "\" height=\"" << height_ << "\" viewBox=\"0 0 "
-      << width_ << " " << height_ << "\" font-family=\"Helvetica, Arial, sans-serif\">\n"
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_ << "\" height=\"" << height_ << "\" viewBox=\"0 0 " << width_ << " "
+      << height_ << "\" font-family=\"Helvetica, Arial, sans-serif\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
     auto opacity = [](Colour c) { return c.a == 255 ? std::string() : " opacity=\"" + std::to_string(c.a / 255.0) + "\""; };
     for (const Item& it : items_) {
         switch (it.kind) {
-        case Kind::line:
-            s << "<line x1=\"" << it.x0 << "\" y1=\"" << it.y0 << "\" x2=\"" << it.x1 << "\" y2=\"" << it.y1 << "\" stroke=\""
-              << hex(it.colour) << "\" stroke-width=\"" << it.width << "\" stroke-linecap=\"round\""
-              << (it.dashed ? " stroke-dasharray=\"6 4\"" : "") << opacity(it.colour) << "/>\n";
-            break;
-        case Kind::rectangle:
-            s << "<rect x=\"" << it.x0 << "\" y=\"" << it.y0 << "\" width=\"" << it.x1 << "\" height=\"" << it.y1 << "\" fill=\""
-              << hex(it.colour) << "\"" << opacity(it.colour) << "/>\n";
-            break;
-        case Kind::frame:
-            s << "<rect x=\"" << it.x0 << "\" y=\"" << it.y0 << "\" width=\"" << it.x1 << "\" height=\"" << it.y1
-              << "\" fill=\"none\" stroke=\"" << hex(it.colour) << "\" stroke-width=\"" << it.width << "\"/>\n";
-            break;
-        case Kind::circle:
-            s << "<circle cx=\"" << it.x0 << "\" cy=\"" << it.y0 << "\" r=\"" << it.x1 << "\" fill=\"" << hex(it.colour) << "\""
-              << opacity(it.colour) << "/>\n";
-            break;
-        case Kind::text: {
-            const char* anchor = it.anchor == Anchor::start ? "start" : it.anchor == Anchor::middle ? "middle" : "end";
-            s << "<text x=\"" << it.x0 << "\" y=\"" << it.y0 << "\" font-size=\"" << it.width / 0.72 << "\" fill=\"" << hex(it.colour)
-              << "\" text-anchor=\"" << anchor << "\"";
-            if (it.vertical) s << " transform=\"rotate(-90 " << it.x0 << " " << it.y0 << ")\"";
-            s << ">" << escape_xml(it.text) << "</text>\n";
-            break;
-        }
+            case Kind::line:
+                s << "<line x1=\"" << it.x0 << "\" y1=\"" << it.y0 << "\" x2=\"" << it.x1 << "\" y2=\"" << it.y1 << "\" stroke=\""
+                  << hex(it.colour) << "\" stroke-width=\"" << it.width << "\" stroke-linecap=\"round\""
+                  << (it.dashed ? " stroke-dasharray=\"6 4\"" : "") << opacity(it.colour) << "/>\n";
+                break;
+            case Kind::rectangle:
+                s << "<rect x=\"" << it.x0 << "\" y=\"" << it.y0 << "\" width=\"" << it.x1 << "\" height=\"" << it.y1 << "\" fill=\""
+                  << hex(it.colour) << "\"" << opacity(it.colour) << "/>\n";
+                break;
+            case Kind::frame:
+                s << "<rect x=\"" << it.x0 << "\" y=\"" << it.y0 << "\" width=\"" << it.x1 << "\" height=\"" << it.y1
+                  << "\" fill=\"none\" stroke=\"" << hex(it.colour) << "\" stroke-width=\"" << it.width << "\"/>\n";
+                break;
+            case Kind::circle:
+                s << "<circle cx=\"" << it.x0 << "\" cy=\"" << it.y0 << "\" r=\"" << it.x1 << "\" fill=\"" << hex(it.colour) << "\""
+                  << opacity(it.colour) << "/>\n";
+                break;
+            case Kind::text: {
+                const char* anchor = it.anchor == Anchor::start ? "start" : it.anchor == Anchor::middle ? "middle" : "end";
+                s << "<text x=\"" << it.x0 << "\" y=\"" << it.y0 << "\" font-size=\"" << it.width / 0.72 << "\" fill=\"" << hex(it.colour)
+                  << "\" text-anchor=\"" << anchor << "\"";
+                if (it.vertical) s << " transform=\"rotate(-90 " << it.x0 << " " << it.y0 << ")\"";
+                s << ">" << escape_xml(it.text) << "</text>\n";
+                break;
+            }
         }
     }
     s << "</svg>\n";
@@ -153,52 +160,57 @@ Image Figure::raster(const Image& background) const {
                         background.rgba[(static_cast<size_t>(y / kSupersample) * width_ + x / kSupersample) * 4 + ch] / 255.0f;
     for (const Item& it : items_) {
         switch (it.kind) {
-        case Kind::line: {
-            const double half = std::max(0.5, it.width / 2) * k;
-            if (!it.dashed) {
-                c.segment(it.x0 * k, it.y0 * k, it.x1 * k, it.y1 * k, half, it.colour);
+            case Kind::line: {
+                const double half = std::max(0.5, it.width / 2) * k;
+                if (!it.dashed) {
+                    c.segment(it.x0 * k, it.y0 * k, it.x1 * k, it.y1 * k, half, it.colour);
+                    break;
+                }
+                const double length = std::hypot(it.x1 - it.x0, it.y1 - it.y0);
+                for (double t = 0; t < length; t += 10) {  // 6 px dash, 4 px gap, as in the SVG
+                    const double a = t / length, b = std::min(length, t + 6) / length;
+                    c.segment((it.x0 + a * (it.x1 - it.x0)) * k, (it.y0 + a * (it.y1 - it.y0)) * k, (it.x0 + b * (it.x1 - it.x0)) * k,
+                              (it.y0 + b * (it.y1 - it.y0)) * k, half, it.colour);
+                }
                 break;
             }
-            const double length = std::hypot(it.x1 - it.x0, it.y1 - it.y0);
-            for (double t = 0; t < length; t += 10) {  // 6 px dash, 4 px gap, as in the SVG
-                const double a = t / length, b = std::min(length, t + 6) / length;
-                c.segment((it.x0 + a * (it.x1 - it.x0)) * k, (it.y0 + a * (it.y1 - it.y0)) * k, (it.x0 + b * (it.x1 - it.x0)) * k,
-                          (it.y0 + b * (it.y1 - it.y0)) * k, half, it.colour);
+            case Kind::rectangle:
+                c.fill_rect(it.x0 * k, it.y0 * k, (it.x0 + it.x1) * k, (it.y0 + it.y1) * k, it.colour);
+                break;
+            case Kind::frame: {
+                const double half = std::max(0.5, it.width / 2) * k, x0 = it.x0 * k, y0 = it.y0 * k, x1 = (it.x0 + it.x1) * k,
+                             y1 = (it.y0 + it.y1) * k;
+                c.segment(x0, y0, x1, y0, half, it.colour);
+                c.segment(x1, y0, x1, y1, half, it.colour);
+                c.segment(x1, y1, x0, y1, half, it.colour);
+                c.segment(x0, y1, x0, y0, half, it.colour);
+                break;
             }
-            break;
-        }
-        case Kind::rectangle: c.fill_rect(it.x0 * k, it.y0 * k, (it.x0 + it.x1) * k, (it.y0 + it.y1) * k, it.colour); break;
-        case Kind::frame: {
-            const double half = std::max(0.5, it.width / 2) * k, x0 = it.x0 * k, y0 = it.y0 * k, x1 = (it.x0 + it.x1) * k,
-                         y1 = (it.y0 + it.y1) * k;
-            c.segment(x0, y0, x1, y0, half, it.colour);
-            c.segment(x1, y0, x1, y1, half, it.colour);
-            c.segment(x1, y1, x0, y1, half, it.colour);
-            c.segment(x0, y1, x0, y0, half, it.colour);
-            break;
-        }
-        case Kind::circle: c.disc(it.x0 * k, it.y0 * k, it.x1 * k, it.colour); break;
-        case Kind::text: {
-            std::vector<char> text(it.text.begin(), it.text.end());
-            text.push_back('\0');
-            static thread_local std::vector<char> quads(1 << 18);
-            const int count = stb_easy_font_print(0, 0, text.data(), nullptr, quads.data(), static_cast<int>(quads.size()));
-            const double scale = it.width / kFontCapUnits * k;
-            const double text_width = stb_easy_font_width(text.data()) * scale;
-            const double shift = it.anchor == Anchor::start ? 0 : it.anchor == Anchor::middle ? -text_width / 2 : -text_width;
-            const double ox = it.x0 * k, oy = it.y0 * k;
-            for (int q = 0; q < count; ++q) {
-                const float* v = reinterpret_cast<const float*>(quads.data() + static_cast<size_t>(q) * 64);
-                // vertices 0 and 2 of a quad are opposite corners (16 bytes a vertex: x, y, z, rgba)
-                double ax = v[0] * scale + shift, ay = v[1] * scale - it.width * k, bx = v[8] * scale + shift, by = v[9] * scale - it.width * k;
-                if (it.vertical) {  // rotate by -90 degrees about the anchor: (x, y) -> (y, -x)
-                    c.fill_rect(ox + ay, oy - ax, ox + by, oy - bx, it.colour);
-                } else {
-                    c.fill_rect(ox + ax, oy + ay, ox + bx, oy + by, it.colour);
+            case Kind::circle:
+                c.disc(it.x0 * k, it.y0 * k, it.x1 * k, it.colour);
+                break;
+            case Kind::text: {
+                std::vector<char> text(it.text.begin(), it.text.end());
+                text.push_back('\0');
+                static thread_local std::vector<char> quads(1 << 18);
+                const int count = stb_easy_font_print(0, 0, text.data(), nullptr, quads.data(), static_cast<int>(quads.size()));
+                const double scale = it.width / kFontCapUnits * k;
+                const double text_width = stb_easy_font_width(text.data()) * scale;
+                const double shift = it.anchor == Anchor::start ? 0 : it.anchor == Anchor::middle ? -text_width / 2 : -text_width;
+                const double ox = it.x0 * k, oy = it.y0 * k;
+                for (int q = 0; q < count; ++q) {
+                    const float* v = reinterpret_cast<const float*>(quads.data() + static_cast<size_t>(q) * 64);
+                    // vertices 0 and 2 of a quad are opposite corners (16 bytes a vertex: x, y, z, rgba)
+                    double ax = v[0] * scale + shift, ay = v[1] * scale - it.width * k, bx = v[8] * scale + shift,
+                           by = v[9] * scale - it.width * k;
+                    if (it.vertical) {  // rotate by -90 degrees about the anchor: (x, y) -> (y, -x)
+                        c.fill_rect(ox + ay, oy - ax, ox + by, oy - bx, it.colour);
+                    } else {
+                        c.fill_rect(ox + ax, oy + ay, ox + bx, oy + by, it.colour);
+                    }
                 }
+                break;
             }
-            break;
-        }
         }
     }
     Image image{width_, height_, std::vector<uint8_t>(static_cast<size_t>(width_) * height_ * 4, 255)};
@@ -232,7 +244,8 @@ std::vector<double> nice_ticks(double lo, double hi, int count) {
             break;
         }
     std::vector<double> ticks;
-    for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9; t += step) ticks.push_back(std::abs(t) < step * 1e-9 ? 0 : t);
+    for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + step * 1e-9; t += step)
+        ticks.push_back(std::abs(t) < step * 1e-9 ? 0 : t);
     return ticks;
 }
 
@@ -256,8 +269,10 @@ void Axes::draw(Figure& f, const std::string& title, const std::string& x_title,
         return t;
     };
     auto format = [&](double v, bool log) {
-        if (log) std::snprintf(label, sizeof label, "1e%d", static_cast<int>(std::lround(std::log10(v))));
-        else std::snprintf(label, sizeof label, "%g", v);
+        if (log)
+            std::snprintf(label, sizeof label, "1e%d", static_cast<int>(std::lround(std::log10(v))));
+        else
+            std::snprintf(label, sizeof label, "%g", v);
         return std::string(label);
     };
     for (double t : ticks_of(xmin, xmax, log_x)) {

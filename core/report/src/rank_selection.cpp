@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <limits>
 #include <map>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <type_traits>
 
@@ -67,14 +67,16 @@ public:
                 Tally t;
                 const bool by_person = f < person_count;
                 const folds::Fold fold = folds::truncate_fold(
-                    by_person ? set_.person_folds[static_cast<size_t>(f)] : set_.expression_folds[static_cast<size_t>(f - person_count)], L2, L3,
+                    by_person ? set_.person_folds[static_cast<size_t>(f)] : set_.expression_folds[static_cast<size_t>(f - person_count)],
+                    L2, L3,
                     /*pursuit=*/false);
                 const Model& m = fold.model;
                 for (Eigen::Index i = 0; i < fold.energies.size(); ++i) {
                     const Eigen::VectorXd projection = fold.projections.col(i);
                     const FitResult fit = fit_projected(m, projection, fold.energies[i], FitMethod::prop1, fit_options_);
                     if (by_person) {  // held-out person, expression i
-                        t.expression_transfer += projected_relative_error(m, projection, fold.energies[i], fit.u2, m.expression_coefficients(static_cast<int>(i)));
+                        t.expression_transfer += projected_relative_error(m, projection, fold.energies[i], fit.u2,
+                                                                          m.expression_coefficients(static_cast<int>(i)));
                         ++t.expression_shapes;
                         if (classify_) {
                             const std::string& truth = labels.expressions[static_cast<size_t>(i)].emotion;
@@ -84,13 +86,15 @@ public:
                         }
                     } else {  // held-out expression, fitted person i
                         const int person = set_.fitted_persons[static_cast<size_t>(i)];
-                        t.person_transfer += projected_relative_error(m, projection, fold.energies[i], m.person_coefficients(person), fit.u3);
+                        t.person_transfer +=
+                            projected_relative_error(m, projection, fold.energies[i], m.person_coefficients(person), fit.u3);
                         ++t.person_shapes;
                         const ExpressionLabel& held = labels.expressions[static_cast<size_t>(f - person_count)];
                         const int line = m.star.available ? m.star.line_of(held.emotion) : -1;
                         if (star_ && line >= 0) {
                             const Eigen::VectorXd predicted = m.star.point(line, held.level);
-                            t.star_transfer += projected_relative_error(m, projection, fold.energies[i], m.person_coefficients(person), predicted);
+                            t.star_transfer +=
+                                projected_relative_error(m, projection, fold.energies[i], m.person_coefficients(person), predicted);
                             ++t.star_shapes;
                         }
                     }
@@ -124,7 +128,9 @@ public:
         }
         s.score = sum / terms;
         order_.push_back(key);
-        if (progress_) progress_("rank cross-validation, pair", static_cast<int>(order_.size()), std::max(expected_, static_cast<int>(order_.size()) + 1));
+        if (progress_)
+            progress_("rank cross-validation, pair", static_cast<int>(order_.size()),
+                      std::max(expected_, static_cast<int>(order_.size()) + 1));
         return scores_[key] = s;
     }
 
@@ -172,16 +178,17 @@ int best_along(RankScorer& scorer, const std::vector<int>& ranks, int fixed, boo
 
 std::string summary_of(const RankSelection& s, double tolerance) {
     char text[320];
-    std::snprintf(text, sizeof text,
-                  "cross-validated on %d + %d leave-one-out folds: L2 = %d, L3 = %d, score %.4g, the smallest model within %.0f%% of the "
-                  "best score (%.4g at %d x %d); %zu pairs tried",
-                  s.person_folds, s.expression_folds, s.person_rank, s.expression_rank,
-                  [&] {
-                      for (const RankScore& r : s.reason.scores)
-                          if (r.person_rank == s.person_rank && r.expression_rank == s.expression_rank) return r.score;
-                      return 0.0;
-                  }(),
-                  100 * tolerance, s.best.score, s.best.person_rank, s.best.expression_rank, s.reason.scores.size());
+    std::snprintf(
+        text, sizeof text,
+        "cross-validated on %d + %d leave-one-out folds: L2 = %d, L3 = %d, score %.4g, the smallest model within %.0f%% of the "
+        "best score (%.4g at %d x %d); %zu pairs tried",
+        s.person_folds, s.expression_folds, s.person_rank, s.expression_rank,
+        [&] {
+            for (const RankScore& r : s.reason.scores)
+                if (r.person_rank == s.person_rank && r.expression_rank == s.expression_rank) return r.score;
+            return 0.0;
+        }(),
+        100 * tolerance, s.best.score, s.best.person_rank, s.best.expression_rank, s.reason.scores.size());
     return text;
 }
 
@@ -262,7 +269,8 @@ RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions& 
     const RankScore* chosen = &out.best;
     for (const RankScore& s : out.reason.scores) {
         if (s.score > out.best.score * (1 + search.tolerance)) continue;
-        const long size = static_cast<long>(s.person_rank) * s.expression_rank, chosen_size = static_cast<long>(chosen->person_rank) * chosen->expression_rank;
+        const long size = static_cast<long>(s.person_rank) * s.expression_rank,
+                   chosen_size = static_cast<long>(chosen->person_rank) * chosen->expression_rank;
         if (size < chosen_size || (size == chosen_size && s.expression_rank < chosen->expression_rank)) chosen = &s;
     }
     out.person_rank = chosen->person_rank;
@@ -281,8 +289,10 @@ CrossValidatedTraining cross_validated(const Data& data, TrainOptions options, b
     CrossValidatedTraining out;
     // Too small a cohort to hold persons or expressions out: the energy rule, saying why.
     const Dataset& labels = [&]() -> const Dataset& {
-        if constexpr (std::is_same_v<Data, FactoredDataset>) return data.labels;
-        else return data;
+        if constexpr (std::is_same_v<Data, FactoredDataset>)
+            return data.labels;
+        else
+            return data;
     }();
     const bool too_small = labels.person_count() < 4 || labels.expression_count() < 4, wanted = ranks;
     ranks = ranks && !too_small;
@@ -299,8 +309,7 @@ CrossValidatedTraining cross_validated(const Data& data, TrainOptions options, b
     }
     out.model = train_model(data, options);
     if (out.ranks) out.model.rank_reason = out.ranks->reason;
-    if (wanted && too_small)
-        out.model.rank_reason.summary += " (ranks are cross-validated from 4 persons and 4 expressions on)";
+    if (wanted && too_small) out.model.rank_reason.summary += " (ranks are cross-validated from 4 persons and 4 expressions on)";
     return out;
 }
 

@@ -11,7 +11,6 @@
 namespace apathy {
 namespace {
 
-
 // A smooth random displacement field on the grid: low-frequency cosines per axis.
 Eigen::VectorXd smooth_field(int grid, double amplitude, Random& random) {
     Eigen::VectorXd field(3 * grid * grid);
@@ -52,8 +51,7 @@ Eigen::VectorXd PlantedDataset::shape_at(int person, const Eigen::VectorXd& eta)
 }
 
 PlantedDataset make_planted_dataset(const PlantedSpec& spec) {
-    if (spec.emotions < 1 || spec.emotions > 6 || spec.levels < 1 || spec.persons < 1 || spec.grid < 2 ||
-        spec.person_dims < 0)
+    if (spec.emotions < 1 || spec.emotions > 6 || spec.levels < 1 || spec.persons < 1 || spec.grid < 2 || spec.person_dims < 0)
         throw InputError("planted dataset: unsupported size");
     Random random(spec.seed);
     const int K = spec.emotions, R2 = 1 + spec.person_dims, R3 = 1 + K, g = spec.grid;
@@ -104,8 +102,10 @@ PlantedDataset make_planted_dataset(const PlantedSpec& spec) {
     for (int k = 0; k < K; ++k) neutral += spec.neutral_mix * random.uniform(0.3, 1.0) * out.directions.col(k);
     for (int e = 0; e < E; ++e) {
         Eigen::VectorXd eta = out.apathy;
-        if (e == 0) eta = neutral;
-        else eta += data.expressions[static_cast<size_t>(e)].level * out.directions.col((e - 1) / spec.levels);
+        if (e == 0)
+            eta = neutral;
+        else
+            eta += data.expressions[static_cast<size_t>(e)].level * out.directions.col((e - 1) / spec.levels);
         out.expression_factors(e, 0) = 1;
         out.expression_factors.row(e).tail(K) = eta.transpose();
     }

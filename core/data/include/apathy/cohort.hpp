@@ -43,9 +43,9 @@ struct Anatomy {
 /// How a person performs: strength curve s(l) = intensity_k * (l / 4)^curve_exponent per
 /// emotion k, and a per-person mix (multiplier per action unit of each emotion's prototype).
 struct Performance {
-    double curve_exponent = 1;                 ///< U(0.8, 1.25): mildly non-linear levels
-    std::map<std::string, double> intensity;   ///< per emotion, N(1, 0.12)
-    std::map<std::string, Activations> mix;    ///< per emotion, 1 + N(0, 0.15) per unit, >= 0
+    double curve_exponent = 1;                ///< U(0.8, 1.25): mildly non-linear levels
+    std::map<std::string, double> intensity;  ///< per emotion, N(1, 0.12)
+    std::map<std::string, Activations> mix;   ///< per emotion, 1 + N(0, 0.15) per unit, >= 0
     /// The neutral's small activations: AU25 U(0.15, 0.5), AU26 U(0, 0.2), AU1 and AU2 U(0.05, 0.3), AU12 U(0, 0.25).
     Activations neutral{};
 };

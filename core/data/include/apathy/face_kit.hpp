@@ -22,16 +22,16 @@ enum class IctRegion {
 IctRegion parse_ict_region(const std::string& name);
 
 struct FaceKit {
-    Eigen::VectorXd neutral;               ///< 3N, millimetres
+    Eigen::VectorXd neutral;                  ///< 3N, millimetres
     std::vector<std::string> identity_names;  ///< identity000, identity001, ...
-    Eigen::MatrixXd identity;              ///< 3N x I: one unit of each identity mode
-    std::vector<std::string> shape_names;  ///< expression shapes (jawOpen, mouthSmile_L, ...), sorted
-    Eigen::MatrixXd shapes;                ///< 3N x S: each shape at activation 1
-    Eigen::Matrix3Xi faces;                ///< triangles (the kit's quads split 0-1-2, 0-2-3)
-    Eigen::Matrix2Xd uv;                   ///< texture coordinates (the kit's UV layout)
-    Eigen::Matrix3Xi face_uv;              ///< per triangle corner, an index into uv
-    VertexParts parts;                     ///< skin, lips, mouth, eye_socket, gums, teeth, sclera, iris, pupil, other
-    std::vector<int> landmarks;            ///< the Multi-PIE 68 points (iBUG order)
+    Eigen::MatrixXd identity;                 ///< 3N x I: one unit of each identity mode
+    std::vector<std::string> shape_names;     ///< expression shapes (jawOpen, mouthSmile_L, ...), sorted
+    Eigen::MatrixXd shapes;                   ///< 3N x S: each shape at activation 1
+    Eigen::Matrix3Xi faces;                   ///< triangles (the kit's quads split 0-1-2, 0-2-3)
+    Eigen::Matrix2Xd uv;                      ///< texture coordinates (the kit's UV layout)
+    Eigen::Matrix3Xi face_uv;                 ///< per triangle corner, an index into uv
+    VertexParts parts;                        ///< skin, lips, mouth, eye_socket, gums, teeth, sclera, iris, pupil, other
+    std::vector<int> landmarks;               ///< the Multi-PIE 68 points (iBUG order)
 
     int vertex_count() const { return static_cast<int>(neutral.size() / 3); }
     /// Column of a named expression shape; InputError naming `source` when the kit lacks it.

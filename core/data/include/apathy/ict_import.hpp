@@ -37,11 +37,11 @@ struct IctImportOptions {
 /// One person's drawn parameters (truth.json).
 struct IctPerson {
     std::string id;
-    std::vector<double> identity;                          ///< one coefficient per identity mode present
+    std::vector<double> identity;  ///< one coefficient per identity mode present
     double curve_exponent = 1;
-    std::map<std::string, double> intensity;               ///< per emotion
+    std::map<std::string, double> intensity;                   ///< per emotion
     std::map<std::string, std::map<std::string, double>> mix;  ///< per emotion, per unit
-    std::map<std::string, double> neutral;                 ///< unit activations of the neutral
+    std::map<std::string, double> neutral;                     ///< unit activations of the neutral
 };
 
 struct IctCohort {
@@ -50,7 +50,7 @@ struct IctCohort {
     /// that order) times the drawn coefficients.
     FactoredDataset data;
     std::vector<IctPerson> people;
-    int identity_modes = 0;            ///< found in the kit (the basis's first columns)
+    int identity_modes = 0;  ///< found in the kit (the basis's first columns)
 
     /// A person's true apathy shape (3N): identity only, every unit at zero.
     Eigen::VectorXd apathy_shape(int person) const;

@@ -20,9 +20,9 @@ struct DatasetReadOptions {
     bool impute = false;    ///< complete missing shapes by low-rank imputation instead of refusing
 };
 struct DatasetReadInfo {
-    bool from_cache = false;                ///< the shapes came from a valid cache
+    bool from_cache = false;  ///< the shapes came from a valid cache
     bool cache_written = false;
-    std::string cache_note;                 ///< why an existing cache was not used, if it was not
+    std::string cache_note;                    ///< why an existing cache was not used, if it was not
     std::vector<std::pair<int, int>> imputed;  ///< (person, expression) completed by imputation
 };
 

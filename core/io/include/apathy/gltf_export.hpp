@@ -11,8 +11,8 @@
 namespace apathy {
 
 struct BlendshapeOptions {
-    bool axes = false;    ///< add the apathy-centred pursuit axes as targets ("axis_1", ...)
-    std::string name;     ///< the mesh's and node's name (e.g. the person's ID)
+    bool axes = false;  ///< add the apathy-centred pursuit axes as targets ("axis_1", ...)
+    std::string name;   ///< the mesh's and node's name (e.g. the person's ID)
 };
 
 /// What the .glb holds, in the model's units (millimetres) and vertex order, x,y,z interleaved.
@@ -22,9 +22,9 @@ struct BlendshapeOptions {
 /// is the conjugate side.
 struct Blendshapes {
     std::string name;
-    Eigen::VectorXd base;                           ///< 3N: the person at the point of apathy
-    std::vector<std::string> target_names;          ///< emotion names, then axis_1..axis_K
-    std::vector<Eigen::VectorXd> targets;           ///< 3N displacements from the base
+    Eigen::VectorXd base;                   ///< 3N: the person at the point of apathy
+    std::vector<std::string> target_names;  ///< emotion names, then axis_1..axis_K
+    std::vector<Eigen::VectorXd> targets;   ///< 3N displacements from the base
     /// Per emotion target, the weight that gives each training level (1 for the strongest).
     std::vector<std::vector<std::pair<int, double>>> level_weights;
 };

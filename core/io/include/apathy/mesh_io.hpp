@@ -11,7 +11,6 @@
 
 namespace apathy {
 
-
 struct Mesh {
     Eigen::VectorXd positions;  ///< 3N, x,y,z interleaved
     Eigen::Matrix3Xi faces;     ///< triangles, 0-based; empty for a point set
@@ -36,7 +35,7 @@ ObjPositions read_obj_positions(const std::string& path);
 std::string obj_text(const Eigen::Ref<const Eigen::VectorXd>& positions, const Eigen::Matrix3Xi& faces);
 
 /// Writes an OBJ file atomically (see write_file_atomically).
-void write_obj(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& positions,
-               const Eigen::Matrix3Xi& faces, Existing existing = Existing::keep);
+void write_obj(const std::string& path, const Eigen::Ref<const Eigen::VectorXd>& positions, const Eigen::Matrix3Xi& faces,
+               Existing existing = Existing::keep);
 
 }  // namespace apathy

@@ -12,10 +12,10 @@ namespace apathy {
 
 /// One array as stored: little-endian, with its shape and memory order.
 struct NpyArray {
-    std::string dtype;            ///< "<f8", "<f4", "<i4", "<i2" or "|u1"
+    std::string dtype;  ///< "<f8", "<f4", "<i4", "<i2" or "|u1"
     std::vector<int64_t> shape;
     bool fortran_order = true;
-    std::string bytes;            ///< raw element data
+    std::string bytes;  ///< raw element data
     int64_t element_count() const;
     /// Bytes per element of `dtype`, 0 for a dtype apathy does not read.
     static size_t element_size(const std::string& dtype);

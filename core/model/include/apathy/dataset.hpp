@@ -46,7 +46,6 @@ struct TextureLayout {
     bool empty() const { return face_uv.cols() == 0; }
 };
 
-
 /// A complete 3N x P x E shape tensor with its labels.
 ///
 /// Shapes are stored as the columns of a 3N x (P*E) matrix, x,y,z interleaved,
@@ -64,9 +63,7 @@ struct Dataset {
     int person_count() const { return static_cast<int>(persons.size()); }
     int expression_count() const { return static_cast<int>(expressions.size()); }
     int vertex_count() const { return static_cast<int>(shapes.rows() / 3); }
-    Eigen::Index column(int person, int expression) const {
-        return person + static_cast<Eigen::Index>(person_count()) * expression;
-    }
+    Eigen::Index column(int person, int expression) const { return person + static_cast<Eigen::Index>(person_count()) * expression; }
     auto shape(int person, int expression) const { return shapes.col(column(person, expression)); }
 };
 
@@ -91,7 +88,6 @@ struct FactoredDataset {
 /// Canonical expression order: neutral first, then emotions alphabetically, levels ascending.
 bool expression_order(const ExpressionLabel& a, const ExpressionLabel& b);
 
-
 /// Fills the shapes whose `missing` entry (P x E, person fastest) is true by iterative
 /// low-rank reconstruction: start from person mean + expression mean - overall mean, then
 /// alternate HOSVD (ranks from the first guess at 99.9% energy in both modes, then fixed) and
@@ -106,6 +102,5 @@ void validate_dataset(const Dataset& data, const std::string& source);
 
 /// Checks a factored dataset's sizes and values as validate_dataset does a dense one.
 void validate_dataset(const FactoredDataset& data, const std::string& source);
-
 
 }  // namespace apathy

@@ -18,8 +18,7 @@ public:
 class InputError : public Error {
 public:
     explicit InputError(const std::string& message) : Error(message) {}
-    InputError(const std::string& file, const std::string& message)
-        : Error(file + ": " + message), file_(file) {}
+    InputError(const std::string& file, const std::string& message) : Error(file + ": " + message), file_(file) {}
     InputError(const std::string& file, long line, const std::string& message)
         : Error(file + ":" + std::to_string(line) + ": " + message), file_(file), line_(line) {}
     const std::string& file() const { return file_; }

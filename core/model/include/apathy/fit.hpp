@@ -24,28 +24,27 @@ struct FitOptions {
 
 struct FitResult {
     FitMethod method = FitMethod::prop1;
-    Eigen::VectorXd u2, u3;          ///< model coefficients (L2, L3)
-    Eigen::VectorXd p2;              ///< P weights over training persons (prop1, prop2)
-    Eigen::VectorXd p3;              ///< E weights over training expressions (prop1)
-    Eigen::VectorXd axes;            ///< apathy-centred axis coordinates c of u3 (when the model has them)
-    std::vector<double> energy;      ///< total energy after each ALS step (non-increasing)
+    Eigen::VectorXd u2, u3;      ///< model coefficients (L2, L3)
+    Eigen::VectorXd p2;          ///< P weights over training persons (prop1, prop2)
+    Eigen::VectorXd p3;          ///< E weights over training expressions (prop1)
+    Eigen::VectorXd axes;        ///< apathy-centred axis coordinates c of u3 (when the model has them)
+    std::vector<double> energy;  ///< total energy after each ALS step (non-increasing)
     int iterations = 0;
-    double relative_error = 0;       ///< Eq. 7 on the mean-corrected shape
-    StarReading reading;             ///< nearest emotion and strength of u3
+    double relative_error = 0;  ///< Eq. 7 on the mean-corrected shape
+    StarReading reading;        ///< nearest emotion and strength of u3
 };
 
 /// Fits a shape (3N absolute coordinates in the model's vertex order). The energy of every
 /// method is evaluated exactly after each half-step; each half-step is the exact minimiser of
 /// a convex quadratic in one block, so the energy never increases.
-FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod method,
-                    const FitOptions& options = {});
+FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod method, const FitOptions& options = {});
 
 /// The same fit from the precomputed projection g = M^T (shape - W0) and |shape - W0|^2,
 /// for callers (leave-one-out loops, landmark fitting) that form them differently.
 /// prop2 starts where prop1 ends: `prop1_fit`, the prop1 fit of the same target, saves fitting it
 /// again (it is fitted when null).
-FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy,
-                        FitMethod method, const FitOptions& options = {}, const FitResult* prop1_fit = nullptr);
+FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, double target_energy, FitMethod method,
+                        const FitOptions& options = {}, const FitResult* prop1_fit = nullptr);
 
 /// Eq. 7 for the shape W0 + M (u3 (x) u2) against a shape w given by its projection g = M^T (w - W0)
 /// and energy |w - W0|^2: ||M k - (w - W0)|| / |w - W0| = sqrt(k^T H k - 2 g^T k + |w - W0|^2) / |w - W0|
@@ -58,9 +57,9 @@ double projected_relative_error(const Model& model, const Eigen::VectorXd& proje
 /// times M's landmark rows for 2D points). The priors are weighted by lambda * prior_scale, the
 /// data term's size for a typical training shape (Model::shape_scale() for dense shapes).
 struct ReducedTarget {
-    const Eigen::MatrixXd& gram;         ///< H = B^T B (L2*L3 square)
-    const Eigen::VectorXd& projection;   ///< g = B^T y
-    double energy;                       ///< |y|^2
+    const Eigen::MatrixXd& gram;        ///< H = B^T B (L2*L3 square)
+    const Eigen::VectorXd& projection;  ///< g = B^T y
+    double energy;                      ///< |y|^2
     double prior_scale;
 };
 FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options = {},

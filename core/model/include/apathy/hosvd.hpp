@@ -59,8 +59,7 @@ Eigen::MatrixXd times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd&
 
 /// Truncated HOSVD of a 3N x (P*E) shape matrix (column p + P*e). Memory beyond the input:
 /// O(3N * L2 * L3) for M plus per-thread chunks; the centred tensor is never materialised.
-Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int person_count, int expression_count,
-                    const RankChoice& ranks);
+Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int person_count, int expression_count, const RankChoice& ranks);
 
 /// Z = L^(1/2) V^T X for the basis Gram B^T B = V L V^T: K x columns coordinates with the same
 /// inner products as the shapes B X themselves (Z^T Z = X^T B^T B X), for factored shapes.

@@ -33,8 +33,8 @@ struct Model {
     std::vector<ExpressionLabel> expressions;
     Eigen::Matrix3Xi faces;
     LandmarkSets landmarks;
-    VertexParts parts;     ///< the head's parts, for materials (empty when the data had none)
-    TextureLayout texture; ///< UVs for photo textures (empty when the data had none)
+    VertexParts parts;      ///< the head's parts, for materials (empty when the data had none)
+    TextureLayout texture;  ///< UVs for photo textures (empty when the data had none)
     StarStructure star;
     PursuitBasis pursuit;  ///< empty (0 x 0) when the star is unavailable
     Lambdas lambdas;

@@ -16,7 +16,7 @@ struct RankScore {
     /// expression's level (between apathy and the next level for level 1, beyond the last for the
     /// last), with the true u2. It tests where apathy and the lines are, which no fit does.
     double star_transfer = 0;
-    double score = 0;                ///< the mean of those that apply: (b), (c), and with a star (s) and the star rule, with emotions the centroids
+    double score = 0;  ///< the mean of those that apply: (b), (c), and with a star (s) and the star rule, with emotions the centroids
 };
 
 /// How a model's ranks were chosen, kept in the model file; `apathy info` and the viewer show it.
@@ -29,8 +29,8 @@ struct RankReason {
 /// The outcome of cross_validate_ranks (rank_selection.hpp).
 struct RankSelection {
     int person_rank = 0, expression_rank = 0;
-    RankScore best;                ///< the pair with the least score (the chosen one is within tolerance of it)
-    RankReason reason;             ///< rule "cv", the summary and every score
+    RankScore best;     ///< the pair with the least score (the chosen one is within tolerance of it)
+    RankReason reason;  ///< rule "cv", the summary and every score
     int person_folds = 0, expression_folds = 0;
 };
 

@@ -23,11 +23,11 @@ struct EmotionLine {
 ///   min over a, |d_k| = 1 of  sum_k sum_l || (I - d_k d_k^T)(x_{k,l} - a) ||^2
 /// (neutral is left out of the fit).
 struct StarStructure {
-    bool available = false;       ///< false when the data has no emotion with two or more levels
-    Eigen::VectorXd apathy;       ///< a, L3
+    bool available = false;  ///< false when the data has no emotion with two or more levels
+    Eigen::VectorXd apathy;  ///< a, L3
     std::vector<EmotionLine> lines;
     int iterations = 0;
-    double residual = 0;          ///< RMS distance over all fitted points
+    double residual = 0;  ///< RMS distance over all fitted points
 
     /// Index of the line for an emotion name, or -1.
     int line_of(const std::string& emotion) const;
@@ -49,10 +49,10 @@ StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& coordinates, const std:
 
 /// Where an expression sits relative to the star.
 struct StarReading {
-    std::string emotion;      ///< the nearest line's emotion, "" when the star is unavailable
-    int line = -1;            ///< that line's index in StarStructure::lines, -1 when unavailable
-    double strength = 0;      ///< on the level scale (negative = conjugate side)
-    double distance = 0;      ///< distance from that line in expression coordinates
+    std::string emotion;         ///< the nearest line's emotion, "" when the star is unavailable
+    int line = -1;               ///< that line's index in StarStructure::lines, -1 when unavailable
+    double strength = 0;         ///< on the level scale (negative = conjugate side)
+    double distance = 0;         ///< distance from that line in expression coordinates
     double apathy_distance = 0;  ///< |x - a|
 };
 

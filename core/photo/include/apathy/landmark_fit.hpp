@@ -11,7 +11,6 @@
 
 namespace apathy {
 
-
 /// Image = s * [1 0 0; 0 -1 0] * R * X + t: model x right and y up, image y down; the face
 /// looks along +z towards the camera when R is the identity.
 struct OrthoCamera {
@@ -42,9 +41,9 @@ struct LandmarkFitOptions {
 
 struct LandmarkFit {
     OrthoCamera camera;
-    FitResult shape;                  ///< u2, u3, weights, nearest emotion and strength
-    std::vector<int> vertices;        ///< the vertex matched to each landmark at the end
-    double reprojection_error_px = 0; ///< RMS over landmarks
+    FitResult shape;                   ///< u2, u3, weights, nearest emotion and strength
+    std::vector<int> vertices;         ///< the vertex matched to each landmark at the end
+    double reprojection_error_px = 0;  ///< RMS over landmarks
     int iterations = 0;
 };
 
@@ -64,13 +63,13 @@ std::vector<int> visible_landmark_vertices(const Eigen::VectorXd& shape, const s
 /// What RESULT.json of `apathy fit-landmarks` says about a fit beyond the fit itself: where the
 /// points came from, the detector's face, the photo, the textured mesh and the morph frames.
 struct LandmarkFitRecord {
-    std::string landmarks_from;     ///< the .pts path or "dlib" ("" leaves it out)
-    bool detected = false;          ///< the face below is the detector's
+    std::string landmarks_from;  ///< the .pts path or "dlib" ("" leaves it out)
+    bool detected = false;       ///< the face below is the detector's
     FaceBox box;
     int face_index = 0, faces_found = 0;
-    std::string image;              ///< the photo's path ("" without one)
+    std::string image;  ///< the photo's path ("" without one)
     int image_width = 0, image_height = 0;
-    std::string textured_mesh;      ///< the textured OBJ's path ("" without one)
+    std::string textured_mesh;  ///< the textured OBJ's path ("" without one)
     int vertices_seen = 0;
     std::vector<std::pair<std::string, std::vector<std::string>>> morph;  ///< target, its frame files
 };

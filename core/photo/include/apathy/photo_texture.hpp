@@ -17,7 +17,7 @@ namespace apathy {
 /// shape seen through a camera, with its barycentric weights and depth (larger is nearer).
 struct Raster {
     int width = 0, height = 0;
-    std::vector<int> triangle;           ///< per pixel, row-major; -1 where no triangle is
+    std::vector<int> triangle;  ///< per pixel, row-major; -1 where no triangle is
     std::vector<Eigen::Vector3f> weights;
     std::vector<float> depth;
     int at(int x, int y) const { return triangle[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)]; }
@@ -54,8 +54,8 @@ FaceTexture extract_texture(const Model& model, const Eigen::VectorXd& shape, co
 
 /// Writes `path` (OBJ with vt where there is an atlas, per-vertex colours "v x y z r g b" where
 /// not), its .mtl and the atlas as a PNG beside it (same stem), each atomically.
-void write_textured_obj(const std::string& path, const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces,
-                        const FaceTexture& texture, Existing existing = Existing::keep);
+void write_textured_obj(const std::string& path, const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const FaceTexture& texture,
+                        Existing existing = Existing::keep);
 /// The files write_textured_obj writes: the OBJ, its .mtl and, with an atlas, the PNG.
 std::vector<std::string> textured_obj_paths(const std::string& path, bool atlas);
 
@@ -63,8 +63,8 @@ struct PhotoEditOptions {
     /// In the edit, every surface the photo shows keeps its own pixels, edge-on ones and hair
     /// included (they are where they were); only what was hidden takes a material.
     PhotoVisibility visibility{3.0, 0.0, false};
-    double moved_mm = 1.0;     ///< a vertex moved this far is wholly re-rendered; less, in part
-    int feather_pixels = 4;    ///< box-blur radius of the blend mask (applied twice)
+    double moved_mm = 1.0;   ///< a vertex moved this far is wholly re-rendered; less, in part
+    int feather_pixels = 4;  ///< box-blur radius of the blend mask (applied twice)
 };
 
 /// The photo with the fitted face (`fitted`, 3N) changed to `edited` (3N, same person and camera):
@@ -77,10 +77,10 @@ Image edit_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen:
 
 /// The edited face's re-render alone, before blending, and where it covers (for tests and tools).
 struct PhotoRender {
-    Image image;                 ///< RGBA, alpha 255 where the face covers
-    std::vector<float> moved;    ///< per pixel, 0..1: how much the face moved there
+    Image image;               ///< RGBA, alpha 255 where the face covers
+    std::vector<float> moved;  ///< per pixel, 0..1: how much the face moved there
 };
-PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited,
-                              const OrthoCamera& camera, const Image& photo, const PhotoEditOptions& options = {});
+PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const OrthoCamera& camera,
+                              const Image& photo, const PhotoEditOptions& options = {});
 
 }  // namespace apathy

@@ -35,8 +35,8 @@ struct TransferErrors {
 
 struct Classification {
     double accuracy = 0;
-    std::vector<std::string> labels;           ///< neutral first, then the emotions
-    std::vector<std::vector<int>> confusion;   ///< [true][predicted]
+    std::vector<std::string> labels;          ///< neutral first, then the emotions
+    std::vector<std::vector<int>> confusion;  ///< [true][predicted]
 };
 
 /// Leave-one-person-out cross-validation of the Tikhonov weights: see cross_validate_lambdas.
@@ -101,9 +101,8 @@ namespace apathy {
 /// error (c) of Sec. V, which is what the priors are for. At most `max_folds` persons are held
 /// out, evenly spread, to bound the time. evaluate() with options.lambda gives the same curve
 /// from its own leave-one-person-out folds, without training again.
-LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds = 10,
-                                   const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr,
-                                   FoldEngine engine = FoldEngine::gram);
+LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds = 10, const Progress& progress = {},
+                                   const std::atomic<bool>* cancel = nullptr, FoldEngine engine = FoldEngine::gram);
 LambdaCurve cross_validate_lambdas(const FactoredDataset& data, const TrainOptions& train, int max_folds = 10,
                                    const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 

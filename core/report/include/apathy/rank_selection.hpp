@@ -18,13 +18,12 @@ namespace apathy {
 /// again) over the grids below, on a subset of leave-one-out folds (every fold still trains on
 /// all but one person or expression).
 struct RankSearch {
-    int max_person_rank = 50;      ///< L2 up to this (and P - 2)
-    int max_expression_rank = 12;  ///< L3 up to this (and E - 2)
-    int person_folds = 12;         ///< held-out persons, evenly spread (all when fewer)
+    int max_person_rank = 50;           ///< L2 up to this (and P - 2)
+    int max_expression_rank = 12;       ///< L3 up to this (and E - 2)
+    int person_folds = 12;              ///< held-out persons, evenly spread (all when fewer)
     int fits_per_expression_fold = 12;  ///< persons fitted per held-out expression, evenly spread
-    double tolerance = 0.02;       ///< the smallest model (L2 * L3) within this share of the best score wins
+    double tolerance = 0.02;            ///< the smallest model (L2 * L3) within this share of the best score wins
 };
-
 
 /// Cross-validates ranks on the cohort (folds from one Gram matrix of the shapes). Needs at least 4
 /// persons and 4 expressions (InputError otherwise). Throws Error("cancelled") when `cancel` is set.

@@ -17,7 +17,7 @@ namespace apathy {
 
 struct PlantedSpec {
     int persons = 12;
-    int emotions = 6;          ///< at most 6 (anger .. surprise)
+    int emotions = 6;  ///< at most 6 (anger .. surprise)
     int levels = 4;
     int grid = 12;             ///< vertices = grid * grid on a dome-shaped patch
     int person_dims = 4;       ///< dimension of xi
