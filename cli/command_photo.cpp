@@ -75,7 +75,7 @@ struct FaceToFit {
 std::vector<FaceToFit> faces_to_fit(const Options& o, const Model& model, const Image& photo) {
     if (!o.landmarks.empty()) {
         if (o.face != "0") throw InputError("--face picks among detected faces; --landmarks gives one face's points");
-        FaceToFit f{read_pts(o.landmarks), o.landmarks};
+        FaceToFit f{read_pts(o.landmarks), o.landmarks, false, {}};
         const auto set = model.landmarks.find("ibug68");
         if (set != model.landmarks.end() && f.points.cols() != static_cast<Eigen::Index>(set->second.size()))
             throw InputError(o.landmarks,

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages apathy needs, only those missing (sudo when not root), then the
 # Khronos glTF validator for the export tests (npm, into tools/gltf-validator, from its lock file).
-# --sanitizers adds what the clang sanitizer and fuzzing build needs.
+# --tests adds the style checks' tools (clang-format, clang-tidy); --sanitizers what the clang
+# sanitizer and fuzzing build needs.
 set -euo pipefail
 
 packages=(
@@ -17,6 +18,10 @@ packages=(
 # The glTF validator runs on Node.js: Debian's, unless a node and npm are already installed.
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
   packages+=(nodejs npm)
+fi
+# The test suite checks the layout (.clang-format) and the library's lint (.clang-tidy).
+if [ "${1:-}" = "--tests" ]; then
+  packages+=(clang-format clang-tidy)
 fi
 # scripts/test-sanitizers.sh builds with clang: its sanitizer and libFuzzer runtimes, and OpenMP.
 if [ "${1:-}" = "--sanitizers" ]; then

@@ -118,6 +118,26 @@ if(NOT APATHY_SANITIZE AND NOT APATHY_FUZZ)
   set_tests_properties(install_and_embed PROPERTIES LABELS install TIMEOUT 300)
 endif()
 
+# The layout of every C++ file (.clang-format) and the library's lint (.clang-tidy, over the
+# compile commands of this build), with the tools install-deps.sh --tests installs. Not under the
+# sanitizers: one check is enough.
+find_program(APATHY_CLANG_FORMAT clang-format)
+find_program(APATHY_RUN_CLANG_TIDY run-clang-tidy)
+if(NOT APATHY_SANITIZE AND NOT APATHY_FUZZ)
+  if(APATHY_CLANG_FORMAT)
+    add_test(NAME clang_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/style/check_format.sh ${PROJECT_SOURCE_DIR})
+    set_tests_properties(clang_format PROPERTIES LABELS style)
+  else()
+    message(STATUS "clang-format not found: the layout test is left out (scripts/install-deps.sh --tests)")
+  endif()
+  if(APATHY_RUN_CLANG_TIDY AND CMAKE_EXPORT_COMPILE_COMMANDS)
+    add_test(NAME clang_tidy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/style/check_tidy.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+    set_tests_properties(clang_tidy PROPERTIES LABELS style TIMEOUT 1200 RUN_SERIAL TRUE)
+  else()
+    message(STATUS "run-clang-tidy or CMAKE_EXPORT_COMPILE_COMMANDS missing: the lint test is left out")
+  endif()
+endif()
+
 # doctest_discover_tests passes case names through CMake lists: a ';' in a name would register a
 # test that filters out its own case and passes having run nothing. Refuse such names.
 file(GLOB_RECURSE APATHY_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)

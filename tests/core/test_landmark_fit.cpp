@@ -55,8 +55,6 @@ double rotation_error_degrees(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b
     return Eigen::AngleAxisd(a.transpose() * b).angle() * 180 / 3.141592653589793;
 }
 
-double rms_mm(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return std::sqrt((a - b).squaredNorm() / (a.size() / 3.0)); }
-
 // RMS distance (mm) after the best similarity transform of `shape` onto `truth`: what a single
 // view can tell, since a larger face seen from further away gives the same image.
 double aligned_rms_mm(const Eigen::VectorXd& shape, const Eigen::VectorXd& truth) {

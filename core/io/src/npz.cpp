@@ -108,7 +108,7 @@ int64_t NpyArray::element_count() const {
     return n;
 }
 
-void NpzWriter::add(const std::string& name, const double* data, std::vector<int64_t> shape) {
+void NpzWriter::add(const std::string& name, const double* data, const std::vector<int64_t>& shape) {
     int64_t n = 1;
     for (int64_t d : shape) n *= d;
     entries_.emplace_back(name + ".npy", npy_bytes("<f8", shape, true, data, static_cast<size_t>(n) * sizeof(double)));

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 namespace apathy {
 namespace {
@@ -78,7 +79,7 @@ OrthoCamera OrthoCamera::from_angles(double yaw, double pitch, double roll, doub
          Eigen::AngleAxisd(yaw / kDegrees, Eigen::Vector3d::UnitY()))
             .toRotationMatrix();
     c.scale = scale;
-    c.translation = translation;
+    c.translation = std::move(translation);
     return c;
 }
 

@@ -224,7 +224,10 @@ void dilate(Image& atlas, std::vector<char>& written) {
     }
 }
 
-uint8_t to_byte(float v) { return static_cast<uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); }
+// +0.5 and truncation round the clamped, non-negative value to nearest (what the baselines hold).
+uint8_t to_byte(float v) {
+    return static_cast<uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);  // NOLINT(bugprone-incorrect-roundings)
+}
 
 // The atlas's charts: each triangle's UV tile (the floor of its centre's u), the eyes moved to a
 // tile of their own after the others.

@@ -34,7 +34,7 @@ double quantile(std::vector<double> values, double q) {
     return values[lo] + (at - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-ErrorSummary summarise(std::vector<double> errors) {
+ErrorSummary summarise(const std::vector<double>& errors) {
     ErrorSummary s;
     s.values = errors;
     if (errors.empty()) return s;
@@ -304,7 +304,7 @@ void check_evaluable(const Dataset& labels) {
 
 namespace {
 
-folds::FoldMaker gram_maker(std::shared_ptr<folds::ShapeGram> gram, const TrainOptions& train) {
+folds::FoldMaker gram_maker(const std::shared_ptr<folds::ShapeGram>& gram, const TrainOptions& train) {
     return {[gram, train](const folds::FoldSpec& spec, const std::vector<Eigen::Index>& held) {
                 return folds::gram_fold(*gram, spec, held, train);
             },

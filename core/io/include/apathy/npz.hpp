@@ -27,7 +27,7 @@ public:
     /// bytes with the same zlib). Stored entries (the default) let a reader skip inflating.
     explicit NpzWriter(bool deflate = false) : deflate_(deflate) {}
     /// Doubles as a Fortran-order array of the given shape (product must equal data size).
-    void add(const std::string& name, const double* data, std::vector<int64_t> shape);
+    void add(const std::string& name, const double* data, const std::vector<int64_t>& shape);
     void add(const std::string& name, const Eigen::MatrixXd& m) { add(name, m.data(), {m.rows(), m.cols()}); }
     void add(const std::string& name, const Eigen::VectorXd& v) { add(name, v.data(), {v.size()}); }
     /// int32 rows of a 3 x T index matrix as a C-order (T, 3) array.

@@ -21,7 +21,7 @@ struct ErrorSummary {
     double mean = 0, median = 0, p90 = 0;
     std::vector<double> values;  ///< every error, for the distributions of Fig. 5
 };
-ErrorSummary summarise(std::vector<double> errors);
+ErrorSummary summarise(const std::vector<double>& errors);
 /// The q-quantile (0..1) of values, interpolating linearly between order statistics (numpy's
 /// default); 0 for no values. The one quantile of the reports and the figures.
 double quantile(std::vector<double> values, double q);
