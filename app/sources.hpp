@@ -1,7 +1,6 @@
 #pragma once
 // Where the CLI and the viewer get data and models from: a dataset folder, the built-in cohort,
 // a model file.
-#include "apathy/dataset.hpp"
 #include "apathy/dataset_io.hpp"
 #include "apathy/model.hpp"
 

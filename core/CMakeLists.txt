@@ -20,7 +20,6 @@ function(apathy_layer name)
   target_include_directories(apathy_${name}
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${APATHY_CORE_DIR}/internal)
-  set_property(GLOBAL APPEND PROPERTY APATHY_LAYERS apathy_${name})
 endfunction()
 set(APATHY_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 

@@ -5,8 +5,10 @@
 //   embed [OUT.obj]   prints what it found; exits 1 when the model misses the cohort's truth.
 #include <apathy/apathy.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 int main(int argc, char** argv) try {
     // 20 persons x the 25 BU-3DFE expressions, drawn from the built-in ICT-FaceKit derivative with

@@ -100,15 +100,7 @@ std::optional<int> parse_options(int argc, char** argv, RenderOptions& o) {
     app.add_flag("--landmarks", o.landmarks, "Show the landmark points");
     app.add_flag("--heat-map", o.heat_map, "Colour by distance from the person's apathy shape");
     app.add_flag("--force", o.force, "Replace PNG files that already exist (without it they are an error, and nothing is written)");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        std::cerr << "apathy-render: " << e.what() << " (see apathy-render --help)\n";
-        return 2;
-    }
-    return std::nullopt;
+    return parse_command_line(app, argc, argv, "apathy-render");
 }
 
 // The state to render: the scene or model, then --fit's person, expression and camera, the photo

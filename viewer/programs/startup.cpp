@@ -19,6 +19,18 @@ void add_start_options(CLI::App& app, StartOptions& options) {
     app.add_option("--scene", options.scene_path, "Scene JSON saved by the viewer (model, state, camera, display)");
 }
 
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program) {
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << program << ": " << e.what() << " (see " << program << " --help)\n";
+        return 2;
+    }
+    return std::nullopt;
+}
+
 AppState start_state(const StartOptions& options) {
     Scene scene;
     if (!options.scene_path.empty()) scene = load_scene(options.scene_path);
@@ -29,15 +41,14 @@ AppState start_state(const StartOptions& options) {
 }
 
 int report_failure(const std::string& program, const std::exception& e) {
-    if (dynamic_cast<const FileExistsError*>(&e)) {
-        std::cerr << program << ": " << e.what() << " (--force replaces it)\n";
-    } else if (dynamic_cast<const Error*>(&e)) {
-        std::cerr << program << ": " << e.what() << "\n";
-    } else {
+    const auto* error = dynamic_cast<const Error*>(&e);
+    if (!error) {
         std::cerr << program << ": internal error: " << e.what() << "\n";
         return 1;
     }
-    return cli::exit_code_of(static_cast<const Error&>(e));
+    const bool exists = dynamic_cast<const FileExistsError*>(&e) != nullptr;
+    std::cerr << program << ": " << e.what() << (exists ? " (--force replaces it)" : "") << "\n";
+    return cli::exit_code_of(*error);
 }
 
 }  // namespace apathy::viewer

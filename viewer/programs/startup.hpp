@@ -4,6 +4,7 @@
 #include "app_state.hpp"
 
 #include <exception>
+#include <optional>
 #include <string>
 
 namespace CLI {
@@ -20,6 +21,10 @@ struct StartOptions {
 
 /// Declares --model, --data and --scene on `app`.
 void add_start_options(CLI::App& app, StartOptions& options);
+
+/// Parses the command line into `app`'s options: an exit code when the program should stop
+/// (--help, or a bad option, said in one line naming `program`), else nothing.
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program);
 
 /// The state the program starts in: the scene's model (or --model / --data, else the built-in
 /// cohort) with the scene applied. InputError and the like for what cannot be read.

@@ -383,15 +383,7 @@ std::optional<int> parse_options(int argc, char** argv, ViewerOptions& o) {
     app.add_option("--photo-landmarks", o.photo_points, "The photo's 68 landmarks as a .pts file instead");
     app.add_flag("--fit-photo", o.fit_photo_now, "Fit the photo at start");
     app.add_flag("--force", o.force, "With --screenshot: replace the PNG if it exists (without it that is an error)");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        std::cerr << "apathy-viewer: " << e.what() << " (see apathy-viewer --help)\n";
-        return 2;
-    }
-    return std::nullopt;
+    return parse_command_line(app, argc, argv, "apathy-viewer");
 }
 
 // The state the window opens on, with --photo opened (and fitted with --fit-photo).
