@@ -165,7 +165,7 @@ Dataset perturbed(Dataset data) {
 }
 }  // namespace
 
-TEST_CASE("folds in the span of the data (one Gram matrix) give the evaluation of retraining on each fold's shapes") {
+TEST_CASE("folds in the span of the data (one Gram matrix, or streamed) give the evaluation of retraining on each fold's shapes") {
     // Noisy planted data, automatic and fixed ranks: every model (baseline, prop1, prop2) and every
     // experiment (fit, person and expression transfer, the four classification rules, lambdas).
     for (const bool fixed_ranks : {false, true}) {
@@ -177,14 +177,20 @@ TEST_CASE("folds in the span of the data (one Gram matrix) give the evaluation o
         const Dataset data = planted(0.05);
         options.engine = FoldEngine::direct;
         const Evaluation direct = evaluate(data, options), direct_perturbed = evaluate(perturbed(data), options);
-        options.engine = FoldEngine::gram;
-        check_same_evaluation(evaluate(data, options), direct, direct_perturbed);
+        for (const FoldEngine engine : {FoldEngine::gram, FoldEngine::streamed}) {
+            CAPTURE(static_cast<int>(engine));
+            options.engine = engine;
+            check_same_evaluation(evaluate(data, options), direct, direct_perturbed);
+        }
         const LambdaCurve alone = cross_validate_lambdas(data, options.train, 4, {}, nullptr, FoldEngine::direct);
-        const LambdaCurve alone_gram = cross_validate_lambdas(data, options.train, 4);
         for (size_t g = 0; g < alone.error.size(); ++g) CHECK(std::abs(alone.error[g] - direct.lambda.error[g]) < 1e-12);
-        for (size_t g = 0; g < alone.error.size(); ++g)
-            CHECK(std::abs(alone_gram.error[g] - alone.error[g]) <=
-                  std::max(1e-8, 10 * std::abs(direct_perturbed.lambda.error[g] - direct.lambda.error[g])));
+        for (const FoldEngine engine : {FoldEngine::gram, FoldEngine::streamed}) {
+            const LambdaCurve curve = cross_validate_lambdas(data, options.train, 4, {}, nullptr, engine);
+            for (size_t g = 0; g < alone.error.size(); ++g)
+                CHECK(std::abs(curve.error[g] - alone.error[g]) <=
+                      std::max(1e-8, 10 * std::abs(direct_perturbed.lambda.error[g] - direct.lambda.error[g])));
+            CHECK(curve.best == alone.best);
+        }
     }
 }
 
@@ -195,7 +201,11 @@ TEST_CASE("folds of a factored real-face cohort from its coefficients give the e
     options.lambda_folds = 3;
     options.train.ranks.expression_rank = 7;
     const Evaluation gram = evaluate(cohort.data, options);
+    options.engine = FoldEngine::streamed;
+    const Evaluation streamed = evaluate(cohort.data, options);
     options.engine = FoldEngine::direct;
     const Dataset dense = cohort.data.dense();
-    check_same_evaluation(gram, evaluate(dense, options), evaluate(perturbed(dense), options));
+    const Evaluation direct = evaluate(dense, options), direct_perturbed = evaluate(perturbed(dense), options);
+    check_same_evaluation(gram, direct, direct_perturbed);
+    check_same_evaluation(streamed, direct, direct_perturbed);
 }

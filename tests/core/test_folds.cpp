@@ -1,5 +1,6 @@
-// The two fold engines of the experiments (core/src/folds.hpp): a fold computed from the cohort's
-// Gram matrix equals the fold retrained on its own shapes, model and held-out projections alike.
+// The three fold engines of the experiments (core/report/src/folds.hpp): a fold computed from the
+// cohort's Gram matrix, or streamed with others from two passes over the shapes, equals the fold
+// retrained on its own shapes, model and held-out projections alike.
 #include "folds.hpp"
 
 #include "apathy/ict_import.hpp"
@@ -91,6 +92,48 @@ TEST_CASE("a fold from a factored cohort's coefficients equals retraining on its
         const auto held = columns(dense, fold);
         check_same_fold(folds::gram_fold(gram, fold, held, options), folds::direct_fold(dense, fold, held, options, buffer), 1e-10, false);
     }
+    // Streamed over the isometric coordinates: the same folds from the coefficients.
+    const std::vector<folds::FoldRequest> requests{{folds::without_person(6, 25, 2), columns(dense, folds::without_person(6, 25, 2))}};
+    std::shared_ptr<Dataset> unused;
+    const folds::FoldMaker streamed = folds::fold_maker(cohort.data, options, FoldEngine::streamed, requests, unused);
+    check_same_fold(streamed.make(requests[0].spec, requests[0].held),
+                    folds::direct_fold(dense, requests[0].spec, requests[0].held, options, buffer), 1e-10, false);
+    CHECK_FALSE(unused);  // and without forming the shapes
+}
+
+TEST_CASE("folds streamed together equal retraining on each fold's shapes (planted cohort, 1e-10)") {
+    const Dataset data = noisy_planted();
+    Dataset buffer;
+    TrainOptions automatic, fixed;
+    fixed.ranks.person_rank = 4;
+    fixed.ranks.expression_rank = 6;
+    // Beside the experiments' folds, one holding out two persons and an expression at once: pass 1's
+    // sums of the kept shapes and the mode Grams' blocks must follow any kept grid.
+    folds::FoldSpec grid_hole{{0, 1, 3, 4, 5, 6, 8, 9}, {}};
+    for (int e = 0; e < 25; ++e)
+        if (e != 11) grid_hole.expressions.push_back(e);
+    std::vector<folds::FoldRequest> requests;
+    for (const folds::FoldSpec& fold : {folds::without_person(10, 25, 0), folds::without_person(10, 25, 7),
+                                        folds::without_expression(10, 25, 0), folds::without_expression(10, 25, 13), grid_hole})
+        requests.push_back({fold, columns(data, fold)});
+    requests.back().held.resize(7);  // a few of the held-out columns asked for, not all
+    for (const TrainOptions& options : {automatic, fixed}) {
+        const std::vector<folds::Fold> streamed = folds::streamed_folds(data, requests, options);
+        REQUIRE(streamed.size() == requests.size());
+        for (size_t f = 0; f < requests.size(); ++f) {
+            CAPTURE(f);
+            check_same_fold(streamed[f], folds::direct_fold(data, requests[f].spec, requests[f].held, options, buffer), 1e-10, true);
+        }
+    }
+}
+
+TEST_CASE("a streamed maker hands out the folds it made, and only those") {
+    const Dataset data = noisy_planted();
+    const folds::FoldSpec fold = folds::without_person(10, 25, 3);
+    const folds::FoldMaker maker = folds::fold_maker(data, {}, FoldEngine::streamed, {{fold, columns(data, fold)}});
+    CHECK(maker.make(fold, columns(data, fold)).energies.size() == 25);
+    CHECK_THROWS_AS(maker.make(folds::without_person(10, 25, 4), columns(data, folds::without_person(10, 25, 4))), Error);
+    CHECK_THROWS_AS(maker.make(fold, {data.column(3, 0)}), Error);  // the same spec with other columns asked for
 }
 
 TEST_CASE("a fold truncated to lower ranks equals the fold computed at those ranks") {

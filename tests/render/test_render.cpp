@@ -148,7 +148,7 @@ TEST_CASE("snapshot: an open mouth shows teeth in a dark mouth, and closed lips 
     AppState closed = base_state();
     closed.camera.zoom(4);
     auto teeth = [](int r, int g, int b) { return r > 170 && g > 165 && b > 140 && r - b < 45; };
-    auto mouth = [](int r, int g, int b) { return r < 110 && r > g + 25 && g < 70; };
+    auto mouth = [](int r, int g, int /*b*/) { return r < 110 && r > g + 25 && g < 70; };
     const Image o = render_state(open, kWidth, kHeight), c = render_state(closed, kWidth, kHeight);
     // The mouth's box in this view: found by eye on the baseline, below the nose, between the corners.
     const double open_teeth = share_of(o, 0.40, 0.60, 0.55, 0.85, teeth), closed_teeth = share_of(c, 0.40, 0.60, 0.55, 0.85, teeth);

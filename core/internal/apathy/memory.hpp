@@ -1,4 +1,5 @@
 #pragma once
+#include <Eigen/Core>
 #include <cstddef>
 
 namespace apathy {
@@ -7,5 +8,15 @@ namespace apathy {
 /// the system allows it. Filling a 440 MB shape tensor otherwise spends about half its time in
 /// page faults on 4 kB pages. Harmless when unsupported.
 void advise_huge_pages(void* data, size_t bytes);
+
+/// Resizes a matrix and, when that allocates, asks for huge pages before anything touches it: on
+/// the 2-core virtual machine a 4 kB page costs some 14 us at first touch, so a fresh 50 MB
+/// matrix costs 0.18 s before any arithmetic (a third of that on huge pages).
+template <typename Matrix>
+void resize_on_huge_pages(Matrix& m, Eigen::Index rows, Eigen::Index cols) {
+    if (m.rows() == rows && m.cols() == cols) return;
+    m.resize(rows, cols);
+    advise_huge_pages(m.data(), static_cast<size_t>(m.size()) * sizeof(typename Matrix::Scalar));
+}
 
 }  // namespace apathy

@@ -200,17 +200,24 @@ Hosvd hosvd_from_mode_grams(const Eigen::MatrixXd& g2, const Eigen::MatrixXd& g3
     return h;
 }
 
-Eigen::MatrixXd times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd& U2, const Eigen::MatrixXd& U3) {
+void times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd& U2, const Eigen::MatrixXd& U3, Eigen::MatrixXd& out,
+                     Eigen::MatrixXd& by_level3) {
     const Eigen::Index P = U2.rows(), E = U3.rows(), L2 = U2.cols(), L3 = U3.cols(), rows = X.rows();
     if (X.cols() != P * E) throw Error("HOSVD: matrix does not have P*E columns");
     // Column-major rows x (P*E) is also (rows*P) x E: rows (row, person).
     const Eigen::Map<const Eigen::MatrixXd> by_expression(X.data(), rows * P, E);
-    const Eigen::MatrixXd by_level3 = by_expression * U3;  // (rows*P) x L3
-    Eigen::MatrixXd out(rows, L2 * L3);
+    by_level3.resize(rows * P, L3);
+    by_level3.noalias() = by_expression * U3;  // (rows*P) x L3
+    out.resize(rows, L2 * L3);
     for (Eigen::Index l3 = 0; l3 < L3; ++l3) {
         const Eigen::Map<const Eigen::MatrixXd> slice(by_level3.col(l3).data(), rows, P);
         out.middleCols(l3 * L2, L2).noalias() = slice * U2;
     }
+}
+
+Eigen::MatrixXd times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd& U2, const Eigen::MatrixXd& U3) {
+    Eigen::MatrixXd out, by_level3;
+    times_core_kron(X, U2, U3, out, by_level3);
     return out;
 }
 

@@ -99,6 +99,23 @@ std::vector<double> lambda_grid() {
 // The persons held out for lambda cross-validation: `folds` of them, evenly spread.
 int lambda_fold_person(int fold, int folds, int persons) { return static_cast<int>(static_cast<long>(fold) * persons / folds); }
 
+void check_lambda_foldable(const Dataset& labels) {
+    if (labels.person_count() < 3) throw InputError("cross-validation needs at least 3 persons");
+}
+
+int lambda_fold_count(const Dataset& labels, int max_folds) { return std::min(labels.person_count(), std::max(1, max_folds)); }
+
+// The lambda curve's folds: each of the lambda fold persons held out.
+std::vector<folds::FoldRequest> lambda_requests(const Dataset& labels, int max_folds) {
+    const int P = labels.person_count(), E = labels.expression_count(), count = lambda_fold_count(labels, max_folds);
+    std::vector<folds::FoldRequest> requests;
+    for (int f = 0; f < count; ++f) {
+        const int held = lambda_fold_person(f, count, P);
+        requests.push_back({folds::without_person(P, E, held), folds::columns_of_person(labels, held)});
+    }
+    return requests;
+}
+
 // Mean prop1 expression-transfer error of one held-out person's shapes (the fold's held-out
 // columns, expression by expression) for each lambda of the grid.
 std::vector<double> lambda_errors(const folds::Fold& fold, const std::vector<double>& grid, const FitOptions& options) {
@@ -234,7 +251,7 @@ Evaluation evaluate_folds(const Dataset& labels, const folds::FoldMaker& maker, 
     if (o.lambda) {
         curve.grid = lambda_grid();
         curve.error.assign(curve.grid.size(), 0.0);
-        curve.folds = std::min(P, std::max(1, o.lambda_folds));
+        curve.folds = lambda_fold_count(labels, o.lambda_folds);
     }
     std::vector<char> is_lambda_fold(static_cast<size_t>(P), 0);
     for (int f = 0; f < curve.folds; ++f) is_lambda_fold[static_cast<size_t>(lambda_fold_person(f, curve.folds, P))] = 1;
@@ -275,11 +292,11 @@ Evaluation evaluate_folds(const Dataset& labels, const folds::FoldMaker& maker, 
 LambdaCurve lambda_curve(const Dataset& labels, const folds::FoldMaker& maker, int max_folds, const Progress& progress,
                          const std::atomic<bool>* cancel) {
     const int P = labels.person_count(), E = labels.expression_count();
-    if (P < 3) throw InputError("cross-validation needs at least 3 persons");
+    check_lambda_foldable(labels);
     LambdaCurve curve;
     curve.grid = lambda_grid();
     curve.error.assign(curve.grid.size(), 0.0);
-    curve.folds = std::min(P, std::max(1, max_folds));
+    curve.folds = lambda_fold_count(labels, max_folds);
     folds::for_each_fold<std::vector<double>>(
         curve.folds, maker.parallel, "lambda cross-validation", progress, cancel,
         [&](int f) {
@@ -304,11 +321,17 @@ void check_evaluable(const Dataset& labels) {
 
 namespace {
 
-folds::FoldMaker gram_maker(const std::shared_ptr<folds::ShapeGram>& gram, const TrainOptions& train) {
-    return {[gram, train](const folds::FoldSpec& spec, const std::vector<Eigen::Index>& held) {
-                return folds::gram_fold(*gram, spec, held, train);
-            },
-            true};
+// The folds an evaluation asks its maker for: leave-one-person-out for classification and
+// transfer, leave-one-expression-out for transfer, or only the lambda folds.
+std::vector<folds::FoldRequest> evaluation_requests(const Dataset& labels, const EvaluationOptions& o) {
+    const int P = labels.person_count(), E = labels.expression_count();
+    std::vector<folds::FoldRequest> requests;
+    if (o.lambda && !o.transfer && !o.classify) return lambda_requests(labels, o.lambda_folds);
+    if (o.transfer || o.classify)
+        for (int p = 0; p < P; ++p) requests.push_back({folds::without_person(P, E, p), folds::columns_of_person(labels, p)});
+    if (o.transfer)
+        for (int e = 0; e < E; ++e) requests.push_back({folds::without_expression(P, E, e), folds::columns_of_expression(labels, e)});
+    return requests;
 }
 
 // Both kinds of data: the ranks first (when asked, from the Gram matrix the folds then share),
@@ -326,12 +349,13 @@ Evaluation evaluate_any(const Data& data, const Dataset& labels, EvaluationOptio
     }
     std::shared_ptr<Dataset> dense;  // the direct engine's formed shapes of factored data, for the run
     folds::FoldMaker maker;
+    const std::vector<folds::FoldRequest> requests = evaluation_requests(labels, o);
     if (gram && o.engine == FoldEngine::gram)
-        maker = gram_maker(gram, o.train);
+        maker = folds::gram_fold_maker(gram, o.train);
     else if constexpr (std::is_same_v<Data, FactoredDataset>)
-        maker = folds::fold_maker(data, o.train, o.engine, gram, dense);
+        maker = folds::fold_maker(data, o.train, o.engine, requests, dense);
     else
-        maker = folds::fold_maker(data, o.train, o.engine, gram);
+        maker = folds::fold_maker(data, o.train, o.engine, requests);
     Evaluation out;
     if (o.lambda && !o.transfer && !o.classify)
         out.lambda = lambda_curve(labels, maker, o.lambda_folds, o.progress, o.cancel);
@@ -356,9 +380,11 @@ Evaluation evaluate(const FactoredDataset& data, const EvaluationOptions& o) {
 namespace folds {
 LambdaCurve cross_validate_lambdas(const ShapeGram& shapes, const TrainOptions& train, int max_folds, const Progress& progress,
                                    const std::atomic<bool>* cancel) {
-    const FoldMaker maker{
-        [&shapes, train](const FoldSpec& spec, const std::vector<Eigen::Index>& held) { return gram_fold(shapes, spec, held, train); },
-        true};
+    auto workspaces = std::make_shared<FoldWorkspaces>();
+    const FoldMaker maker{[&shapes, train, workspaces](const FoldSpec& spec, const std::vector<Eigen::Index>& held) {
+                              return gram_fold(shapes, spec, held, train, true, workspaces.get());
+                          },
+                          true};
     return lambda_curve(shapes.labels, maker, max_folds, progress, cancel);
 }
 }  // namespace folds
@@ -366,16 +392,17 @@ LambdaCurve cross_validate_lambdas(const ShapeGram& shapes, const TrainOptions& 
 LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds, const Progress& progress,
                                    const std::atomic<bool>* cancel, FoldEngine engine) {
     validate_dataset(data, "dataset");
-    std::shared_ptr<folds::ShapeGram> gram;
-    return lambda_curve(data, folds::fold_maker(data, train, engine, gram), max_folds, progress, cancel);
+    check_lambda_foldable(data);
+    return lambda_curve(data, folds::fold_maker(data, train, engine, lambda_requests(data, max_folds)), max_folds, progress, cancel);
 }
 
 LambdaCurve cross_validate_lambdas(const FactoredDataset& data, const TrainOptions& train, int max_folds, const Progress& progress,
-                                   const std::atomic<bool>* cancel) {
+                                   const std::atomic<bool>* cancel, FoldEngine engine) {
     validate_dataset(data, "dataset");
-    std::shared_ptr<folds::ShapeGram> gram;
+    check_lambda_foldable(data.labels);
     std::shared_ptr<Dataset> dense;
-    return lambda_curve(data.labels, folds::fold_maker(data, train, FoldEngine::gram, gram, dense), max_folds, progress, cancel);
+    return lambda_curve(data.labels, folds::fold_maker(data, train, engine, lambda_requests(data.labels, max_folds), dense), max_folds,
+                        progress, cancel);
 }
 
 }  // namespace apathy

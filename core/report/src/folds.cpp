@@ -26,7 +26,8 @@ Dataset fold_labels(const Dataset& cohort, const FoldSpec& spec) {
     return labels;
 }
 
-// Rows of the 3N dimension per Gram update: 256 x (P*E) doubles stay in cache while centred.
+// Rows of the 3N dimension per Gram update: each rank update reads and writes G's lower half
+// (25 MB for a 100 x 25 cohort), so it takes thousands of rows to keep the update compute-bound.
 constexpr Eigen::Index kChunkRows = 4096;
 
 }  // namespace
@@ -44,12 +45,14 @@ ShapeGram shape_gram(const Dataset& data) {
 #pragma omp parallel
     {
         Eigen::MatrixXd& gram = partial[static_cast<size_t>(omp_get_thread_num())];
-        gram.setZero(n, n);
+        resize_on_huge_pages(gram, n, n);
+        gram.setZero();
         Eigen::MatrixXd centred;
         // Static: the same chunks per thread on every run, so G is bit-identical between runs.
 #pragma omp for schedule(static)
         for (long c = 0; c < chunks; ++c) {
             const Eigen::Index begin = c * kChunkRows, count = std::min(kChunkRows, rows - begin);
+            resize_on_huge_pages(centred, count, n);
             centred = data.shapes.middleRows(begin, count);
             centred.colwise() -= mean.segment(begin, count);
             gram.selfadjointView<Eigen::Lower>().rankUpdate(centred.transpose());
@@ -58,7 +61,7 @@ ShapeGram shape_gram(const Dataset& data) {
     ShapeGram out;
     out.gram = std::move(partial[0]);
     for (size_t t = 1; t < partial.size(); ++t) out.gram += partial[t];
-    out.gram = out.gram.selfadjointView<Eigen::Lower>();
+    for (Eigen::Index j = 1; j < n; ++j) out.gram.col(j).head(j) = out.gram.row(j).head(j).transpose();  // in place: no fresh 50 MB
     out.row_sums = out.gram.rowwise().sum();
     out.labels.persons = data.persons;
     out.labels.expressions = data.expressions;
@@ -78,8 +81,12 @@ ShapeGram shape_gram(const FactoredDataset& data) {
     return out;
 }
 
+FoldWorkspaces::FoldWorkspaces() : spaces_(static_cast<size_t>(omp_get_max_threads())) {}
+
+FoldWorkspaces::Space& FoldWorkspaces::of_this_thread() { return spaces_.at(static_cast<size_t>(omp_get_thread_num())); }
+
 Fold gram_fold(const ShapeGram& shapes, const FoldSpec& spec, const std::vector<Eigen::Index>& held, const TrainOptions& options,
-               bool pursuit) {
+               bool pursuit, FoldWorkspaces* workspaces) {
     const Eigen::MatrixXd& G = shapes.gram;
     const int P = shapes.labels.person_count(), E = shapes.labels.expression_count();
     const int Pf = static_cast<int>(spec.persons.size()), Ef = static_cast<int>(spec.expressions.size());
@@ -96,50 +103,59 @@ Fold gram_fold(const ShapeGram& shapes, const FoldSpec& spec, const std::vector<
     a /= m;
     const double b = kept.dot(a) / m;
 
-    // The fold's mode-2 and mode-3 Grams of its centred tensor: <x_pe - mu, x_qf - mu> summed.
-    Eigen::MatrixXd g2(Pf, Pf), g3(Ef, Ef);
-    for (int i = 0; i < Pf; ++i)
-        for (int j = 0; j <= i; ++j) {
-            double sum = 0;
-            for (int e : spec.expressions) {
-                const Eigen::Index ci = column(spec.persons[static_cast<size_t>(i)], e),
-                                   cj = column(spec.persons[static_cast<size_t>(j)], e);
-                sum += G(ci, cj) - a[ci] - a[cj] + b;
-            }
-            g2(i, j) = g2(j, i) = sum;
-        }
-    for (int i = 0; i < Ef; ++i)
-        for (int j = 0; j <= i; ++j) {
-            double sum = 0;
-            for (int p : spec.persons) {
-                const Eigen::Index ci = column(p, spec.expressions[static_cast<size_t>(i)]),
-                                   cj = column(p, spec.expressions[static_cast<size_t>(j)]);
-                sum += G(ci, cj) - a[ci] - a[cj] + b;
-            }
-            g3(i, j) = g3(j, i) = sum;
-        }
+    Eigen::MatrixXd g2, g3;
+    fold_mode_grams(
+        spec, P, [&G](Eigen::Index ci, Eigen::Index cj) { return G(ci, cj); }, a, b, g2, g3);
     const Dataset labels = fold_labels(shapes.labels, spec);
     Hosvd h = hosvd_from_mode_grams(g2, g3, training_ranks(labels.expressions, options.ranks));
 
-    // K = U3 (x) U2 over the whole grid, zero on the held-out persons and expressions.
-    Eigen::MatrixXd U2 = Eigen::MatrixXd::Zero(P, h.person_rank()), U3 = Eigen::MatrixXd::Zero(E, h.expression_rank());
-    for (int i = 0; i < Pf; ++i) U2.row(spec.persons[static_cast<size_t>(i)]) = h.person_basis.row(i);
-    for (int i = 0; i < Ef; ++i) U3.row(spec.expressions[static_cast<size_t>(i)]) = h.expression_basis.row(i);
-    const Eigen::MatrixXd T = times_core_kron(G, U2, U3);  // G K: n x L2*L3
+    Eigen::MatrixXd U2, U3;
+    grid_bases(h, spec, P, E, U2, U3);
+    FoldWorkspaces::Space own;
+    FoldWorkspaces::Space& space = workspaces ? workspaces->of_this_thread() : own;
+    const Eigen::MatrixXd& T = space.products;
+    times_core_kron(G, U2, U3, space.products, space.products_intermediate);  // G K: n x L2*L3
+    space.transposed = T.transpose();
+    times_core_kron(space.transposed, U2, U3, space.core, space.core_intermediate);  // (K^T G K)^T
+    FoldProducts products;
+    products.core_gram = space.core.transpose();
+    products.held_products.resize(T.cols(), static_cast<Eigen::Index>(held.size()));
+    products.held_diagonal.resize(static_cast<Eigen::Index>(held.size()));
+    for (size_t i = 0; i < held.size(); ++i) {
+        products.held_products.col(static_cast<Eigen::Index>(i)) = T.row(held[i]).transpose();
+        products.held_diagonal[static_cast<Eigen::Index>(i)] = G(held[i], held[i]);
+    }
+    products.a = std::move(a);
+    products.b = b;
+    return finish_fold(labels, std::move(h), U2, U3, products, held, options, pursuit);
+}
+
+void grid_bases(const Hosvd& h, const FoldSpec& spec, int P, int E, Eigen::MatrixXd& U2, Eigen::MatrixXd& U3) {
+    U2 = Eigen::MatrixXd::Zero(P, h.person_rank());
+    U3 = Eigen::MatrixXd::Zero(E, h.expression_rank());
+    for (size_t i = 0; i < spec.persons.size(); ++i) U2.row(spec.persons[i]) = h.person_basis.row(static_cast<Eigen::Index>(i));
+    for (size_t i = 0; i < spec.expressions.size(); ++i) U3.row(spec.expressions[i]) = h.expression_basis.row(static_cast<Eigen::Index>(i));
+}
+
+Fold finish_fold(const Dataset& labels, Hosvd h, const Eigen::MatrixXd& U2, const Eigen::MatrixXd& U3, const FoldProducts& products,
+                 const std::vector<Eigen::Index>& held, const TrainOptions& options, bool pursuit) {
+    const Eigen::VectorXd& a = products.a;
+    const double b = products.b;
+    // With the fold mean mu: M = X K - mu kappa^T, alpha = K^T a (the formulas at the top of folds.hpp).
     const Eigen::VectorXd kappa = core_kron(U2.colwise().sum().transpose(), U3.colwise().sum().transpose());
-    const Eigen::VectorXd alpha = T.transpose() * kept / m;
-    const Eigen::MatrixXd Tt = T.transpose();
-    Eigen::MatrixXd core_gram = times_core_kron(Tt, U2, U3).transpose();  // K^T G K
+    const Eigen::Map<const Eigen::MatrixXd> a_row(a.data(), 1, a.size());
+    const Eigen::VectorXd alpha = times_core_kron(a_row, U2, U3).transpose();
+    Eigen::MatrixXd core_gram = products.core_gram;
     core_gram -= alpha * kappa.transpose() + kappa * alpha.transpose() - b * kappa * kappa.transpose();
     core_gram = (0.5 * (core_gram + core_gram.transpose())).eval();
 
     Fold fold;
-    fold.projections.resize(T.cols(), static_cast<Eigen::Index>(held.size()));
+    fold.projections.resize(core_gram.rows(), static_cast<Eigen::Index>(held.size()));
     fold.energies.resize(static_cast<Eigen::Index>(held.size()));
     for (size_t i = 0; i < held.size(); ++i) {
-        const Eigen::Index j = held[i];
-        fold.projections.col(static_cast<Eigen::Index>(i)) = T.row(j).transpose() - alpha - kappa * (a[j] - b);
-        fold.energies[static_cast<Eigen::Index>(i)] = std::max(0.0, G(j, j) - 2 * a[j] + b);
+        const Eigen::Index j = held[i], column = static_cast<Eigen::Index>(i);
+        fold.projections.col(column) = products.held_products.col(column) - alpha - kappa * (a[j] - b);
+        fold.energies[column] = std::max(0.0, products.held_diagonal[column] - 2 * a[j] + b);
     }
     fold.model = model_from_hosvd(labels, std::move(h), options.lambdas, std::move(core_gram), pursuit);
     return fold;
@@ -205,12 +221,17 @@ Fold direct_fold(const Dataset& data, const FoldSpec& spec, const std::vector<Ei
     return fold;
 }
 
-FoldMaker fold_maker(const Dataset& data, const TrainOptions& train, FoldEngine engine, std::shared_ptr<ShapeGram>& gram) {
-    if (engine == FoldEngine::gram) {
-        gram = std::make_shared<ShapeGram>(shape_gram(data));
-        return {[gram, train](const FoldSpec& spec, const std::vector<Eigen::Index>& held) { return gram_fold(*gram, spec, held, train); },
-                true};
-    }
+FoldMaker gram_fold_maker(const std::shared_ptr<const ShapeGram>& gram, const TrainOptions& train) {
+    auto workspaces = std::make_shared<FoldWorkspaces>();
+    return {[gram, train, workspaces](const FoldSpec& spec, const std::vector<Eigen::Index>& held) {
+                return gram_fold(*gram, spec, held, train, true, workspaces.get());
+            },
+            true};
+}
+
+FoldMaker fold_maker(const Dataset& data, const TrainOptions& train, FoldEngine engine, const std::vector<FoldRequest>& requests) {
+    if (engine == FoldEngine::gram) return gram_fold_maker(std::make_shared<ShapeGram>(shape_gram(data)), train);
+    if (engine == FoldEngine::streamed) return streamed_fold_maker(data, train, requests);
     auto buffer = std::make_shared<Dataset>();
     return {[&data, train, buffer](const FoldSpec& spec, const std::vector<Eigen::Index>& held) {
                 return direct_fold(data, spec, held, train, *buffer);
@@ -218,15 +239,20 @@ FoldMaker fold_maker(const Dataset& data, const TrainOptions& train, FoldEngine 
             false};
 }
 
-FoldMaker fold_maker(const FactoredDataset& data, const TrainOptions& train, FoldEngine engine, std::shared_ptr<ShapeGram>& gram,
+FoldMaker fold_maker(const FactoredDataset& data, const TrainOptions& train, FoldEngine engine, const std::vector<FoldRequest>& requests,
                      std::shared_ptr<Dataset>& dense) {
     if (engine == FoldEngine::direct) {
         dense = std::make_shared<Dataset>(data.dense());
-        return fold_maker(*dense, train, engine, gram);
+        return fold_maker(*dense, train, engine, requests);
     }
-    gram = std::make_shared<ShapeGram>(shape_gram(data));
-    return {[gram, train](const FoldSpec& spec, const std::vector<Eigen::Index>& held) { return gram_fold(*gram, spec, held, train); },
-            true};
+    if (engine == FoldEngine::gram) return gram_fold_maker(std::make_shared<ShapeGram>(shape_gram(data)), train);
+    // Streamed over the isometric coordinates, which have the shapes' inner products (see
+    // compute_hosvd_factored), so the folds are the same without forming the shapes.
+    Dataset coordinates;
+    coordinates.persons = data.labels.persons;
+    coordinates.expressions = data.labels.expressions;
+    coordinates.shapes = isometric_coordinates(data.basis, data.coefficients.colwise() - data.coefficients.rowwise().mean());
+    return streamed_fold_maker(coordinates, train, requests);
 }
 
 std::vector<Eigen::Index> columns_of_person(const Dataset& labels, int p) {

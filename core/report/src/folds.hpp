@@ -51,10 +51,74 @@ ShapeGram shape_gram(const Dataset& data);
 /// From the factored form (offset + basis * coefficients) without forming the shapes.
 ShapeGram shape_gram(const FactoredDataset& data);
 
+/// Scratch matrices reused from fold to fold, one set per OpenMP thread: a fold's products with G
+/// are megabytes (50 at the rank search's largest ranks), and faulting in fresh pages for them
+/// cost more than the products (on the 2-core machine, 1.4 s of the rank search's 37 folds, 0.6 s
+/// with the pages reused).
+class FoldWorkspaces {
+public:
+    struct Space {
+        // Each keeps one size from fold to fold (a matrix resized is a fresh allocation).
+        Eigen::MatrixXd products, products_intermediate, transposed, core, core_intermediate;
+    };
+    FoldWorkspaces();
+    Space& of_this_thread();
+
+private:
+    std::vector<Space> spaces_;
+};
+
+/// The mode-2 and mode-3 Grams of a fold's own centred tensor (<x_pe - mu, x_qf - mu> summed) from
+/// the cohort Gram's entries `entry(ci, cj)` (only pairs within one expression or within one person
+/// are read) and a and b (above). The gram and streamed engines keep those entries differently.
+template <typename Entry>
+void fold_mode_grams(const FoldSpec& spec, int P, const Entry& entry, const Eigen::VectorXd& a, double b, Eigen::MatrixXd& g2,
+                     Eigen::MatrixXd& g3) {
+    const int Pf = static_cast<int>(spec.persons.size()), Ef = static_cast<int>(spec.expressions.size());
+    auto column = [P](int p, int e) { return static_cast<Eigen::Index>(p) + static_cast<Eigen::Index>(P) * e; };
+    g2.resize(Pf, Pf);
+    g3.resize(Ef, Ef);
+    for (int i = 0; i < Pf; ++i)
+        for (int j = 0; j <= i; ++j) {
+            double sum = 0;
+            for (int e : spec.expressions) {
+                const Eigen::Index ci = column(spec.persons[static_cast<size_t>(i)], e),
+                                   cj = column(spec.persons[static_cast<size_t>(j)], e);
+                sum += entry(ci, cj) - a[ci] - a[cj] + b;
+            }
+            g2(i, j) = g2(j, i) = sum;
+        }
+    for (int i = 0; i < Ef; ++i)
+        for (int j = 0; j <= i; ++j) {
+            double sum = 0;
+            for (int p : spec.persons) {
+                const Eigen::Index ci = column(p, spec.expressions[static_cast<size_t>(i)]),
+                                   cj = column(p, spec.expressions[static_cast<size_t>(j)]);
+                sum += entry(ci, cj) - a[ci] - a[cj] + b;
+            }
+            g3(i, j) = g3(j, i) = sum;
+        }
+}
+
+/// U2 and U3 over the whole grid (K = U3 (x) U2), zero on the persons and expressions outside the fold.
+void grid_bases(const Hosvd& fold_hosvd, const FoldSpec& spec, int P, int E, Eigen::MatrixXd& U2, Eigen::MatrixXd& U3);
+
+/// What both engines compute of a fold, in the cohort's centred coordinates: K^T G K, (G K)_j and
+/// G_jj of the held-out columns j, and a and b; `finish_fold` corrects them for the fold's mean.
+struct FoldProducts {
+    Eigen::MatrixXd core_gram;      ///< K^T G K (full, symmetric)
+    Eigen::MatrixXd held_products;  ///< (G K)_j, a column per held-out column
+    Eigen::VectorXd held_diagonal;  ///< G_jj
+    Eigen::VectorXd a;
+    double b = 0;
+};
+Fold finish_fold(const Dataset& labels, Hosvd hosvd, const Eigen::MatrixXd& U2, const Eigen::MatrixXd& U3, const FoldProducts& products,
+                 const std::vector<Eigen::Index>& held, const TrainOptions& options, bool pursuit);
+
 /// The fold of `spec` and the held-out cohort columns `held`.
 /// Without `pursuit` the fold's model has no apathy-centred axes (see truncate_fold).
 Fold gram_fold(const ShapeGram& shapes, const FoldSpec& spec, const std::vector<Eigen::Index>& held, const TrainOptions& options,
-               bool pursuit = true);
+               bool pursuit = true, FoldWorkspaces* workspaces = nullptr);
 /// The fold at lower ranks (L2 <= the fold's, L3 <= the fold's): the leading columns of U2 and U3 are
 /// the truncated HOSVD's at those ranks, so this equals gram_fold with those ranks asked for.
 /// Without `pursuit` the truncated model has no apathy-centred axes (rank cross-validation fits with
@@ -65,16 +129,31 @@ Fold truncate_fold(const Fold& fold, int person_rank, int expression_rank, bool 
 Fold direct_fold(const Dataset& data, const FoldSpec& spec, const std::vector<Eigen::Index>& held, const TrainOptions& options,
                  Dataset& buffer);
 
+/// A fold to make: what it trains on and the held-out columns asked for.
+struct FoldRequest {
+    FoldSpec spec;
+    std::vector<Eigen::Index> held;
+};
+/// The requested folds together, in two passes over the shapes and without the Gram matrix (see
+/// streamed_folds.cpp): for few folds, cheaper than shape_gram; equal to gram_fold's folds.
+std::vector<Fold> streamed_folds(const Dataset& data, const std::vector<FoldRequest>& requests, const TrainOptions& options,
+                                 bool pursuit = true);
+
 /// Makes the fold of a spec with the given held-out columns; `parallel` when folds may be made from
 /// several threads at once (each then runs on one thread).
 struct FoldMaker {
     std::function<Fold(const FoldSpec&, const std::vector<Eigen::Index>&)> make;
     bool parallel = false;
 };
-/// The engine's maker for a dataset (gram: computes the Gram matrix now, into `gram`).
-FoldMaker fold_maker(const Dataset& data, const TrainOptions& train, FoldEngine engine, std::shared_ptr<ShapeGram>& gram);
+/// The gram engine's maker on a computed Gram matrix.
+FoldMaker gram_fold_maker(const std::shared_ptr<const ShapeGram>& gram, const TrainOptions& train);
+/// The streamed engine's maker: makes the `requests` now; it makes no other folds.
+FoldMaker streamed_fold_maker(const Dataset& data, const TrainOptions& train, const std::vector<FoldRequest>& requests);
+/// The engine's maker for a dataset, for the folds `requests` (the streamed engine makes them now;
+/// the gram engine computes the Gram matrix now). The direct engine's maker refers to `data`.
+FoldMaker fold_maker(const Dataset& data, const TrainOptions& train, FoldEngine engine, const std::vector<FoldRequest>& requests);
 /// For a factored dataset (direct: forms the shapes, into `dense`).
-FoldMaker fold_maker(const FactoredDataset& data, const TrainOptions& train, FoldEngine engine, std::shared_ptr<ShapeGram>& gram,
+FoldMaker fold_maker(const FactoredDataset& data, const TrainOptions& train, FoldEngine engine, const std::vector<FoldRequest>& requests,
                      std::shared_ptr<Dataset>& dense);
 
 /// Runs `count` folds, in parallel when `parallel`, and hands each outcome to `merge` in fold order,

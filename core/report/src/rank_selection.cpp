@@ -213,17 +213,18 @@ RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions& 
     set.person_folds.resize(set.held_persons.size());
     set.expression_folds.resize(static_cast<size_t>(E));
     const int person_count = static_cast<int>(set.held_persons.size());
+    FoldWorkspaces workspaces;
     for_each_fold<Fold>(
         person_count + E, true, "rank cross-validation folds", progress, cancel,
         [&](int f) {
             if (f < person_count) {
                 const int p = set.held_persons[static_cast<size_t>(f)];
-                return gram_fold(shapes, without_person(P, E, p), columns_of_person(labels, p), largest, /*pursuit=*/false);
+                return gram_fold(shapes, without_person(P, E, p), columns_of_person(labels, p), largest, /*pursuit=*/false, &workspaces);
             }
             const int e = f - person_count;
             std::vector<Eigen::Index> held;
             for (int p : set.fitted_persons) held.push_back(labels.column(p, e));
-            return gram_fold(shapes, without_expression(P, E, e), held, largest, /*pursuit=*/false);
+            return gram_fold(shapes, without_expression(P, E, e), held, largest, /*pursuit=*/false, &workspaces);
         },
         [&](int f, Fold& fold) {
             (f < person_count ? set.person_folds[static_cast<size_t>(f)] : set.expression_folds[static_cast<size_t>(f - person_count)]) =
@@ -296,15 +297,18 @@ CrossValidatedTraining cross_validated(const Data& data, TrainOptions options, b
     }();
     const bool too_small = labels.person_count() < 4 || labels.expression_count() < 4, wanted = ranks;
     ranks = ranks && !too_small;
+    // The rank search needs the Gram matrix, and the lambda folds then share it; lambdas alone
+    // stream their ten folds, which costs a fraction of the Gram.
     std::optional<folds::ShapeGram> gram;
-    if (ranks || lambdas) gram = folds::shape_gram(data);
     if (ranks) {
+        gram = folds::shape_gram(data);
         out.ranks = folds::cross_validate_ranks(*gram, options, {}, progress, cancel);
         options.ranks.person_rank = out.ranks->person_rank;
         options.ranks.expression_rank = out.ranks->expression_rank;
     }
     if (lambdas) {
-        out.lambdas = folds::cross_validate_lambdas(*gram, options, 10, progress, cancel);
+        out.lambdas = gram ? folds::cross_validate_lambdas(*gram, options, 10, progress, cancel)
+                           : cross_validate_lambdas(data, options, 10, progress, cancel, FoldEngine::streamed);
         options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = out.lambdas->best;
     }
     out.model = train_model(data, options);

@@ -56,6 +56,11 @@ Hosvd hosvd_from_mode_grams(const Eigen::MatrixXd& person_gram, const Eigen::Mat
 /// X (U3 (x) U2) for X of rows x (P*E) (column p + P*e): rows x (L2*L3), column l2 + L2*l3, the
 /// order of M's columns. It is M for X the centred shapes. Two GEMMs: X is read once.
 Eigen::MatrixXd times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd& person_basis, const Eigen::MatrixXd& expression_basis);
+/// The same into `out`, with `workspace` for the intermediate product: both keep their storage
+/// between calls of the same sizes (for loops over folds, where fresh pages cost more than the
+/// products).
+void times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd& person_basis, const Eigen::MatrixXd& expression_basis,
+                     Eigen::MatrixXd& out, Eigen::MatrixXd& workspace);
 
 /// Truncated HOSVD of a 3N x (P*E) shape matrix (column p + P*e). Memory beyond the input:
 /// O(3N * L2 * L3) for M plus per-thread chunks; the centred tensor is never materialised.

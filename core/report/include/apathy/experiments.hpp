@@ -49,9 +49,13 @@ struct LambdaCurve {
 
 /// How the cross-validation folds are computed. `gram`: from one Gram matrix of the shapes
 /// (P*E square), each fold in the span of the data without passes over the 3N-sized shapes, folds
-/// in parallel; `direct`: by training on a copy of each fold's shapes. The two agree to rounding
-/// (tests/core/test_experiments.cpp); `direct` is the reference.
-enum class FoldEngine { gram, direct };
+/// in parallel; the Gram matrix costs about eight trainings, the folds little after it, so it
+/// serves many folds (an evaluation's P + E). `streamed`: all the folds together in two passes
+/// over the shapes, from the parts of the Gram matrix the folds' mode Grams read, which costs
+/// about two trainings plus a fraction of one per fold, so it serves few folds (lambda
+/// cross-validation's ten). `direct`: by training on a copy of each fold's shapes. The three agree
+/// to rounding (tests/core/test_experiments.cpp); `direct` is the reference.
+enum class FoldEngine { gram, streamed, direct };
 
 struct EvaluationOptions {
     TrainOptions train;
@@ -102,8 +106,9 @@ namespace apathy {
 /// out, evenly spread, to bound the time. evaluate() with options.lambda gives the same curve
 /// from its own leave-one-person-out folds, without training again.
 LambdaCurve cross_validate_lambdas(const Dataset& data, const TrainOptions& train, int max_folds = 10, const Progress& progress = {},
-                                   const std::atomic<bool>* cancel = nullptr, FoldEngine engine = FoldEngine::gram);
+                                   const std::atomic<bool>* cancel = nullptr, FoldEngine engine = FoldEngine::streamed);
 LambdaCurve cross_validate_lambdas(const FactoredDataset& data, const TrainOptions& train, int max_folds = 10,
-                                   const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
+                                   const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr,
+                                   FoldEngine engine = FoldEngine::streamed);
 
 }  // namespace apathy
