@@ -114,15 +114,11 @@ std::string space_markdown(const Model& m) {
 // How the evaluated models' ranks were chosen: the rule, the pair, why, and (cv) every score.
 nlohmann::json ranks_json(const RankReason& reason, int person_rank, int expression_rank) {
     nlohmann::json scores = nlohmann::json::array();
-    for (const RankScore& s : reason.scores)
-        scores.push_back({{"person_rank", s.person_rank},
-                          {"expression_rank", s.expression_rank},
-                          {"expression_transfer", s.expression_transfer},
-                          {"person_transfer", s.person_transfer},
-                          {"star_transfer", s.star_transfer},
-                          {"centroid_error", s.centroid_error},
-                          {"star_error", s.star_error},
-                          {"score", s.score}});
+    for (const RankScore& s : reason.scores) {
+        nlohmann::json score = {{"person_rank", s.person_rank}, {"expression_rank", s.expression_rank}};
+        for (const auto& [name, value] : named_figures(s)) score[name] = value;
+        scores.push_back(score);
+    }
     return {{"rule", reason.rule},
             {"person_rank", person_rank},
             {"expression_rank", expression_rank},

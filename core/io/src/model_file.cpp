@@ -14,15 +14,11 @@ namespace {
 
 json rank_reason_json(const RankReason& reason) {
     json scores = json::array();
-    for (const RankScore& s : reason.scores)
-        scores.push_back({{"person_rank", s.person_rank},
-                          {"expression_rank", s.expression_rank},
-                          {"expression_transfer", s.expression_transfer},
-                          {"person_transfer", s.person_transfer},
-                          {"centroid_error", s.centroid_error},
-                          {"star_error", s.star_error},
-                          {"star_transfer", s.star_transfer},
-                          {"score", s.score}});
+    for (const RankScore& s : reason.scores) {
+        json score = {{"person_rank", s.person_rank}, {"expression_rank", s.expression_rank}};
+        for (const auto& [name, value] : named_figures(s)) score[name] = value;
+        scores.push_back(score);
+    }
     return {{"rule", reason.rule}, {"summary", reason.summary}, {"scores", scores}};
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Why a model has its ranks: kept with the model (model file, `apathy info`, the viewer).
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace apathy {
@@ -18,6 +19,16 @@ struct RankScore {
     double star_transfer = 0;
     double score = 0;  ///< the mean of those that apply: (b), (c), and with a star (s) and the star rule, with emotions the centroids
 };
+
+/// A score's figures by the names the model file and report.json give them.
+inline std::vector<std::pair<const char*, double>> named_figures(const RankScore& s) {
+    return {{"expression_transfer", s.expression_transfer},
+            {"person_transfer", s.person_transfer},
+            {"centroid_error", s.centroid_error},
+            {"star_error", s.star_error},
+            {"star_transfer", s.star_transfer},
+            {"score", s.score}};
+}
 
 /// How a model's ranks were chosen, kept in the model file; `apathy info` and the viewer show it.
 struct RankReason {
