@@ -18,9 +18,10 @@ export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 # Leaks inside Mesa, X and fontconfig (not apathy's) are listed in tests/sanitizers/lsan.supp.
 export LSAN_OPTIONS="suppressions=$(pwd)/tests/sanitizers/lsan.supp:print_suppressions=0"
 cd build-sanitize
-# Three numeric repeats that the Release suite (scripts/test.sh) runs in 10-20 s each take 3-6.5 min
-# each here (rank cross-validation on the 24,591-vertex head, the CLI's default evaluation with its
-# rank search, both engines of a real-face evaluation): their code paths run here on planted data
-# ("cross-validated ranks on a planted tensor", "train_cross_validated", "folds in the span").
-slow_numeric_repeats="recorded ranks are the ones cross-validation chooses|evaluate writes report.json with every figure|folds of a factored real-face cohort from its coefficients give the evaluation"
+# Numeric repeats that the Release suite (scripts/test.sh) runs in seconds take minutes here: rank
+# cross-validation on the 24,591-vertex head, the CLI's default evaluation with its rank search,
+# both engines of a real-face evaluation (3-6.5 min each), and the built-in cohort's classification
+# (50 s). Their code paths run here on planted data ("cross-validated ranks on a planted tensor",
+# "train_cross_validated", "folds in the span", the streamed folds).
+slow_numeric_repeats="recorded ranks are the ones cross-validation chooses|evaluate writes report.json with every figure|folds of a factored real-face cohort from its coefficients give the evaluation|cohort: nearest-centroid emotion classification"
 ctest --output-on-failure --parallel 2 -E "$slow_numeric_repeats" "$@"

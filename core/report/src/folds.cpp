@@ -18,19 +18,18 @@ std::vector<int> all_but(int count, int removed) {
     return kept;
 }
 
-// The labels of the kept grid, in the order the fold's columns have (Dataset::column).
+// Rows of the 3N dimension per Gram update: each rank update reads and writes G's lower half
+// (25 MB for a 100 x 25 cohort), so it takes thousands of rows to keep the update compute-bound.
+constexpr Eigen::Index kChunkRows = 4096;
+
+}  // namespace
+
 Dataset fold_labels(const Dataset& cohort, const FoldSpec& spec) {
     Dataset labels;
     for (int p : spec.persons) labels.persons.push_back(cohort.persons[static_cast<size_t>(p)]);
     for (int e : spec.expressions) labels.expressions.push_back(cohort.expressions[static_cast<size_t>(e)]);
     return labels;
 }
-
-// Rows of the 3N dimension per Gram update: each rank update reads and writes G's lower half
-// (25 MB for a 100 x 25 cohort), so it takes thousands of rows to keep the update compute-bound.
-constexpr Eigen::Index kChunkRows = 4096;
-
-}  // namespace
 
 FoldSpec without_person(int P, int E, int person) { return {all_but(P, person), all_but(E, -1)}; }
 

@@ -31,6 +31,8 @@ namespace apathy::folds {
 struct FoldSpec {
     std::vector<int> persons, expressions;
 };
+/// The labels of the kept grid, in the order the fold's columns have (Dataset::column).
+Dataset fold_labels(const Dataset& cohort, const FoldSpec& spec);
 FoldSpec without_person(int person_count, int expression_count, int person);
 FoldSpec without_expression(int person_count, int expression_count, int expression);
 

@@ -126,8 +126,7 @@ FoldWork start_fold(const BlockSums& sums, const Dataset& cohort, const FoldRequ
     };
     Eigen::MatrixXd g2, g3;
     fold_mode_grams(spec, P, entry, w.a, w.b, g2, g3);
-    for (int p : spec.persons) w.labels.persons.push_back(cohort.persons[static_cast<size_t>(p)]);
-    for (int e : spec.expressions) w.labels.expressions.push_back(cohort.expressions[static_cast<size_t>(e)]);
+    w.labels = fold_labels(cohort, spec);
     w.hosvd = hosvd_from_mode_grams(g2, g3, training_ranks(w.labels.expressions, options.ranks));
     grid_bases(w.hosvd, spec, P, E, w.U2, w.U3);
     return w;
