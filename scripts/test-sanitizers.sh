@@ -20,8 +20,10 @@ export LSAN_OPTIONS="suppressions=$(pwd)/tests/sanitizers/lsan.supp:print_suppre
 cd build-sanitize
 # Numeric repeats that the Release suite (scripts/test.sh) runs in seconds take minutes here: rank
 # cross-validation on the 24,591-vertex head, the CLI's default evaluation with its rank search,
-# both engines of a real-face evaluation (3-6.5 min each), and the built-in cohort's classification
-# (50 s). Their code paths run here on planted data ("cross-validated ranks on a planted tensor",
-# "train_cross_validated", "folds in the span", the streamed folds).
-slow_numeric_repeats="recorded ranks are the ones cross-validation chooses|evaluate writes report.json with every figure|folds of a factored real-face cohort from its coefficients give the evaluation|cohort: nearest-centroid emotion classification"
+# both engines of a real-face evaluation (3-6.5 min each), the built-in cohort's classification
+# (50 s), and the 43 annotated real photos detected and fitted one by one (134 s: dlib's detector
+# templates are compiled into the photo layer, so they run instrumented). Their code paths run here
+# on planted data ("cross-validated ranks on a planted tensor", "train_cross_validated", "folds in
+# the span", the streamed folds) and on one real photo ("real photo from the command line").
+slow_numeric_repeats="recorded ranks are the ones cross-validation chooses|evaluate writes report.json with every figure|folds of a factored real-face cohort from its coefficients give the evaluation|cohort: nearest-centroid emotion classification|real photos: faces ranked by confidence match the annotated"
 ctest --output-on-failure --parallel 2 -E "$slow_numeric_repeats" "$@"
