@@ -291,18 +291,17 @@ Evaluation evaluate_folds(const Dataset& labels, const folds::FoldMaker& maker, 
 
 LambdaCurve lambda_curve(const Dataset& labels, const folds::FoldMaker& maker, int max_folds, const Progress& progress,
                          const std::atomic<bool>* cancel) {
-    const int P = labels.person_count(), E = labels.expression_count();
     check_lambda_foldable(labels);
+    const std::vector<folds::FoldRequest> requests = lambda_requests(labels, max_folds);  // what the streamed maker made
     LambdaCurve curve;
     curve.grid = lambda_grid();
     curve.error.assign(curve.grid.size(), 0.0);
-    curve.folds = lambda_fold_count(labels, max_folds);
+    curve.folds = static_cast<int>(requests.size());
     folds::for_each_fold<std::vector<double>>(
         curve.folds, maker.parallel, "lambda cross-validation", progress, cancel,
         [&](int f) {
-            const int held = lambda_fold_person(f, curve.folds, P);
-            return lambda_errors(maker.make(folds::without_person(P, E, held), folds::columns_of_person(labels, held)), curve.grid,
-                                 FitOptions{});
+            const folds::FoldRequest& request = requests[static_cast<size_t>(f)];
+            return lambda_errors(maker.make(request.spec, request.held), curve.grid, FitOptions{});
         },
         [&](int, std::vector<double>& errors) {
             for (size_t g = 0; g < errors.size(); ++g) curve.error[g] += errors[g] / curve.folds;
@@ -380,12 +379,9 @@ Evaluation evaluate(const FactoredDataset& data, const EvaluationOptions& o) {
 namespace folds {
 LambdaCurve cross_validate_lambdas(const ShapeGram& shapes, const TrainOptions& train, int max_folds, const Progress& progress,
                                    const std::atomic<bool>* cancel) {
-    auto workspaces = std::make_shared<FoldWorkspaces>();
-    const FoldMaker maker{[&shapes, train, workspaces](const FoldSpec& spec, const std::vector<Eigen::Index>& held) {
-                              return gram_fold(shapes, spec, held, train, true, workspaces.get());
-                          },
-                          true};
-    return lambda_curve(shapes.labels, maker, max_folds, progress, cancel);
+    // The caller owns the Gram matrix for the call: a non-owning pointer to it.
+    const std::shared_ptr<const ShapeGram> borrowed(std::shared_ptr<const ShapeGram>{}, &shapes);
+    return lambda_curve(shapes.labels, gram_fold_maker(borrowed, train), max_folds, progress, cancel);
 }
 }  // namespace folds
 

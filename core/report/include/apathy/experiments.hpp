@@ -51,9 +51,9 @@ struct LambdaCurve {
 /// (P*E square), each fold in the span of the data without passes over the 3N-sized shapes, folds
 /// in parallel; the Gram matrix costs about eight trainings, the folds little after it, so it
 /// serves many folds (an evaluation's P + E). `streamed`: all the folds together in two passes
-/// over the shapes, from the parts of the Gram matrix the folds' mode Grams read, which costs
-/// about two trainings plus a fraction of one per fold, so it serves few folds (lambda
-/// cross-validation's ten). `direct`: by training on a copy of each fold's shapes. The three agree
+/// over the shapes, from the parts of the Gram matrix the folds' mode Grams read; each fold adds
+/// products with the whole tensor, so it serves few folds (lambda cross-validation's ten: a
+/// third of the Gram's time, docs/BENCHMARKS.md). `direct`: by training on a copy of each fold's shapes. The three agree
 /// to rounding (tests/core/test_experiments.cpp); `direct` is the reference.
 enum class FoldEngine { gram, streamed, direct };
 
