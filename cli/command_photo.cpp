@@ -185,7 +185,9 @@ int fit_photo(const Options& o) {
         std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
                     static_cast<int>(face.points.cols()), fit.iterations);
         if (model.star.available && fit.shape.reading.line >= 0)
-            std::printf("nearest emotion %s at strength %.3f\n", fit.shape.reading.emotion.c_str(), fit.shape.reading.strength);
+            std::printf("reads as %s (nearest emotion %s at strength %.3f, off the star by %.0f%% of its distance from apathy)\n",
+                        describe_reading(fit.shape.reading).c_str(), fit.shape.reading.emotion.c_str(), fit.shape.reading.strength,
+                        100 * fit.shape.reading.off_star);
         results.push_back({fit, record});
     }
     if (!o.overlay.empty()) write_png(overlay, o.overlay, existing);

@@ -7,6 +7,7 @@
 #include "apathy/fit.hpp"
 #include "apathy/mesh_io.hpp"
 #include "apathy/model_file.hpp"
+#include "apathy/reading_json.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -90,22 +91,16 @@ void register_fit(CLI::App& app, Action& run) {
                 if (fit.p3.size()) j["p3"] = to_json(fit.p3);
                 if (fit.axes.size()) j["axes"] = to_json(fit.axes);
                 j["nearest_person"] = model.persons[static_cast<size_t>(nearest_person)];
-                if (fit.reading.line >= 0) {
-                    j["emotion"] = emotion;
-                    j["strength"] = fit.reading.strength;
-                    j["distance_to_line"] = fit.reading.distance;
-                } else {
-                    j["emotion"] = nullptr;
-                    j["strength"] = nullptr;
-                }
+                add_reading_json(j, fit.reading);
+                if (fit.reading.line >= 0) j["distance_to_line"] = fit.reading.distance;
                 std::cout << j.dump(2) << "\n";
             } else {
                 std::printf("method %s: relative error %.6g after %d iterations\n", fit_method_name(method), fit.relative_error,
                             fit.iterations);
                 std::printf("nearest person %s\n", model.persons[static_cast<size_t>(nearest_person)].c_str());
                 if (fit.reading.line >= 0)
-                    std::printf("nearest emotion %s at strength %.3f (distance to its line %.4g)\n", emotion.c_str(), fit.reading.strength,
-                                fit.reading.distance);
+                    std::printf("reads as %s (nearest emotion %s at strength %.3f, off the star by %.0f%% of its distance from apathy)\n",
+                                describe_reading(fit.reading).c_str(), emotion.c_str(), fit.reading.strength, 100 * fit.reading.off_star);
             }
             return 0;
         };

@@ -52,6 +52,7 @@ json model_summary(const Model& m) {
         s["lines"] = lines;
         s["line_residual"] = m.star.residual;
         s["neutral_distance_to_apathy"] = neutral_distance(m);
+        s["neutral_threshold_levels"] = m.star.neutral_threshold;
         if (m.pursuit.axes.size() > 0) s["axes_kurtosis"] = to_json(m.pursuit.kurtosis);
     } else {
         s["apathy"] = nullptr;
@@ -86,8 +87,9 @@ std::string model_summary_text(const Model& m) {
         std::snprintf(buffer, sizeof buffer, " %.4f", m.star.apathy[i]);
         out << buffer;
     }
-    std::snprintf(buffer, sizeof buffer, "\nneutral's distance to apathy: %.4f; RMS line residual: %.5f\n", neutral_distance(m),
-                  m.star.residual);
+    std::snprintf(buffer, sizeof buffer,
+                  "\nneutral's distance to apathy: %.4f; RMS line residual: %.5f; a face within %.2f levels of apathy reads as neutral\n",
+                  neutral_distance(m), m.star.residual, m.star.neutral_threshold);
     out << buffer;
     out << "emotion lines (position of each level along the line, residual):\n";
     for (const auto& line : m.star.lines) {

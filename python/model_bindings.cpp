@@ -105,11 +105,29 @@ void bind_results(py::module_& m) {
             "line_distance", [](const Fit& f) { return f.result.reading.distance; },
             "Distance of the expression from that line, in expression coordinates.")
         .def_property_readonly(
+            "off_star", [](const Fit& f) { return f.result.reading.off_star; },
+            "How far the face lies off its nearest line, over its distance from apathy (0 on the line, about 1 at right angles).")
+        .def_property_readonly(
+            "clarity", [](const Fit& f) { return std::string(clarity_name(f.result.reading.clarity)); },
+            "'clear' (one emotion), 'neutral', 'between' (two lines) or 'unclear' (no clear emotion).")
+        .def_property_readonly(
+            "reading", [](const Fit& f) { return describe_reading(f.result.reading); },
+            "What the face reads as: 'happiness 3.43', 'neutral', 'between happiness and surprise', 'no clear emotion (...)'.")
+        .def_property_readonly(
+            "nearest_lines",
+            [](const Fit& f) {
+                const StarReading& r = f.result.reading;
+                py::list lines;
+                if (r.line >= 0) lines.append(py::make_tuple(r.emotion, r.strength, r.off_star));
+                if (r.second_line >= 0) lines.append(py::make_tuple(r.second_emotion, r.second_strength, r.second_off_star));
+                return lines;
+            },
+            "The two nearest emotion lines as (emotion, strength, off_star).")
+        .def_property_readonly(
             "iterations", [](const Fit& f) { return f.result.iterations; }, "Alternating least-squares steps.")
         .def("__repr__", [](const Fit& f) {
             return "<apathy.Fit " + std::string(fit_method_name(f.result.method)) +
-                   " relative_error=" + std::to_string(f.result.relative_error) + " emotion=" + f.emotion.value_or("None") +
-                   " strength=" + std::to_string(f.result.reading.strength) + ">";
+                   " relative_error=" + std::to_string(f.result.relative_error) + " reading='" + describe_reading(f.result.reading) + "'>";
         });
 
     py::class_<OrthoCamera>(m, "Camera",
@@ -158,6 +176,14 @@ void bind_results(py::module_& m) {
             "emotion", [](const PhotoFit& f) { return f.shape.emotion; }, "Nearest emotion (None without a star).")
         .def_property_readonly(
             "strength", [](const PhotoFit& f) { return f.result.shape.reading.strength; }, "Strength along it.")
+        .def_property_readonly(
+            "off_star", [](const PhotoFit& f) { return f.result.shape.reading.off_star; },
+            "How far the face lies off its nearest line, over its distance from apathy.")
+        .def_property_readonly(
+            "clarity", [](const PhotoFit& f) { return std::string(clarity_name(f.result.shape.reading.clarity)); },
+            "'clear', 'neutral', 'between' or 'unclear'.")
+        .def_property_readonly(
+            "reading", [](const PhotoFit& f) { return describe_reading(f.result.shape.reading); }, "What the face reads as.")
         .def_property_readonly(
             "reprojection_error_px", [](const PhotoFit& f) { return f.result.reprojection_error_px; },
             "RMS distance of the projected landmark vertices from the points, in pixels.")

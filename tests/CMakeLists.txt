@@ -23,6 +23,7 @@ add_executable(test_core
   core/test_photo_texture.cpp
   core/test_pursuit.cpp
   core/test_rank_selection.cpp
+  core/test_reading.cpp
   core/test_star.cpp
 )
 # The .glb export is read back with tinygltf, a reader independent of the writer.

@@ -9,6 +9,7 @@ apathy_layer(model
   src/model.cpp
   src/morph.cpp
   src/pursuit.cpp
+  src/reading.cpp
   src/star.cpp)
 target_link_libraries(apathy_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 # Eigen's vector width and allocation alignment follow the instruction set (64 bytes with AVX-512):

@@ -34,7 +34,7 @@ int main(int argc, char** argv) try {
 
     // A new expression on the star: happiness at strength 2.5, between the training levels 2 and 3.
     const Eigen::VectorXd u3 = model.emotion_coefficients("happiness", 2.5);
-    const std::string read_back = apathy::classify_by_star(model, u3);
+    const std::string read_back = apathy::classify_by_star(apathy::read_face(model, model.person_coefficients(0), u3));
     std::printf("happiness at 2.5 reads back as %s\n", read_back.c_str());
     if (argc > 1) {
         apathy::write_obj(argv[1], model.synthesize(model.person_coefficients(0), u3), model.faces, apathy::Existing::replace);

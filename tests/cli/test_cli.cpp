@@ -68,11 +68,14 @@ TEST_CASE("train, info, synth and fit end to end") {
         CHECK(f["relative_error"].get<double>() < 0.05);
         CHECK(f["u2"].size() == 5);
         CHECK(f["u3"].size() == 7);
-        if (std::string(method) != "baseline") {
-            CHECK(f["emotion"] == "sadness");
-            CHECK(f["strength"].get<double>() == doctest::Approx(2).epsilon(0.1));
-            CHECK(f["nearest_person"] == "p004");
-        }
+        // Every method reads the star the same way (the baseline's free scale does not enter).
+        CHECK(f["emotion"] == "sadness");
+        CHECK(f["strength"].get<double>() == doctest::Approx(2).epsilon(0.05));
+        CHECK(f["clarity"] == "clear");
+        CHECK(f["reading"].get<std::string>().rfind("sadness ", 0) == 0);
+        CHECK(f["off_star"].get<double>() < 0.3);
+        CHECK(f["nearest_lines"].size() == 2);
+        if (std::string(method) != "baseline") CHECK(f["nearest_person"] == "p004");
     }
     CHECK(run("info --data builtin").code == 0);
 }

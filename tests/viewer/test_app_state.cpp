@@ -103,6 +103,26 @@ TEST_CASE("expression panel: axes, emotion strength, apathy, neutral, training e
     CHECK(s.expression[2] == -0.2);
 }
 
+TEST_CASE("expression read-out: on its line, off the star by a share, between two lines, neutral") {
+    const Model& m = *small_model();
+    AppState s = fresh();
+    const int happiness = m.star.line_of("happiness"), surprise = m.star.line_of("surprise");
+    set_emotion_strength(s, happiness, 2.5f);
+    CHECK(reading_text(current_reading(s)) == "now: happiness 2.50, on its line");
+    // A tenth of the way to surprise 2.5: still happiness, now some per cent off the star.
+    s.expression = 0.9 * m.star.point(happiness, 2.5) + 0.1 * m.star.point(surprise, 2.5);
+    const StarReading near = current_reading(s);
+    CHECK(near.emotion == "happiness");
+    CHECK(near.off_star > 0.01);
+    CHECK(reading_text(near).find("% off the star") != std::string::npos);
+    // Halfway: both are named, neither is claimed.
+    s.expression = 0.5 * m.star.point(happiness, 2.5) + 0.5 * m.star.point(surprise, 2.5);
+    const std::string half = reading_text(current_reading(s));
+    CHECK((half == "now: between happiness and surprise" || half == "now: between surprise and happiness"));
+    set_apathy(s);
+    CHECK(reading_text(current_reading(s)) == "now: neutral");
+}
+
 TEST_CASE("a failing action leaves the state as it was") {
     AppState s = fresh();
     set_axis(s, 0, 0.3);

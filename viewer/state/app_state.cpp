@@ -1,5 +1,7 @@
 #include "app_state.hpp"
 
+#include "apathy/reading.hpp"
+
 #include "apathy/error.hpp"
 #include "apathy/face_detection.hpp"
 #include "apathy/gltf_export.hpp"
@@ -25,7 +27,7 @@ const Model& model_of(const AppState& s) {
 void follow_expression(AppState& s) {
     const Model& m = model_of(s);
     if (!m.star.available) return;
-    const StarReading r = read_star(m.star, s.expression);
+    const StarReading r = read_face(m, s.person, s.expression);
     if (r.line < 0) return;
     s.emotion = r.line;
     s.strength = static_cast<float>(r.strength);
@@ -228,7 +230,19 @@ int training_dot_at(const AppState& s, int dim_x, int dim_y, double x, double y,
     return best;
 }
 
-StarReading current_reading(const AppState& s) { return read_star(model_of(s).star, s.expression); }
+std::string reading_text(const StarReading& r) {
+    if (r.line < 0) return "";
+    if (r.clarity != Clarity::clear) return "now: " + describe_reading(r);
+    char text[160];
+    // Below half a per cent the face is on its line up to rounding.
+    if (r.off_star < 0.005)
+        std::snprintf(text, sizeof text, "now: %s, on its line", describe_reading(r).c_str());
+    else
+        std::snprintf(text, sizeof text, "now: %s, %.0f%% off the star", describe_reading(r).c_str(), 100 * r.off_star);
+    return text;
+}
+
+StarReading current_reading(const AppState& s) { return read_face(model_of(s), s.person, s.expression); }
 
 Eigen::VectorXd current_shape(const AppState& s) { return model_of(s).synthesize(s.person, s.expression); }
 

@@ -112,6 +112,10 @@ void set_plot_point(AppState& s, int dim_x, int dim_y, double x, double y);
 int training_dot_at(const AppState& s, int dim_x, int dim_y, double x, double y, double radius_x, double radius_y);
 /// Where the current expression sits: nearest emotion line and strength.
 StarReading current_reading(const AppState& s);
+/// The Expression panel's read-out of a reading: "now: happiness 2.50, on its line",
+/// "now: happiness 2.50, 18% off the star", "now: neutral", "now: between happiness and surprise",
+/// "now: no clear emotion (nearest happiness, surprise)".
+std::string reading_text(const StarReading& r);
 
 // Photo actions: errors go to s.error and leave the state as it was.
 /// Loads a photo and its landmarks: from `pts_path` when given, else found with dlib.

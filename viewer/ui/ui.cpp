@@ -74,15 +74,7 @@ void expression_panel(AppState& s, UiContext& ui) {
     }
     const StarReading r = current_reading(s);
     ImGui::PushTextWrapPos(0);
-    if (r.apathy_distance < 1e-9) {
-        ImGui::TextUnformatted("now: at the point of apathy");
-    } else if (r.line >= 0) {
-        // Off the line as a share of the line's length from apathy to its strongest level.
-        const EmotionLine& line = m.star.lines[static_cast<size_t>(r.line)];
-        const double length = std::max(1e-12, std::abs(line.positions.back()));
-        ImGui::Text("now: %s at strength %.2f, off its line by %.0f%% of its length to level %d", line.emotion.c_str(), r.strength,
-                    100 * r.distance / length, line.levels.back());
-    }
+    if (r.line >= 0) ImGui::TextUnformatted(reading_text(r).c_str());
     ImGui::PopTextWrapPos();
     (void)ui;
 }

@@ -13,6 +13,7 @@
 #include "apathy/pursuit.hpp"
 #include "apathy/random.hpp"
 #include "apathy/rank_reason.hpp"
+#include "apathy/reading.hpp"
 #include "apathy/star.hpp"
 #include "apathy/values.hpp"
 

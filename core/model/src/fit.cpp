@@ -1,6 +1,8 @@
 #include "apathy/fit.hpp"
 
 #include "apathy/error.hpp"
+#include "apathy/reading.hpp"
+#include "reduced_problem.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -28,67 +30,6 @@ const char* fit_method_name(FitMethod method) {
 }
 
 namespace {
-
-// ||M core_kron(u3,u2) - w||^2 = k^T H k - 2 g^T k + |w|^2 with H = M^T M and g = M^T w: every
-// quantity of the fit lives in the r = L2*L3 dimensional core space.
-struct ReducedProblem {
-    const Eigen::MatrixXd& gram;        // H
-    const Eigen::VectorXd& projection;  // g
-    double target_energy;               // |w|^2
-    Eigen::Index L2, L3;
-
-    double shape_energy(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
-        const Eigen::VectorXd k = core_kron(u2, u3);
-        return std::max(0.0, k.dot(gram * k) - 2 * projection.dot(k) + target_energy);
-    }
-    // With u3 fixed: shape energy = u2^T A u2 - 2 b^T u2 + const.
-    void person_system(const Eigen::VectorXd& u3, Eigen::MatrixXd& A, Eigen::VectorXd& b) const {
-        Eigen::MatrixXd right = Eigen::MatrixXd::Zero(L2 * L3, L2);  // H * core_kron(u3, I)
-        for (Eigen::Index c = 0; c < L3; ++c) right.noalias() += u3[c] * gram.middleCols(c * L2, L2);
-        A = Eigen::MatrixXd::Zero(L2, L2);
-        b = Eigen::VectorXd::Zero(L2);
-        for (Eigen::Index a = 0; a < L3; ++a) {
-            A.noalias() += u3[a] * right.middleRows(a * L2, L2);
-            b.noalias() += u3[a] * projection.segment(a * L2, L2);
-        }
-        A = 0.5 * (A + A.transpose());
-    }
-    // Gauss-Newton model of the shape energy in (u2, u3) jointly: with k = u3 (x) u2 and its
-    // Jacobian B = [u3 (x) I, I (x) u2], the matrix B^T H B = [[A2, C], [C^T, A3]] and the
-    // half-gradient B^T (H k - g) = [A2 u2 - b2; A3 u3 - b3].
-    void joint_system(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3, Eigen::MatrixXd& S, Eigen::VectorXd& G) const {
-        Eigen::MatrixXd h2 = Eigen::MatrixXd::Zero(L2 * L3, L2), h3(L2 * L3, L3);
-        for (Eigen::Index c = 0; c < L3; ++c) {
-            h2.noalias() += u3[c] * gram.middleCols(c * L2, L2);
-            h3.col(c).noalias() = gram.middleCols(c * L2, L2) * u2;
-        }
-        S.setZero(L2 + L3, L2 + L3);
-        G.setZero(L2 + L3);
-        for (Eigen::Index a = 0; a < L3; ++a) {
-            S.topLeftCorner(L2, L2).noalias() += u3[a] * h2.middleRows(a * L2, L2);
-            S.topRightCorner(L2, L3).noalias() += u3[a] * h3.middleRows(a * L2, L2);
-            S.block(L2 + a, L2, 1, L3).noalias() = u2.transpose() * h3.middleRows(a * L2, L2);
-            G.head(L2).noalias() -= u3[a] * projection.segment(a * L2, L2);
-            G[L2 + a] -= u2.dot(projection.segment(a * L2, L2));
-        }
-        S.bottomLeftCorner(L3, L2) = S.topRightCorner(L2, L3).transpose();
-        S = 0.5 * (S + S.transpose());
-        G.head(L2).noalias() += S.topLeftCorner(L2, L2) * u2;
-        G.tail(L3).noalias() += S.bottomRightCorner(L3, L3) * u3;
-    }
-    // With u2 fixed: shape energy = u3^T A u3 - 2 b^T u3 + const.
-    void expression_system(const Eigen::VectorXd& u2, Eigen::MatrixXd& A, Eigen::VectorXd& b) const {
-        Eigen::MatrixXd right(L2 * L3, L3);  // H * core_kron(I, u2)
-        for (Eigen::Index c = 0; c < L3; ++c) right.col(c).noalias() = gram.middleCols(c * L2, L2) * u2;
-        A.resize(L3, L3);
-        b.resize(L3);
-        for (Eigen::Index a = 0; a < L3; ++a) {
-            A.row(a).noalias() = u2.transpose() * right.middleRows(a * L2, L2);
-            b[a] = u2.dot(projection.segment(a * L2, L2));
-        }
-        A = 0.5 * (A + A.transpose());
-    }
-};
 
 // Tikhonov + sum-to-one over the weights p (length n) of the training rows of a basis U
 // (n x L, orthonormal columns), with u = U^T p. Only u reaches the shape, so the part of p
@@ -180,6 +121,7 @@ public:
                         regularised_ ? model.lambdas.person_sum * target.prior_scale : 0),
           expression_prior_(U3_, model.lambdas.expression_tikhonov * target.prior_scale, model.lambdas.expression_sum * target.prior_scale),
           axes_tikhonov_(model.lambdas.expression_tikhonov * target.prior_scale),
+          prior_scale_(target.prior_scale),
           person_row_scale_(U2_.norm() / std::sqrt(static_cast<double>(U2_.rows()))),
           expression_row_scale_(U3_.norm() / std::sqrt(static_cast<double>(U3_.rows()))) {
         result_.method = method;
@@ -320,7 +262,13 @@ public:
         if (model_.pursuit.axes.size() > 0) result_.axes = model_.expression_to_axes(result_.u3);
         result_.relative_error =
             problem_.target_energy > 0 ? std::sqrt(problem_.shape_energy(result_.u2, result_.u3) / problem_.target_energy) : 0.0;
-        result_.reading = read_star(model_.star, result_.u3);
+        // Read through the star (reading.hpp), never through the fit's expression prior.
+        if (options_.reading != FitReading::none) {
+            // The model's person prior for every method (the baseline's fit has none, but its reading does).
+            const PersonPrior prior = person_prior(model_, prior_scale_);
+            result_.reading = read_expression(model_, {problem_.gram, problem_.projection, problem_.target_energy, 1.0}, result_.u2, &prior,
+                                              options_.reading == FitReading::full ? PersonAnchor::training_persons : PersonAnchor::prior);
+        }
         return std::move(result_);
     }
 
@@ -376,6 +324,7 @@ private:
     const bool regularised_;
     const WeightPrior person_prior_, expression_prior_;
     const double axes_tikhonov_;
+    const double prior_scale_;
     const double person_row_scale_, expression_row_scale_;
     FitResult result_;
     Eigen::VectorXd axes_;  // prop2's apathy-centred coordinates c (u3 = a + U3~ c)
@@ -383,6 +332,12 @@ private:
 };
 
 }  // namespace
+
+PersonPrior person_prior(const Model& model, double prior_scale) {
+    const WeightPrior prior(model.hosvd().person_basis, model.lambdas.person_tikhonov * prior_scale,
+                            model.lambdas.person_sum * prior_scale);
+    return {prior.quadratic(), prior.linear()};
+}
 
 FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options,
                       const FitResult* prop1_fit) {

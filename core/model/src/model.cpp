@@ -139,6 +139,7 @@ Model train_model(const Dataset& data, const TrainOptions& options) {
     const RankChoice ranks = training_ranks(data.expressions, options.ranks);
     Model model = model_from_hosvd(data, compute_hosvd(data.shapes, data.person_count(), data.expression_count(), ranks), options.lambdas);
     model.rank_reason = training_rank_reason(model.hosvd(), ranks);
+    model.star.neutral_threshold = options.neutral_threshold;
     return model;
 }
 
@@ -150,6 +151,7 @@ Model train_model(const FactoredDataset& data, const TrainOptions& options) {
         compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks),
         options.lambdas);
     model.rank_reason = training_rank_reason(model.hosvd(), ranks);
+    model.star.neutral_threshold = options.neutral_threshold;
     return model;
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 
@@ -121,7 +122,7 @@ Eigen::VectorXd StarStructure::point(int k, double strength) const {
     return apathy + position_at(k, strength) * lines.at(static_cast<size_t>(k)).direction;
 }
 
-StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& x, const std::vector<ExpressionLabel>& labels) {
+StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& x, const std::vector<ExpressionLabel>& labels, double tolerance) {
     if (static_cast<size_t>(x.rows()) != labels.size()) throw Error("pencil fit: one label per expression needed");
     StarStructure star;
     std::map<std::string, std::vector<std::pair<int, int>>> by_emotion;  // emotion -> (level, index)
@@ -156,7 +157,7 @@ StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& x, const std::vector<Ex
         for (auto& line : star.lines) line.direction = top_eigenvector(residuals_about(line, x, star.apathy));
         star.apathy = solve_vertex(star, x);
         const double objective = pencil_objective(star, x);
-        const bool converged = previous - objective <= 1e-13 * std::max(previous, 1e-300);
+        const bool converged = previous - objective <= tolerance * std::max(previous, 1e-300);
         previous = objective;
         if (converged) break;
     }
@@ -186,6 +187,37 @@ StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& x, const std::vector<Ex
     }
     star.residual = std::sqrt(total / static_cast<double>(points));
     return star;
+}
+
+const char* clarity_name(Clarity clarity) {
+    switch (clarity) {
+        case Clarity::clear:
+            return "clear";
+        case Clarity::neutral:
+            return "neutral";
+        case Clarity::between:
+            return "between";
+        case Clarity::unclear:
+            return "unclear";
+    }
+    return "?";
+}
+
+std::string describe_reading(const StarReading& r) {
+    if (r.line < 0) return "";
+    char text[160];
+    switch (r.clarity) {
+        case Clarity::neutral:
+            return "neutral";
+        case Clarity::clear:
+            std::snprintf(text, sizeof text, "%s %.2f", r.emotion.c_str(), r.strength);
+            return text;
+        case Clarity::between:
+            return "between " + r.emotion + " and " + r.second_emotion;
+        case Clarity::unclear:
+            return "no clear emotion (nearest " + r.emotion + (r.second_emotion.empty() ? "" : ", " + r.second_emotion) + ")";
+    }
+    return "";
 }
 
 StarReading read_star(const StarStructure& star, const Eigen::VectorXd& x) {

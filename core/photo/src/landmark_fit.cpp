@@ -2,6 +2,8 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
+#include "apathy/reading.hpp"
+#include "apathy/reading_json.hpp"
 #include "apathy/values.hpp"
 
 #include <Eigen/Dense>
@@ -229,7 +231,10 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         // A typical training shape's data term: the mean of |B k|^2 over the training rows,
         // trace(H) / (P E) since those k are orthonormal; the priors scale with it as in a dense
         // fit, times prior_weight for the detector's noise.
-        fit.shape = fit_reduced(m, {H, g, y.squaredNorm(), std::max(o.prior_weight * H.trace() / training_shapes, 1e-300)}, o.method);
+        const double prior_scale = std::max(o.prior_weight * H.trace() / training_shapes, 1e-300);
+        FitOptions unread;  // read once, at the best iterate
+        unread.reading = FitReading::none;
+        fit.shape = fit_reduced(m, {H, g, y.squaredNorm(), prior_scale}, o.method, unread);
         k = core_kron(fit.shape.u2, fit.shape.u3);
         current = rows.positions(k);
         update_camera();  // this shape's best camera (and contour) can only lower the error
@@ -239,6 +244,12 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         if (gain < 1e-2 * fit.reprojection_error_px) break;
     }
     best.iterations = std::min(fit.iterations, o.max_iterations);
+    // 68 points do not fix a person or an expression on their own: refitted on each line in the
+    // points' metric the person takes up the expression, and the fitted face read in the shape's
+    // metric weighs the parts the points never saw (a happiness 4 of the procedural face read as
+    // fear, and as anger). Until the photo fit has its own prior (the photos issue), the fitted
+    // expression coordinates are read, by the nearest half-line from apathy.
+    best.shape.reading = read_star(m.star, best.shape.u3);
     return best;
 }
 
@@ -262,10 +273,7 @@ nlohmann::json landmark_fit_document(const Model& m, const LandmarkFit& fit, con
     j["reprojection_error_px"] = fit.reprojection_error_px;
     j["iterations"] = fit.iterations;
     j["landmark_vertices"] = fit.vertices;
-    if (m.star.available && fit.shape.reading.line >= 0) {
-        j["emotion"] = fit.shape.reading.emotion;
-        j["strength"] = fit.shape.reading.strength;
-    }
+    if (m.star.available && fit.shape.reading.line >= 0) add_reading_json(j, fit.shape.reading);
     if (!record.landmarks_from.empty()) j["landmarks_from"] = record.landmarks_from;
     if (record.detected) {
         const FaceBox& b = record.box;

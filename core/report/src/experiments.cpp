@@ -61,14 +61,34 @@ std::string classify_by_centroid(const Model& m, const Eigen::VectorXd& u3) {
     return best;
 }
 
-std::string classify_by_star(const Model& m, const Eigen::VectorXd& u3) {
-    if (!m.star.available) throw InputError("the star rule needs emotion levels");
-    const StarReading reading = read_star(m.star, u3);
-    std::string label = reading.emotion;
-    const double to_line = reading.strength >= 0 ? reading.distance : reading.apathy_distance;
-    const int neutral = m.neutral_index();
-    if (neutral >= 0 && (u3 - m.expression_coefficients(neutral)).norm() < to_line) label = "neutral";
-    return label;
+double choose_neutral_threshold(const std::vector<double>& neutral, const std::vector<double>& emotion, double* accuracy) {
+    if (neutral.empty() || emotion.empty()) {
+        if (accuracy) *accuracy = 0;
+        return kDefaultNeutralThreshold;
+    }
+    // Candidates: the midpoints between consecutive readings of either kind (and below or above all).
+    std::vector<double> all = neutral;
+    all.insert(all.end(), emotion.begin(), emotion.end());
+    std::sort(all.begin(), all.end());
+    auto balanced = [&](double threshold) {
+        const double below = static_cast<double>(std::count_if(neutral.begin(), neutral.end(), [&](double v) { return v < threshold; }));
+        const double above = static_cast<double>(std::count_if(emotion.begin(), emotion.end(), [&](double v) { return v >= threshold; }));
+        return 0.5 * (below / static_cast<double>(neutral.size()) + above / static_cast<double>(emotion.size()));
+    };
+    double best = -1, chosen = kDefaultNeutralThreshold, widest = -1;
+    for (size_t i = 0; i + 1 < all.size(); ++i) {
+        const double gap = all[i + 1] - all[i];
+        if (gap <= 0) continue;
+        const double threshold = 0.5 * (all[i] + all[i + 1]), score = balanced(threshold);
+        if (score > best + 1e-12 || (score > best - 1e-12 && gap > widest)) best = score, chosen = threshold, widest = gap;
+    }
+    if (accuracy) *accuracy = std::max(best, 0.0);
+    return chosen;
+}
+
+std::string classify_by_star(const StarReading& reading) {
+    if (reading.line < 0) throw InputError("the star rule needs emotion levels");
+    return reading.clarity == Clarity::neutral ? "neutral" : reading.emotion;
 }
 
 namespace {
@@ -81,10 +101,14 @@ struct MethodFits {
 
 MethodFits fit_methods(const Model& m, const Eigen::VectorXd& projection, double energy, const FitOptions& options) {
     MethodFits out;
+    // Only prop1's reading is used (the star rule); its emotion and clarity, not its strength.
+    FitOptions unread = options, read = options;
+    unread.reading = FitReading::none;
+    read.reading = FitReading::emotion;
     for (int k = 0; k < 3; ++k) {
         if (kMethods[k] == FitMethod::prop2 && m.pursuit.axes.size() == 0) continue;
         const FitResult* prop1 = kMethods[k] == FitMethod::prop2 && out.done[1] ? &out.fit[1] : nullptr;
-        out.fit[k] = fit_projected(m, projection, energy, kMethods[k], options, prop1);
+        out.fit[k] = fit_projected(m, projection, energy, kMethods[k], kMethods[k] == FitMethod::prop1 ? read : unread, prop1);
         out.done[k] = true;
     }
     return out;
@@ -116,28 +140,58 @@ std::vector<folds::FoldRequest> lambda_requests(const Dataset& labels, int max_f
     return requests;
 }
 
-// Mean prop1 expression-transfer error of one held-out person's shapes (the fold's held-out
-// columns, expression by expression) for each lambda of the grid.
-std::vector<double> lambda_errors(const folds::Fold& fold, const std::vector<double>& grid, const FitOptions& options) {
+// One held-out person's lambda curve: for each lambda of the grid, the mean prop1
+// expression-transfer error of its shapes (the fold's held-out columns, expression by expression)
+// and the readings of its neutral and other expressions.
+struct LambdaFoldErrors {
+    std::vector<double> errors;
+    std::vector<std::vector<double>> neutral_levels, emotion_levels;
+};
+
+LambdaFoldErrors lambda_errors(const folds::Fold& fold, const std::vector<double>& grid, FitOptions options) {
+    options.reading = FitReading::emotion;  // levels_from_apathy, for the neutral threshold
     Model m = fold.model;
     const int E = static_cast<int>(fold.energies.size());
-    std::vector<double> errors;
+    LambdaFoldErrors out;
     for (double lambda : grid) {
         m.lambdas.person_tikhonov = m.lambdas.expression_tikhonov = lambda;
+        std::vector<double> levels(static_cast<size_t>(E));
         double sum = 0;
 #pragma omp parallel for reduction(+ : sum) schedule(dynamic)
         for (int e = 0; e < E; ++e) {
             const Eigen::VectorXd projection = fold.projections.col(e);
             const FitResult fit = fit_projected(m, projection, fold.energies[e], FitMethod::prop1, options);
             sum += projected_relative_error(m, projection, fold.energies[e], fit.u2, m.expression_coefficients(e));
+            levels[static_cast<size_t>(e)] = fit.reading.levels_from_apathy;
         }
-        errors.push_back(sum / E);
+        out.errors.push_back(sum / E);
+        out.neutral_levels.emplace_back();
+        out.emotion_levels.emplace_back();
+        if (!m.star.available) continue;
+        for (int e = 0; e < E; ++e)
+            (m.expressions[static_cast<size_t>(e)].is_neutral() ? out.neutral_levels : out.emotion_levels)
+                .back()
+                .push_back(levels[static_cast<size_t>(e)]);
     }
-    return errors;
+    return out;
+}
+
+// Adds one fold's curve to the run's (the errors averaged over the folds, the readings pooled).
+void add_lambda_fold(LambdaCurve& curve, const LambdaFoldErrors& fold) {
+    curve.neutral_levels.resize(curve.grid.size());
+    curve.emotion_levels.resize(curve.grid.size());
+    for (size_t g = 0; g < fold.errors.size(); ++g) {
+        curve.error[g] += fold.errors[g] / curve.folds;
+        curve.neutral_levels[g].insert(curve.neutral_levels[g].end(), fold.neutral_levels[g].begin(), fold.neutral_levels[g].end());
+        curve.emotion_levels[g].insert(curve.emotion_levels[g].end(), fold.emotion_levels[g].begin(), fold.emotion_levels[g].end());
+    }
 }
 
 void finish_lambda_curve(LambdaCurve& curve) {
-    curve.best = curve.grid[static_cast<size_t>(std::min_element(curve.error.begin(), curve.error.end()) - curve.error.begin())];
+    const size_t best = static_cast<size_t>(std::min_element(curve.error.begin(), curve.error.end()) - curve.error.begin());
+    curve.best = curve.grid[best];
+    if (best < curve.neutral_levels.size() && !curve.neutral_levels[best].empty() && !curve.emotion_levels[best].empty())
+        curve.neutral_threshold = choose_neutral_threshold(curve.neutral_levels[best], curve.emotion_levels[best], &curve.neutral_accuracy);
 }
 
 // One fold's results: per method (baseline, prop1, prop2) the fit and transfer error of each
@@ -146,7 +200,11 @@ struct FoldOutcome {
     std::vector<std::vector<double>> fit, transfer;
     std::vector<std::vector<char>> done;
     std::vector<std::vector<std::string>> predicted;
-    std::vector<double> lambda_errors;
+    // The star rule's reading of each held-out shape: its nearest line's emotion ("" without a star) and
+    // its distance from apathy in levels.
+    std::vector<std::string> star_emotion;
+    std::vector<double> star_levels;
+    LambdaFoldErrors lambda_errors;
 };
 
 enum class HeldOut { person, expression };
@@ -159,6 +217,8 @@ FoldOutcome fit_held_out(const folds::Fold& fold, HeldOut held, bool classify, c
     out.transfer = out.fit;
     out.done.assign(3, std::vector<char>(static_cast<size_t>(shapes), 0));
     out.predicted.assign(4, std::vector<std::string>(static_cast<size_t>(shapes)));
+    out.star_emotion.assign(static_cast<size_t>(shapes), "");
+    out.star_levels.assign(static_cast<size_t>(shapes), 0.0);
 #pragma omp parallel for schedule(dynamic)
     for (int i = 0; i < shapes; ++i) {
         const Eigen::VectorXd projection = fold.projections.col(i);
@@ -176,7 +236,10 @@ FoldOutcome fit_held_out(const folds::Fold& fold, HeldOut held, bool classify, c
                                         : projected_relative_error(m, projection, energy, m.person_coefficients(i), fit.u3);
             if (classify) out.predicted[static_cast<size_t>(k)][static_cast<size_t>(i)] = classify_by_centroid(m, fit.u3);
         }
-        if (classify && m.star.available) out.predicted[3][static_cast<size_t>(i)] = classify_by_star(m, fits.fit[1].u3);
+        if (classify && m.star.available) {  // labelled once every fold is in (the neutral threshold is cross-validated)
+            out.star_emotion[static_cast<size_t>(i)] = fits.fit[1].reading.emotion;
+            out.star_levels[static_cast<size_t>(i)] = fits.fit[1].reading.levels_from_apathy;
+        }
     }
     return out;
 }
@@ -205,10 +268,11 @@ public:
         append(fit_errors_, out.fit, out.done);
         if (transfer) append(expression_errors_, out.transfer, out.done);
         if (!classify) return;
-        for (size_t r = 0; r < kRules.size(); ++r)
+        for (size_t r = 0; r + 1 < kRules.size(); ++r)
             for (size_t e = 0; e < labels_.expressions.size(); ++e)
                 if (!out.predicted[r][e].empty())
                     ++classes_[kRules[r]].confusion[label_index(labels_.expressions[e].emotion)][label_index(out.predicted[r][e])];
+        star_readings_.push_back({out.star_emotion, out.star_levels});
     }
     // A held-out expression: its fit errors and person-transfer errors.
     void add_expression_fold(const FoldOutcome& out) {
@@ -216,7 +280,38 @@ public:
         append(person_errors_, out.transfer, out.done);
     }
 
+    // The star rule: each held-out person's shapes read as neutral below the threshold that best
+    // separates the other held-out persons' neutral readings from their other expressions
+    // (leave one person out once more, so no threshold has seen the person it labels).
+    void label_by_star(Evaluation& out) {
+        const size_t persons = star_readings_.size();
+        if (persons == 0 || !any_star()) return;
+        auto levels_of = [&](size_t skip, bool neutral) {
+            std::vector<double> values;
+            for (size_t p = 0; p < persons; ++p)
+                if (p != skip)
+                    for (size_t e = 0; e < labels_.expressions.size(); ++e)
+                        if (labels_.expressions[e].is_neutral() == neutral && !star_readings_[p].first[e].empty())
+                            values.push_back(star_readings_[p].second[e]);
+            return values;
+        };
+        Classification& c = classes_[kRules.back()];
+        for (size_t p = 0; p < persons; ++p) {
+            const std::vector<double> neutral = levels_of(p, true), other = levels_of(p, false);
+            const double threshold = neutral.empty() ? kDefaultNeutralThreshold : choose_neutral_threshold(neutral, other);
+            for (size_t e = 0; e < labels_.expressions.size(); ++e) {
+                const std::string& emotion = star_readings_[p].first[e];
+                if (emotion.empty()) continue;
+                const std::string label = star_readings_[p].second[e] < threshold ? "neutral" : emotion;
+                ++c.confusion[label_index(labels_.expressions[e].emotion)][label_index(label)];
+            }
+        }
+        const std::vector<double> neutral = levels_of(persons, true), other = levels_of(persons, false);
+        if (!neutral.empty()) out.neutral_threshold = choose_neutral_threshold(neutral, other, &out.neutral_accuracy);
+    }
+
     void write_to(Evaluation& out, bool transfer, bool classify) {
+        if (classify) label_by_star(out);
         if (transfer)
             for (const auto& [name, errors] : fit_errors_)
                 out.transfer[name] = {summarise(errors), summarise(person_errors_[name]), summarise(expression_errors_[name])};
@@ -239,8 +334,16 @@ private:
         return static_cast<size_t>(std::find(class_labels_.begin(), class_labels_.end(), l) - class_labels_.begin());
     }
 
+    bool any_star() const {
+        for (const auto& [emotions, levels] : star_readings_)
+            for (const std::string& e : emotions)
+                if (!e.empty()) return true;
+        return false;
+    }
+
     const Dataset& labels_;
     const std::vector<std::string> class_labels_;
+    std::vector<std::pair<std::vector<std::string>, std::vector<double>>> star_readings_;  // per held-out person
     std::map<std::string, std::vector<double>> fit_errors_, person_errors_, expression_errors_;
     std::map<std::string, Classification> classes_;
 };
@@ -268,7 +371,7 @@ Evaluation evaluate_folds(const Dataset& labels, const folds::FoldMaker& maker, 
             },
             [&](int, FoldOutcome& out) {
                 tally.add_person_fold(out, o.transfer, o.classify);
-                for (size_t g = 0; g < out.lambda_errors.size(); ++g) curve.error[g] += out.lambda_errors[g] / curve.folds;
+                if (!out.lambda_errors.errors.empty()) add_lambda_fold(curve, out.lambda_errors);
             });
     if (o.transfer)  // leave one expression out: person transfer
         folds::for_each_fold<FoldOutcome>(
@@ -297,15 +400,13 @@ LambdaCurve lambda_curve(const Dataset& labels, const folds::FoldMaker& maker, i
     curve.grid = lambda_grid();
     curve.error.assign(curve.grid.size(), 0.0);
     curve.folds = static_cast<int>(requests.size());
-    folds::for_each_fold<std::vector<double>>(
+    folds::for_each_fold<LambdaFoldErrors>(
         curve.folds, maker.parallel, "lambda cross-validation", progress, cancel,
         [&](int f) {
             const folds::FoldRequest& request = requests[static_cast<size_t>(f)];
             return lambda_errors(maker.make(request.spec, request.held), curve.grid, FitOptions{});
         },
-        [&](int, std::vector<double>& errors) {
-            for (size_t g = 0; g < errors.size(); ++g) curve.error[g] += errors[g] / curve.folds;
-        });
+        [&](int, LambdaFoldErrors& errors) { add_lambda_fold(curve, errors); });
     if (progress) progress("done", 1, 1);
     finish_lambda_curve(curve);
     return curve;

@@ -157,6 +157,7 @@ Fold finish_fold(const Dataset& labels, Hosvd h, const Eigen::MatrixXd& U2, cons
         fold.energies[column] = std::max(0.0, products.held_diagonal[column] - 2 * a[j] + b);
     }
     fold.model = model_from_hosvd(labels, std::move(h), options.lambdas, std::move(core_gram), pursuit);
+    fold.model.star.neutral_threshold = options.neutral_threshold;
     return fold;
 }
 
@@ -182,6 +183,7 @@ Fold truncate_fold(const Fold& fold, int L2, int L3, bool pursuit) {
     labels.expressions = m.expressions;
     Fold out;
     out.model = model_from_hosvd(labels, std::move(h), m.lambdas, std::move(core_gram), pursuit);
+    out.model.star.neutral_threshold = m.star.neutral_threshold;
     out.projections = std::move(projections);
     out.energies = fold.energies;
     return out;

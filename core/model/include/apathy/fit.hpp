@@ -17,9 +17,16 @@ enum class FitMethod {
 FitMethod parse_fit_method(const std::string& name);
 const char* fit_method_name(FitMethod method);
 
+/// How much of the reading (reading.hpp) a fit makes: `full` (the strength settled by the
+/// training persons: what a user reads), `emotion` (the emotion, clarity and the neutral test,
+/// the strength relative to the average style: for cross-validation loops, a tenth of the cost),
+/// or `none` (fits read for their coefficients alone: FitResult::reading stays empty).
+enum class FitReading { full, emotion, none };
+
 struct FitOptions {
     int max_iterations = 500;
     double tolerance = 1e-10;  ///< stop when the energy drops by less than this fraction
+    FitReading reading = FitReading::full;
 };
 
 struct FitResult {
@@ -31,7 +38,7 @@ struct FitResult {
     std::vector<double> energy;  ///< total energy after each ALS step (non-increasing)
     int iterations = 0;
     double relative_error = 0;  ///< Eq. 7 on the mean-corrected shape
-    StarReading reading;        ///< nearest emotion and strength of u3
+    StarReading reading;        ///< the emotion and strength read off the star (reading.hpp)
 };
 
 /// Fits a shape (3N absolute coordinates in the model's vertex order). The energy of every

@@ -23,9 +23,15 @@ struct Lambdas {
     double expression_sum = 1.0;        ///< lambda_4 on (1^T p3 - 1)^2 (prop1)
 };
 
+/// The neutral threshold (StarStructure::neutral_threshold) when none is cross-validated: chosen
+/// by leave-one-person-out cross-validation on the built-in cohort and recorded (docs/MODEL.md,
+/// "Reading an expression"; tests/core/test_reading.cpp repeats it).
+constexpr double kDefaultNeutralThreshold = 0.5;
+
 struct TrainOptions {
     RankChoice ranks;
     Lambdas lambdas;
+    double neutral_threshold = kDefaultNeutralThreshold;  ///< the trained star's (lambda cross-validation chooses one)
 };
 
 struct Model {

@@ -28,6 +28,9 @@ struct StarStructure {
     std::vector<EmotionLine> lines;
     int iterations = 0;
     double residual = 0;  ///< RMS distance over all fitted points
+    /// A face nearer to apathy than this (in levels of its nearest line, in any direction) reads
+    /// as neutral: TrainOptions::neutral_threshold (docs/MODEL.md, "Reading an expression").
+    double neutral_threshold = 0.5;
 
     /// Index of the line for an emotion name, or -1.
     int line_of(const std::string& emotion) const;
@@ -44,8 +47,18 @@ struct StarStructure {
 /// Fits the pencil by alternating: for fixed a, d_k is the top eigenvector of the scatter of
 /// line k about a; for fixed d_k, a solves sum_k n_k (I - d_k d_k^T) a = sum_k (I - d_k d_k^T) sum_l x_kl.
 /// `coordinates` is E x L3 (row j = expression j). Converges to a stationary point; the
-/// objective never increases.
-StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& coordinates, const std::vector<ExpressionLabel>& labels);
+/// objective never increases. It stops when the objective falls by less than `tolerance` of
+/// itself in a sweep (the rank rule, which fits hundreds of folds' stars, asks for 1e-9).
+StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& coordinates, const std::vector<ExpressionLabel>& labels, double tolerance = 1e-13);
+
+/// How clearly a face reads as one emotion (reading.hpp's read_expression).
+enum class Clarity {
+    clear,    ///< close to one line: `emotion` at `strength`
+    neutral,  ///< close to apathy: levels_from_apathy below the star's neutral threshold
+    between,  ///< off every line but in the plane of the two nearest: a mix of `emotion` and `second_emotion`
+    unclear,  ///< far from every line and from the plane of the two nearest: "no clear emotion"
+};
+const char* clarity_name(Clarity clarity);
 
 /// Where an expression sits relative to the star.
 struct StarReading {
@@ -54,9 +67,26 @@ struct StarReading {
     double strength = 0;         ///< on the level scale (negative = conjugate side)
     double distance = 0;         ///< distance from that line in expression coordinates
     double apathy_distance = 0;  ///< |x - a|
+    /// read_expression: the face's distance from its nearest line over its distance from apathy,
+    /// both in the shape (millimetres, not coordinates): 0 on a line, about 1 at right angles to
+    /// every line. How well the face lies on the star.
+    double off_star = 0;
+    /// read_expression: the face's distance from apathy (in any direction) in levels of its
+    /// nearest line: below the star's neutral_threshold the face reads as neutral.
+    double levels_from_apathy = 0;
+    std::string second_emotion;  ///< the next nearest line's emotion
+    int second_line = -1;
+    double second_strength = 0, second_off_star = 0;
+    double pair_off_star = 0;  ///< off the plane of the two nearest lines (same scale as off_star)
+    Clarity clarity = Clarity::clear;
 };
 
-/// The emotion whose half-line from apathy is nearest to x, and x's strength along its line.
+/// The emotion whose half-line from apathy is nearest to x in expression coordinates, and x's
+/// strength along its line. (Fits read through read_expression, in the shape's own metric.)
 StarReading read_star(const StarStructure& star, const Eigen::VectorXd& x);
+
+/// What a user reads: "happiness 3.43", "neutral", "between happiness and surprise", or
+/// "no clear emotion (nearest happiness, surprise)"; "" without a star.
+std::string describe_reading(const StarReading& reading);
 
 }  // namespace apathy

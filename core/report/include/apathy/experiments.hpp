@@ -45,7 +45,19 @@ struct LambdaCurve {
     std::vector<double> error;  ///< mean expression-transfer error for each
     double best = 0;            ///< the grid value with the least error
     int folds = 0;
+    /// For each grid value, the held-out persons' readings (levels_from_apathy of their prop1
+    /// fits): of their neutral shapes, and of their other expressions.
+    std::vector<std::vector<double>> neutral_levels, emotion_levels;
+    /// choose_neutral_threshold on the readings at `best` (kDefaultNeutralThreshold without a neutral).
+    double neutral_threshold = kDefaultNeutralThreshold;
+    double neutral_accuracy = 0;  ///< its balanced accuracy (neutral vs. not) on those readings
 };
+
+/// The neutral threshold that best separates held-out neutral faces (below it) from the other
+/// expressions (at or above it): the largest balanced accuracy, the middle of the widest gap
+/// among the thresholds that reach it. `accuracy` receives that balanced accuracy.
+double choose_neutral_threshold(const std::vector<double>& neutral_levels, const std::vector<double>& emotion_levels,
+                                double* accuracy = nullptr);
 
 /// How the cross-validation folds are computed. `gram`: from one Gram matrix of the shapes
 /// (P*E square), each fold in the span of the data without passes over the 3N-sized shapes, folds
@@ -77,20 +89,25 @@ struct Evaluation {
     std::map<std::string, Classification> classification;  ///< baseline, prop1, prop2, apathy_angular
     LambdaCurve lambda;                                    ///< empty grid unless options.lambda
     std::optional<RankSelection> ranks;                    ///< with options.ranks: the choice and every score
+    /// The star rule's neutral threshold chosen on every held-out reading (each person's own labels
+    /// use one chosen without that person), and its balanced accuracy (neutral vs. not).
+    double neutral_threshold = kDefaultNeutralThreshold;
+    double neutral_accuracy = 0;
 };
 
 /// Leave-one-person-out (P folds) and, for transfer, leave-one-expression-out (E folds).
 /// Classification uses the leave-one-person-out fits: each held-out shape is fitted on its own
 /// and labelled by the nearest of the 7 emotion centroids of the fold's training expression
-/// coordinates; `apathy_angular` labels by the star instead (see classify_by_star).
+/// coordinates; `apathy_angular` labels by the star instead (prop1's reading: its nearest line, or
+/// neutral below a threshold chosen without the held-out person; see Evaluation::neutral_threshold).
 /// Throws Error("cancelled") when `cancel` is set.
 Evaluation evaluate(const Dataset& data, const EvaluationOptions& options);
 /// The same for shapes in factored form (the built-in cohort), without forming them.
 Evaluation evaluate(const FactoredDataset& data, const EvaluationOptions& options);
 
-/// The star's rule: the nearest of the neutral point and the six emotion half-lines from
-/// apathy (the direction from apathy decides the emotion, the distance decides neutral).
-std::string classify_by_star(const Model& model, const Eigen::VectorXd& u3);
+/// The star's rule on a fit's reading (reading.hpp): "neutral" when the face is within the star's
+/// neutral threshold of apathy, else the emotion of the line that explains the face best.
+std::string classify_by_star(const StarReading& reading);
 
 /// Nearest-centroid label among the emotions of the model's training expressions.
 std::string classify_by_centroid(const Model& model, const Eigen::VectorXd& u3);
