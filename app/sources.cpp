@@ -16,8 +16,8 @@
 namespace apathy {
 
 TrainOptions builtin_train_options(TrainOptions options) {
-    // Cross-validated once on the cohort (the default rule of `apathy train`, docs/MODEL.md), recorded
-    // so that every command (and the viewer) has the same model without repeating the 6 s search;
+    // Chosen once on the cohort by the default rule of `apathy train` (docs/MODEL.md), recorded
+    // so that every command (and the viewer) has the same model without repeating it;
     // tests/core/test_rank_selection.cpp runs the search again and expects this choice.
     if (options.ranks.person_rank == 0) options.ranks.person_rank = kBuiltinPersonRank;
     if (options.ranks.expression_rank == 0) options.ranks.expression_rank = kBuiltinExpressionRank;
@@ -27,9 +27,13 @@ TrainOptions builtin_train_options(TrainOptions options) {
 RankReason builtin_rank_reason() {
     RankReason reason;
     reason.rule = "cv";
-    reason.summary = "cross-validated on the built-in cohort and recorded (apathy train --data builtin --ranks cv repeats it): L2 = " +
-                     std::to_string(kBuiltinPersonRank) + ", L3 = " + std::to_string(kBuiltinExpressionRank) +
-                     ", the smallest model within 2% of the best transfer and star score";
+    reason.summary =
+        "chosen by the rank rule on the built-in cohort and recorded (apathy train --data builtin --ranks cv repeats it): L2 = " +
+        std::to_string(kBuiltinPersonRank) +
+        ", the smallest person rank that keeps every training person to within 3% of their own expression variation; L3 = " +
+        std::to_string(kBuiltinExpressionRank) +
+        ", the smallest expression rank within 2% of the least star score (held-out levels predicted by the star, and "
+        "apathy's spread over leave-one-person-out folds)";
     return reason;
 }
 

@@ -18,7 +18,7 @@ bool is_builtin_data(const std::string& data);
 /// 100 x 25 x 24,591 vertices, 1.5 GB dense: train_on_data trains on it without forming it.)
 Dataset load_data(const std::string& data, const DatasetReadOptions& options = {}, DatasetReadInfo* info = nullptr);
 /// The built-in real face's ranks as `apathy train --ranks cv` chooses them on it (recorded).
-constexpr int kBuiltinPersonRank = 30, kBuiltinExpressionRank = 9;
+constexpr int kBuiltinPersonRank = 38, kBuiltinExpressionRank = 9;
 /// The built-in real face's training options: the recorded ranks, each unless given.
 TrainOptions builtin_train_options(TrainOptions options);
 /// Why the built-in model has those ranks (rule "cv", recorded).

@@ -180,6 +180,30 @@ void BM_train_ranks_cv_paper_sized(benchmark::State& state) {
 }
 BENCHMARK(BM_train_ranks_cv_paper_sized)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
 
+// Issue "model fidelity": the rank choice alone on 100 x 25 x 9,409 <= 3x one training at fixed
+// ranks (the counter x_training: this choice over the mean of 5 trainings, timed beside it).
+void BM_choose_ranks_paper_sized_x_training(benchmark::State& state) {
+    paper_sized();
+    double seconds = 0;
+    int L2 = 0, L3 = 0;
+    for (auto _ : state) {
+        const auto start = std::chrono::steady_clock::now();
+        const apathy::RankSelection chosen = apathy::cross_validate_ranks(paper_sized().data, {});
+        seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        L2 = chosen.person_rank, L3 = chosen.expression_rank;
+    }
+    apathy::TrainOptions fixed;
+    fixed.ranks.person_rank = L2, fixed.ranks.expression_rank = L3;
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < 5; ++i) benchmark::DoNotOptimize(apathy::train_model(paper_sized().data, fixed).hosvd().projected.data());
+    const double training = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / 5;
+    state.counters["L2"] = L2;
+    state.counters["L3"] = L3;
+    state.counters["training_s"] = training;
+    state.counters["x_training"] = seconds / training;
+}
+BENCHMARK(BM_choose_ranks_paper_sized_x_training)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3);
+
 void BM_evaluate_paper_sized_ranks_cv(benchmark::State& state) {
     paper_sized();
     for (auto _ : state) {

@@ -4,6 +4,7 @@
 // folds and writes nothing.
 #include "commands.hpp"
 #include "exit_codes.hpp"
+#include "progress.hpp"
 
 #include "apathy/values.hpp"
 
@@ -133,14 +134,21 @@ std::string ranks_markdown(const RankReason& reason, int person_rank, int expres
                   reason.rule.c_str(), reason.summary.c_str());
     md << line;
     if (reason.scores.empty()) return md.str();
-    md << "Cross-validated errors of each pair tried (prop1 fits of held-out shapes; (s) the star's prediction of held-out "
-          "expressions; the score is their mean with the two rules' misread rates):\n\n"
-          "| L2 | L3 | (c) expression | (b) person | (s) star | centroid misread | star misread | score |\n"
-          "| --- | --- | --- | --- | --- | --- | --- | --- |\n";
+    md << "The star's score for each L3 at the chosen L2 ((s) every held-out level predicted by the star of the fold without "
+          "it, and the point of apathy's spread over leave-one-person-out folds, both over the levels' distance from neutral):\n\n"
+          "| L3 | (s) star | apathy spread | score |\n| --- | --- | --- | --- |\n";
     for (const RankScore& s : reason.scores) {
-        std::snprintf(line, sizeof line, "| %d | %d | %.4f | %.4f | %.4f | %.3f | %.3f | %.4f%s |\n", s.person_rank, s.expression_rank,
-                      s.expression_transfer, s.person_transfer, s.star_transfer, s.centroid_error, s.star_error, s.score,
-                      s.person_rank == person_rank && s.expression_rank == expression_rank ? " (chosen)" : "");
+        if (s.score == 0) continue;
+        std::snprintf(line, sizeof line, "| %d | %.4f | %.4f | %.4f%s |\n", s.expression_rank, s.star_transfer, s.apathy_spread, s.score,
+                      s.expression_rank == expression_rank ? " (chosen)" : "");
+        md << line;
+    }
+    md << "\nThe worst training person's reconstruction error at each L2 (RMS over its shapes, over its own expression "
+          "variation):\n\n| L2 | worst person |\n| --- | --- |\n";
+    for (const RankScore& s : reason.scores) {
+        if (s.score != 0 || (s.person_rank > 40 && s.person_rank % 10 != 0 && s.person_rank != person_rank)) continue;
+        std::snprintf(line, sizeof line, "| %d | %.4f%s |\n", s.person_rank, s.person_residual,
+                      s.person_rank == person_rank ? " (chosen)" : "");
         md << line;
     }
     md << "\n![rank curves](fig_ranks.svg)\n\n";
@@ -263,13 +271,7 @@ void register_evaluate(CLI::App& app, Action& run) {
             std::signal(SIGINT, on_interrupt);
             options.cancel = &g_interrupted;
             const auto start = std::chrono::steady_clock::now();
-            options.progress = [start](const std::string& step, int done, int total) {
-                const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                if (step == "done") return;
-                const double eta = done > 0 ? elapsed / done * (total - done) : 0;
-                std::fprintf(stderr, "\r%s: fold %d of %d, %.0f s elapsed, ETA %.0f s   ", step.c_str(), done + 1, total, elapsed, eta);
-                std::fflush(stderr);
-            };
+            options.progress = progress_reporter(true);
             Evaluation ev;
             std::optional<Model> full;
             try {
@@ -285,11 +287,11 @@ void register_evaluate(CLI::App& app, Action& run) {
                 else if (factored && o->ranks.text.empty())
                     full->rank_reason = builtin_rank_reason();
             } catch (const Error& e) {
-                std::fprintf(stderr, "\n");
+                finish_progress();
                 if (g_interrupted) throw Interrupted();
                 throw;
             }
-            std::fprintf(stderr, "\n");
+            finish_progress();
             if (g_interrupted) throw Interrupted();
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             nlohmann::json report;

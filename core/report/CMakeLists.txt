@@ -7,6 +7,7 @@ apathy_layer(report
   src/figures.cpp
   src/folds.cpp
   src/plot.cpp
+  src/mode_statistics.cpp
   src/rank_selection.cpp
   src/streamed_folds.cpp)
 target_link_libraries(apathy_report PUBLIC apathy_photo apathy_io apathy_model PRIVATE $<BUILD_INTERFACE:PkgConfig::STB>)

@@ -8,6 +8,7 @@
 
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <string>
 
 using namespace apathy;
@@ -23,24 +24,28 @@ PlantedDataset planted(int persons, int person_dims, double noise) {
 }
 }  // namespace
 
-TEST_CASE("cross-validated ranks on a planted tensor: its person rank, and a star that finds each person's apathy") {
+TEST_CASE("the rank rule on a planted tensor: its person rank, and a star that finds each person's apathy") {
     // x_p = (1, xi_p) with 4-dimensional xi and y_e = (1, eta_e) over six emotions: ranks 5 and 7.
-    // L3 comes out above 7: the nearest-centroid rule needs the extra dimensions to tell a line's
-    // first levels from its neighbours' (its misread rate is part of the score), which costs the
-    // star a little: each person's apathy is still found to a small part of the neutral's distance.
     const PlantedDataset truth = planted(30, 4, 0.05);
     const RankSelection chosen = cross_validate_ranks(truth.data, {});
+    MESSAGE(chosen.reason.summary);
     CHECK(chosen.person_rank == 5);
-    CHECK(chosen.expression_rank >= 7);
+    CHECK(chosen.expression_rank >= 6);
+    CHECK(chosen.expression_rank <= 8);
     CHECK(chosen.reason.rule == "cv");
-    CHECK(chosen.reason.summary.find("L2 = 5, L3 = " + std::to_string(chosen.expression_rank)) != std::string::npos);
-    // Every pair tried is recorded; below the planted ranks every pair scores worse than the tolerance.
-    REQUIRE(chosen.reason.scores.size() > 10);
+    CHECK(chosen.reason.summary.find("L2 = " + std::to_string(chosen.person_rank)) != std::string::npos);
+    CHECK(chosen.reason.summary.find("L3 = " + std::to_string(chosen.expression_rank)) != std::string::npos);
+    // Every L3 tried is recorded with its star score; the chosen one is within 2% of the least, and
+    // every smaller L3 is not.
+    int star_scores = 0;
     for (const RankScore& s : chosen.reason.scores) {
+        if (s.score == 0) continue;  // an L2 entry: its person residual
+        ++star_scores;
         CHECK(s.score >= chosen.best.score);
-        if (s.person_rank < 5 || s.expression_rank < 7)
-            CHECK_MESSAGE(s.score > chosen.best.score * 1.02, s.person_rank << " x " << s.expression_rank);
+        CHECK(s.score == doctest::Approx(s.star_transfer + s.apathy_spread));
+        if (s.expression_rank < chosen.expression_rank) CHECK_MESSAGE(s.score > chosen.best.score * 1.02, s.expression_rank);
     }
+    CHECK(star_scores == 11);  // L3 = 2 .. 12
     TrainOptions options;
     options.ranks.person_rank = chosen.person_rank, options.ranks.expression_rank = chosen.expression_rank;
     const Model model = train_model(truth.data, options);
@@ -51,12 +56,32 @@ TEST_CASE("cross-validated ranks on a planted tensor: its person rank, and a sta
                  (truth.data.shape(p, 0) - truth.apathy_shape(p)).norm();
     MESSAGE("planted: L3 = " << chosen.expression_rank << ", apathy error / neutral distance " << ratio / 30);
     CHECK(ratio / 30 <= 0.25);
-    const RankScore* at = nullptr;
+}
+
+TEST_CASE("the rank rule keeps every planted person: L2 is the person space's own rank, up to all a fold can keep") {
+    for (int dims : {2, 6, 9}) {
+        const PlantedDataset truth = planted(12, dims, 0.0);
+        const RankSelection chosen = cross_validate_ranks(truth.data, {});
+        INFO("person_dims ", dims, ": ", chosen.reason.summary);
+        CHECK(chosen.person_rank == dims + 1);
+    }
+    // Twelve persons in twelve independent directions: every person is needed, and a
+    // leave-one-person-out fold keeps at most eleven.
+    const PlantedDataset all = planted(12, 11, 0.0);
+    const RankSelection chosen = cross_validate_ranks(all.data, {});
+    MESSAGE(chosen.reason.summary);
+    CHECK(chosen.person_rank == 11);
+    CHECK(chosen.reason.summary.find("every person mode a leave-one-person-out fold can keep") != std::string::npos);
+    // The worst person's residual falls with L2 and is recorded for each.
+    double previous = std::numeric_limits<double>::infinity();
     for (const RankScore& s : chosen.reason.scores)
-        if (s.person_rank == chosen.person_rank && s.expression_rank == chosen.expression_rank) at = &s;
-    REQUIRE(at);
-    CHECK(at->centroid_error <= 0.15);  // held-out expressions read right: prop1 >= 85%, the star >= 90%
-    CHECK(at->star_error <= 0.10);
+        if (s.score == 0) {
+            CHECK(s.person_residual <= previous + 1e-12);
+            previous = s.person_residual;
+        }
+    // Noise spread over every person mode: the flat tail is left out.
+    const PlantedDataset noisy = planted(30, 4, 0.2);
+    CHECK(cross_validate_ranks(noisy.data, {}).person_rank == 5);
 }
 
 TEST_CASE(
@@ -72,7 +97,9 @@ TEST_CASE(
     CHECK(loaded.rank_reason.rule == "cv");
     CHECK(loaded.rank_reason.summary == trained.model.rank_reason.summary);
     REQUIRE(loaded.rank_reason.scores.size() == trained.ranks->reason.scores.size());
-    CHECK(loaded.rank_reason.scores.back().star_transfer == trained.ranks->reason.scores.back().star_transfer);
+    CHECK(loaded.rank_reason.scores.back().person_residual == trained.ranks->reason.scores.back().person_residual);
+    CHECK(loaded.rank_reason.scores.front().apathy_spread == trained.ranks->reason.scores.front().apathy_spread);
+    CHECK(loaded.star.neutral_threshold == trained.lambdas->neutral_threshold);
 
     const Dataset three = planted(3, 2, 0.05).data;  // too few persons to hold some out
     const CrossValidatedTraining small = train_cross_validated(three, {}, true, false);
@@ -85,7 +112,7 @@ TEST_CASE(
     CHECK(train_model(three, given).rank_reason.rule == "given");
 }
 
-TEST_CASE("the built-in cohort's recorded ranks are the ones cross-validation chooses on it") {
+TEST_CASE("the built-in cohort's recorded ranks are the ones the rank rule chooses on it") {
     const RankSelection chosen = cross_validate_ranks(builtin_cohort().data, {});
     MESSAGE(chosen.reason.summary);
     CHECK(chosen.person_rank == kBuiltinPersonRank);

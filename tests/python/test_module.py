@@ -151,7 +151,9 @@ class PlantedModel(unittest.TestCase):
         target = self.planted("q5", a + 3 * d[:, 2])
         exact = m.fit(target, "baseline")
         self.assertLess(exact.relative_error, 1e-6)  # ALS stops at its energy tolerance
-        # (baseline leaves a scale between u2 and u3 free: its strength is not the planted one)
+        # The baseline leaves a scale between u2 and u3 free; its reading is the star's, all the same.
+        self.assertEqual(exact.emotion, "fear")
+        self.assertAlmostEqual(exact.strength, 3, delta=0.05)
         self.assertIsNone(exact.person_weights)
         np.testing.assert_allclose(m.synthesize(person_coefficients=exact.person_coefficients,
                                                 expression_coefficients=exact.expression_coefficients), target,
@@ -159,7 +161,12 @@ class PlantedModel(unittest.TestCase):
         regularised = m.fit(target)
         self.assertEqual(regularised.method, "prop1")
         self.assertEqual(regularised.emotion, "fear")
-        self.assertAlmostEqual(regularised.strength, 3, delta=0.1)
+        self.assertAlmostEqual(regularised.strength, 3, delta=0.05)
+        self.assertEqual(regularised.clarity, "clear")
+        self.assertLess(regularised.off_star, 0.05)
+        self.assertEqual(regularised.reading, "fear %.2f" % regularised.strength)
+        self.assertEqual([line[0] for line in regularised.nearest_lines][0], "fear")
+        self.assertEqual(len(regularised.nearest_lines), 2)
         self.assertEqual(m.persons[int(np.argmax(regularised.person_weights))], "q5")
         self.assertAlmostEqual(float(regularised.person_weights.sum()), 1, places=2)
         self.assertEqual(regularised.expression_weights.shape, (len(m.expressions),))
@@ -316,7 +323,7 @@ class BuiltinModel(unittest.TestCase):
     def test_the_builtin_face_trains_and_reads_its_own_expressions(self):
         m = apathy.train("builtin")
         self.assertEqual(m.vertex_count, 24591)
-        self.assertEqual(m.ranks, (30, 9))  # the built-in cohort's cross-validated ranks (sources.hpp)
+        self.assertEqual(m.ranks, (38, 9))  # the built-in cohort's ranks by the rank rule (sources.hpp)
         self.assertEqual(len(m.landmarks["ibug68"]), 68)
         face = m.synthesize(person="p010", expression="surprise_4")
         fit = m.fit(face)

@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 namespace apathy {
 using nlohmann::json;
 
@@ -26,11 +28,13 @@ RankReason rank_reason_from_json(const json& j) {
     RankReason reason;
     reason.rule = j.at("rule").get<std::string>();
     reason.summary = j.at("summary").get<std::string>();
+    // Figures a file's version did not write read as 0 (apathy_spread, person_residual before the
+    // rank rule of issue 25; the fitted ones after it).
     for (const json& s : j.at("scores"))
-        reason.scores.push_back({s.at("person_rank").get<int>(), s.at("expression_rank").get<int>(),
-                                 s.at("expression_transfer").get<double>(), s.at("person_transfer").get<double>(),
-                                 s.at("centroid_error").get<double>(), s.at("star_error").get<double>(),
-                                 s.at("star_transfer").get<double>(), s.at("score").get<double>()});
+        reason.scores.push_back({s.at("person_rank").get<int>(), s.at("expression_rank").get<int>(), s.value("expression_transfer", 0.0),
+                                 s.value("person_transfer", 0.0), s.value("centroid_error", 0.0), s.value("star_error", 0.0),
+                                 s.value("star_transfer", 0.0), s.value("score", 0.0), s.value("apathy_spread", 0.0),
+                                 s.value("person_residual", 0.0)});
     return reason;
 }
 
@@ -61,6 +65,7 @@ std::string model_bytes(const Model& model) {
     star["available"] = model.star.available;
     star["iterations"] = model.star.iterations;
     star["residual"] = model.star.residual;
+    star["neutral_threshold"] = model.star.neutral_threshold;
     json lines = json::array();
     for (const auto& line : model.star.lines)
         lines.push_back({{"emotion", line.emotion},
@@ -163,6 +168,10 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
         model.star.available = star.at("available").get<bool>();
         model.star.iterations = star.at("iterations").get<int>();
         model.star.residual = star.at("residual").get<double>();
+        // Files from before the readings (issue 25) have none: the default.
+        model.star.neutral_threshold = star.value("neutral_threshold", kDefaultNeutralThreshold);
+        if (!std::isfinite(model.star.neutral_threshold) || model.star.neutral_threshold < 0)
+            throw InputError(source, "corrupt model header: star.neutral_threshold must be a non-negative number");
         if (model.star.available) {
             model.star.apathy = npz.vector("apathy", L3);
             const Eigen::MatrixXd directions = npz.matrix("line_directions", static_cast<Eigen::Index>(star.at("lines").size()), L3);

@@ -1,6 +1,7 @@
 #include "apathy/figures.hpp"
 
 #include "apathy/emotions.hpp"
+#include "apathy/rank_selection.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -284,43 +285,37 @@ Figure rank_curves_figure(const RankSelection& ranks) {
         double RankScore::*value;
         Colour colour;
     };
-    const Curve curves[] = {{"score", &RankScore::score, apathy_colour()},
-                            {"(c) expression transfer", &RankScore::expression_transfer, model_colour("prop1")},
-                            {"(b) person transfer", &RankScore::person_transfer, model_colour("prop2")},
-                            {"(s) star transfer", &RankScore::star_transfer, model_colour("other")}};
-    // Along L3: at the person rank with the most pairs scored (the first, full sweep's, when the
-    // search moved L2 after it and only looked at L3's neighbours there).
-    std::map<int, int> pairs_at;
-    for (const RankScore& s : ranks.reason.scores) ++pairs_at[s.person_rank];
-    int sweep_person_rank = ranks.person_rank;
-    for (const auto& [rank, count] : pairs_at)
-        if (count > pairs_at[sweep_person_rank]) sweep_person_rank = rank;
+    // Left: the worst training person's reproduction along L2 (the entries without a star score).
+    // Right: the star score and its two terms along L3.
+    const std::vector<Curve> person_curves = {{"worst person's residual", &RankScore::person_residual, apathy_colour()}};
+    const std::vector<Curve> star_curves = {{"score", &RankScore::score, apathy_colour()},
+                                            {"(s) held-out levels by the star", &RankScore::star_transfer, model_colour("prop1")},
+                                            {"apathy's spread over folds", &RankScore::apathy_spread, model_colour("prop2")}};
     for (int panel = 0; panel < 2; ++panel) {
         const bool along_person = panel == 0;
-        std::vector<const RankScore*> points;  // the pairs along this rank through the sweep
+        const std::vector<Curve>& curves = along_person ? person_curves : star_curves;
+        std::vector<const RankScore*> points;
         for (const RankScore& s : ranks.reason.scores)
-            if (along_person ? s.expression_rank == ranks.expression_rank : s.person_rank == sweep_person_rank) points.push_back(&s);
-        std::sort(points.begin(), points.end(), [&](const RankScore* a, const RankScore* b) {
-            return along_person ? a->person_rank < b->person_rank : a->expression_rank < b->expression_rank;
-        });
+            if ((s.score == 0) == along_person) points.push_back(&s);
         if (points.empty()) continue;
         auto rank_of = [&](const RankScore* s) { return static_cast<double>(along_person ? s->person_rank : s->expression_rank); };
+        std::sort(points.begin(), points.end(), [&](const RankScore* a, const RankScore* b) { return rank_of(a) < rank_of(b); });
         double hi = 0;
-        for (const RankScore* s : points) hi = std::max({hi, s->score, s->expression_transfer, s->person_transfer, s->star_transfer});
+        for (const RankScore* s : points)
+            for (const Curve& c : curves) hi = std::max(hi, s->*c.value);
         const Axes axes{70.0 + panel * 540,      50, 440, 300, rank_of(points.front()) - 0.5, rank_of(points.back()) + 0.5, 0,
                         std::min(hi, 1.0) * 1.05};
         axes.draw(f,
-                  along_person ? format("Person rank L2 (L3 = %g)", ranks.expression_rank)
-                               : format("Expression rank L3 (L2 = %g)", sweep_person_rank),
-                  along_person ? "L2" : "L3", panel == 0 ? "cross-validated error" : "");
-        for (size_t c = 0; c < 4; ++c) {
+                  along_person ? format("Person rank L2 (every training person kept to %g%%)", 100 * RankSearch{}.person_tolerance)
+                               : format("Expression rank L3 (L2 = %g)", ranks.person_rank),
+                  along_person ? "L2" : "L3", along_person ? "worst residual / own variation" : "share of the levels' distance");
+        for (size_t c = 0; c < curves.size(); ++c) {
             std::vector<double> xs, ys;
             for (const RankScore* s : points)
                 xs.push_back(axes.px(rank_of(s))), ys.push_back(axes.py(std::min(s->*curves[c].value, axes.ymax)));
             f.polyline(xs, ys, curves[c].colour, c == 0 ? 2.5 : 1.5);
             for (size_t i = 0; i < xs.size(); ++i) f.circle(xs[i], ys[i], c == 0 ? 3.5 : 2.5, curves[c].colour);
-            if (panel == 0)
-                f.text(axes.left + axes.width * 0.4, axes.top + 16 + 14 * static_cast<double>(c), curves[c].name, curves[c].colour, 9);
+            f.text(axes.left + axes.width * 0.4, axes.top + 16 + 14 * static_cast<double>(c), curves[c].name, curves[c].colour, 9);
         }
         const double x = axes.px(along_person ? ranks.person_rank : ranks.expression_rank);
         f.line(x, axes.top, x, axes.top + axes.height, apathy_colour(), 1.5, true);

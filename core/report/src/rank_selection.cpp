@@ -1,14 +1,14 @@
 #include "apathy/rank_selection.hpp"
 
 #include "apathy/error.hpp"
-#include "apathy/fit.hpp"
 #include "folds.hpp"
+#include "mode_statistics.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
-#include <map>
-#include <memory>
 #include <optional>
 #include <set>
 #include <type_traits>
@@ -24,260 +24,283 @@ std::vector<int> spread(int count, int total) {
     return out;
 }
 
-std::vector<int> person_rank_grid(int max_rank) {
-    std::vector<int> grid;
-    for (int r : {1, 2, 3, 4, 5, 6, 8, 10, 12, 15, 18, 21, 25, 30, 35, 40, 45, 50, 60, 70, 80})
-        if (r <= max_rank) grid.push_back(r);
-    return grid;
+// Eigenvectors of a symmetric matrix, by descending eigenvalue.
+void descending_eigen(const Eigen::MatrixXd& gram, Eigen::VectorXd& values, Eigen::MatrixXd& vectors) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
+    if (solver.info() != Eigen::Success) throw Error("rank choice: eigen-decomposition did not converge");
+    values = solver.eigenvalues().reverse();
+    vectors = solver.eigenvectors().rowwise().reverse();
 }
 
-// The grid value nearest to `rank`.
-int nearest(const std::vector<int>& grid, int rank) {
-    return *std::min_element(grid.begin(), grid.end(), [rank](int a, int b) { return std::abs(a - rank) < std::abs(b - rank); });
+// ---- L2: the person rank that keeps every training person ----
+
+// For each L, the worst training person's reconstruction error at person rank L (RMS over its
+// shapes, relative to that person's own expression variation: its shapes about their mean), and
+// whether the modes beyond L are a flat noise floor.
+struct PersonRanks {
+    std::vector<double> worst;  // worst[L], L = 0..P
+    std::vector<int> worst_person;
+    std::vector<char> noise_floor;
+};
+
+PersonRanks person_ranks(const folds::ModeStatistics& s) {
+    const int P = s.persons, E = s.expressions;
+    Eigen::VectorXd values;
+    Eigen::MatrixXd vectors;
+    descending_eigen(s.person_gram, values, vectors);
+    values = values.cwiseMax(0.0);
+    // Person i's squared error at rank L is sum_{k >= L} lambda_k V_ik^2 (the modes left out).
+    Eigen::MatrixXd left_out = Eigen::MatrixXd::Zero(P, P + 1);
+    for (int k = P - 1; k >= 0; --k) left_out.col(k) = left_out.col(k + 1) + values[k] * vectors.col(k).cwiseAbs2();
+    Eigen::VectorXd variation(P);
+    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(E);
+    for (int p = 0; p < P; ++p) {
+        const Eigen::MatrixXd& A = s.person_expression_grams[static_cast<size_t>(p)];
+        variation[p] = std::max(A.trace() - ones.dot(A * ones) / E, 1e-300);
+    }
+    PersonRanks out;
+    for (int L = 0; L <= P; ++L) {
+        Eigen::Index worst = 0;
+        out.worst.push_back(std::sqrt((left_out.col(L).array() / variation.array()).maxCoeff(&worst)));
+        out.worst_person.push_back(static_cast<int>(worst));
+        // Noise spread over every mode leaves a flat tail of eigenvalues; identity modes decay.
+        const int tail = P - L;
+        const double mean_tail = tail > 0 ? values.tail(tail).mean() : 0;
+        out.noise_floor.push_back(tail >= 3 && mean_tail > 0 && values[L] <= 1.25 * mean_tail);
+    }
+    return out;
 }
 
-// What the folds contribute to one pair's score: sums and counts, so folds merge in any order.
-struct Tally {
-    double expression_transfer = 0, person_transfer = 0;
-    double star_transfer = 0;
-    int expression_shapes = 0, person_shapes = 0, star_shapes = 0, centroid_wrong = 0, star_wrong = 0, classified = 0;
+// ---- L3: the expression rank the star needs ----
+
+struct StarFigures {
+    double transfer = 0;  // (s): held-out expressions predicted by the fold's star, over their distance from neutral
+    double spread = 0;    // the point of apathy's spread over leave-one-person-out folds, same units
 };
 
-struct FoldSet {
-    std::vector<folds::Fold> person_folds, expression_folds;  // at the largest ranks searched
-    std::vector<int> held_persons, fitted_persons;
-};
+// The folds' stars are fitted to 1e-9 of their objective, not 1e-13: the scores compare L3s whose
+// figures differ by per cents, and the sweeps to 1e-13 made the rule cost four trainings.
+constexpr double kScoringTolerance = 1e-9;
 
-class RankScorer {
+// The star of an expression basis (E x L3) and its apathy as weights over the expressions.
+Eigen::VectorXd apathy_weights(const Eigen::MatrixXd& basis, const std::vector<ExpressionLabel>& labels,
+                               StarStructure* star_out = nullptr) {
+    StarStructure star = fit_pencil_of_lines(basis, labels, kScoringTolerance);
+    if (!star.available) return Eigen::VectorXd::Zero(basis.rows());
+    Eigen::VectorXd q = basis * star.apathy;
+    if (star_out) *star_out = std::move(star);
+    return q;
+}
+
+class StarScorer {
 public:
-    RankScorer(const folds::ShapeGram& shapes, const FoldSet& set, bool classify, bool star, const Progress& progress,
-               const std::atomic<bool>* cancel)
-        : shapes_(shapes), set_(set), classify_(classify), star_(star), progress_(progress), cancel_(cancel) {}
-
-    const RankScore& score(int L2, int L3) {
-        const auto key = std::make_pair(L2, L3);
-        if (const auto it = scores_.find(key); it != scores_.end()) return it->second;
-        const Dataset& labels = shapes_.labels;
-        const int person_count = static_cast<int>(set_.person_folds.size());
-        const int total = person_count + static_cast<int>(set_.expression_folds.size());
-        Tally tally;
-        folds::for_each_fold<Tally>(
-            total, true, "rank cross-validation " + std::to_string(L2) + " x " + std::to_string(L3), {}, cancel_,
-            [&](int f) {
-                Tally t;
-                const bool by_person = f < person_count;
-                const folds::Fold fold = folds::truncate_fold(
-                    by_person ? set_.person_folds[static_cast<size_t>(f)] : set_.expression_folds[static_cast<size_t>(f - person_count)],
-                    L2, L3,
-                    /*pursuit=*/false);
-                const Model& m = fold.model;
-                for (Eigen::Index i = 0; i < fold.energies.size(); ++i) {
-                    const Eigen::VectorXd projection = fold.projections.col(i);
-                    const FitResult fit = fit_projected(m, projection, fold.energies[i], FitMethod::prop1, fit_options_);
-                    if (by_person) {  // held-out person, expression i
-                        t.expression_transfer += projected_relative_error(m, projection, fold.energies[i], fit.u2,
-                                                                          m.expression_coefficients(static_cast<int>(i)));
-                        ++t.expression_shapes;
-                        if (classify_) {
-                            const std::string& truth = labels.expressions[static_cast<size_t>(i)].emotion;
-                            t.centroid_wrong += classify_by_centroid(m, fit.u3) != truth;
-                            if (star_) t.star_wrong += !m.star.available || classify_by_star(m, fit.u3) != truth;
-                            ++t.classified;
-                        }
-                    } else {  // held-out expression, fitted person i
-                        const int person = set_.fitted_persons[static_cast<size_t>(i)];
-                        t.person_transfer +=
-                            projected_relative_error(m, projection, fold.energies[i], m.person_coefficients(person), fit.u3);
-                        ++t.person_shapes;
-                        const ExpressionLabel& held = labels.expressions[static_cast<size_t>(f - person_count)];
-                        const int line = m.star.available ? m.star.line_of(held.emotion) : -1;
-                        if (star_ && line >= 0) {
-                            const Eigen::VectorXd predicted = m.star.point(line, held.level);
-                            t.star_transfer +=
-                                projected_relative_error(m, projection, fold.energies[i], m.person_coefficients(person), predicted);
-                            ++t.star_shapes;
-                        }
-                    }
-                }
-                return t;
-            },
-            [&](int, Tally& t) {
-                tally.expression_transfer += t.expression_transfer, tally.person_transfer += t.person_transfer;
-                tally.expression_shapes += t.expression_shapes, tally.person_shapes += t.person_shapes;
-                tally.centroid_wrong += t.centroid_wrong, tally.star_wrong += t.star_wrong, tally.classified += t.classified;
-                tally.star_transfer += t.star_transfer, tally.star_shapes += t.star_shapes;
-            });
-        RankScore s;
-        s.person_rank = L2;
-        s.expression_rank = L3;
-        s.expression_transfer = tally.expression_transfer / std::max(1, tally.expression_shapes);
-        s.person_transfer = tally.person_transfer / std::max(1, tally.person_shapes);
-        s.star_transfer = tally.star_transfer / std::max(1, tally.star_shapes);
-        double sum = s.expression_transfer + s.person_transfer;
-        int terms = 2;
-        if (classify_) {
-            s.centroid_error = static_cast<double>(tally.centroid_wrong) / std::max(1, tally.classified);
-            sum += s.centroid_error, ++terms;
+    StarScorer(const folds::ModeStatistics& s, const std::vector<ExpressionLabel>& labels, const RankSearch& search)
+        : s_(s), labels_(labels) {
+        const int E = s.expressions;
+        neutral_ = -1;
+        for (int e = 0; e < E; ++e)
+            if (labels[static_cast<size_t>(e)].is_neutral()) neutral_ = e;
+        // The distances the figures are relative to: each emotional expression's from neutral
+        // (from the mean expression without a neutral), summed over the persons.
+        std::map<std::string, int> levels;
+        for (const auto& l : labels)
+            if (!l.is_neutral()) ++levels[l.emotion];
+        for (int e = 0; e < E; ++e) {
+            if (labels[static_cast<size_t>(e)].is_neutral()) continue;
+            Eigen::VectorXd d = -Eigen::VectorXd::Constant(E, neutral_ >= 0 ? 0.0 : 1.0 / E);
+            if (neutral_ >= 0) d[neutral_] = -1;
+            d[e] += 1;
+            const double size = d.dot(s.expression_gram * d);
+            scale_ += size;
+            ++scaled_;
+            // A level can be held out when its line keeps two levels without it.
+            if (levels[labels[static_cast<size_t>(e)].emotion] >= 3) held_.push_back(e);
         }
-        if (star_) {
-            if (classify_) {
-                s.star_error = static_cast<double>(tally.star_wrong) / std::max(1, tally.classified);
-                sum += s.star_error, ++terms;
-            }
-            sum += s.star_transfer, ++terms;
+        scale_ = std::max(scale_ / std::max(1, scaled_), 1e-300);
+        Eigen::VectorXd values;
+        descending_eigen(s.expression_gram, values, all_basis_);
+        for (int e : held_) {
+            Eigen::VectorXd v;
+            Eigen::MatrixXd basis;
+            descending_eigen(folds::expression_gram_without_expression(s, e), v, basis);
+            expression_fold_bases_.push_back(std::move(basis));
         }
-        s.score = sum / terms;
-        order_.push_back(key);
-        if (progress_)
-            progress_("rank cross-validation, pair", static_cast<int>(order_.size()),
-                      std::max(expected_, static_cast<int>(order_.size()) + 1));
-        return scores_[key] = s;
+        for (int p : spread(search.stability_folds, s.persons)) {
+            Eigen::VectorXd v;
+            Eigen::MatrixXd basis;
+            descending_eigen(folds::expression_gram_without_person(s, p), v, basis);
+            person_fold_bases_.push_back(std::move(basis));
+        }
     }
 
-    void expect(int pairs) { expected_ = pairs; }
-
-    std::vector<RankScore> in_order() const {
-        std::vector<RankScore> out;
-        for (const auto& key : order_) out.push_back(scores_.at(key));
+    StarFigures figures(int L3) const {
+        StarFigures out;
+        const int E = s_.expressions;
+        // (s) by leave-one-expression-out.
+        double error = 0, size = 0;
+        std::vector<double> errors(held_.size(), 0.0), sizes(held_.size(), 0.0);
+#pragma omp parallel for schedule(dynamic)
+        for (int h = 0; h < static_cast<int>(held_.size()); ++h) {
+            const int e = held_[static_cast<size_t>(h)];
+            std::vector<ExpressionLabel> labels;
+            for (int k = 0; k < E; ++k)
+                if (k != e) labels.push_back(labels_[static_cast<size_t>(k)]);
+            const Eigen::MatrixXd basis = expression_fold_bases_[static_cast<size_t>(h)].leftCols(L3);
+            StarStructure star;
+            apathy_weights(basis, labels, &star);
+            const ExpressionLabel& truth = labels_[static_cast<size_t>(e)];
+            const int line = star.available ? star.line_of(truth.emotion) : -1;
+            if (line < 0) continue;
+            errors[static_cast<size_t>(h)] = folds::held_expression_error(s_, e, basis * star.point(line, truth.level));
+            sizes[static_cast<size_t>(h)] = 1;
+        }
+        for (size_t h = 0; h < held_.size(); ++h) error += errors[h], size += sizes[h];
+        out.transfer = size > 0 ? std::sqrt(error / size / scale_) : 0;
+        // The spread of apathy over leave-one-person-out folds, in the shapes (summed over persons).
+        const Eigen::VectorXd reference = apathy_weights(all_basis_.leftCols(L3), labels_);
+        std::vector<double> spreads(person_fold_bases_.size(), 0.0);
+#pragma omp parallel for schedule(dynamic)
+        for (int f = 0; f < static_cast<int>(person_fold_bases_.size()); ++f) {
+            const Eigen::VectorXd d = apathy_weights(person_fold_bases_[static_cast<size_t>(f)].leftCols(L3), labels_) - reference;
+            spreads[static_cast<size_t>(f)] = d.dot(s_.expression_gram * d);
+        }
+        double total = 0;
+        for (double v : spreads) total += v;
+        out.spread = spreads.empty() ? 0 : std::sqrt(total / static_cast<double>(spreads.size()) / scale_);
         return out;
     }
 
 private:
-    const folds::ShapeGram& shapes_;
-    const FoldSet& set_;
-    bool classify_, star_;
-    Progress progress_;
-    const std::atomic<bool>* cancel_;
-    std::map<std::pair<int, int>, RankScore> scores_;
-    std::vector<std::pair<int, int>> order_;
-    int expected_ = 0;
-    // Scores compare ranks, a few per cent apart: fits to 1e-7 of the energy (not 1e-10) are
-    // more than close enough and take half the sweeps.
-    FitOptions fit_options_{500, 1e-7};
+    const folds::ModeStatistics& s_;
+    const std::vector<ExpressionLabel>& labels_;
+    int neutral_ = -1;
+    double scale_ = 0;
+    int scaled_ = 0;
+    std::vector<int> held_;
+    Eigen::MatrixXd all_basis_;
+    std::vector<Eigen::MatrixXd> expression_fold_bases_, person_fold_bases_;
 };
 
-// Along one rank with the other fixed: the smallest rank whose score is within tolerance of the
-// sweep's best (the same parsimony as the final choice, so the next sweep runs at a lean rank). The
-// sweep stops once three ranks in a row fail to beat the best by more than tolerance: beyond that
-// larger ranks only fit noise, and their fits cost the most.
-int best_along(RankScorer& scorer, const std::vector<int>& ranks, int fixed, bool sweeping_person, double tolerance) {
-    std::vector<double> scores;
-    double best = std::numeric_limits<double>::infinity();
-    int without_gain = 0;
-    for (int r : ranks) {
-        const double s = sweeping_person ? scorer.score(r, fixed).score : scorer.score(fixed, r).score;
-        scores.push_back(s);
-        without_gain = s < best * (1 - tolerance) ? 0 : without_gain + 1;
-        best = std::min(best, s);
-        if (without_gain == 3) break;
-    }
-    for (size_t i = 0; i < scores.size(); ++i)
-        if (scores[i] <= best * (1 + tolerance)) return ranks[i];
-    return ranks.front();
+bool has_star(const std::vector<ExpressionLabel>& expressions) {
+    std::map<std::string, std::set<int>> levels;
+    for (const auto& e : expressions)
+        if (!e.is_neutral()) levels[e.emotion].insert(e.level);
+    for (const auto& [emotion, found] : levels)
+        if (found.size() >= 3) return true;
+    return false;
 }
 
-std::string summary_of(const RankSelection& s, double tolerance) {
-    char text[320];
-    std::snprintf(
-        text, sizeof text,
-        "cross-validated on %d + %d leave-one-out folds: L2 = %d, L3 = %d, score %.4g, the smallest model within %.0f%% of the "
-        "best score (%.4g at %d x %d); %zu pairs tried",
-        s.person_folds, s.expression_folds, s.person_rank, s.expression_rank,
-        [&] {
-            for (const RankScore& r : s.reason.scores)
-                if (r.person_rank == s.person_rank && r.expression_rank == s.expression_rank) return r.score;
-            return 0.0;
-        }(),
-        100 * tolerance, s.best.score, s.best.person_rank, s.best.expression_rank, s.reason.scores.size());
-    return text;
+std::string summary_of(const RankSelection& s, const PersonRanks& persons, const std::vector<std::string>& names, const RankSearch& search,
+                       bool floor, bool star) {
+    char person_part[240], expression_part[320];
+    const int L2 = s.person_rank;
+    const double worst = persons.worst[static_cast<size_t>(L2)];
+    const char* worst_name = names[static_cast<size_t>(persons.worst_person[static_cast<size_t>(L2)])].c_str();
+    if (floor)
+        std::snprintf(person_part, sizeof person_part,
+                      "L2 = %d: the person modes beyond it are a flat noise floor (every training person kept to %.1f%% of their own "
+                      "expression variation, the worst %s)",
+                      L2, 100 * worst, worst_name);
+    else if (worst > search.person_tolerance)
+        std::snprintf(person_part, sizeof person_part,
+                      "L2 = %d: every person mode a leave-one-person-out fold can keep, and still short of keeping every training "
+                      "person to %.0f%% of their own expression variation (the worst, %s, %.1f%%)",
+                      L2, 100 * search.person_tolerance, worst_name, 100 * worst);
+    else
+        std::snprintf(person_part, sizeof person_part,
+                      "L2 = %d: the smallest person rank that keeps every training person to within %.0f%% of their own expression "
+                      "variation (the worst, %s, %.1f%%)",
+                      L2, 100 * search.person_tolerance, worst_name, 100 * worst);
+    if (star)
+        std::snprintf(expression_part, sizeof expression_part,
+                      "L3 = %d: the smallest expression rank within %.0f%% of the least star score (held-out levels predicted by the "
+                      "star %.3f + apathy's spread over %d leave-one-person-out folds %.3f; the least %.3f at L3 = %d)",
+                      s.expression_rank, 100 * search.tolerance, s.chosen.star_transfer, s.person_folds, s.chosen.apathy_spread,
+                      s.best.score, s.best.expression_rank);
+    else
+        std::snprintf(expression_part, sizeof expression_part,
+                      "L3 = %d by the energy rule (no emotion has three levels, so no star to score)", s.expression_rank);
+    return std::string(person_part) + "; " + expression_part;
+}
+
+// The rule on a cohort's statistics.
+RankSelection choose_ranks(const folds::ModeStatistics& stats, const Dataset& labels, const RankSearch& search) {
+    const int P = labels.person_count(), E = labels.expression_count();
+    RankSelection out;
+    out.reason.rule = "cv";
+
+    const PersonRanks persons = person_ranks(stats);
+    int L2 = P - 1;  // the most a leave-one-person-out fold can keep
+    bool floor = false;
+    for (int L = 1; L < P; ++L)
+        if (persons.worst[static_cast<size_t>(L)] <= search.person_tolerance || persons.noise_floor[static_cast<size_t>(L)]) {
+            L2 = L;
+            floor = persons.worst[static_cast<size_t>(L)] > search.person_tolerance;
+            break;
+        }
+    out.person_rank = L2;
+
+    const bool star = has_star(labels.expressions);
+    const int max_expression = std::max(2, std::min(search.max_expression_rank, E - 2));
+    if (star) {
+        const StarScorer scorer(stats, labels.expressions, search);
+        for (int L3 = 2; L3 <= max_expression; ++L3) {
+            const StarFigures f = scorer.figures(L3);
+            RankScore score;
+            score.person_rank = L2;
+            score.expression_rank = L3;
+            score.star_transfer = f.transfer;
+            score.apathy_spread = f.spread;
+            score.score = f.transfer + f.spread;
+            out.reason.scores.push_back(score);
+        }
+        out.best = *std::min_element(out.reason.scores.begin(), out.reason.scores.end(),
+                                     [](const RankScore& a, const RankScore& b) { return a.score < b.score; });
+        for (const RankScore& s : out.reason.scores)  // ascending L3: the first within tolerance
+            if (s.score <= out.best.score * (1 + search.tolerance)) {
+                out.chosen = s;
+                break;
+            }
+        out.expression_rank = out.chosen.expression_rank;
+    } else {
+        Eigen::VectorXd values;
+        Eigen::MatrixXd vectors;
+        descending_eigen(stats.expression_gram, values, vectors);
+        RankChoice energy = training_ranks(labels.expressions, RankChoice{});
+        out.expression_rank = std::min(std::max(1, rank_for_energy(values, energy.expression_energy)), std::max(1, E - 1));
+        if (energy.expression_rank_cap > 0) out.expression_rank = std::min(out.expression_rank, energy.expression_rank_cap);
+    }
+    // Each person rank's worst reproduction, at the chosen L3, for the record and the figure.
+    for (int L = 1; L < P; ++L) {
+        RankScore score;
+        score.person_rank = L;
+        score.expression_rank = out.expression_rank;
+        score.person_residual = persons.worst[static_cast<size_t>(L)];
+        out.reason.scores.push_back(score);
+    }
+    out.person_folds = star ? std::min(search.stability_folds, P) : 0;
+    out.expression_folds = star ? static_cast<int>(std::count_if(labels.expressions.begin(), labels.expressions.end(),
+                                                                 [](const ExpressionLabel& l) { return !l.is_neutral(); }))
+                                : 0;
+    out.reason.summary = summary_of(out, persons, labels.persons, search, floor, star);
+    return out;
+}
+
+void check_rankable(const Dataset& labels) {
+    if (labels.person_count() < 4 || labels.expression_count() < 4)
+        throw InputError("rank cross-validation needs at least 4 persons and 4 expressions");
 }
 
 }  // namespace
 
 namespace folds {
 
-RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions& train, const RankSearch& search, const Progress& progress,
+RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions&, const RankSearch& search, const Progress& progress,
                                    const std::atomic<bool>* cancel) {
-    const Dataset& labels = shapes.labels;
-    const int P = labels.person_count(), E = labels.expression_count();
-    if (P < 4 || E < 4) throw InputError("rank cross-validation needs at least 4 persons and 4 expressions");
-    const int max_person = std::max(1, std::min(search.max_person_rank, P - 2));
-    const int max_expression = std::max(2, std::min(search.max_expression_rank, E - 2));
-    TrainOptions largest = train;
-    largest.ranks.person_rank = max_person;
-    largest.ranks.expression_rank = max_expression;
-
-    FoldSet set;
-    set.held_persons = spread(search.person_folds, P);
-    set.fitted_persons = spread(search.fits_per_expression_fold, P);
-    set.person_folds.resize(set.held_persons.size());
-    set.expression_folds.resize(static_cast<size_t>(E));
-    const int person_count = static_cast<int>(set.held_persons.size());
-    FoldWorkspaces workspaces;
-    for_each_fold<Fold>(
-        person_count + E, true, "rank cross-validation folds", progress, cancel,
-        [&](int f) {
-            if (f < person_count) {
-                const int p = set.held_persons[static_cast<size_t>(f)];
-                return gram_fold(shapes, without_person(P, E, p), columns_of_person(labels, p), largest, /*pursuit=*/false, &workspaces);
-            }
-            const int e = f - person_count;
-            std::vector<Eigen::Index> held;
-            for (int p : set.fitted_persons) held.push_back(labels.column(p, e));
-            return gram_fold(shapes, without_expression(P, E, e), held, largest, /*pursuit=*/false, &workspaces);
-        },
-        [&](int f, Fold& fold) {
-            (f < person_count ? set.person_folds[static_cast<size_t>(f)] : set.expression_folds[static_cast<size_t>(f - person_count)]) =
-                std::move(fold);
-        });
-
-    std::set<std::string> emotions;
-    std::map<std::string, std::set<int>> levels;
-    for (const auto& e : labels.expressions) {
-        emotions.insert(e.emotion);
-        if (!e.is_neutral()) levels[e.emotion].insert(e.level);
-    }
-    bool star = false;
-    for (const auto& [emotion, found] : levels) star = star || found.size() >= 2;
-    RankScorer scorer(shapes, set, emotions.size() >= 2, star, progress, cancel);
-
-    // Coordinate sweeps from the energy rule's person rank.
-    const std::vector<int> person_ranks = person_rank_grid(max_person);
-    std::vector<int> expression_ranks;
-    for (int r = 2; r <= max_expression; ++r) expression_ranks.push_back(r);
-    RankChoice energy = training_ranks(labels.expressions, RankChoice{});
-    const int start = nearest(person_ranks, rank_for_energy(set.person_folds.front().model.hosvd().person_spectrum, energy.person_energy));
-    scorer.expect(static_cast<int>(expression_ranks.size() + person_ranks.size()) + 1);
-    int L3 = best_along(scorer, expression_ranks, start, false, search.tolerance);
-    const int L2 = best_along(scorer, person_ranks, L3, true, search.tolerance);
-    // At the new L2, L3's neighbours again (a third full sweep cost a third of the search and, on
-    // the cohorts of docs/MODEL.md, never moved L3 by more than one).
-    if (L2 != start) {
-        std::vector<int> around;
-        for (int r : expression_ranks)
-            if (std::abs(r - L3) <= 1) around.push_back(r);
-        L3 = best_along(scorer, around, L2, false, search.tolerance);
-    }
-
-    RankSelection out;
-    out.reason.rule = "cv";
-    out.reason.scores = scorer.in_order();
-    out.person_folds = person_count;
-    out.expression_folds = E;
-    out.best = *std::min_element(out.reason.scores.begin(), out.reason.scores.end(),
-                                 [](const RankScore& a, const RankScore& b) { return a.score < b.score; });
-    // Parsimony: of the pairs within tolerance of the best, the one with the fewest core entries.
-    const RankScore* chosen = &out.best;
-    for (const RankScore& s : out.reason.scores) {
-        if (s.score > out.best.score * (1 + search.tolerance)) continue;
-        const long size = static_cast<long>(s.person_rank) * s.expression_rank,
-                   chosen_size = static_cast<long>(chosen->person_rank) * chosen->expression_rank;
-        if (size < chosen_size || (size == chosen_size && s.expression_rank < chosen->expression_rank)) chosen = &s;
-    }
-    out.person_rank = chosen->person_rank;
-    out.expression_rank = chosen->expression_rank;
-    out.reason.summary = summary_of(out, search.tolerance);
-    return out;
+    check_rankable(shapes.labels);
+    if (cancel && cancel->load()) throw Error("cancelled");
+    if (progress) progress("choosing ranks", 0, 1);
+    return choose_ranks(mode_statistics(shapes), shapes.labels, search);
 }
 
 }  // namespace folds
@@ -297,19 +320,18 @@ CrossValidatedTraining cross_validated(const Data& data, TrainOptions options, b
     }();
     const bool too_small = labels.person_count() < 4 || labels.expression_count() < 4, wanted = ranks;
     ranks = ranks && !too_small;
-    // The rank search needs the Gram matrix, and the lambda folds then share it; lambdas alone
-    // stream their ten folds, which costs a fraction of the Gram.
-    std::optional<folds::ShapeGram> gram;
+    // The rank rule reads the cohort's mode statistics (one pass); the lambdas stream their ten folds.
     if (ranks) {
-        gram = folds::shape_gram(data);
-        out.ranks = folds::cross_validate_ranks(*gram, options, {}, progress, cancel);
+        if (cancel && cancel->load()) throw Error("cancelled");
+        if (progress) progress("choosing ranks", 0, 1);
+        out.ranks = choose_ranks(folds::mode_statistics(data), labels, RankSearch{});
         options.ranks.person_rank = out.ranks->person_rank;
         options.ranks.expression_rank = out.ranks->expression_rank;
     }
     if (lambdas) {
-        out.lambdas = gram ? folds::cross_validate_lambdas(*gram, options, 10, progress, cancel)
-                           : cross_validate_lambdas(data, options, 10, progress, cancel, FoldEngine::streamed);
+        out.lambdas = cross_validate_lambdas(data, options, 10, progress, cancel, FoldEngine::streamed);
         options.lambdas.person_tikhonov = options.lambdas.expression_tikhonov = out.lambdas->best;
+        options.neutral_threshold = out.lambdas->neutral_threshold;
     }
     out.model = train_model(data, options);
     if (out.ranks) out.model.rank_reason = out.ranks->reason;
@@ -331,16 +353,22 @@ CrossValidatedTraining train_cross_validated(const FactoredDataset& data, const 
     return cross_validated(data, options, ranks, lambdas, progress, cancel);
 }
 
-RankSelection cross_validate_ranks(const Dataset& data, const TrainOptions& train, const RankSearch& search, const Progress& progress,
+RankSelection cross_validate_ranks(const Dataset& data, const TrainOptions&, const RankSearch& search, const Progress& progress,
                                    const std::atomic<bool>* cancel) {
     validate_dataset(data, "dataset");
-    return folds::cross_validate_ranks(folds::shape_gram(data), train, search, progress, cancel);
+    check_rankable(data);
+    if (cancel && cancel->load()) throw Error("cancelled");
+    if (progress) progress("choosing ranks", 0, 1);
+    return choose_ranks(folds::mode_statistics(data), data, search);
 }
 
-RankSelection cross_validate_ranks(const FactoredDataset& data, const TrainOptions& train, const RankSearch& search,
-                                   const Progress& progress, const std::atomic<bool>* cancel) {
+RankSelection cross_validate_ranks(const FactoredDataset& data, const TrainOptions&, const RankSearch& search, const Progress& progress,
+                                   const std::atomic<bool>* cancel) {
     validate_dataset(data, "dataset");
-    return folds::cross_validate_ranks(folds::shape_gram(data), train, search, progress, cancel);
+    check_rankable(data.labels);
+    if (cancel && cancel->load()) throw Error("cancelled");
+    if (progress) progress("choosing ranks", 0, 1);
+    return choose_ranks(folds::mode_statistics(data), data.labels, search);
 }
 
 }  // namespace apathy

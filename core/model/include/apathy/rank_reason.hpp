@@ -6,7 +6,9 @@
 
 namespace apathy {
 
-/// One (L2, L3) pair's cross-validated errors (prop1 fits of held-out shapes, lambdas as trained).
+/// One (L2, L3) pair's figures. The rank rule (rank_selection.hpp) fills person_residual for each
+/// L2 and star_transfer, apathy_spread and score for each L3; the other figures are from models
+/// of earlier versions, whose rank search fitted held-out shapes.
 struct RankScore {
     int person_rank = 0, expression_rank = 0;
     double expression_transfer = 0;  ///< (c): held-out persons, estimated u2 with the true u3
@@ -17,7 +19,12 @@ struct RankScore {
     /// expression's level (between apathy and the next level for level 1, beyond the last for the
     /// last), with the true u2. It tests where apathy and the lines are, which no fit does.
     double star_transfer = 0;
-    double score = 0;  ///< the mean of those that apply: (b), (c), and with a star (s) and the star rule, with emotions the centroids
+    double score = 0;  ///< the rule's: (s) + apathy_spread
+    /// The point of apathy's spread over leave-one-person-out folds (RMS over the folds, summed over
+    /// the persons' shapes), over the levels' distance from neutral.
+    double apathy_spread = 0;
+    /// The worst training person's reconstruction error at this L2 (RMS over its shapes) over its own expression variation.
+    double person_residual = 0;
 };
 
 /// A score's figures by the names the model file and report.json give them.
@@ -27,7 +34,9 @@ inline std::vector<std::pair<const char*, double>> named_figures(const RankScore
             {"centroid_error", s.centroid_error},
             {"star_error", s.star_error},
             {"star_transfer", s.star_transfer},
-            {"score", s.score}};
+            {"score", s.score},
+            {"apathy_spread", s.apathy_spread},
+            {"person_residual", s.person_residual}};
 }
 
 /// How a model's ranks were chosen, kept in the model file; `apathy info` and the viewer show it.
@@ -40,9 +49,10 @@ struct RankReason {
 /// The outcome of cross_validate_ranks (rank_selection.hpp).
 struct RankSelection {
     int person_rank = 0, expression_rank = 0;
-    RankScore best;     ///< the pair with the least score (the chosen one is within tolerance of it)
-    RankReason reason;  ///< rule "cv", the summary and every score
-    int person_folds = 0, expression_folds = 0;
+    RankScore best;                              ///< the L3 with the least star score (the chosen one is within tolerance of it)
+    RankScore chosen;                            ///< the chosen L3's figures
+    RankReason reason;                           ///< rule "cv", the summary and every score
+    int person_folds = 0, expression_folds = 0;  ///< the star score's leave-one-person-out and -expression-out folds
 };
 
 }  // namespace apathy

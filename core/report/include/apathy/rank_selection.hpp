@@ -14,29 +14,33 @@
 
 namespace apathy {
 
-/// The search: coordinate sweeps (L3 at the energy rule's L2, then L2 at the best L3, then L3
-/// again) over the grids below, on a subset of leave-one-out folds (every fold still trains on
-/// all but one person or expression).
+/// The rank rule (docs/MODEL.md, "Ranks"). L2 keeps every training person: the smallest person
+/// rank at which each training person's shapes are reproduced to within `person_tolerance` (RMS)
+/// of that person's own expression variation, or beyond which the person modes are a flat noise
+/// floor; at most P - 1 (what a leave-one-person-out fold can keep). L3 is what the star needs:
+/// for each L3, (s) every held-out level predicted by the star of the fold without it, and the
+/// point of apathy's spread over `stability_folds` leave-one-person-out folds, both over the
+/// levels' distance from neutral; the smallest L3 within `tolerance` of the least sum. Both come
+/// from the mode statistics of one pass over the shapes (the folds' expression Grams follow from
+/// them exactly), so the choice costs about one training.
 struct RankSearch {
-    int max_person_rank = 50;           ///< L2 up to this (and P - 2)
-    int max_expression_rank = 12;       ///< L3 up to this (and E - 2)
-    int person_folds = 12;              ///< held-out persons, evenly spread (all when fewer)
-    int fits_per_expression_fold = 12;  ///< persons fitted per held-out expression, evenly spread
-    double tolerance = 0.02;            ///< the smallest model (L2 * L3) within this share of the best score wins
+    int max_expression_rank = 12;  ///< L3 up to this (and E - 2)
+    int stability_folds = 20;      ///< held-out persons for apathy's spread, evenly spread (all when fewer)
+    double person_tolerance = 0.03;
+    double tolerance = 0.02;  ///< the smallest L3 within this share of the least star score wins
 };
 
-/// Cross-validates ranks on the cohort (folds from one Gram matrix of the shapes). Needs at least 4
-/// persons and 4 expressions (InputError otherwise). Throws Error("cancelled") when `cancel` is set.
+/// Chooses ranks on the cohort by the rule above. Needs at least 4 persons and 4 expressions
+/// (InputError otherwise). Throws Error("cancelled") when `cancel` is set.
 RankSelection cross_validate_ranks(const Dataset& data, const TrainOptions& train, const RankSearch& search = {},
                                    const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 /// The same for shapes in factored form.
 RankSelection cross_validate_ranks(const FactoredDataset& data, const TrainOptions& train, const RankSearch& search = {},
                                    const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
-/// What `apathy train` does with --ranks cv and --lambdas cv, from one Gram matrix of the shapes:
-/// ranks by cross_validate_ranks (when `ranks`; at the given lambdas), then lambdas by
-/// cross_validate_lambdas at those ranks (when `lambdas`), then the training. The model's
-/// rank_reason says what was chosen and why.
+/// What `apathy train` does with --ranks cv and --lambdas cv: ranks by cross_validate_ranks (when
+/// `ranks`), then lambdas and the neutral threshold by cross_validate_lambdas at those ranks (when
+/// `lambdas`, streamed folds), then the training. The model's rank_reason says what was chosen and why.
 struct CrossValidatedTraining {
     Model model;
     std::optional<RankSelection> ranks;
