@@ -1,6 +1,7 @@
 // `apathy train` and `apathy info`: build a model from data, and describe one.
 #include "apathy/dataset_io.hpp"
 #include "commands.hpp"
+#include "progress.hpp"
 #include "sources.hpp"
 #include "summary.hpp"
 
@@ -76,11 +77,7 @@ void register_train(CLI::App& app, Action& run) {
             read.impute = o->impute;
             read.use_cache = !o->no_cache;
             DatasetReadInfo info;
-            const Progress progress = [](const std::string& step, int done, int total) {
-                if (step == "done") return;
-                std::fprintf(stderr, "\r%s %d of %d   ", step.c_str(), std::min(done + 1, total), total);
-                std::fflush(stderr);
-            };
+            const Progress progress = progress_reporter(false);
             CrossValidatedTraining trained;
             if (o->data == "builtin") {
                 // The built-in cohort's ranks were cross-validated once and are recorded (sources.hpp);
@@ -93,10 +90,12 @@ void register_train(CLI::App& app, Action& run) {
             } else {
                 trained = train_cross_validated(load_data(o->data, read, &info), options, ranks_cv, lambdas_cv, progress);
             }
-            if (ranks_cv || lambdas_cv) std::fprintf(stderr, "\n");
+            finish_progress();
             if (trained.lambdas)
-                std::printf("lambdas by cross-validation over %d held-out persons: Tikhonov %g (relative)\n", trained.lambdas->folds,
-                            trained.lambdas->best);
+                std::printf(
+                    "lambdas by cross-validation over %d held-out persons: Tikhonov %g (relative); neutral within %.2f levels of "
+                    "apathy (balanced accuracy %.3f on their readings)\n",
+                    trained.lambdas->folds, trained.lambdas->best, trained.lambdas->neutral_threshold, trained.lambdas->neutral_accuracy);
             if (info.from_cache)
                 std::printf("read %s from its cache\n", o->data.c_str());
             else if (!info.cache_note.empty())
