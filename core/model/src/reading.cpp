@@ -328,7 +328,12 @@ StarReading read_expression(const Model& model, const ReducedTarget& target, con
     const double across = std::sqrt(std::max(0.0, best.energy - free_energy)) / level_one;
     reading.levels_from_apathy = std::hypot(star.strength_at(best.line, best.t), across);
 
-    if (reading.levels_from_apathy < star.neutral_threshold) {
+    // Neutral: near apathy, or nearer the person's (scaled) neutral face than any line. A cohort's
+    // neutral need not lie near apathy (the built-in's neutrals carry small activations of their
+    // own, farther from apathy than level 1), so the training neutral is a point of the reading.
+    const int neutral = model.neutral_index();
+    reading.nearer_neutral = neutral >= 0 && q.least_over(Eigen::MatrixXd(model.expression_coefficients(neutral))) < best.energy;
+    if (reading.levels_from_apathy < star.neutral_threshold || reading.nearer_neutral) {
         reading.clarity = Clarity::neutral;
     } else if (reading.off_star <= kClearOffStar) {
         reading.clarity = Clarity::clear;

@@ -82,6 +82,8 @@ double choose_neutral_threshold(const std::vector<double>& neutral, const std::v
         const double threshold = 0.5 * (all[i] + all[i + 1]), score = balanced(threshold);
         if (score > best + 1e-12 || (score > best - 1e-12 && gap > widest)) best = score, chosen = threshold, widest = gap;
     }
+    // No threshold beats labelling by the neutral point alone (the reading's other test): none.
+    if (best <= 0.5 + 1e-9) chosen = 0, best = 0.5;
     if (accuracy) *accuracy = std::max(best, 0.0);
     return chosen;
 }
@@ -238,7 +240,8 @@ FoldOutcome fit_held_out(const folds::Fold& fold, HeldOut held, bool classify, c
         }
         if (classify && m.star.available) {  // labelled once every fold is in (the neutral threshold is cross-validated)
             out.star_emotion[static_cast<size_t>(i)] = fits.fit[1].reading.emotion;
-            out.star_levels[static_cast<size_t>(i)] = fits.fit[1].reading.levels_from_apathy;
+            // A face nearer the neutral face than any line reads as neutral at any threshold.
+            out.star_levels[static_cast<size_t>(i)] = fits.fit[1].reading.nearer_neutral ? -1.0 : fits.fit[1].reading.levels_from_apathy;
         }
     }
     return out;

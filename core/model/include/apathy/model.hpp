@@ -23,9 +23,10 @@ struct Lambdas {
     double expression_sum = 1.0;        ///< lambda_4 on (1^T p3 - 1)^2 (prop1)
 };
 
-/// The neutral threshold (StarStructure::neutral_threshold) when none is cross-validated: chosen
-/// by leave-one-person-out cross-validation on the built-in cohort and recorded (docs/MODEL.md,
-/// "Reading an expression"; tests/core/test_reading.cpp repeats it).
+/// The neutral threshold (StarStructure::neutral_threshold) when none is cross-validated: half a
+/// level. (On the built-in cohort cross-validation finds no threshold that helps: its neutrals lie
+/// farther from apathy than level 1, and read as neutral by the neutral face; docs/MODEL.md,
+/// "Reading an expression".)
 constexpr double kDefaultNeutralThreshold = 0.5;
 
 struct TrainOptions {

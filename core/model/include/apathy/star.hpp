@@ -54,7 +54,7 @@ StarStructure fit_pencil_of_lines(const Eigen::MatrixXd& coordinates, const std:
 /// How clearly a face reads as one emotion (reading.hpp's read_expression).
 enum class Clarity {
     clear,    ///< close to one line: `emotion` at `strength`
-    neutral,  ///< close to apathy: levels_from_apathy below the star's neutral threshold
+    neutral,  ///< close to apathy (levels_from_apathy below the star's neutral threshold) or nearer the neutral face than any line
     between,  ///< off every line but in the plane of the two nearest: a mix of `emotion` and `second_emotion`
     unclear,  ///< far from every line and from the plane of the two nearest: "no clear emotion"
 };
@@ -74,6 +74,8 @@ struct StarReading {
     /// read_expression: the face's distance from apathy (in any direction) in levels of its
     /// nearest line: below the star's neutral_threshold the face reads as neutral.
     double levels_from_apathy = 0;
+    /// read_expression: the person's (scaled) training neutral face explains the face better than any line.
+    bool nearer_neutral = false;
     std::string second_emotion;  ///< the next nearest line's emotion
     int second_line = -1;
     double second_strength = 0, second_off_star = 0;
