@@ -94,7 +94,7 @@ void register_train(CLI::App& app, Action& run) {
             if (trained.lambdas)
                 std::printf(
                     "lambdas by cross-validation over %d held-out persons: Tikhonov %g (relative); neutral within %.2f levels of "
-                    "apathy (balanced accuracy %.3f on their readings)\n",
+                    "apathy (%.3f of their readings labelled right)\n",
                     trained.lambdas->folds, trained.lambdas->best, trained.lambdas->neutral_threshold, trained.lambdas->neutral_accuracy);
             if (info.from_cache)
                 std::printf("read %s from its cache\n", o->data.c_str());

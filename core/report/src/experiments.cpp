@@ -66,25 +66,26 @@ double choose_neutral_threshold(const std::vector<double>& neutral, const std::v
         if (accuracy) *accuracy = 0;
         return kDefaultNeutralThreshold;
     }
-    // Candidates: the midpoints between consecutive readings of either kind (and below or above all).
+    // The share of all readings labelled right (neutral below, the rest at or above): the star
+    // rule's own accuracy, so a threshold is not bought with many weak emotions read as neutral
+    // (a balanced accuracy would buy it: there are 24 other expressions to each neutral).
     std::vector<double> all = neutral;
     all.insert(all.end(), emotion.begin(), emotion.end());
     std::sort(all.begin(), all.end());
-    auto balanced = [&](double threshold) {
+    auto right = [&](double threshold) {
         const double below = static_cast<double>(std::count_if(neutral.begin(), neutral.end(), [&](double v) { return v < threshold; }));
         const double above = static_cast<double>(std::count_if(emotion.begin(), emotion.end(), [&](double v) { return v >= threshold; }));
-        return 0.5 * (below / static_cast<double>(neutral.size()) + above / static_cast<double>(emotion.size()));
+        return (below + above) / static_cast<double>(all.size());
     };
-    double best = -1, chosen = kDefaultNeutralThreshold, widest = -1;
+    // Candidates: none (0: the neutral face alone decides) and the midpoints between readings.
+    double best = right(0), chosen = 0, widest = -1;
     for (size_t i = 0; i + 1 < all.size(); ++i) {
         const double gap = all[i + 1] - all[i];
-        if (gap <= 0) continue;
-        const double threshold = 0.5 * (all[i] + all[i + 1]), score = balanced(threshold);
-        if (score > best + 1e-12 || (score > best - 1e-12 && gap > widest)) best = score, chosen = threshold, widest = gap;
+        if (gap <= 0 || all[i + 1] <= 0) continue;
+        const double threshold = 0.5 * (all[i] + all[i + 1]), score = right(threshold);
+        if (score > best + 1e-12 || (score > best - 1e-12 && widest >= 0 && gap > widest)) best = score, chosen = threshold, widest = gap;
     }
-    // No threshold beats labelling by the neutral point alone (the reading's other test): none.
-    if (best <= 0.5 + 1e-9) chosen = 0, best = 0.5;
-    if (accuracy) *accuracy = std::max(best, 0.0);
+    if (accuracy) *accuracy = best;
     return chosen;
 }
 

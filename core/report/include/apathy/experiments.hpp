@@ -50,12 +50,14 @@ struct LambdaCurve {
     std::vector<std::vector<double>> neutral_levels, emotion_levels;
     /// choose_neutral_threshold on the readings at `best` (kDefaultNeutralThreshold without a neutral).
     double neutral_threshold = kDefaultNeutralThreshold;
-    double neutral_accuracy = 0;  ///< its balanced accuracy (neutral vs. not) on those readings
+    double neutral_accuracy = 0;  ///< the share of those readings it labels right (neutral vs. not)
 };
 
 /// The neutral threshold that best separates held-out neutral faces (below it) from the other
-/// expressions (at or above it): the largest balanced accuracy, the middle of the widest gap
-/// among the thresholds that reach it. `accuracy` receives that balanced accuracy.
+/// expressions (at or above it): the most readings labelled right, 0 (none) unless a threshold
+/// labels more than none does, else the middle of the widest gap among the best. `accuracy`
+/// receives that share. (Readings below 0 stand for faces the neutral face explains: neutral at
+/// any threshold.)
 double choose_neutral_threshold(const std::vector<double>& neutral_levels, const std::vector<double>& emotion_levels,
                                 double* accuracy = nullptr);
 
@@ -90,7 +92,7 @@ struct Evaluation {
     LambdaCurve lambda;                                    ///< empty grid unless options.lambda
     std::optional<RankSelection> ranks;                    ///< with options.ranks: the choice and every score
     /// The star rule's neutral threshold chosen on every held-out reading (each person's own labels
-    /// use one chosen without that person), and its balanced accuracy (neutral vs. not).
+    /// use one chosen without that person), and the share of the readings it labels right.
     double neutral_threshold = kDefaultNeutralThreshold;
     double neutral_accuracy = 0;
 };
