@@ -305,7 +305,6 @@ StarReading read_expression(const Model& model, const ReducedTarget& target, con
     reading.off_star = off(best.energy);
     const Eigen::VectorXd& d = star.lines[static_cast<size_t>(best.line)].direction;
     const Eigen::VectorXd point = star.apathy + best.t * d;
-    reading.distance = 0;  // in expression coordinates, for read_star's callers
     reading.apathy_distance = (star.apathy - point).norm();
     if (fits.size() >= 2) {
         const LineFit& second = fits[1];

@@ -97,9 +97,9 @@ public:
     StarScorer(const folds::ModeStatistics& s, const std::vector<ExpressionLabel>& labels, const RankSearch& search)
         : s_(s), labels_(labels) {
         const int E = s.expressions;
-        neutral_ = -1;
+        int neutral = -1, scaled = 0;
         for (int e = 0; e < E; ++e)
-            if (labels[static_cast<size_t>(e)].is_neutral()) neutral_ = e;
+            if (labels[static_cast<size_t>(e)].is_neutral()) neutral = e;
         // The distances the figures are relative to: each emotional expression's from neutral
         // (from the mean expression without a neutral), summed over the persons.
         std::map<std::string, int> levels;
@@ -107,16 +107,16 @@ public:
             if (!l.is_neutral()) ++levels[l.emotion];
         for (int e = 0; e < E; ++e) {
             if (labels[static_cast<size_t>(e)].is_neutral()) continue;
-            Eigen::VectorXd d = -Eigen::VectorXd::Constant(E, neutral_ >= 0 ? 0.0 : 1.0 / E);
-            if (neutral_ >= 0) d[neutral_] = -1;
+            Eigen::VectorXd d = -Eigen::VectorXd::Constant(E, neutral >= 0 ? 0.0 : 1.0 / E);
+            if (neutral >= 0) d[neutral] = -1;
             d[e] += 1;
             const double size = d.dot(s.expression_gram * d);
             scale_ += size;
-            ++scaled_;
+            ++scaled;
             // A level can be held out when its line keeps two levels without it.
             if (levels[labels[static_cast<size_t>(e)].emotion] >= 3) held_.push_back(e);
         }
-        scale_ = std::max(scale_ / std::max(1, scaled_), 1e-300);
+        scale_ = std::max(scale_ / std::max(1, scaled), 1e-300);
         Eigen::VectorXd values;
         descending_eigen(s.expression_gram, values, all_basis_);
         for (int e : held_) {
@@ -173,9 +173,7 @@ public:
 private:
     const folds::ModeStatistics& s_;
     const std::vector<ExpressionLabel>& labels_;
-    int neutral_ = -1;
     double scale_ = 0;
-    int scaled_ = 0;
     std::vector<int> held_;
     Eigen::MatrixXd all_basis_;
     std::vector<Eigen::MatrixXd> expression_fold_bases_, person_fold_bases_;
