@@ -132,8 +132,14 @@ if(NOT APATHY_SANITIZE AND NOT APATHY_FUZZ)
     message(STATUS "clang-format not found: the layout test is left out (scripts/install-deps.sh --tests)")
   endif()
   if(APATHY_RUN_CLANG_TIDY)
-    add_test(NAME clang_tidy COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/style/check_tidy.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
-    set_tests_properties(clang_tidy PROPERTIES LABELS style TIMEOUT 1200 RUN_SERIAL TRUE)
+    # Four tests of about ten files each, one process apiece: they run beside the rest of the
+    # suite rather than holding both cores for a quarter of an hour. COST starts them first.
+    foreach(group "core/model" "core/io" "core/data|core/testing" "core/report|core/photo|app")
+      string(REGEX REPLACE "[^a-z]+" "_" group_name "${group}")
+      add_test(NAME clang_tidy_${group_name}
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/style/check_tidy.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR} "${group}")
+      set_tests_properties(clang_tidy_${group_name} PROPERTIES LABELS style TIMEOUT 1200 COST 1000)
+    endforeach()
   else()
     message(STATUS "run-clang-tidy not found: the lint test is left out (scripts/install-deps.sh --tests)")
   endif()
