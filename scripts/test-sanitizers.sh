@@ -21,12 +21,12 @@ cd build-sanitize
 # Numeric repeats that the Release suite (scripts/test.sh) runs in seconds take minutes here: rank
 # cross-validation on the 24,591-vertex head, the CLI's default evaluation with its rank search,
 # both engines of a real-face evaluation (3-6.5 min each), the built-in cohort's classification
-# (50 s), and the 43 annotated real photos detected and fitted one by one (134 s: dlib's detector
-# templates are compiled into the photo layer, so they run instrumented), and the built-in face's 180
-# read-back fits (45 s). Their code paths run here on planted data ("the rank rule on a planted
-# tensor", "train_cross_validated", "folds in the span", the streamed folds, the CLI's fits of a
-# planted shape, which read it through the training persons), on the built-in face's readings of
-# its own faces ("reading: the residual grows") and on one real photo ("real photo from the
-# command line").
-slow_numeric_repeats="recorded ranks are the ones the rank rule chooses|reading: every method reads back|reading: with 0.5 mm Gaussian noise|evaluate writes report.json with every figure|folds of a factored real-face cohort from its coefficients give the evaluation|cohort: nearest-centroid emotion classification|real photos: faces ranked by confidence match the annotated"
+# (50 s), the 43 annotated real photos detected and fitted one by one (134 s: dlib's detector
+# templates are compiled into the photo layer, so they run instrumented), and the built-in face's
+# 180 read-back fits (45 s) and 108 landmark fits. Their code paths run here on planted data ("the
+# rank rule on a planted tensor", "train_cross_validated", "folds in the span", the streamed
+# folds, the CLI's fits of a planted shape, which read it through the training persons, the
+# procedural cohort's landmark fits), on the built-in face's readings of its own faces ("reading:
+# the residual grows") and on one real photo ("real photo from the command line").
+slow_numeric_repeats="recorded ranks are the ones the rank rule chooses|reading: every method reads back|reading: with 0.5 mm Gaussian noise|evaluate writes report.json with every figure|folds of a factored real-face cohort from its coefficients give the evaluation|cohort: nearest-centroid emotion classification|real photos: faces ranked by confidence match the annotated|reading a landmark fit"
 ctest --output-on-failure --parallel 2 -E "$slow_numeric_repeats" "$@"

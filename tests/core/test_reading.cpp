@@ -2,6 +2,7 @@
 // with, for every fit method, for training persons and mixes of them, noise-free and under noise;
 // a face moved off the star says so. The truth is the synthesis request itself.
 #include "apathy/fit.hpp"
+#include "apathy/landmark_fit.hpp"
 #include "apathy/reading.hpp"
 #include "sources.hpp"
 
@@ -145,4 +146,35 @@ TEST_CASE("reading: a fit of a shape with another vertex count or a NaN is one c
     CHECK_THROWS_WITH_AS(fit_shape(m, shape.head(shape.size() - 3), FitMethod::prop1), doctest::Contains("vertices"), InputError);
     shape[5] = std::nan("");
     CHECK_THROWS_WITH_AS(fit_shape(m, shape, FitMethod::prop1), doctest::Contains("non-finite"), InputError);
+}
+
+TEST_CASE("reading a landmark fit: the built-in face's own expressions seen from three sides read back their emotion") {
+    // The truth is the synthesis request: training persons and a mix at every emotion, levels 2
+    // and 4, seen at yaw -30, 0 and 30 degrees with 1 px Gaussian noise on the 68 points.
+    const Model& m = real_face();
+    const std::vector<int>& landmarks = m.landmarks.at("ibug68");
+    const std::vector<std::vector<int>> candidates = contour_candidates(m, landmarks);
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0, 1.0);
+    int right = 0, total = 0;
+    double strength_error = 0;
+    for (const Person& person : persons_to_read(m))
+        for (const EmotionLine& line : m.star.lines)
+            for (const double strength : {2.0, 4.0})
+                for (const double yaw : {-30.0, 0.0, 30.0}) {
+                    const Eigen::VectorXd shape = m.synthesize(person.u2, m.emotion_coefficients(line.emotion, strength));
+                    const OrthoCamera camera = OrthoCamera::from_angles(yaw, 8, -4, 2.0, {320, 260});
+                    const std::vector<int> seen = visible_landmark_vertices(shape, landmarks, candidates, camera);
+                    Eigen::Matrix2Xd points(2, 68);
+                    for (int i = 0; i < 68; ++i)
+                        points.col(i) = camera.project(shape.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)]))) +
+                                        Eigen::Vector2d(noise(rng), noise(rng));
+                    const StarReading reading = fit_landmarks(m, points).shape.reading;
+                    ++total;
+                    if (reading.emotion == line.emotion) ++right, strength_error += std::abs(reading.strength - strength);
+                }
+    const double mean_error = strength_error / std::max(right, 1);
+    MESSAGE(right << " of " << total << " read right, mean strength error " << mean_error << " levels");
+    CHECK(right >= 0.9 * total);
+    CHECK(mean_error < 0.8);
 }

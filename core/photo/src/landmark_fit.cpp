@@ -208,6 +208,24 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
 
     Eigen::MatrixXd B(2 * n, r), H(r, r);
     Eigen::VectorXd y(2 * n);
+    // With the camera fixed the projected landmarks are linear in k: B k + (P W0 + t), so the
+    // data term is |B k - y|^2 with H = B^T B and g = B^T y.
+    auto linearise = [&](const OrthoCamera& camera, const std::vector<int>& vertices) {
+        Eigen::MatrixXd P(2, 3);  // dynamic, element by element: GCC 12 misreads a fixed 2x3's AVX-512 copy
+        for (int j = 0; j < 3; ++j) P(0, j) = camera.scale * camera.rotation(0, j), P(1, j) = -camera.scale * camera.rotation(1, j);
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const Eigen::Index s = 3 * rows.slot_of[static_cast<size_t>(vertices[static_cast<size_t>(i)])];
+            B.middleRows(2 * i, 2).noalias() = P * rows.basis.middleRows(s, 3);
+            y.segment<2>(2 * i) = points.col(i) - P * rows.mean.segment<3>(s) - camera.translation;
+        }
+        H.setZero();
+        H.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
+        H = H.selfadjointView<Eigen::Lower>();
+    };
+    // A typical training shape's data term: the mean of |B k|^2 over the training rows,
+    // trace(H) / (P E) since those k are orthonormal; the priors scale with it as in a dense
+    // fit, times prior_weight for the detector's noise.
+    auto prior_scale = [&]() { return std::max(o.prior_weight * H.trace() / training_shapes, 1e-300); };
     // The contour points' switching between vertices makes the error not quite monotone: keep
     // the best iterate. Alternation gains most in its first steps and then crawls along the
     // camera-shape valley (0.2% an iteration on the cohort), so it stops below a 1% gain.
@@ -215,26 +233,11 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
     best.reprojection_error_px = std::numeric_limits<double>::infinity();
     update_camera();
     for (fit.iterations = 1; fit.iterations <= o.max_iterations; ++fit.iterations) {
-        // With the camera fixed the projected landmarks are linear in k: B k + (P W0 + t).
-        Eigen::MatrixXd P(2, 3);  // dynamic, element by element: GCC 12 misreads a fixed 2x3's AVX-512 copy
-        for (int j = 0; j < 3; ++j)
-            P(0, j) = fit.camera.scale * fit.camera.rotation(0, j), P(1, j) = -fit.camera.scale * fit.camera.rotation(1, j);
-        for (Eigen::Index i = 0; i < n; ++i) {
-            const Eigen::Index s = 3 * rows.slot_of[static_cast<size_t>(fit.vertices[static_cast<size_t>(i)])];
-            B.middleRows(2 * i, 2).noalias() = P * rows.basis.middleRows(s, 3);
-            y.segment<2>(2 * i) = points.col(i) - P * rows.mean.segment<3>(s) - fit.camera.translation;
-        }
-        H.setZero();
-        H.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
-        H = H.selfadjointView<Eigen::Lower>();
+        linearise(fit.camera, fit.vertices);
         const Eigen::VectorXd g = B.transpose() * y;
-        // A typical training shape's data term: the mean of |B k|^2 over the training rows,
-        // trace(H) / (P E) since those k are orthonormal; the priors scale with it as in a dense
-        // fit, times prior_weight for the detector's noise.
-        const double prior_scale = std::max(o.prior_weight * H.trace() / training_shapes, 1e-300);
         FitOptions unread;  // read once, at the best iterate
         unread.reading = FitReading::none;
-        fit.shape = fit_reduced(m, {H, g, y.squaredNorm(), prior_scale}, o.method, unread);
+        fit.shape = fit_reduced(m, {H, g, y.squaredNorm(), prior_scale()}, o.method, unread);
         k = core_kron(fit.shape.u2, fit.shape.u3);
         current = rows.positions(k);
         update_camera();  // this shape's best camera (and contour) can only lower the error
@@ -249,6 +252,10 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
     // metric weighs the parts the points never saw (a happiness 4 of the procedural face read as
     // fear, and as anger). Until the photo fit has its own prior (the photos issue), the fitted
     // expression coordinates are read, by the nearest half-line from apathy.
+    // 68 points do not fix a person or an expression on their own. The star read in the points'
+    // metric, or in the fitted face's, reads fewer faces right than the fitted coordinates do
+    // (docs/MODEL.md, "Reading a landmark fit"), so until the photo fit has a person prior of its
+    // own (the photos issue) the fitted expression coordinates are read, by the nearest half-line.
     best.shape.reading = read_star(m.star, best.shape.u3);
     return best;
 }
