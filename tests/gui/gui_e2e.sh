@@ -114,6 +114,34 @@ after=$(changed "$before_dialog" "$shot" "${face_region[@]}")
 echo "after Esc $after face pixels differ"
 [ "$after" -lt 50 ] || { echo "the dialog did not close, or the state changed"; exit 1; }
 
+# Quick taps in a text field: Ctrl+click the first axis slider, type a value, tap Enter (xdotool
+# presses and releases within one frame). The field must leave edit mode, or the S after it would
+# be typed into the field instead of taking a screenshot.
+xdotool mousemove --window "$wid" 100 157
+sleep 0.3
+xdotool keydown ctrl click 1 keyup ctrl
+sleep 0.5
+xdotool type --window "$wid" "4"
+xdotool key --window "$wid" Return
+sleep 0.5
+shoot
+typed=$(changed "$before_dialog" "$shot" "${face_region[@]}")
+echo "a typed axis value and a quick Enter: the field closed, and $typed face pixels changed"
+[ "$typed" -gt 500 ] || { echo "the typed value did not reach the face"; exit 1; }
+
+# At rest: left alone, the window sleeps until an event comes (at most 2% of a core over 3 s,
+# once the person thumbnails are made: up to 40 s of tries), and still answers the next key.
+cpu_ticks() { awk '{print $14 + $15}' "/proc/$pid/stat"; }
+rest_limit=$(( $(getconf CLK_TCK) * 3 * 2 / 100 ))
+for attempt in $(seq 13); do
+  before_ticks=$(cpu_ticks); sleep 3; used=$(( $(cpu_ticks) - before_ticks ))
+  [ "$used" -le "$rest_limit" ] && break
+  [ "$attempt" -lt 13 ] || { echo "the window never rests: $used CPU ticks over 3 s (limit $rest_limit)"; exit 1; }
+done
+echo "at rest: $used CPU ticks over 3 s (limit $rest_limit)"
+shoot
+echo "and it answers S at once: $shot"
+
 # Ctrl+Q quits, cleanly.
 xdotool key --window "$wid" ctrl+q
 for _ in $(seq 50); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done

@@ -21,12 +21,14 @@
 #include <imgui.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <vector>
 
 using namespace apathy;
 using namespace apathy::viewer;
@@ -34,6 +36,9 @@ using namespace apathy::viewer;
 namespace {
 
 float g_scroll = 0;  // wheel steps since the last frame (GLFW reports them by callback)
+// Window events seen (input, resizes, exposes): the loop redraws for a moment after each one and
+// sleeps in glfwWaitEvents otherwise.
+unsigned g_events = 0;
 
 // Key presses since the last frame, counted by GLFW's key callback: a tap shorter than a frame
 // still counts once, and a held key does not repeat (polling saw neither).
@@ -47,7 +52,21 @@ KeyPresses g_keys;
 double g_press_x[3] = {0, 0, 0}, g_press_y[3] = {0, 0, 0};
 bool g_pressed[3] = {false, false, false};
 
+// Keys pressed and released within one batch of events, a tap shorter than a frame: ImGui 1.86's
+// backend finds them up again when the frame starts, and a quick Enter in a value field or a quick
+// Ctrl+A in a path field was lost. The loop holds them down for one frame (TapHold).
+std::vector<int> g_pressed_this_batch, g_tapped;
+
+void note_tap(int key, int action) {
+    if (key < 0 || key >= 512) return;  // ImGui 1.86 keeps 512 key states
+    if (action == GLFW_PRESS) g_pressed_this_batch.push_back(key);
+    if (action == GLFW_RELEASE && std::find(g_pressed_this_batch.begin(), g_pressed_this_batch.end(), key) != g_pressed_this_batch.end())
+        g_tapped.push_back(key);
+}
+
 void on_key(GLFWwindow*, int key, int, int action, int mods) {
+    ++g_events;
+    note_tap(key, action);
     const bool ctrl = mods & GLFW_MOD_CONTROL, shift = mods & GLFW_MOD_SHIFT;
     if (action == GLFW_REPEAT && ctrl && (key == GLFW_KEY_Z || key == GLFW_KEY_Y)) action = GLFW_PRESS;  // held undo repeats
     if (action != GLFW_PRESS) return;
@@ -67,10 +86,41 @@ void on_key(GLFWwindow*, int key, int, int action, int mods) {
 }
 
 void on_mouse_button(GLFWwindow* window, int button, int action, int) {
+    ++g_events;
     if (button < 0 || button > 2 || action != GLFW_PRESS) return;
     glfwGetCursorPos(window, &g_press_x[button], &g_press_y[button]);
     g_pressed[button] = true;
 }
+
+// Holds the keys tapped within one batch of events down through the frame that follows, and lets
+// them go before the next batch, so ImGui sees each tap as a press and then a release.
+class TapHold {
+public:
+    void before_events() {
+        ImGuiIO& io = ImGui::GetIO();
+        for (const int key : held_) io.KeysDown[key] = false;
+        if (!held_.empty()) update_modifiers(io);
+        held_.clear();
+        g_pressed_this_batch.clear();
+        g_tapped.clear();
+    }
+    void after_events() {
+        if (g_tapped.empty()) return;
+        ImGuiIO& io = ImGui::GetIO();
+        for (const int key : g_tapped) io.KeysDown[key] = true;
+        update_modifiers(io);
+        held_ = g_tapped;
+    }
+
+private:
+    static void update_modifiers(ImGuiIO& io) {
+        io.KeyCtrl = io.KeysDown[GLFW_KEY_LEFT_CONTROL] || io.KeysDown[GLFW_KEY_RIGHT_CONTROL];
+        io.KeyShift = io.KeysDown[GLFW_KEY_LEFT_SHIFT] || io.KeysDown[GLFW_KEY_RIGHT_SHIFT];
+        io.KeyAlt = io.KeysDown[GLFW_KEY_LEFT_ALT] || io.KeysDown[GLFW_KEY_RIGHT_ALT];
+        io.KeySuper = io.KeysDown[GLFW_KEY_LEFT_SUPER] || io.KeysDown[GLFW_KEY_RIGHT_SUPER];
+    }
+    std::vector<int> held_;
+};
 
 /// The window's pixels as drawn so far, to a PNG: every screenshot of the program goes through here.
 void save_window(int width, int height, const std::string& path, Existing existing) {
@@ -181,14 +231,22 @@ public:
     }
 
 private:
-    // Idle when nothing changes; a few extra frames after input let ImGui settle.
+    // At rest when nothing changes: the loop sleeps in glfwWaitEvents until an event comes. After
+    // each event it draws on for a moment, since ImGui settles over frames (hover and active
+    // states, a closing modal's dimming fades out over about 0.2 s), and while work is under way
+    // (redraws_: the first frames, the person thumbnails).
     void wait_for_events() {
-        if (options_.screenshot.empty() && redraws_ <= 0)
+        using namespace std::chrono;
+        const unsigned events_before = g_events;
+        const bool settling = steady_clock::now() - last_event_ < milliseconds(500);
+        taps_.before_events();
+        if (options_.screenshot.empty() && redraws_ <= 0 && !settling)
             glfwWaitEvents();
         else
             glfwPollEvents();
+        taps_.after_events();
+        if (g_events != events_before) last_event_ = steady_clock::now();
         redraws_ = std::max(redraws_ - 1, 0);
-        if (options_.screenshot.empty() && redraws_ == 0) redraws_ = 2;
     }
 
     // Fonts and sizes follow the monitor's content scale (a DPI change moves the window).
@@ -370,6 +428,8 @@ private:
     bool was_down_[3] = {false, false, false};
     float applied_scale_ = 1;
     int frames_left_, redraws_ = 3, extra_screenshots_ = 0;
+    std::chrono::steady_clock::time_point last_event_ = std::chrono::steady_clock::now();
+    TapHold taps_;
     long frame_number_ = 0;
 };
 
@@ -417,9 +477,18 @@ GLFWwindow* open_window() {
     }
     glfwMakeContextCurrent(window);
     glfwSwapInterval(1);
-    glfwSetScrollCallback(window, [](GLFWwindow*, double, double dy) { g_scroll += static_cast<float>(dy); });
+    glfwSetScrollCallback(window, [](GLFWwindow*, double, double dy) { g_scroll += static_cast<float>(dy), ++g_events; });
     glfwSetKeyCallback(window, on_key);
     glfwSetMouseButtonCallback(window, on_mouse_button);
+    // Every other event that can change what the window shows wakes the loop too.
+    glfwSetCharCallback(window, [](GLFWwindow*, unsigned) { ++g_events; });
+    glfwSetCursorPosCallback(window, [](GLFWwindow*, double, double) { ++g_events; });
+    glfwSetCursorEnterCallback(window, [](GLFWwindow*, int) { ++g_events; });
+    glfwSetWindowFocusCallback(window, [](GLFWwindow*, int) { ++g_events; });
+    glfwSetWindowSizeCallback(window, [](GLFWwindow*, int, int) { ++g_events; });
+    glfwSetFramebufferSizeCallback(window, [](GLFWwindow*, int, int) { ++g_events; });
+    glfwSetWindowRefreshCallback(window, [](GLFWwindow*) { ++g_events; });
+    glfwSetWindowContentScaleCallback(window, [](GLFWwindow*, float, float) { ++g_events; });
 
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
