@@ -254,6 +254,13 @@ TEST_CASE("photo panel actions on a real photo: pick a face, fit, texture, edit 
     fit_photo(s);
     REQUIRE(s.photo.fitted);
     CHECK(s.photo.texture.cols() == s.model->vertex_count());
+    // The Person panel and an export's name say the face was fitted to the photo (its person may
+    // be a training person's exactly: the fit's weights lie on the simplex).
+    const int nearest = shown_training_person(s);
+    const std::string fitted =
+        nearest >= 0 ? s.model->persons[static_cast<size_t>(nearest)] + ", fitted to the photo" : "fitted to the photo";
+    CHECK(person_text(s) == fitted);
+    CHECK(person_name(s).find("fitted to 2008_001322.jpg") != std::string::npos);
     // The edit follows the sliders: at the fitted expression it is the photo, at surprise it is not.
     s.photo.edit = true;
     update_photo_edit(s);
@@ -269,6 +276,14 @@ TEST_CASE("photo panel actions on a real photo: pick a face, fit, texture, edit 
     export_edited_photo(s, out.string(), Existing::keep);  // never replaced unasked: an error, the file kept
     CHECK(s.error.find("exists") != std::string::npos);
     fs::remove(out);
+    // The texture stays on through expression changes, and goes off with another person.
+    s.photo.textured = true;
+    set_emotion_strength(s, s.model->star.line_of("happiness"), 2);
+    CHECK(s.photo.textured);
+    CHECK(person_text(s) == fitted);
+    select_person(s, 12);
+    CHECK(!s.photo.textured);
+    CHECK(person_text(s) == "p012");
 }
 
 TEST_CASE("Export panel: glTF blendshapes of the current person, named after them, never replacing a file unasked") {

@@ -47,10 +47,17 @@ void frame_shape(Camera& camera, const Eigen::VectorXd& shape, double radius_sha
 
 namespace {
 
+// Another person: the photo's colours belong to the fitted face (on another head they land on the
+// wrong places: a beard down the neck), so the texture goes off.
+void person_changed(AppState& s) {
+    s.person_dirty = true;
+    s.photo.textured = false;
+}
+
 void apply_weights(AppState& s) {
     const Model& m = model_of(s);
     s.person = m.hosvd().person_basis.transpose() * s.person_weights;
-    s.person_dirty = true;
+    person_changed(s);
 }
 
 }  // namespace
@@ -145,7 +152,7 @@ void random_person(AppState& s, uint64_t seed) {
     for (Eigen::Index i = 0; i < z.size(); ++i) z[i] = random.normal();
     s.person = mean.transpose() + root * z;
     s.person_weights.resize(0);  // no longer a mix of training persons
-    s.person_dirty = true;
+    person_changed(s);
 }
 
 int axis_count(const AppState& s) { return static_cast<int>(model_of(s).pursuit.axes.cols()); }
@@ -281,7 +288,7 @@ void fit_photo(AppState& s) {
         s.photo.texture = extract_texture(*s.model, s.photo.fitted_shape, fit.camera, s.photo.image, 0).vertex_colours;
         ++s.photo.texture_generation;
         s.photo.edited_stale = true;
-        s.person = fit.shape.u2;
+        s.person = s.photo.fitted_person = fit.shape.u2;
         s.person_weights = fit.shape.p2;
         s.expression = fit.shape.u3;
         s.person_dirty = s.expression_dirty = true;
@@ -335,11 +342,57 @@ void export_edited_photo(AppState& s, const std::string& path, Existing existing
 }
 
 /// The training person whose weight is (about) one, or "person mix".
-static std::string person_name(const AppState& s) {
+namespace {
+// Whether the person coefficients are the weights' mix of the training persons (not a photo fit's
+// own coefficients, whose weights only say which training persons it is near).
+bool person_from_weights(const AppState& s) {
+    const Model& m = model_of(s);
+    if (s.person_weights.size() != m.person_count() || s.person.size() != m.person_rank()) return false;
+    const Eigen::VectorXd mixed = m.hosvd().person_basis.transpose() * s.person_weights;
+    return (mixed - s.person).norm() <= 1e-9 * std::max(1.0, s.person.norm());
+}
+
+std::string file_name(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+}  // namespace
+
+int shown_training_person(const AppState& s) {
+    if (!person_from_weights(s)) return -1;
     Eigen::Index best = 0;
-    if (s.person_weights.size() == s.model->person_count() && s.person_weights.maxCoeff(&best) > 1 - 1e-9)
-        return s.model->persons[static_cast<size_t>(best)];
-    return "person mix";
+    return s.person_weights.maxCoeff(&best) > 1 - 1e-9 ? static_cast<int>(best) : -1;
+}
+
+// Whether the person shown is the one the photo fit gave (no person action since).
+bool person_fitted_to_photo(const AppState& s) {
+    return s.photo.fitted && s.photo.fitted_person.size() == s.person.size() && s.photo.fitted_person == s.person;
+}
+
+std::string person_text(const AppState& s) {
+    const Model& m = model_of(s);
+    const int person = shown_training_person(s);
+    if (person_fitted_to_photo(s))
+        return person >= 0 ? m.persons[static_cast<size_t>(person)] + ", fitted to the photo" : "fitted to the photo";
+    if (person >= 0) return m.persons[static_cast<size_t>(person)];
+    if (!person_from_weights(s)) return "a random person";
+    if (shows_morph(s)) {
+        char text[128];
+        std::snprintf(text, sizeof text, "%s to %s at %.2f", m.persons[static_cast<size_t>(s.morph_a)].c_str(),
+                      m.persons[static_cast<size_t>(s.morph_b)].c_str(), s.morph_t);
+        return text;
+    }
+    int used = 0;
+    for (int p = 0; p < m.person_count(); ++p) used += std::abs(s.person_weights[p]) > 5e-4;
+    return "a mix of " + std::to_string(used) + " persons";
+}
+
+std::string person_name(const AppState& s) {
+    const int person = shown_training_person(s);
+    const std::string training = person >= 0 ? model_of(s).persons[static_cast<size_t>(person)] : "";
+    if (person_fitted_to_photo(s)) return (person >= 0 ? training + " " : "") + "fitted to " + file_name(s.photo.path);
+    if (person >= 0) return training;
+    return person_from_weights(s) ? "person mix" : "random person";
 }
 
 void export_gltf(AppState& s, const std::string& path, bool axes, Existing existing) {

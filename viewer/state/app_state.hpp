@@ -39,9 +39,10 @@ struct PhotoFit {
     bool fitted = false, shown = false, textured = false, edit = false;
     OrthoCamera camera;
     double reprojection_error_px = 0;
-    Eigen::VectorXd fitted_shape;  ///< 3N: the source of the texture and of the edit
-    Eigen::Matrix3Xf texture;      ///< per-vertex colours from the photo (3 x N)
-    Image edited;                  ///< the photo edited to the current shape (while `edit`)
+    Eigen::VectorXd fitted_shape;   ///< 3N: the source of the texture and of the edit
+    Eigen::VectorXd fitted_person;  ///< the person coefficients the fit gave
+    Eigen::Matrix3Xf texture;       ///< per-vertex colours from the photo (3 x N)
+    Image edited;                   ///< the photo edited to the current shape (while `edit`)
     bool edited_stale = true;
     uint64_t generation = 0;  ///< changes with the image shown, so the renderer re-uploads it
     uint64_t texture_generation = 0;
@@ -85,7 +86,8 @@ void frame_shape(Camera& camera, const Eigen::VectorXd& shape, double radius_sha
 /// is undone too.
 void reset_view(AppState& s);
 
-// Person actions (weights are renormalised to sum to one).
+// Person actions (weights are renormalised to sum to one). Each turns the photo's texture off:
+// its colours belong to the fitted face.
 void select_person(AppState& s, int person);
 void set_person_weights(AppState& s, const Eigen::VectorXd& weights);
 void set_person_weight(AppState& s, int person, double weight);  ///< the others scale to keep the sum at one
@@ -93,6 +95,16 @@ void morph_persons(AppState& s, int a, int b, float t);
 void random_person(AppState& s, uint64_t seed);  ///< u2 drawn from the training persons' Gaussian
 /// Whether the person shown is the A-to-B morph of the Person panel (not a pick, a mix or random).
 bool shows_morph(const AppState& s);
+/// The training person shown, or -1: a mix, a morph, a random person or a photo fit (whose
+/// weights may favour one training person, though its face is its own).
+int shown_training_person(const AppState& s);
+/// What the Person panel says the face is: "p014", "p012 to p050 at 0.30", "a mix of 3 persons",
+/// "a random person", or after a photo fit "fitted to the photo" ("p014, fitted to the photo" when
+/// the fit chose a training person).
+std::string person_text(const AppState& s);
+/// The name exports give the person: a training person's, "fitted to PHOTO.jpg" (after the
+/// training person's name when the fit chose one), "person mix" or "random person".
+std::string person_name(const AppState& s);
 
 // Expression actions.
 int axis_count(const AppState& s);

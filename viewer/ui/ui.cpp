@@ -79,31 +79,11 @@ void expression_panel(AppState& s, UiContext& ui) {
     (void)ui;
 }
 
-/// What the Person panel says the current face is.
-std::string current_person_text(const AppState& s, int current) {
-    const Model& m = *s.model;
-    if (current >= 0) return "current: " + m.persons[static_cast<size_t>(current)];
-    if (s.person_weights.size() != m.person_count()) return s.photo.fitted ? "current: fitted to the photo" : "current: a random person";
-    if (shows_morph(s)) {
-        char text[128];
-        std::snprintf(text, sizeof text, "current: %s to %s at %.2f", m.persons[static_cast<size_t>(s.morph_a)].c_str(),
-                      m.persons[static_cast<size_t>(s.morph_b)].c_str(), s.morph_t);
-        return text;
-    }
-    int used = 0;
-    for (int p = 0; p < m.person_count(); ++p) used += std::abs(s.person_weights[p]) > 5e-4;
-    return "current: a mix of " + std::to_string(used) + " persons" + (s.photo.fitted ? " (fitted to the photo)" : "");
-}
-
 void person_panel(AppState& s, UiContext& ui) {
     const Model& m = *s.model;
     if (!ImGui::CollapsingHeader("Person", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    int current = -1;
-    if (s.person_weights.size() == m.person_count()) {
-        Eigen::Index arg;
-        if (s.person_weights.maxCoeff(&arg) > 0.999) current = static_cast<int>(arg);
-    }
-    ImGui::TextUnformatted(current_person_text(s, current).c_str());
+    const int current = shown_training_person(s);
+    ImGui::TextUnformatted(("current: " + person_text(s)).c_str());
     ImGui::SetNextItemWidth(-1);
     ImGui::InputTextWithHint("##filter", "filter persons (e.g. p01)", ui.person_filter, sizeof ui.person_filter);
     std::vector<int> shown;
