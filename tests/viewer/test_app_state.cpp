@@ -313,3 +313,19 @@ TEST_CASE("Export panel: glTF blendshapes of the current person, named after the
     CHECK(mix.find("axis_1") == std::string::npos);
     fs::remove(out);
 }
+
+TEST_CASE("person pickers find persons by any part of their ID, in the model's order, ignoring case") {
+    const AppState s = make_state(std::make_shared<const Model>(train_on_data("builtin")), "builtin");
+    const Model& m = *s.model;  // p000 .. p099
+    CHECK(persons_matching(m, "").size() == static_cast<size_t>(m.person_count()));
+    const std::vector<int> fifty = persons_matching(m, "50");
+    CHECK(fifty == std::vector<int>{m.person_index("p050")});
+    REQUIRE(!fifty.empty());
+    for (const int p : fifty) CHECK(m.persons[static_cast<size_t>(p)].find("50") != std::string::npos);
+    CHECK(std::is_sorted(fifty.begin(), fifty.end()));
+    const std::string first = m.persons.front();
+    std::string upper = first;
+    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    CHECK(persons_matching(m, upper).front() == 0);
+    CHECK(persons_matching(m, "no such person").empty());
+}

@@ -206,9 +206,11 @@ public:
 
     // Until the window closes, or --screenshot is written: the exit code.
     int run() {
-        auto last_frame = std::chrono::steady_clock::now();
         while (!glfwWindowShouldClose(window_)) {
             wait_for_events();
+            // The frame rate the view panel shows is of the frames' own work: at rest the loop
+            // sleeps between frames, and the time asleep is not slowness.
+            const auto frame_start = std::chrono::steady_clock::now();
             follow_content_scale();
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();
@@ -223,9 +225,7 @@ public:
             carry_out_requests();
             if (!options_.screenshot.empty() && --frames_left_ <= 0) return write_screenshot_and_exit();
             glfwSwapBuffers(window_);
-            const auto now = std::chrono::steady_clock::now();
-            ui_.fps = 1.0f / std::max(1e-3f, std::chrono::duration<float>(now - last_frame).count());
-            last_frame = now;
+            ui_.fps = 1.0f / std::max(1e-3f, std::chrono::duration<float>(std::chrono::steady_clock::now() - frame_start).count());
         }
         return 0;
     }

@@ -11,6 +11,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -341,7 +342,6 @@ void export_edited_photo(AppState& s, const std::string& path, Existing existing
     }
 }
 
-/// The training person whose weight is (about) one, or "person mix".
 namespace {
 // Whether the person coefficients are the weights' mix of the training persons (not a photo fit's
 // own coefficients, whose weights only say which training persons it is near).
@@ -357,6 +357,18 @@ std::string file_name(const std::string& path) {
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 }  // namespace
+
+std::vector<int> persons_matching(const Model& model, const std::string& filter) {
+    auto lower = [](std::string text) {
+        for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        return text;
+    };
+    const std::string wanted = lower(filter);
+    std::vector<int> found;
+    for (int p = 0; p < model.person_count(); ++p)
+        if (lower(model.persons[static_cast<size_t>(p)]).find(wanted) != std::string::npos) found.push_back(p);
+    return found;
+}
 
 int shown_training_person(const AppState& s) {
     if (!person_from_weights(s)) return -1;

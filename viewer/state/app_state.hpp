@@ -95,6 +95,9 @@ void morph_persons(AppState& s, int a, int b, float t);
 void random_person(AppState& s, uint64_t seed);  ///< u2 drawn from the training persons' Gaussian
 /// Whether the person shown is the A-to-B morph of the Person panel (not a pick, a mix or random).
 bool shows_morph(const AppState& s);
+/// The training persons whose ID contains `filter` (case-insensitive; all for ""), in the model's
+/// order: the Person panel's list and the A and B pickers.
+std::vector<int> persons_matching(const Model& model, const std::string& filter);
 /// The training person shown, or -1: a mix, a morph, a random person or a photo fit (whose
 /// weights may favour one training person, though its face is its own).
 int shown_training_person(const AppState& s);

@@ -8,6 +8,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -86,9 +87,7 @@ void person_panel(AppState& s, UiContext& ui) {
     ImGui::TextUnformatted(("current: " + person_text(s)).c_str());
     ImGui::SetNextItemWidth(-1);
     ImGui::InputTextWithHint("##filter", "filter persons (e.g. p01)", ui.person_filter, sizeof ui.person_filter);
-    std::vector<int> shown;
-    for (int p = 0; p < m.person_count(); ++p)
-        if (m.persons[static_cast<size_t>(p)].find(ui.person_filter) != std::string::npos) shown.push_back(p);
+    const std::vector<int> shown = persons_matching(m, ui.person_filter);
     const float row = (ui.thumbnail ? 44.0f : ImGui::GetTextLineHeight()) * ui.dpi_scale;
     if (ImGui::BeginListBox("##persons", ImVec2(-1, std::min(5.2f * (row + 4), 260.0f * ui.dpi_scale)))) {
         ImGuiListClipper clipper;
@@ -131,18 +130,32 @@ void person_panel(AppState& s, UiContext& ui) {
     int a = s.morph_a, b = s.morph_b;
     float t = s.morph_t;
     bool changed = false;
-    auto person_combo = [&](const char* label, int& index) {
+    // Each picker opens with a find box under the keyboard: "50" and Enter picks p050.
+    auto person_combo = [&](const char* label, int& index, char* find, size_t find_size) {
         ImGui::SetNextItemWidth(90 * ui.dpi_scale);
         const bool valid = index >= 0 && index < m.person_count();
-        if (ImGui::BeginCombo(label, valid && (morphing || index == current) ? ids[static_cast<size_t>(index)] : "-")) {
-            for (int p = 0; p < m.person_count(); ++p)
+        if (ImGui::BeginCombo(label, valid && (morphing || index == current) ? ids[static_cast<size_t>(index)] : "-",
+                              ImGuiComboFlags_HeightLarge)) {
+            if (ImGui::IsWindowAppearing()) {
+                find[0] = '\0';
+                ImGui::SetKeyboardFocusHere();
+            }
+            ImGui::SetNextItemWidth(-1);
+            const bool enter = ImGui::InputTextWithHint("##find", "find", find, find_size, ImGuiInputTextFlags_EnterReturnsTrue);
+            const std::vector<int> found = persons_matching(m, find);
+            for (const int p : found)
                 if (ImGui::Selectable(ids[static_cast<size_t>(p)], p == index)) index = p, changed = true;
+            if (found.empty()) caption("no person matches");
+            if (enter && !found.empty()) {
+                index = found.front(), changed = true;
+                ImGui::CloseCurrentPopup();
+            }
             ImGui::EndCombo();
         }
     };
-    person_combo("A", a);
+    person_combo("A", a, ui.morph_find[0], sizeof ui.morph_find[0]);
     ImGui::SameLine();
-    person_combo("B", b);
+    person_combo("B", b, ui.morph_find[1], sizeof ui.morph_find[1]);
     changed |= ImGui::SliderFloat("A to B", &t, 0, 1, "%.2f");
     if (changed) guarded(s, [&] { morph_persons(s, std::max(a, 0), std::max(b, 0), t); });
     if (ImGui::Button("random person")) guarded(s, [&] { random_person(s, ui.random_seed++); });
@@ -228,7 +241,6 @@ void export_panel(AppState& s, UiContext& ui) {
     if (ImGui::Button("open model / scene")) ui.requests.load = true;
     ImGui::SameLine();
     browse_button(ui, FileBrowser::Purpose::open_model);
-    if (!s.status.empty()) ImGui::TextWrapped("%s", s.status.c_str());
 }
 
 void photo_panel(AppState& s, UiContext& ui) {
@@ -308,6 +320,21 @@ void draw_heat_legend(float max_mm, float width, float height) {
     char text[64];
     std::snprintf(text, sizeof text, "0 mm   distance from apathy   %.1f mm", max_mm);
     draw->AddText(ImVec2(x - 10, y + h + 3), IM_COL32(230, 230, 230, 255), text);
+}
+
+// The last action's result ("saved ...", "wrote ...", "fitted: ..."), along the bottom of the view
+// between the panels, where it is seen whichever panel the action came from.
+// (Left of the heat map's legend, when it is shown.)
+void draw_status(const std::string& status, const UiContext& ui, bool legend) {
+    const float wrap = ui.view_width - 24 - (legend ? 250.0f : 0.0f);
+    if (status.empty() || wrap < 40) return;
+    ImDrawList* draw = ImGui::GetForegroundDrawList();
+    ImFont* font = ImGui::GetFont();
+    const float size = ImGui::GetFontSize();
+    const ImVec2 extent = font->CalcTextSizeA(size, FLT_MAX, wrap, status.c_str());
+    const ImVec2 at(ui.view_x + 12, ui.view_y + ui.view_height - extent.y - 14);
+    draw->AddRectFilled(ImVec2(at.x - 6, at.y - 4), ImVec2(at.x + extent.x + 6, at.y + extent.y + 4), IM_COL32(20, 22, 26, 210), 4);
+    draw->AddText(font, size, at, IM_COL32(235, 235, 235, 255), status.c_str(), nullptr, wrap);
 }
 
 void caption(const char* text) {
@@ -418,6 +445,7 @@ void draw_ui(AppState& s, UiContext& ui) {
     help_window(ui);
 
     if (s.display.heat_map) draw_heat_legend(s.display.heat_max_mm, display.x - (ui.right_collapsed ? 0 : ui.right_width), display.y);
+    draw_status(s.status, ui, s.display.heat_map);
     error_popup(s, display);
 }
 

@@ -65,8 +65,9 @@ struct UiContext {
     float laid_out_for_width = 0;  ///< the window width the panels were last laid out for
     float dpi_scale = 1;           ///< the monitor's content scale (fonts and sizes follow it)
 
-    char person_filter[64] = "";  ///< the Person panel's filter box
-    int scrolled_to_person = -1;  ///< the list scrolls to the current person once when it changes
+    char person_filter[64] = "";        ///< the Person panel's filter box
+    char morph_find[2][32] = {"", ""};  ///< the A and B pickers' find boxes
+    int scrolled_to_person = -1;        ///< the list scrolls to the current person once when it changes
     /// The person thumbnails' texture tiles, from the host (the window); none headless.
     std::function<bool(int person, unsigned& texture, float& u0, float& v0, float& u1, float& v1)> thumbnail;
 
