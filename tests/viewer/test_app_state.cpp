@@ -79,7 +79,7 @@ TEST_CASE("expression panel: axes, emotion strength, apathy, neutral, training e
     float lo, hi;
     axis_range(s, 0, lo, hi);
     CHECK(lo < 0);
-    CHECK(hi > 0);
+    CHECK(lo == -hi);  // zero in the middle of the slider
     for (int j = 0; j < m.expression_count(); ++j) {
         const double c = m.expression_to_axes(m.expression_coefficients(j))[0];
         CHECK(c > lo);

@@ -178,9 +178,10 @@ void axis_range(const AppState& s, int axis, float& lo, float& hi) {
         a = std::min(a, c);
         b = std::max(b, c);
     }
-    const double margin = 0.5 * (b - a);
-    lo = static_cast<float>(a - margin);
-    hi = static_cast<float>(b + margin);
+    // Symmetric about apathy, so that zero sits in the middle of every axis's slider.
+    const double reach = 1.5 * std::max(-a, b);
+    lo = static_cast<float>(-reach);
+    hi = static_cast<float>(reach);
 }
 
 void set_emotion_strength(AppState& s, int emotion, float strength) {

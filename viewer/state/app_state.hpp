@@ -113,7 +113,8 @@ std::string person_name(const AppState& s);
 int axis_count(const AppState& s);
 double axis_value(const AppState& s, int axis);
 void set_axis(AppState& s, int axis, double value);
-/// Range of an axis slider: the training data's extent along it, widened by half on each side.
+/// Range of an axis slider, symmetric about apathy (0): half as far again as the farthest training
+/// expression along it.
 void axis_range(const AppState& s, int axis, float& lo, float& hi);
 void set_emotion_strength(AppState& s, int emotion, float strength);
 void set_apathy(AppState& s);

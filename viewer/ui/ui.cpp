@@ -34,14 +34,27 @@ void expression_panel(AppState& s, UiContext& ui) {
         return;
     }
     caption("apathy-centred axes (projection pursuit)");
+    // A see-through handle, so the number under it stays legible, and a tick at apathy (0), which
+    // the symmetric ranges put in the middle of every slider.
+    ImVec4 grab = ImGui::GetStyleColorVec4(ImGuiCol_SliderGrab), active = ImGui::GetStyleColorVec4(ImGuiCol_SliderGrabActive);
+    grab.w = 0.45f, active.w = 0.7f;
+    ImGui::PushStyleColor(ImGuiCol_SliderGrab, grab);
+    ImGui::PushStyleColor(ImGuiCol_SliderGrabActive, active);
     for (int k = 0; k < axis_count(s); ++k) {
         float lo, hi;
         axis_range(s, k, lo, hi);
         float value = static_cast<float>(axis_value(s, k));
         char label[32];
         std::snprintf(label, sizeof label, "axis %d", k + 1);
-        if (ImGui::SliderFloat(label, &value, lo, hi, "%.2f")) guarded(s, [&] { set_axis(s, k, value); });
+        const bool moved = ImGui::SliderFloat(label, &value, lo, hi, "%.2f");
+        const ImVec2 top = ImGui::GetItemRectMin();
+        const float middle = top.x + 0.5f * ImGui::CalcItemWidth(), height = ImGui::GetFrameHeight();
+        ImGui::GetWindowDrawList()->AddLine(ImVec2(middle, top.y + 2), ImVec2(middle, top.y + 0.3f * height), IM_COL32(255, 255, 255, 110));
+        ImGui::GetWindowDrawList()->AddLine(ImVec2(middle, top.y + 0.7f * height), ImVec2(middle, top.y + height - 2),
+                                            IM_COL32(255, 255, 255, 110));
+        if (moved) guarded(s, [&] { set_axis(s, k, value); });
     }
+    ImGui::PopStyleColor(2);
     caption("Ctrl+click a slider to type a value");
     ImGui::Separator();
     std::vector<const char*> names;
