@@ -48,3 +48,12 @@ foreach(name ${APATHY_FUZZ_TARGETS})
     endif()
   endif()
 endforeach()
+
+# Every fuzz executable, so a build can ask for them by one name (scripts/test-sanitizers.sh).
+add_custom_target(apathy_fuzzers)
+foreach(name ${APATHY_FUZZ_TARGETS})
+  add_dependencies(apathy_fuzzers fuzz_replay_${name})
+  if(APATHY_FUZZ)
+    add_dependencies(apathy_fuzzers fuzz_${name})
+  endif()
+endforeach()
