@@ -201,16 +201,16 @@ void view_panel(AppState& s, UiContext& ui) {
     if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
     if (ImGui::Button("reset (F)")) reset_view(s);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("front view, framed on the face, pan undone");
-    ImGui::SameLine();
+    same_line_if_fits(button_width("front"));
     if (ImGui::Button("front")) s.camera.front();
-    ImGui::SameLine();
+    same_line_if_fits(button_width("side"));
     if (ImGui::Button("side")) s.camera.side();
-    ImGui::SameLine();
+    same_line_if_fits(button_width("3/4"));
     if (ImGui::Button("3/4")) s.camera.three_quarter();
     ImGui::Checkbox("wireframe", &s.display.wireframe);
-    ImGui::SameLine();
+    same_line_if_fits(checkbox_width("landmarks"));
     ImGui::Checkbox("landmarks", &s.display.landmarks);
-    ImGui::SameLine();
+    same_line_if_fits(checkbox_width("heat map"));
     if (ImGui::Checkbox("heat map", &s.display.heat_map)) s.expression_dirty = true;
     if (s.display.heat_map) ImGui::SliderFloat("scale (mm)", &s.display.heat_max_mm, 0.5f, 30.0f, "%.1f");
     ImGui::PushTextWrapPos(0);
@@ -223,6 +223,9 @@ void path_field(const char* label, std::string& path) {
     char buffer[512];
     std::snprintf(buffer, sizeof buffer, "%s", path.c_str());
     if (ImGui::InputText(label, buffer, sizeof buffer)) path = buffer;
+    // A path longer than its field shows whole on hover.
+    if (ImGui::IsItemHovered() && !ImGui::IsItemActive() && ImGui::CalcTextSize(path.c_str()).x > ImGui::GetItemRectSize().x * 0.6f)
+        ImGui::SetTooltip("%s", path.c_str());
 }
 
 void export_panel(AppState& s, UiContext& ui) {
@@ -230,13 +233,13 @@ void export_panel(AppState& s, UiContext& ui) {
     if (!ImGui::CollapsingHeader("Export", ImGuiTreeNodeFlags_DefaultOpen)) return;
     path_field("png", ui.paths.screenshot);
     if (ImGui::Button("screenshot (S)")) ui.requests.screenshot = true;
-    ImGui::SameLine();
+    same_line_if_fits(checkbox_width("with UI"));
     ImGui::Checkbox("with UI", &ui.requests.screenshot_with_ui);
     path_field("obj", ui.paths.mesh);
     if (ImGui::Button("export mesh")) ui.requests.export_obj = true;
     path_field("glb", ui.paths.gltf);
     if (ImGui::Button("export glTF blendshapes")) ui.requests.export_gltf = true;
-    ImGui::SameLine();
+    same_line_if_fits(checkbox_width("with axes"));
     ImGui::Checkbox("with axes", &ui.requests.gltf_axes);
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip(
@@ -252,7 +255,7 @@ void export_panel(AppState& s, UiContext& ui) {
     ImGui::Separator();
     path_field("open", ui.paths.load);
     if (ImGui::Button("open model / scene")) ui.requests.load = true;
-    ImGui::SameLine();
+    same_line_if_fits(button_width("browse", true));
     browse_button(ui, FileBrowser::Purpose::open_model);
 }
 
@@ -286,7 +289,7 @@ void photo_panel(AppState& s, UiContext& ui) {
     ImGui::Text("%d landmarks (%s)", static_cast<int>(s.photo.points.cols()), s.photo.points_from.c_str());
     if (!s.photo.fitted) return;
     ImGui::Checkbox("show over the photo", &s.photo.shown);
-    ImGui::SameLine();
+    same_line_if_fits(checkbox_width("textured"));
     if (ImGui::Checkbox("textured", &s.photo.textured) && s.photo.textured) s.photo.edit = false;
     if (ImGui::Checkbox("edit the photo (the sliders change it)", &s.photo.edit)) {
         s.photo.edited_stale = true;
@@ -350,6 +353,19 @@ void draw_status(const std::string& status, const UiContext& ui, bool legend) {
     draw->AddText(font, size, at, IM_COL32(235, 235, 235, 255), status.c_str(), nullptr, wrap);
 }
 
+float button_width(const char* label, bool small) {
+    return ImGui::CalcTextSize(label, nullptr, true).x + 2 * (small ? 0.0f : ImGui::GetStyle().FramePadding.x);
+}
+
+float checkbox_width(const char* label) {
+    return ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label, nullptr, true).x;
+}
+
+void same_line_if_fits(float width) {
+    const float edge = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    if (ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x + width <= edge) ImGui::SameLine();
+}
+
 void caption(const char* text) {
     ImGui::PushTextWrapPos(0);
     ImGui::TextDisabled("%s", text);
@@ -411,7 +427,7 @@ void draw_ui(AppState& s, UiContext& ui) {
         ImGui::Text("%d persons x %d expressions, %d vertices", s.model->person_count(), s.model->expression_count(),
                     s.model->vertex_count());
         ImGui::Text("ranks L2 = %d, L3 = %d by %s", s.model->person_rank(), s.model->expression_rank(), s.model->rank_reason.rule.c_str());
-        ImGui::SameLine();
+        same_line_if_fits(ImGui::CalcTextSize("(why?)").x);
         ImGui::TextDisabled("(why?)");
         // Why: a long line (how the cross-validation chose), on hover.
         if (ImGui::IsItemHovered() && !s.model->rank_reason.summary.empty()) {
@@ -425,11 +441,11 @@ void draw_ui(AppState& s, UiContext& ui) {
         ImGui::BeginDisabled(ui.undo_steps == 0);
         if (ImGui::SmallButton("undo")) ui.requests.undo = true;
         ImGui::EndDisabled();
-        ImGui::SameLine();
+        same_line_if_fits(button_width("redo", true));
         ImGui::BeginDisabled(ui.redo_steps == 0);
         if (ImGui::SmallButton("redo")) ui.requests.redo = true;
         ImGui::EndDisabled();
-        ImGui::SameLine();
+        same_line_if_fits(button_width("keys (F1)", true));
         if (ImGui::SmallButton("keys (F1)")) ui.show_help = !ui.show_help;
         expression_panel(s, ui);
         person_panel(s, ui);

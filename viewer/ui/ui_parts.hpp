@@ -20,6 +20,12 @@ void guarded(AppState& s, F&& action) {
 
 /// A grey explanatory line, wrapped to the panel's width (never cut off).
 void caption(const char* text);
+/// The width a button (SmallButton when `small`) or a checkbox with this label takes.
+float button_width(const char* label, bool small = false);
+float checkbox_width(const char* label);
+/// SameLine when an item `width` wide still fits before the panel's right edge, else the next item
+/// starts a line of its own: a fixed SameLine cut "3/4" to "3/" and "heat map" off at 800 x 600.
+void same_line_if_fits(float width);
 
 void plot_panel(AppState& s, UiContext& ui);
 /// The file browser window, when open; a chosen file fills its field and runs its action.
