@@ -75,7 +75,7 @@ if(APATHY_BUILD_VIEWER AND TARGET apathy)
   doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
 
   # Snapshot tests through OSMesa (label render).
-  add_executable(test_render test_main.cpp render/test_render.cpp)
+  add_executable(test_render test_main.cpp render/test_render.cpp render/test_panel_layout.cpp)
   target_link_libraries(test_render PRIVATE apathy_headless apathy_testing apathy_app doctest::doctest)
   target_compile_definitions(test_render PRIVATE
     APATHY_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/baselines"

@@ -97,7 +97,7 @@ void person_panel(AppState& s, UiContext& ui) {
     const Model& m = *s.model;
     if (!ImGui::CollapsingHeader("Person", ImGuiTreeNodeFlags_DefaultOpen)) return;
     const int current = shown_training_person(s);
-    ImGui::TextUnformatted(("current: " + person_text(s)).c_str());
+    ImGui::TextWrapped("current: %s", person_text(s).c_str());
     ImGui::SetNextItemWidth(-1);
     ImGui::InputTextWithHint("##filter", "filter persons (e.g. p01)", ui.person_filter, sizeof ui.person_filter);
     const std::vector<int> shown = persons_matching(m, ui.person_filter);
@@ -144,8 +144,13 @@ void person_panel(AppState& s, UiContext& ui) {
     float t = s.morph_t;
     bool changed = false;
     // Each picker opens with a find box under the keyboard: "50" and Enter picks p050.
+    // Two pickers and their labels share the panel's width.
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const float picker_width = std::min(
+        90 * ui.dpi_scale,
+        (ImGui::GetContentRegionAvail().x - 2 * (ImGui::CalcTextSize("A").x + style.ItemInnerSpacing.x) - style.ItemSpacing.x) / 2);
     auto person_combo = [&](const char* label, int& index, char* find, size_t find_size) {
-        ImGui::SetNextItemWidth(90 * ui.dpi_scale);
+        ImGui::SetNextItemWidth(std::max(40.0f, picker_width));
         const bool valid = index >= 0 && index < m.person_count();
         if (ImGui::BeginCombo(label, valid && (morphing || index == current) ? ids[static_cast<size_t>(index)] : "-",
                               ImGuiComboFlags_HeightLarge)) {
@@ -276,7 +281,7 @@ void photo_panel(AppState& s, UiContext& ui) {
     if (s.photo.faces.size() > 1) {  // the detector's faces, most confident first
         char label[96];
         const FaceBox& chosen = s.photo.faces[static_cast<size_t>(s.photo.face)];
-        std::snprintf(label, sizeof label, "face %d (confidence %.2f)", s.photo.face, chosen.confidence);
+        std::snprintf(label, sizeof label, "face %d (%.2f)", s.photo.face, chosen.confidence);
         if (ImGui::BeginCombo("face", label)) {
             for (int i = 0; i < static_cast<int>(s.photo.faces.size()); ++i) {
                 const FaceBox& f = s.photo.faces[static_cast<size_t>(i)];
@@ -286,21 +291,22 @@ void photo_panel(AppState& s, UiContext& ui) {
             ImGui::EndCombo();
         }
     }
-    ImGui::Text("%d landmarks (%s)", static_cast<int>(s.photo.points.cols()), s.photo.points_from.c_str());
+    ImGui::TextWrapped("%d landmarks (%s)", static_cast<int>(s.photo.points.cols()), s.photo.points_from.c_str());
     if (!s.photo.fitted) return;
     ImGui::Checkbox("show over the photo", &s.photo.shown);
     same_line_if_fits(checkbox_width("textured"));
     if (ImGui::Checkbox("textured", &s.photo.textured) && s.photo.textured) s.photo.edit = false;
-    if (ImGui::Checkbox("edit the photo (the sliders change it)", &s.photo.edit)) {
+    if (ImGui::Checkbox("edit the photo", &s.photo.edit)) {
         s.photo.edited_stale = true;
         if (s.photo.edit) s.photo.textured = false;
     }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("the photo itself, changed by the sliders (Fig. 7)");
     if (s.photo.edit) {
         path_field("edited", ui.paths.edited_photo);
         if (ImGui::Button("export edited photo")) ui.requests.export_edited_photo = true;
     }
     const Eigen::Vector3d angles = s.photo.camera.yaw_pitch_roll();
-    ImGui::Text("yaw %.1f  pitch %.1f  roll %.1f deg", angles[0], angles[1], angles[2]);
+    ImGui::TextWrapped("yaw %.1f  pitch %.1f  roll %.1f deg", angles[0], angles[1], angles[2]);
     ImGui::Text("reprojection error %.2f px", s.photo.reprojection_error_px);
     ImGui::TextWrapped("The sliders go on from the fitted face.");
 }
