@@ -107,9 +107,12 @@ public:
     void after_events() {
         if (g_tapped.empty()) return;
         ImGuiIO& io = ImGui::GetIO();
-        for (const int key : g_tapped) io.KeysDown[key] = true;
+        for (const int key : g_tapped)
+            if (!io.KeysDown[key]) {  // up again: pressed and released in this batch (not pressed again)
+                io.KeysDown[key] = true;
+                held_.push_back(key);
+            }
         update_modifiers(io);
-        held_ = g_tapped;
     }
 
 private:
