@@ -1,7 +1,8 @@
 // Start-up targets of the built-in real face (issue "A real human face out of the box"), timed as
 // a user meets them, by launching the real programs:
 //   the viewer, launched on the default data, to its first frame (drawn, read back, written as
-//   a PNG, and the process gone: an upper bound) <= 2 s, with a peak resident set <= 500 MB;
+//   a PNG, and the process gone: an upper bound) <= 1.5 s, with a peak resident set <= 500 MB,
+//   and to every person's thumbnail <= 2.5 s;
 //   `apathy info --data builtin` <= 1.5 s.
 // The viewer runs in an Xvfb display the benchmark starts once (Debian's xvfb).
 #include <benchmark/benchmark.h>
@@ -80,22 +81,32 @@ void report(benchmark::State& state, const Finished& f, double& peak_mib) {
     if (!WIFEXITED(f.status) || WEXITSTATUS(f.status) != 0) state.SkipWithError("the program failed");
 }
 
-void BM_viewer_launch_to_first_frame(benchmark::State& state) {
+// The viewer launched with --screenshot after `frames` frames, timed to the process's end.
+void time_viewer_launch(benchmark::State& state, int frames, const char* name) {
     static VirtualDisplay display;
     if (!display.ready()) {
         state.SkipWithError("Xvfb did not start");
         return;
     }
-    const std::string shot = std::filesystem::temp_directory_path() / ("apathy_bench_first_frame_" + std::to_string(getpid()) + ".png");
+    const std::string shot = std::filesystem::temp_directory_path() / (std::string(name) + "_" + std::to_string(getpid()) + ".png");
     double peak_mib = 0;
     for (auto _ : state) {
         std::filesystem::remove(shot);
-        report(state, run_program({APATHY_VIEWER_PATH, "--screenshot", shot, "--frames", "1"}, {display.environment()}), peak_mib);
+        report(state, run_program({APATHY_VIEWER_PATH, "--screenshot", shot, "--frames", std::to_string(frames)}, {display.environment()}),
+               peak_mib);
     }
     std::filesystem::remove(shot);
     state.counters["peak_MiB"] = peak_mib;
 }
+
+void BM_viewer_launch_to_first_frame(benchmark::State& state) { time_viewer_launch(state, 1, "apathy_bench_first_frame"); }
 BENCHMARK(BM_viewer_launch_to_first_frame)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
+
+// Launch to every person's thumbnail: the viewer makes four a frame from its second frame on, so
+// the built-in cohort's 100 are all made by frame 26, after which the window is written and the
+// process ends (an upper bound). Target: <= 2.5 s.
+void BM_viewer_launch_to_thumbnails(benchmark::State& state) { time_viewer_launch(state, 26, "apathy_bench_thumbnails"); }
+BENCHMARK(BM_viewer_launch_to_thumbnails)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
 
 void BM_info_builtin(benchmark::State& state) {
     double peak_mib = 0;
