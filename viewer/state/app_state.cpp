@@ -14,6 +14,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 namespace apathy::viewer {
 namespace {
@@ -353,9 +354,9 @@ bool person_from_weights(const AppState& s) {
     return (mixed - s.person).norm() <= 1e-9 * std::max(1.0, s.person.norm());
 }
 
-std::string file_name(const std::string& path) {
-    const size_t slash = path.find_last_of('/');
-    return slash == std::string::npos ? path : path.substr(slash + 1);
+// Whether the person shown is the one the photo fit gave (no person action since).
+bool person_fitted_to_photo(const AppState& s) {
+    return s.photo.fitted && s.photo.fitted_person.size() == s.person.size() && s.photo.fitted_person == s.person;
 }
 }  // namespace
 
@@ -375,11 +376,6 @@ int shown_training_person(const AppState& s) {
     if (!person_from_weights(s)) return -1;
     Eigen::Index best = 0;
     return s.person_weights.maxCoeff(&best) > 1 - 1e-9 ? static_cast<int>(best) : -1;
-}
-
-// Whether the person shown is the one the photo fit gave (no person action since).
-bool person_fitted_to_photo(const AppState& s) {
-    return s.photo.fitted && s.photo.fitted_person.size() == s.person.size() && s.photo.fitted_person == s.person;
 }
 
 std::string person_text(const AppState& s) {
@@ -403,7 +399,8 @@ std::string person_text(const AppState& s) {
 std::string person_name(const AppState& s) {
     const int person = shown_training_person(s);
     const std::string training = person >= 0 ? model_of(s).persons[static_cast<size_t>(person)] : "";
-    if (person_fitted_to_photo(s)) return (person >= 0 ? training + " " : "") + "fitted to " + file_name(s.photo.path);
+    if (person_fitted_to_photo(s))
+        return (person >= 0 ? training + " " : "") + "fitted to " + std::filesystem::path(s.photo.path).filename().string();
     if (person >= 0) return training;
     return person_from_weights(s) ? "person mix" : "random person";
 }

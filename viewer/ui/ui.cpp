@@ -260,7 +260,7 @@ void export_panel(AppState& s, UiContext& ui) {
     ImGui::Separator();
     path_field("open", ui.paths.load);
     if (ImGui::Button("open model / scene")) ui.requests.load = true;
-    same_line_if_fits(button_width("browse", true));
+    same_line_if_fits(button_width("browse"));
     browse_button(ui, FileBrowser::Purpose::open_model);
 }
 
@@ -359,9 +359,7 @@ void draw_status(const std::string& status, const UiContext& ui, bool legend) {
     draw->AddText(font, size, at, IM_COL32(235, 235, 235, 255), status.c_str(), nullptr, wrap);
 }
 
-float button_width(const char* label, bool small) {
-    return ImGui::CalcTextSize(label, nullptr, true).x + 2 * (small ? 0.0f : ImGui::GetStyle().FramePadding.x);
-}
+float button_width(const char* label) { return ImGui::CalcTextSize(label, nullptr, true).x + 2 * ImGui::GetStyle().FramePadding.x; }
 
 float checkbox_width(const char* label) {
     return ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x + ImGui::CalcTextSize(label, nullptr, true).x;
@@ -447,11 +445,11 @@ void draw_ui(AppState& s, UiContext& ui) {
         ImGui::BeginDisabled(ui.undo_steps == 0);
         if (ImGui::SmallButton("undo")) ui.requests.undo = true;
         ImGui::EndDisabled();
-        same_line_if_fits(button_width("redo", true));
+        same_line_if_fits(button_width("redo"));
         ImGui::BeginDisabled(ui.redo_steps == 0);
         if (ImGui::SmallButton("redo")) ui.requests.redo = true;
         ImGui::EndDisabled();
-        same_line_if_fits(button_width("keys (F1)", true));
+        same_line_if_fits(button_width("keys (F1)"));
         if (ImGui::SmallButton("keys (F1)")) ui.show_help = !ui.show_help;
         expression_panel(s, ui);
         person_panel(s, ui);

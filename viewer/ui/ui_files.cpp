@@ -104,7 +104,7 @@ void browse_button(UiContext& ui, FileBrowser::Purpose purpose) {
     if (ImGui::SmallButton("browse")) open_file_browser(ui, purpose);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", title_of(purpose));
     if (ui.recent && !ui.recent->paths().empty()) {
-        same_line_if_fits(button_width("recent", true));
+        same_line_if_fits(button_width("recent"));
         if (ImGui::SmallButton("recent")) ImGui::OpenPopup("recent files");
         if (ImGui::BeginPopup("recent files")) {
             for (const std::string& path : ui.recent->paths())

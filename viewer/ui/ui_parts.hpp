@@ -20,8 +20,9 @@ void guarded(AppState& s, F&& action) {
 
 /// A grey explanatory line, wrapped to the panel's width (never cut off).
 void caption(const char* text);
-/// The width a button (SmallButton when `small`) or a checkbox with this label takes.
-float button_width(const char* label, bool small = false);
+/// The width a button (or a SmallButton: it drops only the vertical padding) or a checkbox with
+/// this label takes.
+float button_width(const char* label);
 float checkbox_width(const char* label);
 /// SameLine when an item `width` wide still fits before the panel's right edge, else the next item
 /// starts a line of its own: a fixed SameLine cut "3/4" to "3/" and "heat map" off at 800 x 600.
