@@ -81,8 +81,9 @@ void report(benchmark::State& state, const Finished& f, double& peak_mib) {
     if (!WIFEXITED(f.status) || WEXITSTATUS(f.status) != 0) state.SkipWithError("the program failed");
 }
 
-// The viewer launched with --screenshot after `frames` frames, timed to the process's end.
-void time_viewer_launch(benchmark::State& state, int frames, const char* name) {
+// The viewer launched with --screenshot after `frames` frames (counted from the frame the last
+// thumbnail is made, with `after_thumbnails`), timed to the process's end.
+void time_viewer_launch(benchmark::State& state, int frames, const char* name, bool after_thumbnails = false) {
     static VirtualDisplay display;
     if (!display.ready()) {
         state.SkipWithError("Xvfb did not start");
@@ -92,8 +93,9 @@ void time_viewer_launch(benchmark::State& state, int frames, const char* name) {
     double peak_mib = 0;
     for (auto _ : state) {
         std::filesystem::remove(shot);
-        report(state, run_program({APATHY_VIEWER_PATH, "--screenshot", shot, "--frames", std::to_string(frames)}, {display.environment()}),
-               peak_mib);
+        std::vector<std::string> argv = {APATHY_VIEWER_PATH, "--screenshot", shot, "--frames", std::to_string(frames)};
+        if (after_thumbnails) argv.push_back("--after-thumbnails");
+        report(state, run_program(argv, {display.environment()}), peak_mib);
     }
     std::filesystem::remove(shot);
     state.counters["peak_MiB"] = peak_mib;
@@ -102,10 +104,10 @@ void time_viewer_launch(benchmark::State& state, int frames, const char* name) {
 void BM_viewer_launch_to_first_frame(benchmark::State& state) { time_viewer_launch(state, 1, "apathy_bench_first_frame"); }
 BENCHMARK(BM_viewer_launch_to_first_frame)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
 
-// Launch to every person's thumbnail: the viewer makes four a frame from its second frame on, so
-// the built-in cohort's 100 are all made by frame 26, after which the window is written and the
-// process ends (an upper bound). Target: <= 2.5 s.
-void BM_viewer_launch_to_thumbnails(benchmark::State& state) { time_viewer_launch(state, 26, "apathy_bench_thumbnails"); }
+// Launch to every person's thumbnail: the viewer makes them for 40 ms a frame from its second
+// frame on; the frame after the last is made (the first to show it) is written and the process
+// ends (an upper bound). Target: <= 2.5 s.
+void BM_viewer_launch_to_thumbnails(benchmark::State& state) { time_viewer_launch(state, 2, "apathy_bench_thumbnails", true); }
 BENCHMARK(BM_viewer_launch_to_thumbnails)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
 
 void BM_info_builtin(benchmark::State& state) {

@@ -6,6 +6,7 @@ include(doctest)
 add_executable(test_core
   test_main.cpp
   core/test_builtin_face.cpp
+  core/test_coarse_mesh.cpp
   core/test_cohort.cpp
   core/test_dataset_io.cpp
   core/test_degenerate.cpp
@@ -75,7 +76,7 @@ if(APATHY_BUILD_VIEWER AND TARGET apathy)
   doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
 
   # Snapshot tests through OSMesa (label render).
-  add_executable(test_render test_main.cpp render/test_render.cpp render/test_panel_layout.cpp)
+  add_executable(test_render test_main.cpp render/test_render.cpp render/test_panel_layout.cpp render/test_thumbnails.cpp)
   target_link_libraries(test_render PRIVATE apathy_headless apathy_testing apathy_app doctest::doctest)
   target_compile_definitions(test_render PRIVATE
     APATHY_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/baselines"

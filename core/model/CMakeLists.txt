@@ -1,5 +1,6 @@
 # apathy::model: the method itself, on shapes in memory. Eigen and OpenMP only.
 apathy_layer(model
+  src/coarse_mesh.cpp
   src/dataset.cpp
   src/emotions.cpp
   src/fit.cpp

@@ -89,3 +89,22 @@ TEST_CASE("rank criterion: the planted ranks are found, and overrides win") {
     CHECK(rank_for_energy(Eigen::Vector3d(6, 3, 1), 0.85) == 2);
     CHECK(rank_for_energy(Eigen::Vector3d(6, 3, 1), 0.95) == 3);
 }
+
+TEST_CASE("factored HOSVD: the core Gram from the basis Gram equals M^T M formed from M's rows") {
+    // Shapes offset + B X with a random 60 x 9 basis (its columns neither orthogonal nor of one
+    // length) and 9 x (5 * 4) coefficients.
+    std::srand(3);
+    const int P = 5, E = 4, K = 9, rows = 60;
+    const Eigen::MatrixXd basis = Eigen::MatrixXd::Random(rows, K) * Eigen::VectorXd::LinSpaced(K, 0.5, 3.0).asDiagonal();
+    const Eigen::MatrixXd coefficients = Eigen::MatrixXd::Random(K, P * E);
+    const Eigen::VectorXd offset = Eigen::VectorXd::Random(rows);
+    RankChoice ranks;
+    ranks.person_rank = 3;
+    ranks.expression_rank = 2;
+    Eigen::MatrixXd core_gram;
+    const Hosvd h = compute_hosvd_factored(offset, basis, coefficients, P, E, ranks, &core_gram);
+    const Eigen::MatrixXd direct = h.projected.transpose() * h.projected;
+    REQUIRE(core_gram.rows() == 6);
+    REQUIRE(core_gram.cols() == 6);
+    CHECK((core_gram - direct).norm() <= 1e-12 * direct.norm());
+}

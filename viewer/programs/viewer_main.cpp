@@ -25,6 +25,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <future>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -184,7 +185,8 @@ struct ViewerOptions {
     StartOptions start;
     std::string screenshot;  ///< --screenshot: render this PNG after `frames` frames and exit
     int frames = 3;
-    bool force = false;  ///< replace --screenshot's PNG
+    bool after_thumbnails = false;  ///< --frames count from the frame every person's thumbnail is in
+    bool force = false;             ///< replace --screenshot's PNG
     std::string photo, photo_points;
     bool fit_photo_now = false;
 };
@@ -226,7 +228,8 @@ public:
             update_face();
             draw_frame();
             carry_out_requests();
-            if (!options_.screenshot.empty() && --frames_left_ <= 0) return write_screenshot_and_exit();
+            const bool counting = !options_.after_thumbnails || thumbnails_.all_made() || !state_.display.show_ui;
+            if (!options_.screenshot.empty() && counting && --frames_left_ <= 0) return write_screenshot_and_exit();
             glfwSwapBuffers(window_);
             ui_.fps = 1.0f / std::max(1e-3f, std::chrono::duration<float>(std::chrono::steady_clock::now() - frame_start).count());
         }
@@ -242,6 +245,7 @@ private:
         using namespace std::chrono;
         const unsigned events_before = g_events;
         const bool settling = steady_clock::now() - last_event_ < milliseconds(500);
+        recent_input_ = settling;
         taps_.before_events();
         if (options_.screenshot.empty() && redraws_ <= 0 && !settling)
             glfwWaitEvents();
@@ -326,17 +330,18 @@ private:
         ImGui::Render();
     }
 
-    // A slider drag updates the mesh in the same frame. A few person thumbnails a frame, until all
-    // are made (then the loop idles again); none in the first frame, so the window shows the face
-    // as soon as it can.
+    // A slider drag updates the mesh in the same frame. Person thumbnails for 30 ms a frame while
+    // the user is at work and 200 ms otherwise (about a second in all on the built-in), until all
+    // are made (then the loop idles again). The first frame only starts them off (their meshes
+    // and shapes are made on another thread), so the window shows the face as soon as it can.
     void update_face() {
         try {
             view_.sync(state_);
         } catch (const Error& e) {
             state_.error = e.what();
         }
-        if (state_.display.show_ui && frame_number_ > 0 && thumbnails_.update(state_.model, 4)) redraws_ = std::max(redraws_, 2);
-        ++frame_number_;
+        if (state_.display.show_ui && thumbnails_.update(state_.model, std::chrono::milliseconds(recent_input_ ? 30 : 200)))
+            redraws_ = std::max(redraws_, 2);
     }
 
     // The face between the panels, then the panels over it; a screenshot without the panels is
@@ -433,7 +438,7 @@ private:
     int frames_left_, redraws_ = 3, extra_screenshots_ = 0;
     std::chrono::steady_clock::time_point last_event_ = std::chrono::steady_clock::now();
     TapHold taps_;
-    long frame_number_ = 0;
+    bool recent_input_ = false;  // an event in the last half second: the user is at work
 };
 
 // Parses the command line: an exit code when the program should stop (help, a bad option).
@@ -442,6 +447,8 @@ std::optional<int> parse_options(int argc, char** argv, ViewerOptions& o) {
     add_start_options(app, o.start);
     app.add_option("--screenshot", o.screenshot, "Render the full window with its UI to this PNG and exit");
     app.add_option("--frames", o.frames, "Frames to render before --screenshot (default 3)")->check(CLI::Range(1, 1000));
+    app.add_flag("--after-thumbnails", o.after_thumbnails,
+                 "With --screenshot: count --frames from the frame every person's thumbnail is made");
     app.add_option("--photo", o.photo, "Open a photo in the Fit photo panel (its landmarks found with dlib)");
     app.add_option("--photo-landmarks", o.photo_points, "The photo's 68 landmarks as a .pts file instead");
     app.add_flag("--fit-photo", o.fit_photo_now, "Fit the photo at start");
@@ -462,10 +469,10 @@ AppState initial_state(const ViewerOptions& o) {
     return state;
 }
 
-// An OpenGL 3.3 core window with Dear ImGui on it, or nullptr (having said why).
-GLFWwindow* open_window() {
+// An OpenGL 3.3 core window with Dear ImGui on it, or nullptr and why not.
+GLFWwindow* open_window(std::string& why_not) {
     if (!glfwInit()) {
-        std::cerr << "apathy-viewer: no display (GLFW could not initialise; try xvfb-run, or apathy-render)\n";
+        why_not = "no display (GLFW could not initialise; try xvfb-run, or apathy-render)";
         return nullptr;
     }
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
@@ -474,7 +481,7 @@ GLFWwindow* open_window() {
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GL_TRUE);
     GLFWwindow* window = glfwCreateWindow(1280, 720, "apathy", nullptr, nullptr);
     if (!window) {
-        std::cerr << "apathy-viewer: could not open an OpenGL 3.3 core window\n";
+        why_not = "could not open an OpenGL 3.3 core window";
         glfwTerminate();
         return nullptr;
     }
@@ -515,14 +522,23 @@ void close_window(GLFWwindow* window) {
 int main(int argc, char** argv) {
     ViewerOptions options;
     if (const std::optional<int> stop = parse_options(argc, argv, options)) return *stop;
+    // The model loads (the built-in cohort trains, about 1 s) while the window and its GL
+    // context open: the first frame comes sooner. A bad model or photo is still reported before
+    // anything is drawn, and the window closes again.
+    std::future<AppState> loading = std::async(std::launch::async, [&options] { return initial_state(options); });
+    std::string why_no_window;
+    GLFWwindow* window = open_window(why_no_window);
     AppState state;
     try {
-        state = initial_state(options);
+        state = loading.get();
     } catch (const std::exception& e) {
+        if (window) close_window(window);
         return report_failure("apathy-viewer", e);
     }
-    GLFWwindow* window = open_window();
-    if (!window) return 1;
+    if (!window) {
+        std::cerr << "apathy-viewer: " << why_no_window << "\n";
+        return 1;
+    }
     int exit_code = 0;
     {
         ViewerWindow viewer(window, std::move(state), options);  // its GL objects go before the context

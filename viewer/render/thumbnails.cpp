@@ -4,11 +4,16 @@
 
 #include "materials.hpp"
 
+#include "apathy/hosvd.hpp"
+#include "apathy/morph.hpp"
+
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace apathy::viewer {
 namespace {
@@ -44,41 +49,134 @@ void PersonThumbnails::allocate(int persons) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-bool PersonThumbnails::update(const std::shared_ptr<const Model>& shared, int budget) {
-    if (!shared) return false;
-    const Model& model = *shared;
-    if (shared != model_) {
-        model_ = shared;
-        morpher_ = std::make_unique<Morpher>(model);
-        done_.assign(static_cast<size_t>(std::min(model.person_count(), kMaxThumbnails)), 0);
-        next_ = 0;
-        renderer_.set_topology(model.faces, model.vertex_count(), {});
-        renderer_.set_materials(vertex_materials(model.parts, model.vertex_count()));
-        allocate(model.person_count());
+namespace {
+
+// Every person's apathy face on the coarse mesh in one product: only the kept vertices' rows of
+// the model's 3N x L2 L3 matrix, once, instead of all of them once per person.
+Eigen::MatrixXd coarse_apathy_shapes(const Model& model, const CoarseMesh& coarse, int persons) {
+    const Eigen::MatrixXd& projected = model.hosvd().projected;
+    const Eigen::Index kept = static_cast<Eigen::Index>(coarse.kept.size());
+    Eigen::MatrixXd rows(3 * kept, projected.cols());
+    Eigen::VectorXd mean(3 * kept);
+    for (Eigen::Index k = 0; k < kept; ++k) {
+        const Eigen::Index v = coarse.kept[static_cast<size_t>(k)];
+        rows.middleRows<3>(3 * k) = projected.middleRows<3>(3 * v);
+        mean.segment<3>(3 * k) = model.hosvd().mean_shape.segment<3>(3 * v);
     }
-    if (next_ >= static_cast<int>(done_.size())) return false;  // all made: no GL work this frame
     const Eigen::VectorXd expression =
         model.star.available ? model.star.apathy : Eigen::VectorXd(model.hosvd().expression_basis.colwise().mean().transpose());
-    const DisplayOptions display;  // shaded, no wireframe, no landmarks
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
-    for (; budget > 0 && next_ < static_cast<int>(done_.size()); --budget, ++next_) {
-        morpher_->set_person(model.person_coefficients(next_));
-        morpher_->set_expression(expression);
-        renderer_.update_vertices(morpher_->positions(), morpher_->normals(), nullptr);
-        // The face, not the whole head and neck: a sphere a little smaller than the viewer's.
-        Camera camera;
-        frame_shape(camera, morpher_->shape(), 0.3);
-        const int x = (next_ % columns_) * tile_, y = (next_ / columns_) * tile_;
-        glEnable(GL_SCISSOR_TEST);
-        glScissor(x, y, tile_, tile_);
-        glClearColor(0.22f, 0.23f, 0.26f, 1.0f);
-        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-        glDisable(GL_SCISSOR_TEST);
-        renderer_.draw(camera, display, x, y, tile_, tile_, false);
-        done_[static_cast<size_t>(next_)] = 1;
+    Eigen::MatrixXd kron(projected.cols(), persons);
+    for (int p = 0; p < persons; ++p) kron.col(p) = core_kron(model.person_coefficients(p), expression);
+    Eigen::MatrixXd shapes = rows * kron;
+    shapes.colwise() += mean;
+    return shapes;
+}
+
+// A thumbnail shows the face from the front (+z): the triangles that face the back, the back of
+// the head and the insides that face away, are never seen and would cost half the drawing (and
+// their vertices half the shapes' rows).
+void keep_front_faces(const Eigen::VectorXd& mean_shape, CoarseMesh& coarse) {
+    auto point = [&](int k) { return Eigen::Vector3d(mean_shape.segment<3>(3 * coarse.kept[static_cast<size_t>(k)])); };
+    Eigen::Index count = 0;
+    for (Eigen::Index f = 0; f < coarse.faces.cols(); ++f) {
+        const Eigen::Vector3d a = point(coarse.faces(0, f));
+        const Eigen::Vector3d normal = (point(coarse.faces(1, f)) - a).cross(point(coarse.faces(2, f)) - a);
+        if (normal.z() > -0.25 * normal.norm()) coarse.faces.col(count++) = coarse.faces.col(f);
     }
+    coarse.faces.conservativeResize(3, count);
+    std::vector<int> renumbered(coarse.kept.size(), -1), kept;
+    for (Eigen::Index k = 0; k < coarse.faces.size(); ++k) {
+        int& to = renumbered[static_cast<size_t>(coarse.faces.data()[k])];
+        if (to < 0) {
+            to = static_cast<int>(kept.size());
+            kept.push_back(coarse.kept[static_cast<size_t>(coarse.faces.data()[k])]);
+        }
+        coarse.faces.data()[k] = to;
+    }
+    // The mean face's extreme vertices stay, in no triangle, so that each person's bounding box,
+    // which frames the camera, is still the whole head's.
+    const Eigen::Map<const Eigen::Matrix3Xd> points(mean_shape.data(), 3, mean_shape.size() / 3);
+    for (int axis = 0; axis < 3; ++axis) {
+        Eigen::Index low, high;
+        points.row(axis).minCoeff(&low);
+        points.row(axis).maxCoeff(&high);
+        kept.push_back(static_cast<int>(low));
+        kept.push_back(static_cast<int>(high));
+    }
+    coarse.kept = std::move(kept);
+}
+
+}  // namespace
+
+// The coarse mesh and the shapes need no GL: they are made on another thread while the window
+// draws its first frames.
+PersonThumbnails::Prepared PersonThumbnails::prepare(std::shared_ptr<const Model> shared, int persons) {
+    const Model& model = *shared;
+    Prepared prepared;
+    // 64 cubes along the head's longest side (about 4 mm on the built-in head, a pixel and a
+    // half of a tile): 16,000 triangles of the built-in's 49,000, the same face at 64 pixels
+    // (tests/render/test_thumbnails.cpp compares them).
+    prepared.coarse = cluster_vertices(model.hosvd().mean_shape, model.faces, model.parts.of_vertex, 64);
+    keep_front_faces(model.hosvd().mean_shape, prepared.coarse);
+    prepared.parts.names = model.parts.names;
+    if (!model.parts.empty())
+        for (int v : prepared.coarse.kept) prepared.parts.of_vertex.push_back(model.parts.of_vertex[static_cast<size_t>(v)]);
+    prepared.shapes = coarse_apathy_shapes(model, prepared.coarse, persons);
+    return prepared;
+}
+
+void PersonThumbnails::start(const std::shared_ptr<const Model>& shared) {
+    model_ = shared;
+    done_.assign(static_cast<size_t>(std::min(shared->person_count(), kMaxThumbnails)), 0);
+    next_ = 0;
+    ready_ = false;
+    preparing_ = std::async(std::launch::async, &PersonThumbnails::prepare, shared, static_cast<int>(done_.size()));
+}
+
+void PersonThumbnails::set_up_drawing() {
+    Prepared prepared = preparing_.get();
+    coarse_ = std::move(prepared.coarse);
+    shapes_ = std::move(prepared.shapes);
+    const int kept = static_cast<int>(coarse_.kept.size());
+    renderer_.set_topology(coarse_.faces, kept, {});
+    renderer_.set_materials(vertex_materials(prepared.parts, kept));
+    allocate(model_->person_count());
+    ready_ = true;
+}
+
+void PersonThumbnails::render(int person) {
+    const Eigen::VectorXd shape = shapes_.col(person);
+    compute_vertex_normals(shape, coarse_.faces, normals_);
+    renderer_.update_vertices(shape.cast<float>(), normals_, nullptr);
+    // The face, not the whole head and neck: a sphere a little smaller than the viewer's.
+    Camera camera;
+    frame_shape(camera, shape, 0.3);
+    const int x = (person % columns_) * tile_, y = (person / columns_) * tile_;
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x, y, tile_, tile_);
+    glClearColor(0.22f, 0.23f, 0.26f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glDisable(GL_SCISSOR_TEST);
+    const DisplayOptions display;  // shaded, no wireframe, no landmarks
+    renderer_.draw(camera, display, x, y, tile_, tile_, false);
+    done_[static_cast<size_t>(person)] = 1;
+}
+
+bool PersonThumbnails::update(const std::shared_ptr<const Model>& shared, std::chrono::milliseconds budget) {
+    if (!shared) return false;
+    if (shared != model_) start(shared);
+    if (all_made()) return false;  // no GL work this frame
+    if (!ready_) {
+        if (preparing_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return true;
+        set_up_drawing();
+    }
+    const auto until = std::chrono::steady_clock::now() + budget;
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_);
+    do {
+        render(next_++);
+    } while (!all_made() && std::chrono::steady_clock::now() < until);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    return next_ < static_cast<int>(done_.size());
+    return !all_made();
 }
 
 bool PersonThumbnails::tile(int person, unsigned& texture, float& u0, float& v0, float& u1, float& v1) const {

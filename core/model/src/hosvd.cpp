@@ -152,18 +152,29 @@ Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int P, int E, const RankChoic
     return h;
 }
 
-Eigen::MatrixXd isometric_coordinates(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients) {
-    Eigen::MatrixXd basis_gram = Eigen::MatrixXd::Zero(basis.cols(), basis.cols());
-    basis_gram.selfadjointView<Eigen::Lower>().rankUpdate(basis.transpose());
-    basis_gram = basis_gram.selfadjointView<Eigen::Lower>();
+namespace {
+
+Eigen::MatrixXd gram_of_columns(const Eigen::MatrixXd& basis) {
+    Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(basis.cols(), basis.cols());
+    gram.selfadjointView<Eigen::Lower>().rankUpdate(basis.transpose());
+    return gram.selfadjointView<Eigen::Lower>();
+}
+
+Eigen::MatrixXd isometric_coordinates_from_gram(const Eigen::MatrixXd& basis_gram, const Eigen::MatrixXd& coefficients) {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(basis_gram);
     if (solver.info() != Eigen::Success) throw Error("HOSVD: eigen-decomposition of the basis Gram did not converge");
     const Eigen::VectorXd root = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt();
     return root.asDiagonal() * (solver.eigenvectors().transpose() * coefficients);
 }
 
+}  // namespace
+
+Eigen::MatrixXd isometric_coordinates(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients) {
+    return isometric_coordinates_from_gram(gram_of_columns(basis), coefficients);
+}
+
 Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients, int P, int E,
-                             const RankChoice& ranks) {
+                             const RankChoice& ranks, Eigen::MatrixXd* core_gram) {
     if (P < 1 || E < 1 || coefficients.cols() != static_cast<Eigen::Index>(P) * E || coefficients.rows() != basis.cols() ||
         basis.rows() != offset.size())
         throw Error("HOSVD: factored shapes do not have P*E columns");
@@ -173,14 +184,17 @@ Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixX
     // matrix Z; and M = basis * (X x2 U2^T x3 U3^T), a K x (L2*L3) product mapped out once.
     const Eigen::VectorXd mean_coefficients = coefficients.rowwise().mean();
     const Eigen::MatrixXd centred = coefficients.colwise() - mean_coefficients;
-    const Eigen::MatrixXd isometric = isometric_coordinates(basis, centred);
-    Hosvd h = compute_hosvd(isometric, P, E, ranks);  // its mean is zero: Z is centred already
+    const Eigen::MatrixXd basis_gram = gram_of_columns(basis);
+    Hosvd h = compute_hosvd(isometric_coordinates_from_gram(basis_gram, centred), P, E, ranks);  // Z is centred already
     h.mean_shape = offset + basis * mean_coefficients;
     const Eigen::Index L2 = h.person_rank(), L3 = h.expression_rank();
     const Eigen::MatrixXd projected_coefficients = times_core_kron(centred, h.person_basis, h.expression_basis);
     h.projected.resize(basis.rows(), L2 * L3);
     advise_huge_pages(h.projected.data(), static_cast<size_t>(h.projected.size()) * sizeof(double));
     h.projected.noalias() = basis * projected_coefficients;
+    // M^T M = C^T (B^T B) C: K x K algebra instead of a pass over M's 3N rows (a third of the
+    // built-in cohort's training, and so of the viewer's start).
+    if (core_gram) *core_gram = projected_coefficients.transpose() * basis_gram * projected_coefficients;
     return h;
 }
 

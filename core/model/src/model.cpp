@@ -146,10 +146,10 @@ Model train_model(const Dataset& data, const TrainOptions& options) {
 Model train_model(const FactoredDataset& data, const TrainOptions& options) {
     validate_dataset(data, "dataset");
     const RankChoice ranks = training_ranks(data.labels.expressions, options.ranks);
-    Model model = model_from_hosvd(
-        data.labels,
-        compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks),
-        options.lambdas);
+    Eigen::MatrixXd core_gram;
+    Hosvd hosvd =
+        compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks, &core_gram);
+    Model model = model_from_hosvd(data.labels, std::move(hosvd), options.lambdas, std::move(core_gram));
     model.rank_reason = training_rank_reason(model.hosvd(), ranks);
     model.star.neutral_threshold = options.neutral_threshold;
     return model;

@@ -72,9 +72,10 @@ Eigen::MatrixXd isometric_coordinates(const Eigen::MatrixXd& basis, const Eigen:
 
 /// The same HOSVD of shapes given as offset + basis * coefficients (3N, 3N x K, K x P*E), with
 /// work and memory of O(3N * K * L2 * L3) beyond the basis: the 3N x (P*E) shapes are never formed.
-/// Equal to compute_hosvd of the formed shapes up to rounding.
+/// Equal to compute_hosvd of the formed shapes up to rounding. With `core_gram`, also M^T M
+/// (the model's core Gram), from the basis Gram rather than from M's rows.
 Hosvd compute_hosvd_factored(const Eigen::VectorXd& offset, const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients,
-                             int person_count, int expression_count, const RankChoice& ranks);
+                             int person_count, int expression_count, const RankChoice& ranks, Eigen::MatrixXd* core_gram = nullptr);
 
 /// u3 (x) u2, the coefficients of the core's columns: entry l2 + L2*l3 = u2[l2] * u3[l3], the
 /// order of M's columns (so M * core_kron(u2, u3) = M x2 u2^T x3 u3^T).
