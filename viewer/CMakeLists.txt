@@ -49,7 +49,7 @@ target_compile_options(apathy_imgui_gl3 PRIVATE -include GL/gl.h -w)
 target_include_directories(apathy_imgui_gl3 PRIVATE /usr/include/imgui /usr/include/imgui/backends)
 
 add_library(apathy_viewer_ui STATIC
-  ui/ui.cpp ui/ui_files.cpp ui/ui_plot.cpp ui/imgui_headless.cpp $<TARGET_OBJECTS:apathy_imgui_gl3>)
+  ui/ui.cpp ui/ui_files.cpp ui/ui_plot.cpp ui/imgui_headless.cpp ui/layout_check.cpp $<TARGET_OBJECTS:apathy_imgui_gl3>)
 target_include_directories(apathy_viewer_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/ui /usr/include/imgui)
 target_link_libraries(apathy_viewer_ui PUBLIC apathy_viewer_logic PkgConfig::IMGUI)
 

@@ -2,7 +2,8 @@
 # The real viewer window driven as a person drives it (ctest label gui; run under xvfb-run at
 # 1280x720): drag a slider and see the face change, tap S twice for two new numbered PNGs, undo
 # with Ctrl+Z, open a bad file and find its error in a dialog wide enough to read, close it
-# with Esc, quit with Ctrl+Q. Every check compares the window's own screenshots.
+# with Esc, quit with Ctrl+Q. Every check compares the window's own screenshots. Then the panels
+# in windows of 1280 x 720 and 800 x 600: nothing cut at their edges.
 # usage: gui_e2e.sh APATHY_VIEWER PNG_REGION_DIFF WORK_DIR
 set -euo pipefail
 viewer="$1" diff="$2" work="$3"
@@ -148,4 +149,16 @@ for _ in $(seq 50); do kill -0 $pid 2>/dev/null || break; sleep 0.1; done
 if kill -0 $pid 2>/dev/null; then echo "Ctrl+Q did not quit"; exit 1; fi
 wait $pid || { echo "the viewer exited with an error"; cat "$work/viewer.log"; exit 1; }
 trap - EXIT
+
+# The panels in real windows of 1280 x 720 and 800 x 600, with the Fit photo panel open and fitted
+# where dlib and its example photos are installed: no widget or label cut at a panel's edge, from
+# ImGui's own draw lists of the frame (viewer/ui/layout_check.hpp).
+photo=/usr/share/doc/libdlib19.1/examples/faces/2008_001322.jpg
+photo_options=()
+if [ -f "$photo" ] && "$viewer" --help | grep -q -- --fit-photo; then photo_options=(--photo "$photo" --fit-photo); fi
+for size in 1280x720 800x600; do
+  "$viewer" --size "$size" "${photo_options[@]}" --screenshot "$work/layout_$size.png" --check-layout --frames 4 \
+    >"$work/layout_$size.log" 2>&1 || { echo "panels cut at $size:"; cat "$work/layout_$size.log"; exit 1; }
+  grep "^layout at" "$work/layout_$size.log"
+done
 echo ok

@@ -2,6 +2,7 @@
 #include "files.hpp"
 #include "history.hpp"
 #include "image.hpp"
+#include "layout_check.hpp"
 #include "mesh_view.hpp"
 #include "scene.hpp"
 #include "thumbnails.hpp"
@@ -24,6 +25,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <future>
 #include <iostream>
@@ -186,6 +188,8 @@ struct ViewerOptions {
     std::string screenshot;  ///< --screenshot: render this PNG after `frames` frames and exit
     int frames = 3;
     bool after_thumbnails = false;  ///< --frames count from the frame every person's thumbnail is in
+    bool check_layout = false;      ///< with --screenshot: report widgets cut at a panel's edge
+    std::string size = "1280x720";  ///< --size
     bool force = false;             ///< replace --screenshot's PNG
     std::string photo, photo_points;
     bool fit_photo_now = false;
@@ -416,6 +420,13 @@ private:
         try {
             save_window(fb_w_, fb_h_, options_.screenshot, options_.force ? Existing::replace : Existing::keep);
             std::cout << "wrote " << options_.screenshot << " (" << fb_w_ << "x" << fb_h_ << ")\n";
+            if (options_.check_layout) {  // the frame just drawn, at the window's real size
+                const std::vector<std::string> problems = layout_problems();
+                for (const std::string& p : problems)
+                    std::cerr << "apathy-viewer: layout at " << win_w_ << "x" << win_h_ << ": " << p << "\n";
+                std::cout << "layout at " << win_w_ << "x" << win_h_ << ": " << problems.size() << " widgets cut\n";
+                return problems.empty() ? 0 : 1;
+            }
             return 0;
         } catch (const Error& e) {
             std::cerr << "apathy-viewer: " << e.what() << "\n";
@@ -441,6 +452,13 @@ private:
     bool recent_input_ = false;  // an event in the last half second: the user is at work
 };
 
+// WIDTHxHEIGHT within 320x240..8192x8192.
+bool parse_size(const std::string& text, int& width, int& height) {
+    char x = 0, rest = 0;
+    return std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) == 3 && x == 'x' && width >= 320 && height >= 240 &&
+           width <= 8192 && height <= 8192;
+}
+
 // Parses the command line: an exit code when the program should stop (help, a bad option).
 std::optional<int> parse_options(int argc, char** argv, ViewerOptions& o) {
     CLI::App app{"apathy-viewer: explore a star-shaped tensor face model live", "apathy-viewer"};
@@ -453,6 +471,12 @@ std::optional<int> parse_options(int argc, char** argv, ViewerOptions& o) {
     app.add_option("--photo-landmarks", o.photo_points, "The photo's 68 landmarks as a .pts file instead");
     app.add_flag("--fit-photo", o.fit_photo_now, "Fit the photo at start");
     app.add_flag("--force", o.force, "With --screenshot: replace the PNG if it exists (without it that is an error)");
+    app.add_flag("--check-layout", o.check_layout,
+                 "With --screenshot: list every widget or label its panel cuts off in that frame, and exit 1 if there is one");
+    app.add_option("--size", o.size, "The window's size, WIDTHxHEIGHT (default 1280x720)")->check([](const std::string& text) {
+        int w = 0, h = 0;
+        return parse_size(text, w, h) ? std::string() : std::string("expected WIDTHxHEIGHT, 320x240 to 8192x8192");
+    });
     return parse_command_line(app, argc, argv, "apathy-viewer");
 }
 
@@ -470,7 +494,9 @@ AppState initial_state(const ViewerOptions& o) {
 }
 
 // An OpenGL 3.3 core window with Dear ImGui on it, or nullptr and why not.
-GLFWwindow* open_window(std::string& why_not) {
+GLFWwindow* open_window(const std::string& size, bool check_layout, std::string& why_not) {
+    int width = 1280, height = 720;
+    parse_size(size, width, height);  // checked with the options
     if (!glfwInit()) {
         why_not = "no display (GLFW could not initialise; try xvfb-run, or apathy-render)";
         return nullptr;
@@ -479,7 +505,7 @@ GLFWwindow* open_window(std::string& why_not) {
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GL_TRUE);
-    GLFWwindow* window = glfwCreateWindow(1280, 720, "apathy", nullptr, nullptr);
+    GLFWwindow* window = glfwCreateWindow(width, height, "apathy", nullptr, nullptr);
     if (!window) {
         why_not = "could not open an OpenGL 3.3 core window";
         glfwTerminate();
@@ -504,6 +530,7 @@ GLFWwindow* open_window(std::string& why_not) {
     ImGui::CreateContext();
     ImGui::GetIO().IniFilename = nullptr;
     ImGui::StyleColorsDark();
+    if (check_layout) prepare_layout_check();
     ImGui_ImplGlfw_InitForOpenGL(window, true);  // chains the callbacks above
     ImGui_ImplOpenGL3_Init("#version 330");
     return window;
@@ -527,7 +554,7 @@ int main(int argc, char** argv) {
     // anything is drawn, and the window closes again.
     std::future<AppState> loading = std::async(std::launch::async, [&options] { return initial_state(options); });
     std::string why_no_window;
-    GLFWwindow* window = open_window(why_no_window);
+    GLFWwindow* window = open_window(options.size, options.check_layout, why_no_window);
     AppState state;
     try {
         state = loading.get();
