@@ -11,8 +11,9 @@ if [ ! -f "$build_dir/compile_commands.json" ]; then
 fi
 log="$build_dir/clang-tidy-$(echo "$dirs" | tr -c 'a-z0-9\n' '_').log"
 # GCC's warning flags are unknown to clang: not findings. -march=x86-64 overrides the build's
-# -march=native: the lint reads the same code, but Eigen's AVX-512 paths took 2.5x the time.
-run-clang-tidy -p "$build_dir" -j 1 -quiet -extra-arg=-Wno-unknown-warning-option -extra-arg=-march=x86-64 \
+# -march=native, and EIGEN_DONT_VECTORIZE: the lint reads the same code, but Eigen's SIMD paths
+# took 2.5x the time with AVX-512 and another 15% with SSE2.
+run-clang-tidy -p "$build_dir" -j 1 -quiet -extra-arg=-Wno-unknown-warning-option -extra-arg=-march=x86-64 -extra-arg=-DEIGEN_DONT_VECTORIZE \
   "$source_dir/($dirs)/.*\.cpp\$" >"$log" 2>&1 || status=$?
 if [ "${status:-0}" -ne 0 ] || grep -q -E "(warning|error): .*\[[a-z]+-" "$log"; then
   grep -E "(warning|error): .*\[[a-z]+-" "$log" | sed 's/\x1b\[[0-9;]*m//g' | sort -u | head -50
