@@ -51,24 +51,28 @@ void PersonThumbnails::allocate(int persons) {
 
 namespace {
 
-// Every person's apathy face on the coarse mesh in one product: only the kept vertices' rows of
-// the model's 3N x L2 L3 matrix, once, instead of all of them once per person.
+// Every person's apathy face on the coarse mesh: the kept vertices' rows of the model's
+// 3N x L2 L3 matrix times every person's core coefficients, once, instead of all its rows once
+// per person. The rows are gathered 256 vertices at a time, so that the window's peak memory at
+// start grows by the shapes only.
 Eigen::MatrixXd coarse_apathy_shapes(const Model& model, const CoarseMesh& coarse, int persons) {
     const Eigen::MatrixXd& projected = model.hosvd().projected;
-    const Eigen::Index kept = static_cast<Eigen::Index>(coarse.kept.size());
-    Eigen::MatrixXd rows(3 * kept, projected.cols());
-    Eigen::VectorXd mean(3 * kept);
-    for (Eigen::Index k = 0; k < kept; ++k) {
-        const Eigen::Index v = coarse.kept[static_cast<size_t>(k)];
-        rows.middleRows<3>(3 * k) = projected.middleRows<3>(3 * v);
-        mean.segment<3>(3 * k) = model.hosvd().mean_shape.segment<3>(3 * v);
-    }
     const Eigen::VectorXd expression =
         model.star.available ? model.star.apathy : Eigen::VectorXd(model.hosvd().expression_basis.colwise().mean().transpose());
     Eigen::MatrixXd kron(projected.cols(), persons);
     for (int p = 0; p < persons; ++p) kron.col(p) = core_kron(model.person_coefficients(p), expression);
-    Eigen::MatrixXd shapes = rows * kron;
-    shapes.colwise() += mean;
+    const Eigen::Index kept = static_cast<Eigen::Index>(coarse.kept.size()), block = 256;
+    Eigen::MatrixXd shapes(3 * kept, persons), rows;
+    for (Eigen::Index first = 0; first < kept; first += block) {
+        const Eigen::Index count = std::min(block, kept - first);
+        rows.resize(3 * count, projected.cols());
+        for (Eigen::Index k = 0; k < count; ++k)
+            rows.middleRows<3>(3 * k) = projected.middleRows<3>(3 * coarse.kept[static_cast<size_t>(first + k)]);
+        shapes.middleRows(3 * first, 3 * count).noalias() = rows * kron;
+        for (Eigen::Index k = 0; k < count; ++k)
+            shapes.middleRows<3>(3 * (first + k)).colwise() +=
+                model.hosvd().mean_shape.segment<3>(3 * coarse.kept[static_cast<size_t>(first + k)]);
+    }
     return shapes;
 }
 
