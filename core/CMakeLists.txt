@@ -16,7 +16,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 function(apathy_layer name)
   add_library(apathy_${name} ${ARGN})
   add_library(apathy::${name} ALIAS apathy_${name})
-  set_target_properties(apathy_${name} PROPERTIES EXPORT_NAME ${name})
+  # Position-independent, so that a shared library (the Python module, another project's plugin)
+  # can link the installed archives; C++17, which the headers need, required of whoever uses them.
+  set_target_properties(apathy_${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  target_compile_features(apathy_${name} PUBLIC cxx_std_17)
   target_include_directories(apathy_${name}
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${APATHY_CORE_DIR}/internal)

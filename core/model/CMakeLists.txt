@@ -13,8 +13,9 @@ apathy_layer(model
   src/reading.cpp
   src/star.cpp)
 target_link_libraries(apathy_model PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
-# Eigen's vector width and allocation alignment follow the instruction set (64 bytes with AVX-512):
-# whoever links the library must compile for the same one, so -march=native travels with it.
-if(APATHY_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(apathy_model INTERFACE -march=native)
-endif()
+# Eigen's allocation alignment would follow the instruction set (64 bytes with AVX-512, 16 with
+# SSE2): memory Eigen allocated in the library and freed in a program built for another CPU (or
+# the reverse) would then be freed the wrong way, and fixed-size members laid out differently.
+# So the alignment travels with the library instead of -march=native (which stays the build's own,
+# APATHY_NATIVE): library and programs agree whatever each is compiled for.
+target_compile_definitions(apathy_model PUBLIC EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=64)
