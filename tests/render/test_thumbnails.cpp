@@ -8,6 +8,7 @@
 #include "thumbnails.hpp"
 
 #include "apathy/morph.hpp"
+#include "apathy/planted.hpp"
 #include "sources.hpp"
 
 #include <GL/gl.h>
@@ -100,5 +101,24 @@ TEST_CASE("person thumbnails: each coarse-mesh tile looks like the same person d
         INFO("person " << persons[k] << ": coarse against full " << same << ", against the next person " << other);
         CHECK(same < 3.0);  // 1.6-1.9 measured; a speckled or misframed tile is 3 and more
         CHECK(same < 0.5 * other);
+    }
+}
+
+TEST_CASE("person thumbnails of a point set show every point: no triangles to face away") {
+    PlantedSpec spec;
+    spec.persons = 4;
+    spec.grid = 9;  // 81 points a person, each in a cube of its own at 64 cubes across
+    Dataset points = make_planted_dataset(spec).data;
+    points.faces.resize(3, 0);
+    const auto model = std::make_shared<const Model>(train_model(points));
+    OffscreenContext context(kTile, kTile);
+    PersonThumbnails thumbnails(kTile);
+    while (thumbnails.update(model, std::chrono::milliseconds(50))) {}
+    for (int person = 0; person < 4; ++person) {
+        const Image tile = atlas_tile(thumbnails, person);
+        int bright = 0;
+        for (size_t p = 0; p < tile.rgba.size(); p += 4) bright += tile.rgba[p] > 90;
+        CAPTURE(person);
+        CHECK(bright >= 81 * 4);  // 81 points of 4 x 4 pixels, some overlapping at 64 pixels
     }
 }

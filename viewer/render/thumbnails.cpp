@@ -118,10 +118,11 @@ PersonThumbnails::Prepared PersonThumbnails::prepare(std::shared_ptr<const Model
     const Model& model = *shared;
     Prepared prepared;
     // 64 cubes along the head's longest side (about 4 mm on the built-in head, a pixel and a
-    // half of a tile): 16,000 triangles of the built-in's 49,000, the same face at 64 pixels
-    // (tests/render/test_thumbnails.cpp compares them).
+    // half of a tile): 16,000 triangles of the built-in's 49,000, the front-facing ones drawn,
+    // the same face at 64 pixels (tests/render/test_thumbnails.cpp compares them). A point set
+    // has no triangles to face anywhere: all its kept points are drawn.
     prepared.coarse = cluster_vertices(model.hosvd().mean_shape, model.faces, model.parts.of_vertex, 64);
-    keep_front_faces(model.hosvd().mean_shape, prepared.coarse);
+    if (prepared.coarse.faces.cols() > 0) keep_front_faces(model.hosvd().mean_shape, prepared.coarse);
     prepared.parts.names = model.parts.names;
     if (!model.parts.empty())
         for (int v : prepared.coarse.kept) prepared.parts.of_vertex.push_back(model.parts.of_vertex[static_cast<size_t>(v)]);
