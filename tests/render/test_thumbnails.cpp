@@ -82,7 +82,7 @@ TEST_CASE("person thumbnails: each coarse-mesh tile looks like the same person d
     int updates = 0;
     while (thumbnails.update(model, std::chrono::milliseconds(50))) ++updates;
     CHECK(thumbnails.all_made());
-    CHECK(updates >= 1);  // made over several calls, not in the first alone
+    CHECK(updates >= 1);  // the first call only starts the preparation off and returns at once
     const int persons[] = {0, 37, 99};
     std::vector<Image> full, coarse;
     for (int p : persons) {

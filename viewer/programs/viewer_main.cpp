@@ -187,10 +187,10 @@ struct ViewerOptions {
     StartOptions start;
     std::string screenshot;  ///< --screenshot: render this PNG after `frames` frames and exit
     int frames = 3;
-    bool after_thumbnails = false;  ///< --frames count from the frame every person's thumbnail is in
-    bool check_layout = false;      ///< with --screenshot: report widgets cut at a panel's edge
-    std::string size = "1280x720";  ///< --size
-    bool force = false;             ///< replace --screenshot's PNG
+    bool after_thumbnails = false;   ///< --frames count from the frame every person's thumbnail is in
+    bool check_layout = false;       ///< with --screenshot: report widgets cut at a panel's edge
+    int width = 1280, height = 720;  ///< --size
+    bool force = false;              ///< replace --screenshot's PNG
     std::string photo, photo_points;
     bool fit_photo_now = false;
 };
@@ -248,10 +248,8 @@ private:
     void wait_for_events() {
         using namespace std::chrono;
         const unsigned events_before = g_events;
-        const bool settling = steady_clock::now() - last_event_ < milliseconds(500);
-        recent_input_ = settling;
         taps_.before_events();
-        if (options_.screenshot.empty() && redraws_ <= 0 && !settling)
+        if (options_.screenshot.empty() && redraws_ <= 0 && !user_at_work())
             glfwWaitEvents();
         else
             glfwPollEvents();
@@ -259,6 +257,9 @@ private:
         if (g_events != events_before) last_event_ = steady_clock::now();
         redraws_ = std::max(redraws_ - 1, 0);
     }
+
+    // An event in the last half second: the user is at work (and the loop draws on meanwhile).
+    bool user_at_work() const { return std::chrono::steady_clock::now() - last_event_ < std::chrono::milliseconds(500); }
 
     // Fonts and sizes follow the monitor's content scale (a DPI change moves the window).
     void follow_content_scale() {
@@ -335,7 +336,7 @@ private:
     }
 
     // A slider drag updates the mesh in the same frame. Person thumbnails for 30 ms a frame while
-    // the user is at work and 200 ms otherwise (about a second in all on the built-in), until all
+    // the user is at work and 200 ms otherwise, until all
     // are made (then the loop idles again). The first frame only starts them off (their meshes
     // and shapes are made on another thread), so the window shows the face as soon as it can.
     void update_face() {
@@ -344,7 +345,7 @@ private:
         } catch (const Error& e) {
             state_.error = e.what();
         }
-        if (state_.display.show_ui && thumbnails_.update(state_.model, std::chrono::milliseconds(recent_input_ ? 30 : 200)))
+        if (state_.display.show_ui && thumbnails_.update(state_.model, std::chrono::milliseconds(user_at_work() ? 30 : 200)))
             redraws_ = std::max(redraws_, 2);
     }
 
@@ -449,7 +450,6 @@ private:
     int frames_left_, redraws_ = 3, extra_screenshots_ = 0;
     std::chrono::steady_clock::time_point last_event_ = std::chrono::steady_clock::now();
     TapHold taps_;
-    bool recent_input_ = false;  // an event in the last half second: the user is at work
 };
 
 // WIDTHxHEIGHT within 320x240..8192x8192.
@@ -473,10 +473,13 @@ std::optional<int> parse_options(int argc, char** argv, ViewerOptions& o) {
     app.add_flag("--force", o.force, "With --screenshot: replace the PNG if it exists (without it that is an error)");
     app.add_flag("--check-layout", o.check_layout,
                  "With --screenshot: list every widget or label its panel cuts off in that frame, and exit 1 if there is one");
-    app.add_option("--size", o.size, "The window's size, WIDTHxHEIGHT (default 1280x720)")->check([](const std::string& text) {
-        int w = 0, h = 0;
-        return parse_size(text, w, h) ? std::string() : std::string("expected WIDTHxHEIGHT, 320x240 to 8192x8192");
-    });
+    app.add_option_function<std::string>(
+           "--size", [&o](const std::string& text) { parse_size(text, o.width, o.height); },
+           "The window's size, WIDTHxHEIGHT (default 1280x720)")
+        ->check([](const std::string& text) {
+            int w = 0, h = 0;
+            return parse_size(text, w, h) ? std::string() : std::string("expected WIDTHxHEIGHT, 320x240 to 8192x8192");
+        });
     return parse_command_line(app, argc, argv, "apathy-viewer");
 }
 
@@ -494,9 +497,7 @@ AppState initial_state(const ViewerOptions& o) {
 }
 
 // An OpenGL 3.3 core window with Dear ImGui on it, or nullptr and why not.
-GLFWwindow* open_window(const std::string& size, bool check_layout, std::string& why_not) {
-    int width = 1280, height = 720;
-    parse_size(size, width, height);  // checked with the options
+GLFWwindow* open_window(int width, int height, bool check_layout, std::string& why_not) {
     if (!glfwInit()) {
         why_not = "no display (GLFW could not initialise; try xvfb-run, or apathy-render)";
         return nullptr;
@@ -549,12 +550,12 @@ void close_window(GLFWwindow* window) {
 int main(int argc, char** argv) {
     ViewerOptions options;
     if (const std::optional<int> stop = parse_options(argc, argv, options)) return *stop;
-    // The model loads (the built-in cohort trains, about 1 s) while the window and its GL
+    // The model loads (the built-in cohort trains) while the window and its GL
     // context open: the first frame comes sooner. A bad model or photo is still reported before
     // anything is drawn, and the window closes again.
     std::future<AppState> loading = std::async(std::launch::async, [&options] { return initial_state(options); });
     std::string why_no_window;
-    GLFWwindow* window = open_window(options.size, options.check_layout, why_no_window);
+    GLFWwindow* window = open_window(options.width, options.height, options.check_layout, why_no_window);
     AppState state;
     try {
         state = loading.get();

@@ -13,8 +13,8 @@ namespace apathy {
 
 std::string png_bytes(const Image& image) {
     // One row filter ("up") instead of stb's trial of all five per row, and a middle zlib level:
-    // a 1280 x 720 screenshot encodes in about a third of the time (0.1 s against 0.3 s here)
-    // at about the same size. stb keeps these settings in globals; they are set once.
+    // a screenshot encodes in about a third of the time at about the same size. stb keeps these
+    // settings in globals; they are set once.
     static const bool configured = [] {
         stbi_write_force_png_filter = 2;
         stbi_write_png_compression_level = 4;
