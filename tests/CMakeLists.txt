@@ -21,6 +21,7 @@ add_executable(test_core
   core/test_layouts.cpp
   core/test_model_file.cpp
   core/test_morph.cpp
+  core/test_person_typicality.cpp
   core/test_photo_texture.cpp
   core/test_pursuit.cpp
   core/test_rank_selection.cpp

@@ -9,6 +9,7 @@ apathy_layer(model
   src/memory.cpp
   src/model.cpp
   src/morph.cpp
+  src/person_typicality.cpp
   src/pursuit.cpp
   src/reading.cpp
   src/star.cpp)
