@@ -107,6 +107,10 @@ namespace {
 // One fit of Eq. 2 in the core space, in the order it runs: a start (start), a few sweeps of
 // alternating least squares (alternate), Levenberg-Marquardt until it converges (descend), and
 // the result's derived fields (finish). The energy never increases from one step to the next.
+double expression_scale(const ReducedTarget& target) {
+    return target.expression_prior_scale > 0 ? target.expression_prior_scale : target.prior_scale;
+}
+
 class ReducedFit {
 public:
     ReducedFit(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options)
@@ -119,8 +123,9 @@ public:
           regularised_(method != FitMethod::baseline),
           person_prior_(U2_, regularised_ ? model.lambdas.person_tikhonov * target.prior_scale : 0,
                         regularised_ ? model.lambdas.person_sum * target.prior_scale : 0),
-          expression_prior_(U3_, model.lambdas.expression_tikhonov * target.prior_scale, model.lambdas.expression_sum * target.prior_scale),
-          axes_tikhonov_(model.lambdas.expression_tikhonov * target.prior_scale),
+          expression_prior_(U3_, model.lambdas.expression_tikhonov * expression_scale(target),
+                            model.lambdas.expression_sum * expression_scale(target)),
+          axes_tikhonov_(model.lambdas.expression_tikhonov * expression_scale(target)),
           prior_scale_(target.prior_scale),
           person_row_scale_(U2_.norm() / std::sqrt(static_cast<double>(U2_.rows()))),
           expression_row_scale_(U3_.norm() / std::sqrt(static_cast<double>(U3_.rows()))) {

@@ -68,6 +68,9 @@ struct ReducedTarget {
     const Eigen::VectorXd& projection;  ///< g = B^T y
     double energy;                      ///< |y|^2
     double prior_scale;
+    /// The expression priors' own scale where it differs from the person's (0: prior_scale): a
+    /// photo's few points need a firm prior on who it is but a light one on what the face does.
+    double expression_prior_scale = 0;
 };
 FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options = {},
                       const FitResult* prop1_fit = nullptr);
