@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 struct Options {
     std::string model, data, landmarks, image, method = "prop1", out, mesh, textured_mesh, overlay, morph_to, frames_out, face = "0";
     int frames = 10;
-    bool fixed_contour = false, force = false, list_faces = false, json = false;
+    bool fixed_contour = false, slide_contour = false, exact_points = false, force = false, list_faces = false, json = false;
 };
 
 // With several faces, each face's own files get "_face<k>" before the extension.
@@ -109,6 +109,7 @@ std::vector<FaceToFit> faces_to_fit(const Options& o, const Model& model, const 
 int fit_photo(const Options& o) {
     const Existing existing = existing_policy(o.force);
     if (o.out.empty()) throw InputError("fit-landmarks needs --out RESULT.json (or --list-faces)");
+    if (o.slide_contour && o.fixed_contour) throw InputError("--slide-contour and --fixed-contour contradict each other");
     if (o.landmarks.empty() && o.image.empty()) throw InputError("fit-landmarks needs --landmarks FILE.pts or --image PHOTO");
     if (!o.textured_mesh.empty() && o.image.empty()) throw InputError("--textured-mesh needs --image PHOTO (the texture's source)");
     Model model = load_or_train(o.model, o.data);
@@ -135,9 +136,9 @@ int fit_photo(const Options& o) {
     }
     refuse_existing(outputs, existing);
 
-    LandmarkFitOptions options;
+    LandmarkFitOptions options = o.exact_points ? exact_point_options() : LandmarkFitOptions{};
     options.method = parse_fit_method(o.method);
-    options.slide_contour = !o.fixed_contour;
+    options.slide_contour = o.slide_contour;
     std::vector<std::pair<LandmarkFit, LandmarkFitRecord>> results;
     Image overlay = photo;
     if (!o.overlay.empty() && photo.width == 0) {  // no photo: a white canvas that holds the points
@@ -184,6 +185,8 @@ int fit_photo(const Options& o) {
                     fit.camera.scale);
         std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
                     static_cast<int>(face.points.cols()), fit.iterations);
+        std::printf("head: %.2f x the training persons' RMS distance from the mean person (the farthest training person: %.2f)\n",
+                    fit.head_distance, fit.farthest_training_person);
         if (model.star.available && fit.shape.reading.line >= 0)
             std::printf("reads as %s (nearest emotion %s at strength %.3f, off the star by %.0f%% of its distance from apathy)\n",
                         describe_reading(fit.shape.reading).c_str(), fit.shape.reading.emotion.c_str(), fit.shape.reading.strength,
@@ -220,9 +223,13 @@ void register_fit_landmarks(CLI::App& app, Action& run) {
     cmd->add_option("--method", o->method, "prop1 (Eq. 5) or prop2 (on the apathy-centred axes)")->check(CLI::IsMember({"prop1", "prop2"}));
     cmd->add_option("--out", o->out,
                     "RESULT.json: camera, coefficients, reprojection_error_px, emotion, strength, the face's box and confidence");
-    cmd->add_flag("--fixed-contour", o->fixed_contour,
-                  "Keep the jaw points (0-16) on their vertices instead of sliding them to the silhouette (for points that are projected "
-                  "model vertices, not a detector's)");
+    cmd->add_flag("--slide-contour", o->slide_contour,
+                  "Let the jaw points (0-16) slide to the silhouette as the head turns (off by default: on the photo benchmark it "
+                  "doubled the fitted face's error)");
+    cmd->add_flag("--exact-points", o->exact_points,
+                  "The points are the model's own landmark vertices projected, within a pixel (synthetic data): light priors, every "
+                  "point alike (a detector's or a hand's points need the defaults)");
+    cmd->add_flag("--fixed-contour", o->fixed_contour, "Keep the jaw points on their vertices (the default; kept for old scripts)");
     cmd->add_option("--mesh", o->mesh, "Write the fitted mesh as OBJ");
     cmd->add_option("--textured-mesh", o->textured_mesh,
                     "Write the fitted mesh coloured from the photo where it is seen (Fig. 6b): OBJ + .mtl + PNG texture in the model's UV "

@@ -192,6 +192,12 @@ void bind_results(py::module_& m) {
             "The vertex matched to each landmark (jaw points slide along the contour).")
         .def_property_readonly(
             "iterations", [](const PhotoFit& f) { return f.result.iterations; }, "Camera/shape rounds.")
+        .def_property_readonly(
+            "head_distance", [](const PhotoFit& f) { return f.result.head_distance; },
+            "The fitted head's apathy face's distance from the mean training person's, in the training persons' RMS distances.")
+        .def_property_readonly(
+            "farthest_training_person", [](const PhotoFit& f) { return f.result.farthest_training_person; },
+            "head_distance of the training person farthest from the mean: a head beyond it is one nobody trained has.")
         .def("__repr__", [](const PhotoFit& f) {
             return "<apathy.LandmarkFit reprojection_error_px=" + std::to_string(f.result.reprojection_error_px) +
                    " emotion=" + f.shape.emotion.value_or("None") + " strength=" + std::to_string(f.result.shape.reading.strength) + ">";
@@ -291,12 +297,12 @@ strength, ...)")
         .def(
             "fit_landmarks",
             [](const Model& model, const DoubleArray& points, const std::string& method, const std::string& landmark_set,
-               bool slide_contour) {
+               bool slide_contour, bool exact_points) {
                 const auto it = model.landmarks.find(landmark_set);
                 if (it == model.landmarks.end()) throw InputError("this model has no landmark set '" + landmark_set + "'");
                 const auto values = matrix_values(points, static_cast<py::ssize_t>(it->second.size()), 2, "fit_landmarks: points");
                 const Eigen::Matrix2Xd image_points = Eigen::Map<const Eigen::Matrix2Xd>(values.data(), 2, values.size() / 2);
-                LandmarkFitOptions options;
+                LandmarkFitOptions options = exact_points ? exact_point_options() : LandmarkFitOptions{};
                 options.method = parse_fit_method(method);
                 options.landmark_set = landmark_set;
                 options.slide_contour = slide_contour;
@@ -306,11 +312,14 @@ strength, ...)")
                 return fit;
             },
             py::arg("points"), py::arg("method") = "prop1", py::kw_only(), py::arg("landmark_set") = "ibug68",
-            py::arg("slide_contour") = true,
+            py::arg("slide_contour") = false, py::arg("exact_points") = false,
             R"(Fits a camera and the face to 2D landmarks on a photo: (68, 2) pixels, y down, in iBUG order.
 
-Returns a LandmarkFit: camera (rotation, scale, translation, yaw_pitch_roll, project), the face's
-person_weights, expression_coefficients, emotion, strength, and reprojection_error_px.)")
+The priors suit a detector's points (dlib's, or a hand's in iBUG's convention); exact_points=True
+is for synthetic points that are the model's own landmark vertices projected: light priors, every
+point alike. Returns a LandmarkFit: camera (rotation, scale, translation, yaw_pitch_roll, project),
+the face's person_weights, expression_coefficients, emotion, strength, reprojection_error_px and
+head_distance.)")
         .def(
             "save",
             [](const Model& model, const std::string& path, bool overwrite) {

@@ -213,8 +213,10 @@ TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and e
     std::ofstream(w.at("face.pts")) << pts_text(points);
     std::ofstream(w.at("fixed.pts")) << pts_text(fixed);
 
-    const Run fit = run("fit-landmarks --model " + model + " --landmarks " + w.at("face.pts") + " --out " + w.at("r.json") + " --mesh " +
-                        w.at("fit.obj") + " --overlay " + w.at("overlay.png") + " --morph-to sadness_4,neutral_0 --frames 4");
+    // The points are the cohort's own vertices, so --exact-points (a detector's need the defaults).
+    const Run fit = run("fit-landmarks --model " + model + " --landmarks " + w.at("face.pts") + " --slide-contour --exact-points --out " +
+                        w.at("r.json") + " --mesh " + w.at("fit.obj") + " --overlay " + w.at("overlay.png") +
+                        " --morph-to sadness_4,neutral_0 --frames 4");
     CAPTURE(fit.err);
     REQUIRE(fit.code == 0);
     std::ifstream in(w.at("r.json"));
@@ -234,7 +236,7 @@ TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and e
     const Image overlay = read_image(w.at("overlay.png"));  // no photo: a white canvas holding the points
     CHECK(overlay.width >= static_cast<int>(points.row(0).maxCoeff()));
 
-    REQUIRE(run("fit-landmarks --model " + model + " --landmarks " + w.at("fixed.pts") + " --fixed-contour --out " + w.at("f.json")).code ==
+    REQUIRE(run("fit-landmarks --model " + model + " --landmarks " + w.at("fixed.pts") + " --exact-points --out " + w.at("f.json")).code ==
             0);
     std::ifstream fixed_in(w.at("f.json"));
     const auto f = nlohmann::json::parse(fixed_in);

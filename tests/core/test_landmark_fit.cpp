@@ -108,7 +108,9 @@ TEST_CASE("a cohort face seen by a known camera (yaw -40..40 degrees) with 1 px 
             CAPTURE(yaw);
             const OrthoCamera camera = OrthoCamera::from_angles(yaw, 8, -4, 2.0, {320, 260});
             const Eigen::Matrix2Xd points = observe(m, truth, camera, 1.0, 7);
-            const LandmarkFit fit = fit_landmarks(m, points);
+            LandmarkFitOptions options = exact_point_options();  // the model's own vertices, 1 px noise,
+            options.slide_contour = true;                        // the jaw's on the silhouette
+            const LandmarkFit fit = fit_landmarks(m, points, options);
             const Eigen::VectorXd shape = m.synthesize(fit.shape.u2, fit.shape.u3);
             const double rotation_error = rotation_error_degrees(fit.camera.rotation, camera.rotation);
             const double scale_error = std::abs(fit.camera.scale / camera.scale - 1);
@@ -140,6 +142,12 @@ TEST_CASE("landmark fit: wrong point counts, missing landmark sets and non-finit
     LandmarkFitOptions options;
     options.landmark_set = "nowhere";
     CHECK_THROWS_WITH_AS(fit_landmarks(m, Eigen::Matrix2Xd::Zero(2, 68), options), doctest::Contains("nowhere"), InputError);
+    options.landmark_set = "ibug68";
+    options.point_spread.assign(67, 1.0);
+    CHECK_THROWS_WITH_AS(fit_landmarks(m, Eigen::Matrix2Xd::Zero(2, 68), options), "67 point spreads given for 68 landmarks", InputError);
+    options.point_spread.assign(68, 1.0);
+    options.point_spread[9] = 0;
+    CHECK_THROWS_WITH_AS(fit_landmarks(m, Eigen::Matrix2Xd::Zero(2, 68), options), "a point spread is not a positive number", InputError);
 }
 
 TEST_CASE(".pts files: round trip, and every malformed file names its line") {

@@ -169,7 +169,9 @@ TEST_CASE("reading a landmark fit: the built-in face's own expressions seen from
                     for (int i = 0; i < 68; ++i)
                         points.col(i) = camera.project(shape.segment<3>(3 * static_cast<Eigen::Index>(seen[static_cast<size_t>(i)]))) +
                                         Eigen::Vector2d(noise(rng), noise(rng));
-                    const StarReading reading = fit_landmarks(m, points).shape.reading;
+                    LandmarkFitOptions options = exact_point_options();  // the model's own vertices, 1 px noise
+                    options.slide_contour = true;                        // the jaw's as a silhouette
+                    const StarReading reading = fit_landmarks(m, points, options).shape.reading;
                     ++total;
                     if (reading.emotion == line.emotion) ++right, strength_error += std::abs(reading.strength - strength);
                 }

@@ -178,7 +178,7 @@ class PlantedModel(unittest.TestCase):
         yaw, scale, shift = np.radians(12.0), 2.5, np.array([320.0, 240.0])
         rotation = np.array([[np.cos(yaw), 0, np.sin(yaw)], [0, 1, 0], [-np.sin(yaw), 0, np.cos(yaw)]])
         points = scale * (face[:68] @ rotation.T)[:, :2] * [1, -1] + shift
-        fit = m.fit_landmarks(points, slide_contour=False)
+        fit = m.fit_landmarks(points, exact_points=True)
         self.assertLess(fit.reprojection_error_px, 0.05)
         self.assertAlmostEqual(fit.camera.yaw_pitch_roll[0], 12.0, delta=0.2)
         self.assertAlmostEqual(fit.camera.scale, scale, delta=0.02)

@@ -218,6 +218,8 @@ TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders 
     REQUIRE(s.error.empty());
     CHECK(s.photo.points.cols() == 68);
     const uint64_t generation = s.photo.generation;
+    s.photo.fit_options = exact_point_options();  // the model's own vertices, the jaw's on the silhouette
+    s.photo.fit_options.slide_contour = true;
     fit_photo(s);
     REQUIRE(s.error.empty());
     CHECK(s.photo.shown);

@@ -283,9 +283,10 @@ void fit_photo(AppState& s) {
         return;
     }
     try {
-        const LandmarkFit fit = fit_landmarks(*s.model, s.photo.points);
+        const LandmarkFit fit = fit_landmarks(*s.model, s.photo.points, s.photo.fit_options);
         s.photo.camera = fit.camera;
         s.photo.reprojection_error_px = fit.reprojection_error_px;
+        s.photo.head_distance = fit.head_distance;
         s.photo.fitted = s.photo.shown = true;
         s.photo.fitted_shape = s.model->synthesize(fit.shape.u2, fit.shape.u3);
         s.photo.texture = extract_texture(*s.model, s.photo.fitted_shape, fit.camera, s.photo.image, 0).vertex_colours;
@@ -297,7 +298,9 @@ void fit_photo(AppState& s) {
         s.person_dirty = s.expression_dirty = true;
         follow_expression(s);
         char line[160];
-        std::snprintf(line, sizeof line, "fitted: reprojection error %.2f px", fit.reprojection_error_px);
+        std::snprintf(line, sizeof line,
+                      "fitted: reprojection error %.2f px; head %.2f from the mean person (training persons: up to %.2f)",
+                      fit.reprojection_error_px, fit.head_distance, fit.farthest_training_person);
         s.status = line;
     } catch (const Error& e) {
         s.error = e.what();

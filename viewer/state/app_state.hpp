@@ -37,8 +37,12 @@ struct PhotoFit {
     Eigen::Matrix2Xd points;     ///< 2 x 68, pixels (from a .pts file or dlib)
     std::string points_from;
     bool fitted = false, shown = false, textured = false, edit = false;
+    /// How the points are fitted: as a detector's by default (synthetic points that are the
+    /// model's own vertices take exact_point_options()).
+    LandmarkFitOptions fit_options;
     OrthoCamera camera;
     double reprojection_error_px = 0;
+    double head_distance = 0;       ///< the fitted head's distance from the mean training person (LandmarkFit)
     Eigen::VectorXd fitted_shape;   ///< 3N: the source of the texture and of the edit
     Eigen::VectorXd fitted_person;  ///< the person coefficients the fit gave
     Eigen::Matrix3Xf texture;       ///< per-vertex colours from the photo (3 x N)

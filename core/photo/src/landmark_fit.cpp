@@ -7,6 +7,7 @@
 #include "apathy/values.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <utility>
@@ -167,6 +168,25 @@ std::vector<int> visible_landmark_vertices(const Eigen::VectorXd& shape, const s
                           camera);
 }
 
+LandmarkFitOptions exact_point_options() {
+    LandmarkFitOptions options;
+    options.person_prior_weight = 3;
+    options.expression_prior_weight = 3;
+    options.equal_spreads = true;
+    return options;
+}
+
+std::vector<double> ibug68_detector_spread() {
+    // Rounded group means of the per-point RMS distances the benchmark's --learn-landmarks prints.
+    std::vector<double> spread;
+    spread.insert(spread.end(), 17, 9.0);  // 0-16 jaw
+    spread.insert(spread.end(), 10, 5.0);  // 17-26 brows
+    spread.insert(spread.end(), 9, 3.0);   // 27-35 nose
+    spread.insert(spread.end(), 12, 3.5);  // 36-47 eyes
+    spread.insert(spread.end(), 20, 3.0);  // 48-67 lips
+    return spread;
+}
+
 LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const LandmarkFitOptions& o) {
     const auto set = m.landmarks.find(o.landmark_set);
     if (set == m.landmarks.end()) throw InputError("the model has no '" + o.landmark_set + "' landmarks to fit to");
@@ -175,6 +195,13 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         throw InputError(std::to_string(points.cols()) + " points given, the model's " + o.landmark_set + " set has " +
                          std::to_string(landmarks.size()));
     if (!points.allFinite()) throw InputError("a landmark has a non-finite coordinate");
+    const std::vector<double> spread = !o.point_spread.empty()                      ? o.point_spread
+                                       : landmarks.size() == 68 && !o.equal_spreads ? ibug68_detector_spread()
+                                                                                    : std::vector<double>(landmarks.size(), 1.0);
+    if (spread.size() != landmarks.size())
+        throw InputError(std::to_string(spread.size()) + " point spreads given for " + std::to_string(landmarks.size()) + " landmarks");
+    if (std::any_of(spread.begin(), spread.end(), [](double d) { return !(d > 0) || !std::isfinite(d); }))
+        throw InputError("a point spread is not a positive number");
     const std::vector<std::vector<int>> candidates = o.slide_contour ? contour_candidates(m, landmarks) : std::vector<std::vector<int>>{};
     std::vector<int> active = landmarks;
     for (const auto& list : candidates) active.insert(active.end(), list.begin(), list.end());
@@ -217,6 +244,8 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
             const Eigen::Index s = 3 * rows.slot_of[static_cast<size_t>(vertices[static_cast<size_t>(i)])];
             B.middleRows(2 * i, 2).noalias() = P * rows.basis.middleRows(s, 3);
             y.segment<2>(2 * i) = points.col(i) - P * rows.mean.segment<3>(s) - camera.translation;
+            B.middleRows(2 * i, 2) /= spread[static_cast<size_t>(i)];
+            y.segment<2>(2 * i) /= spread[static_cast<size_t>(i)];
         }
         H.setZero();
         H.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
@@ -224,8 +253,8 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
     };
     // A typical training shape's data term: the mean of |B k|^2 over the training rows,
     // trace(H) / (P E) since those k are orthonormal; the priors scale with it as in a dense
-    // fit, times prior_weight for the detector's noise.
-    auto prior_scale = [&]() { return std::max(o.prior_weight * H.trace() / training_shapes, 1e-300); };
+    // fit, times the options' weights for the detector's few, biased points.
+    auto prior_scale = [&](double weight) { return std::max(weight * H.trace() / training_shapes, 1e-300); };
     // The contour points' switching between vertices makes the error not quite monotone: keep
     // the best iterate. Alternation gains most in its first steps and then crawls along the
     // camera-shape valley (0.2% an iteration on the cohort), so it stops below a 1% gain.
@@ -237,7 +266,8 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         const Eigen::VectorXd g = B.transpose() * y;
         FitOptions unread;  // read once, at the best iterate
         unread.reading = FitReading::none;
-        fit.shape = fit_reduced(m, {H, g, y.squaredNorm(), prior_scale()}, o.method, unread);
+        fit.shape = fit_reduced(m, {H, g, y.squaredNorm(), prior_scale(o.person_prior_weight), prior_scale(o.expression_prior_weight)},
+                                o.method, unread);
         k = core_kron(fit.shape.u2, fit.shape.u3);
         current = rows.positions(k);
         update_camera();  // this shape's best camera (and contour) can only lower the error
@@ -247,16 +277,18 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         if (gain < 1e-2 * fit.reprojection_error_px) break;
     }
     best.iterations = std::min(fit.iterations, o.max_iterations);
-    // 68 points do not fix a person or an expression on their own: refitted on each line in the
-    // points' metric the person takes up the expression, and the fitted face read in the shape's
-    // metric weighs the parts the points never saw (a happiness 4 of the procedural face read as
-    // fear, and as anger). Until the photo fit has its own prior (the photos issue), the fitted
-    // expression coordinates are read, by the nearest half-line from apathy.
-    // 68 points do not fix a person or an expression on their own. The star read in the points'
-    // metric, or in the fitted face's, reads fewer faces right than the fitted coordinates do
-    // (docs/MODEL.md, "Reading a landmark fit"), so until the photo fit has a person prior of its
-    // own (the photos issue) the fitted expression coordinates are read, by the nearest half-line.
-    best.shape.reading = read_star(m.star, best.shape.u3);
+    if (o.star_reading && m.star.available) {
+        linearise(best.camera, best.vertices);
+        const Eigen::VectorXd g = B.transpose() * y;
+        const PersonPrior prior = person_prior(m, prior_scale(o.person_prior_weight));
+        best.shape.reading =
+            read_expression(m, {H, g, y.squaredNorm(), prior_scale(o.expression_prior_weight)}, best.shape.u2, &prior, o.anchor);
+    } else {
+        best.shape.reading = read_star(m.star, best.shape.u3);
+    }
+    const PersonSpread persons = person_spread(m);
+    best.head_distance = person_distance(m, persons, best.shape.u2);
+    best.farthest_training_person = persons.farthest;
     return best;
 }
 
@@ -279,6 +311,9 @@ nlohmann::json landmark_fit_document(const Model& m, const LandmarkFit& fit, con
     if (fit.shape.p2.size()) j["person_weights"] = values_of(fit.shape.p2);
     j["reprojection_error_px"] = fit.reprojection_error_px;
     j["iterations"] = fit.iterations;
+    j["head_distance"] = {{"from_mean_person", fit.head_distance},
+                          {"farthest_training_person", fit.farthest_training_person},
+                          {"unit", "the training persons' RMS distance of their apathy faces from the mean person's"}};
     j["landmark_vertices"] = fit.vertices;
     if (m.star.available && fit.shape.reading.line >= 0) add_reading_json(j, fit.shape.reading);
     if (!record.landmarks_from.empty()) j["landmarks_from"] = record.landmarks_from;

@@ -4,6 +4,8 @@
 #include "apathy/face_detection.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"
+#include "apathy/person_typicality.hpp"
+#include "apathy/reading.hpp"
 
 #include <Eigen/Core>
 #include <string>
@@ -32,12 +34,40 @@ struct LandmarkFitOptions {
     FitMethod method = FitMethod::prop1;
     std::string landmark_set = "ibug68";
     int max_iterations = 30;
-    bool slide_contour = true;  ///< let the jaw points (iBUG 0-16) slide to the silhouette
-    /// The priors' weight relative to a dense fit's (the model's lambdas times the data term of
-    /// a typical training shape). Landmarks are few and noisy, so they need more: 3 gave the
-    /// least shape error on held-out cohort faces with 1 px noise, over 1..300 (docs/MODEL.md).
-    double prior_weight = 3;
+    /// Let the jaw points (iBUG 0-16) slide to the silhouette. Off by default: on the photo
+    /// benchmark sliding more than doubled the fitted faces' error (docs/PHOTO_BENCHMARK.md).
+    bool slide_contour = false;
+    /// The priors' weights relative to a dense fit's (the model's lambdas times the data term of
+    /// a typical training shape), on the person and on the expression. A detector's 68 points
+    /// are few and biased, so both need far more than a dense fit: at 3 the photo benchmark's
+    /// heads lay beyond every training person. Chosen on that benchmark (docs/PHOTO_BENCHMARK.md)
+    /// over 300..3000 x 1..300: the least neutral-face error, every head within the training
+    /// persons, and the most emotions read right within two points of the best.
+    double person_prior_weight = 3000;
+    double expression_prior_weight = 300;
+    /// How the expression is read (reading.hpp): off the star in the points' own metric, with the
+    /// person as `anchor` says, or (`star_reading` false) from the fitted expression coordinates
+    /// by the nearest half-line.
+    bool star_reading = false;
+    /// Each point's expected error relative to the others': a detector places the eye corners
+    /// more surely than the jaw line, so each point's residual is divided by its own. Empty: a
+    /// 68-point set takes ibug68_detector_spread() unless `equal_spreads`; any other set weighs
+    /// its points alike.
+    std::vector<double> point_spread;
+    bool equal_spreads = false;
+    PersonAnchor anchor = PersonAnchor::prior;
 };
+
+/// Options for points that are the model's own landmark vertices projected with about a pixel of
+/// noise (synthetic data): light priors, as 3 gave the least shape error on held-out procedural
+/// cohort faces at 1 px noise, and every point alike. A detector's points need the defaults.
+LandmarkFitOptions exact_point_options();
+
+/// How far a face detector's 68 iBUG points lie from the model's landmark vertices, by group
+/// (jaw, brows, nose, eyes, lips), in mm: dlib's points on the photo benchmark's renders of unseen
+/// persons (docs/PHOTO_BENCHMARK.md). The jaw line has no fixed place on the skin and the brows'
+/// points sit on hair, so they count for less than the eye corners and the lips.
+std::vector<double> ibug68_detector_spread();
 
 struct LandmarkFit {
     OrthoCamera camera;
@@ -45,6 +75,10 @@ struct LandmarkFit {
     std::vector<int> vertices;         ///< the vertex matched to each landmark at the end
     double reprojection_error_px = 0;  ///< RMS over landmarks
     int iterations = 0;
+    /// How typical the fitted head is (person_typicality.hpp): its apathy face's distance from
+    /// the mean training person's, in the training persons' RMS distances; `farthest_training_person`
+    /// is the training cohort's own largest, so a head beyond it is one nobody trained has.
+    double head_distance = 0, farthest_training_person = 0;
 };
 
 /// `points` are the 2D landmarks in the order of the model's `landmark_set`.
