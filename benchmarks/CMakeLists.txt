@@ -18,3 +18,8 @@ endif()
 add_executable(apathy_validate_ranks validate_ranks.cpp)
 target_link_libraries(apathy_validate_ranks PRIVATE apathy_core apathy_testing apathy_app)
 target_compile_definitions(apathy_validate_ranks PRIVATE APATHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The photo benchmark with ground truth (docs/PHOTO_BENCHMARK.md): unseen heads rendered with photo
+# skin, through dlib and fit_landmarks, scored against the truth (a report, not a timing).
+add_executable(apathy_photo_truth photo_truth.cpp)
+target_link_libraries(apathy_photo_truth PRIVATE apathy_core apathy_app)

@@ -1,0 +1,486 @@
+// The photo benchmark with ground truth (docs/PHOTO_BENCHMARK.md): photo-like images of persons
+// the built-in model was not trained on, at known emotions, levels, views and lights, put through
+// the user's pipeline (dlib finds the face and its 68 points, fit_landmarks fits them), and
+// scored against the truth: the emotion read at each level, the strength error, the fitted
+// neutral face's 3D error over the face after a similarity alignment (as the NoW challenge
+// aligns), and how far each fitted head lies from the training persons (person_typicality.hpp).
+//
+// The skin is real: each unseen head is painted with the colours of a dlib example photo's fitted
+// face, so the detector sees photo skin, eyes and lips; the head is shaded by one of three lights
+// and drawn over a soft background, rendered at twice the size and filtered down.
+//
+// Run: build/benchmarks/apathy_photo_truth [--persons N] [--views V] [--person-weights 300,1000] [--expression-weights 3,30]
+//      [--save DIR]
+#include "apathy/face_detection.hpp"
+#include "apathy/ict_import.hpp"
+#include "apathy/landmark_fit.hpp"
+#include "apathy/morph.hpp"
+#include "apathy/person_typicality.hpp"
+#include "apathy/photo_texture.hpp"
+#include "sources.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+using namespace apathy;
+
+std::vector<std::string> g_confusions;  // one line per scored variant, printed after the table
+
+const char* const kPhotoFolder = "/usr/share/doc/libdlib19.1/examples/faces/";
+// Photos whose largest face is near frontal and uncovered, for the skin (not for scoring).
+const std::vector<std::string> kSkinPhotos = {"2008_002470.jpg", "2009_004587.jpg", "2008_001322.jpg"};
+
+struct View {
+    double yaw, pitch;
+    int light;
+};
+// Yaw -40..40 and pitch -20..20 degrees, three lights: front, a key light from the upper left, and
+// one from above (as a ceiling lamp).
+const std::array<Eigen::Vector3f, 3> kLights = {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(-0.55f, 0.35f, 0.76f).normalized(),
+                                                Eigen::Vector3f(0.1f, 0.7f, 0.7f).normalized()};
+
+std::vector<View> all_views() {
+    std::vector<View> out;
+    int i = 0;
+    for (double pitch : {0.0, -20.0, 20.0})
+        for (double yaw : {0.0, -20.0, 20.0, -40.0, 40.0}) out.push_back({yaw, pitch, i++ % 3});
+    return out;
+}
+
+// The head painted with `colours`, lit by `light` (camera coordinates), over a soft background:
+// rendered at twice `size` and box-filtered down.
+Image render_photo_like(const Model& model, const Eigen::VectorXd& shape, const Eigen::Matrix3Xf& colours, const OrthoCamera& camera,
+                        const Eigen::Vector3f& light, int size, uint64_t seed) {
+    const int big = 2 * size;
+    OrthoCamera doubled = camera;
+    doubled.scale *= 2;
+    doubled.translation *= 2;
+    const Raster raster = rasterize(shape, model.faces, doubled, big, big);
+    Eigen::VectorXf normals;
+    compute_vertex_normals(shape, model.faces, normals);
+    const Eigen::Matrix3f R = camera.rotation.cast<float>();
+    std::mt19937_64 random(seed);
+    std::normal_distribution<float> grain(0, 0.012f);
+    std::vector<Eigen::Vector3f> pixels(static_cast<size_t>(big) * static_cast<size_t>(big));
+    for (int y = 0; y < big; ++y)
+        for (int x = 0; x < big; ++x) {
+            const size_t i = static_cast<size_t>(y) * static_cast<size_t>(big) + static_cast<size_t>(x);
+            const int t = raster.triangle[i];
+            if (t < 0) {  // a wall lit from one side
+                const float g =
+                    0.45f + 0.2f * static_cast<float>(x) / static_cast<float>(big) - 0.1f * static_cast<float>(y) / static_cast<float>(big);
+                pixels[i] = Eigen::Vector3f(g, g * 0.97f, g * 0.92f);
+                continue;
+            }
+            Eigen::Vector3f albedo = Eigen::Vector3f::Zero(), normal = Eigen::Vector3f::Zero();
+            for (int c = 0; c < 3; ++c) {
+                const int v = model.faces(c, t);
+                albedo += raster.weights[i][c] * colours.col(v);
+                normal += raster.weights[i][c] * normals.segment<3>(3 * static_cast<Eigen::Index>(v));
+            }
+            normal = (R * normal).normalized();  // camera axes: x right, y up, z towards the camera
+            const float diffuse = std::max(0.0f, normal.dot(light));
+            // The photo's colours are already lit once: a soft second light keeps them photo-like.
+            pixels[i] = albedo * (0.55f + 0.6f * diffuse);
+        }
+    Image out;
+    out.width = out.height = size;
+    out.rgba.resize(static_cast<size_t>(size) * static_cast<size_t>(size) * 4);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dx = 0; dx < 2; ++dx)
+                    sum += pixels[static_cast<size_t>(2 * y + dy) * static_cast<size_t>(big) + static_cast<size_t>(2 * x + dx)];
+            const float noise = grain(random);
+            uint8_t* q = &out.rgba[(static_cast<size_t>(y) * static_cast<size_t>(size) + static_cast<size_t>(x)) * 4];
+            for (int c = 0; c < 3; ++c) q[c] = static_cast<uint8_t>(std::clamp(std::lround(255.0f * (sum[c] / 4 + noise)), 0L, 255L));
+            q[3] = 255;
+        }
+    return out;
+}
+
+// Mean distance (mm) between corresponding vertices after the similarity transform that best maps
+// `fitted` onto `truth` over `vertices` (Umeyama).
+double aligned_error_mm(const Eigen::VectorXd& fitted, const Eigen::VectorXd& truth, const std::vector<int>& vertices) {
+    const Eigen::Index n = static_cast<Eigen::Index>(vertices.size());
+    // Dynamic sizes: GCC 12 misreads Umeyama's fixed 3-vector means under AVX-512 (-Warray-bounds).
+    Eigen::MatrixXd a(3, n), b(3, n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+        a.col(i) = fitted.segment<3>(3 * vertices[static_cast<size_t>(i)]);
+        b.col(i) = truth.segment<3>(3 * vertices[static_cast<size_t>(i)]);
+    }
+    const Eigen::MatrixXd T = Eigen::umeyama(a, b, true);
+    const Eigen::MatrixXd moved = (T.topLeftCorner(3, 3) * a).colwise() + T.topRightCorner(3, 1).col(0);
+    return (moved - b).colwise().norm().mean();
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return std::nan("");
+    std::sort(v.begin(), v.end());
+    const size_t m = v.size() / 2;
+    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+struct Sample {
+    int person, expression;
+    View view;
+    Eigen::Matrix2Xd points;  // dlib's 68
+    OrthoCamera camera;       // the true one
+    bool found = false;
+};
+
+struct Options {
+    int persons = 6, views_per_face = 2;
+    bool learn_landmarks = false;
+    // Empty: the defaults' own (LandmarkFitOptions).
+    std::vector<double> person_weights, expression_weights;
+    std::string save;
+};
+
+std::vector<double> numbers(const std::string& list) {  // "3,30,300"
+    std::vector<double> out;
+    size_t start = 0;
+    while (start < list.size()) {
+        const size_t comma = list.find(',', start);
+        out.push_back(std::stod(list.substr(start, comma - start)));
+        start = comma == std::string::npos ? list.size() : comma + 1;
+    }
+    return out;
+}
+
+Options parse(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        const std::string key = argv[i], value = argv[i + 1];
+        if (key == "--persons")
+            o.persons = std::stoi(value);
+        else if (key == "--learn-landmarks")
+            o.learn_landmarks = value == "yes";
+        else if (key == "--views")
+            o.views_per_face = std::stoi(value);
+        else if (key == "--save")
+            o.save = value;
+        else if (key == "--person-weights")
+            o.person_weights = numbers(value);
+        else if (key == "--expression-weights")
+            o.expression_weights = numbers(value);
+        else {
+            std::fprintf(stderr, "unknown option %s\n", key.c_str());
+            std::exit(2);
+        }
+    }
+    return o;
+}
+
+// The images of one draw of unseen persons (the built-in cohort's recipe and modes, another seed),
+// with dlib's points on each.
+struct PhotoSet {
+    IctCohort cohort;
+    std::vector<Sample> samples;
+    int found = 0;
+};
+
+PhotoSet make_photo_set(const Model& model, const std::vector<Eigen::Matrix3Xf>& skins, const Options& options, uint64_t seed,
+                        const std::string& save) {
+    PhotoSet set{builtin_cohort(options.persons, seed), {}, 0};
+    const FactoredDataset& data = set.cohort.data;
+    const std::vector<int>& landmark_vertices = model.landmarks.at("ibug68");
+    const std::vector<View> views = all_views();
+    constexpr int kSize = 480;
+    for (int p = 0; p < data.person_count(); ++p)
+        for (int e = 0; e < data.expression_count(); ++e) {
+            const Eigen::VectorXd shape = data.shape(p, e);
+            for (int k = 0; k < options.views_per_face; ++k) {
+                Sample s;
+                s.person = p, s.expression = e;
+                s.view = views[static_cast<size_t>((p * 7 + e * options.views_per_face + k) % static_cast<int>(views.size()))];
+                // The landmarks' centre at the image's centre, the face about 200 px wide.
+                Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+                for (int v : landmark_vertices) centre += shape.segment<3>(3 * v);
+                centre /= static_cast<double>(landmark_vertices.size());
+                s.camera = OrthoCamera::from_angles(s.view.yaw, s.view.pitch, 0, 1.45, Eigen::Vector2d::Zero());
+                s.camera.translation = Eigen::Vector2d(kSize / 2.0, kSize / 2.0) - s.camera.project(centre);
+                const Image image =
+                    render_photo_like(model, shape, skins[static_cast<size_t>(p) % skins.size()], s.camera,
+                                      kLights[static_cast<size_t>(s.view.light)], kSize, seed * 100000 + set.samples.size());
+                const std::string name = "s" + std::to_string(seed) + "_p" + std::to_string(p) + "_" +
+                                         data.labels.expressions[static_cast<size_t>(e)].name() + "_" + std::to_string(k) + ".png";
+                if (!save.empty() && k == 0 && (e % 4 == 0)) write_png(image, save + "/" + name, Existing::replace);
+                try {
+                    s.points = detect_face_landmarks(image, name).landmarks;
+                    s.found = true;
+                    ++set.found;
+                } catch (const InputError&) {}
+                set.samples.push_back(std::move(s));
+            }
+        }
+    return set;
+}
+
+// For each of the 68 points, the face vertex whose projection through the true camera lies
+// nearest dlib's point, in the mean over the set (the jaw's only in near-front views, where the
+// contour does not slide far): where dlib's conventions put each point on these faces.
+struct LearnedLandmarks {
+    std::vector<int> vertices;
+    std::vector<double> spread;  // each point's RMS distance from dlib's, relative (mean of 1/spread^2 = 1)
+};
+LearnedLandmarks learn_landmarks(const Model& model, const PhotoSet& set, const std::vector<int>& face_vertices) {
+    const std::vector<int>& current = model.landmarks.at("ibug68");
+    std::vector<int> out = current;
+    const FactoredDataset& data = set.cohort.data;
+    const Eigen::Index n = static_cast<Eigen::Index>(face_vertices.size());
+    Eigen::MatrixXd cost = Eigen::MatrixXd::Zero(n, 68);
+    Eigen::VectorXi counts = Eigen::VectorXi::Zero(68);
+    for (const Sample& s : set.samples) {
+        if (!s.found) continue;
+        const Eigen::VectorXd shape = data.shape(s.person, s.expression);
+        const bool near_front = std::abs(s.view.yaw) <= 20;
+        Eigen::Matrix2Xd projected(2, n);
+        for (Eigen::Index i = 0; i < n; ++i)
+            projected.col(i) = s.camera.project(shape.segment<3>(3 * face_vertices[static_cast<size_t>(i)]));
+        for (int l = 0; l < 68; ++l) {
+            if (l < 17 && !near_front) continue;
+            cost.col(l) += (projected.colwise() - s.points.col(l)).colwise().squaredNorm().transpose() / (s.camera.scale * s.camera.scale);
+            ++counts[l];
+        }
+    }
+    double before = 0, after = 0, inverse_sum = 0;
+    std::vector<double> spread(68, 1.0);
+    for (int l = 0; l < 68; ++l) {
+        if (counts[l] == 0) continue;
+        Eigen::Index best = 0;
+        cost.col(l).minCoeff(&best);
+        out[static_cast<size_t>(l)] = face_vertices[static_cast<size_t>(best)];
+        spread[static_cast<size_t>(l)] = std::sqrt(cost(best, l) / counts[l]);
+        after += spread[static_cast<size_t>(l)];
+        inverse_sum += 1 / (spread[static_cast<size_t>(l)] * spread[static_cast<size_t>(l)]);
+        const auto it = std::find(face_vertices.begin(), face_vertices.end(), current[static_cast<size_t>(l)]);
+        if (it != face_vertices.end()) before += std::sqrt(cost(it - face_vertices.begin(), l) / counts[l]);
+    }
+    std::printf("landmark vertices learned on the learning draw's images: RMS distance to dlib's points %.2f mm -> %.2f mm (mean of 68)\n",
+                before / 68, after / 68);
+    std::printf("learned ibug68 vertices:");
+    for (int v : out) std::printf(" %d", v);
+    std::printf("\nlearned spreads (mm):");
+    for (double d : spread) std::printf(" %.2f", d);
+    std::printf("\n");
+    const double normaliser = std::sqrt(inverse_sum / 68);
+    for (double& d : spread) d *= normaliser;
+    return {out, spread};
+}
+
+void print_correspondence(const Model& model, const PhotoSet& set) {
+    // Where dlib's points lie against the model's landmark vertices on the true face, near front
+    // views (|yaw| <= 20, pitch 0), in mm of the face (x right, y up): the conventions' offsets.
+    const std::vector<int>& landmark_vertices = model.landmarks.at("ibug68");
+    const std::vector<std::pair<const char*, std::pair<int, int>>> groups = {
+        {"jaw 0-16", {0, 17}},    {"brows 17-26", {17, 27}},      {"nose 27-35", {27, 36}},
+        {"eyes 36-47", {36, 48}}, {"outer lips 48-59", {48, 60}}, {"inner lips 60-67", {60, 68}}};
+    std::printf("\n| landmarks | mean dx mm | mean dy mm | mean |d| mm |\n| --- | --- | --- | --- |\n");
+    for (const auto& g : groups) {
+        Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+        double length = 0;
+        int count = 0;
+        for (const Sample& s : set.samples) {
+            if (!s.found || std::abs(s.view.yaw) > 20 || std::abs(s.view.pitch) > 0) continue;
+            const Eigen::VectorXd shape = set.cohort.data.shape(s.person, s.expression);
+            for (int i = g.second.first; i < g.second.second; ++i) {
+                const Eigen::Vector2d truth = s.camera.project(shape.segment<3>(3 * landmark_vertices[static_cast<size_t>(i)]));
+                Eigen::Vector2d d = (s.points.col(i) - truth) / s.camera.scale;
+                d.y() = -d.y();
+                sum += d, length += d.norm(), ++count;
+            }
+        }
+        if (count) std::printf("| %s | %.2f | %.2f | %.2f |\n", g.first, sum.x() / count, sum.y() / count, length / count);
+    }
+}
+
+void print_score_header() {
+    std::printf(
+        "\n| landmarks | prior weights: person / expression | neutral read neutral | level 1 | level 2 | level 3 | level 4 | strength "
+        "error, median (levels 3-4) | "
+        "neutral 3D error mm, median | head distance, median | max | within the farthest training person | reprojection px, median |\n");
+    std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+}
+
+// `ideal_noise_px` >= 0: instead of dlib's points, the model's landmark vertices of the true face
+// projected through the true camera, plus Gaussian noise of that size (what the fit could do with
+// points of the model's own convention).
+void print_score(const Model& model, const PhotoSet& set, const std::vector<int>& face_vertices, const LandmarkFitOptions& fit_options,
+                 const char* landmarks, double ideal_noise_px = -1) {
+    std::mt19937_64 random(99);
+    std::normal_distribution<double> noise(0, std::max(ideal_noise_px, 0.0));
+    const PersonSpread spread = person_spread(model);
+    const FactoredDataset& data = set.cohort.data;
+    std::map<int, std::pair<int, int>> by_level;  // level -> (right, total)
+    std::vector<double> strength_errors, neutral_errors, distances, reprojection;
+    int within = 0;
+    std::map<std::string, int> misread;
+    for (const Sample& s : set.samples) {
+        if (!s.found) continue;
+        const ExpressionLabel& label = data.labels.expressions[static_cast<size_t>(s.expression)];
+        Eigen::Matrix2Xd points = s.points;
+        if (ideal_noise_px >= 0)
+            for (int i = 0; i < 68; ++i)
+                points.col(i) =
+                    s.camera.project(
+                        data.shape(s.person, s.expression).segment<3>(3 * model.landmarks.at("ibug68")[static_cast<size_t>(i)])) +
+                    Eigen::Vector2d(noise(random), noise(random));
+        const LandmarkFit fit = fit_landmarks(model, points, fit_options);
+        const StarReading& r = fit.shape.reading;
+        const bool read_neutral = r.clarity == Clarity::neutral;
+        const bool right = label.is_neutral() ? read_neutral : (!read_neutral && r.emotion == label.emotion);
+        if (!right && label.level >= 3) ++misread[label.emotion + "->" + (read_neutral ? std::string("neutral") : r.emotion)];
+        auto& tally = by_level[label.level];
+        tally.first += right, ++tally.second;
+        if (right && label.level >= 3) strength_errors.push_back(std::abs(r.strength - label.level));
+        if (label.is_neutral())
+            neutral_errors.push_back(
+                aligned_error_mm(model.synthesize(fit.shape.u2, fit.shape.u3), data.shape(s.person, s.expression), face_vertices));
+        const double d = person_distance(model, spread, fit.shape.u2);
+        distances.push_back(d);
+        within += d <= spread.farthest;
+        reprojection.push_back(fit.reprojection_error_px);
+    }
+    std::string confusion = std::string(landmarks) + ", " + std::to_string(static_cast<int>(fit_options.person_prior_weight)) + "/" +
+                            std::to_string(static_cast<int>(fit_options.expression_prior_weight)) + ":";
+    for (const auto& [pair, count] : misread) confusion += " " + pair + " " + std::to_string(count);
+    g_confusions.push_back(confusion);
+    auto share = [&](int level) {
+        const auto& t = by_level[level];
+        return t.second ? 100.0 * t.first / t.second : std::nan("");
+    };
+    std::printf("| %s | %g / %g | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.2f | %.2f | %.2f | %.2f | %.0f%% | %.2f |\n", landmarks,
+                fit_options.person_prior_weight, fit_options.expression_prior_weight, share(0), share(1), share(2), share(3), share(4),
+                median(strength_errors), median(neutral_errors), median(distances),
+                distances.empty() ? std::nan("") : *std::max_element(distances.begin(), distances.end()),
+                100.0 * within / std::max<size_t>(1, distances.size()), median(reprojection));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Options options = parse(argc, argv);
+    if (!face_detection_available()) {
+        std::fprintf(stderr, "apathy_photo_truth: this build has no dlib\n");
+        return 2;
+    }
+    Model model = load_source("builtin");
+    std::vector<int> face_vertices = model.parts.vertices_of("skin");
+    const std::vector<int> lips = model.parts.vertices_of("lips");
+    face_vertices.insert(face_vertices.end(), lips.begin(), lips.end());
+
+    // Skin from real photos: each photo's face fitted, its seen colours kept. The fit's options
+    // are spelled out, so that the images stay the same when the defaults under test change.
+    std::vector<Eigen::Matrix3Xf> skins;
+    LandmarkFitOptions skin_fit;
+    skin_fit.slide_contour = false;
+    skin_fit.person_prior_weight = 3000;
+    skin_fit.expression_prior_weight = 300;
+    for (const auto& [count, spread] : std::vector<std::pair<int, double>>{{17, 9}, {10, 5}, {9, 3}, {12, 3.5}, {20, 3}})
+        skin_fit.point_spread.insert(skin_fit.point_spread.end(), static_cast<size_t>(count), spread);
+    for (const std::string& name : kSkinPhotos) {
+        const Image photo = read_image(kPhotoFolder + name);
+        const DetectedFace face = detect_face_landmarks(photo, name);
+        const LandmarkFit fit = fit_landmarks(model, face.landmarks, skin_fit);
+        skins.push_back(extract_texture(model, model.synthesize(fit.shape.u2, fit.shape.u3), fit.camera, photo, 0).vertex_colours);
+    }
+    const PersonSpread spread = person_spread(model);
+    std::printf("training persons: farthest at %.2f x their RMS distance from the mean person (%.2f mm per vertex)\n", spread.farthest,
+                spread.rms_mm / std::sqrt(static_cast<double>(model.vertex_count())));
+
+    const PhotoSet test = make_photo_set(model, skins, options, 2027, options.save);
+    std::printf("test: %zu images of %d unseen persons (seed 2027), dlib found %d faces\n", test.samples.size(),
+                test.cohort.data.person_count(), test.found);
+    print_correspondence(model, test);
+    LearnedLandmarks learned;
+    if (options.learn_landmarks) {
+        // Learned on another draw than the one scored.
+        const PhotoSet learning = make_photo_set(model, skins, options, 4049, "");
+        learned = learn_landmarks(model, learning, face_vertices);
+        if (!options.save.empty()) {  // both sets on the mean face, front view: the model's green, the learned red
+            const Eigen::VectorXd face = model.synthesize(person_spread(model).mean, model.expression_coefficients(model.neutral_index()));
+            OrthoCamera front = OrthoCamera::from_angles(0, 0, 0, 2.6, Eigen::Vector2d::Zero());
+            Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+            for (int v : learned.vertices) centre += face.segment<3>(3 * v) / 68.0;
+            front.translation = Eigen::Vector2d(300, 300) - front.project(centre);
+            Image image = render_photo_like(model, face, skins[0], front, kLights[0], 600, 1);
+            auto mark = [&](int vertex, uint8_t r, uint8_t g) {
+                const Eigen::Vector2d q = front.project(face.segment<3>(3 * vertex));
+                for (int dy = -2; dy <= 2; ++dy)
+                    for (int dx = -2; dx <= 2; ++dx) {
+                        const long x = std::lround(q.x()) + dx, y = std::lround(q.y()) + dy;
+                        if (x < 0 || y < 0 || x >= 600 || y >= 600) continue;
+                        uint8_t* c = &image.rgba[(static_cast<size_t>(y) * 600 + static_cast<size_t>(x)) * 4];
+                        c[0] = r, c[1] = g, c[2] = 0;
+                    }
+            };
+            for (int l = 0; l < 68; ++l)
+                mark(model.landmarks.at("ibug68")[static_cast<size_t>(l)], 0, 255), mark(learned.vertices[static_cast<size_t>(l)], 255, 0);
+            write_png(image, options.save + "/landmark_sets.png", Existing::replace);
+        }
+    }
+    {  // What knowing nothing gives: the mean training person's neutral face against each true neutral.
+        const Eigen::VectorXd mean_neutral = model.synthesize(spread.mean, model.expression_coefficients(model.neutral_index()));
+        std::vector<double> errors;
+        for (const Sample& s : test.samples)
+            if (s.found && test.cohort.data.labels.expressions[static_cast<size_t>(s.expression)].is_neutral())
+                errors.push_back(aligned_error_mm(mean_neutral, test.cohort.data.shape(s.person, s.expression), face_vertices));
+        std::printf("the mean training person's neutral face: %.2f mm median neutral 3D error over the %zu neutral images found\n",
+                    median(errors), errors.size());
+    }
+    print_score_header();
+    enum class Spread { alike, groups, learned };
+    struct Variant {
+        const char* name;
+        bool learned;
+        Spread spread;
+        bool slide, star;
+        double ideal_noise_px = -1;
+    };
+    const std::vector<Variant> variants = {{"ideal points, 2 px noise, coordinates", false, Spread::alike, false, false, 2},
+                                           {"ideal points, 2 px noise, star", false, Spread::alike, false, true, 2},
+                                           {"model's points, sliding jaw, coordinates", false, Spread::alike, true, false},
+                                           {"model's points, coordinates", false, Spread::alike, false, false},
+                                           {"model's points, group spreads, coordinates", false, Spread::groups, false, false},
+                                           {"model's points, group spreads, star", false, Spread::groups, false, true},
+                                           {"learned points, group spreads, coordinates", true, Spread::groups, false, false},
+                                           {"learned points, group spreads, star", true, Spread::groups, false, true},
+                                           {"learned points and spreads, coordinates", true, Spread::learned, false, false},
+                                           {"learned points and spreads, star", true, Spread::learned, false, true}};
+    const std::vector<int> original = model.landmarks.at("ibug68");
+    const LandmarkFitOptions defaults;
+    const std::vector<double> person_weights =
+        options.person_weights.empty() ? std::vector<double>{defaults.person_prior_weight} : options.person_weights;
+    const std::vector<double> expression_weights =
+        options.expression_weights.empty() ? std::vector<double>{defaults.expression_prior_weight} : options.expression_weights;
+    print_score(model, test, face_vertices, defaults, "the defaults (model's points, group spreads, fixed jaw, coordinates)");
+    for (const Variant& v : variants) {
+        if (v.learned && learned.vertices.empty()) continue;
+        model.landmarks["ibug68"] = v.learned ? learned.vertices : original;
+        for (double person_weight : person_weights)
+            for (double expression_weight : expression_weights) {
+                LandmarkFitOptions fit_options;
+                fit_options.person_prior_weight = person_weight;
+                fit_options.expression_prior_weight = expression_weight;
+                fit_options.slide_contour = v.slide;
+                fit_options.star_reading = v.star;
+                if (v.spread == Spread::alike) fit_options.point_spread.assign(68, 1.0);
+                if (v.spread == Spread::learned) fit_options.point_spread = learned.spread;
+                print_score(model, test, face_vertices, fit_options, v.name, v.ideal_noise_px);
+            }
+    }
+    std::printf("\nmisread at levels 3-4 (truth -> read: count), per variant and weight:\n");
+    for (const std::string& line : g_confusions) std::printf("%s\n", line.c_str());
+    return 0;
+}
