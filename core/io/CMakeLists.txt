@@ -16,7 +16,9 @@ apathy_layer(io
   src/model_file.cpp
   src/npz.cpp
   src/pts.cpp)
-# Header-only libraries (JSON, stb) are needed to build the layer, not to link against it.
+# JSON is header-only: needed to build the layer, not to link against it. Debian's stb is a
+# library (libstb.so, pkg-config's -lstb): a consumer of the installed static layer links it by
+# name (without it, read_image and write_png were undefined symbols in a user's program).
 target_link_libraries(apathy_io PUBLIC apathy_model
   PRIVATE tinyobjloader::tinyobjloader ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-          $<BUILD_INTERFACE:PkgConfig::STB>)
+          $<BUILD_INTERFACE:PkgConfig::STB> $<INSTALL_INTERFACE:stb>)

@@ -2,12 +2,14 @@
 // person's face at the point of apathy, and make one new expression, through the installed
 // umbrella header and the apathy::core target alone.
 //
-//   embed [OUT.obj]   prints what it found; exits 1 when the model misses the cohort's truth.
+//   embed [OUT.obj [OUT.png]]   prints what it found; exits 1 when the model misses the cohort's
+//   truth. OUT.png: the new face's vertices seen from the front, written and read back.
 #include <apathy/apathy.hpp>
 
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 #include <string>
 
 int main(int argc, char** argv) try {
@@ -39,6 +41,24 @@ int main(int argc, char** argv) try {
     if (argc > 1) {
         apathy::write_obj(argv[1], model.synthesize(model.person_coefficients(0), u3), model.faces, apathy::Existing::replace);
         std::printf("wrote %s\n", argv[1]);
+    }
+    if (argc > 2) {
+        const Eigen::VectorXd face = model.synthesize(model.person_coefficients(0), u3);
+        const Eigen::Map<const Eigen::Matrix3Xd> vertices(face.data(), 3, face.size() / 3);
+        const Eigen::Vector3d low = vertices.rowwise().minCoeff(), high = vertices.rowwise().maxCoeff();
+        const double extent = std::max(high.x() - low.x(), high.y() - low.y());
+        apathy::Image image;
+        image.width = image.height = 128;
+        image.rgba.assign(128 * 128 * 4, 255);
+        for (Eigen::Index v = 0; v < vertices.cols(); ++v) {
+            const int x = static_cast<int>(127 * (vertices(0, v) - low.x()) / extent);
+            const int y = static_cast<int>(127 * (high.y() - vertices(1, v)) / extent);
+            for (int c = 0; c < 3; ++c)
+                image.rgba[(static_cast<size_t>(y) * 128 + static_cast<size_t>(x)) * 4 + static_cast<size_t>(c)] = 40;
+        }
+        apathy::write_png(image, argv[2], apathy::Existing::replace);
+        if (apathy::read_image(argv[2]).rgba != image.rgba) throw std::runtime_error(std::string(argv[2]) + " did not read back");
+        std::printf("wrote %s\n", argv[2]);
     }
     return mean <= 0.25 && read_back == "happiness" ? 0 : 1;
 } catch (const std::exception& e) {

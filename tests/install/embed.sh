@@ -24,8 +24,8 @@ grep -q "EIGEN_MAX_ALIGN_BYTES=64" "$targets" ||
 cmake -S "$source/examples/embed" -B "$work/embed" -DCMAKE_PREFIX_PATH="$work/prefix" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_FLAGS="-march=x86-64" >"$work/embed-configure.log"
 cmake --build "$work/embed" >"$work/embed-build.log"
-"$work/embed/embed" "$work/happiness.obj"
-test -s "$work/happiness.obj"
+"$work/embed/embed" "$work/happiness.obj" "$work/happiness.png"
+test -s "$work/happiness.obj" && test -s "$work/happiness.png"
 
 cmake -S "$source" -B "$work/core-only" -DAPATHY_BUILD_CLI=OFF -DAPATHY_BUILD_VIEWER=OFF -DAPATHY_BUILD_PYTHON=OFF \
   -DAPATHY_BUILD_TESTS=OFF -DAPATHY_BUILD_BENCHMARKS=OFF -DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON \
