@@ -23,3 +23,4 @@ target_compile_definitions(apathy_validate_ranks PRIVATE APATHY_SOURCE_DIR="${PR
 # skin, through dlib and fit_landmarks, scored against the truth (a report, not a timing).
 add_executable(apathy_photo_truth photo_truth.cpp)
 target_link_libraries(apathy_photo_truth PRIVATE apathy_core apathy_app)
+target_compile_definitions(apathy_photo_truth PRIVATE APATHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

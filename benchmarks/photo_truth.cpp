@@ -10,6 +10,7 @@
 // and drawn over a soft background, rendered at twice the size and filtered down.
 //
 // Run: build/benchmarks/apathy_photo_truth [--persons N] [--views V] [--person-weights 300,1000] [--expression-weights 3,30]
+//      [--method prop1|prop2] [--real-photos yes]   (the latter: the labelled real photos over the weights, then stop)
 //      [--save DIR]
 #include "apathy/face_detection.hpp"
 #include "apathy/ict_import.hpp"
@@ -25,8 +26,10 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -141,9 +144,10 @@ struct Sample {
 
 struct Options {
     int persons = 6, views_per_face = 2;
-    bool learn_landmarks = false;
+    bool learn_landmarks = false, real_photos = false;
     // Empty: the defaults' own (LandmarkFitOptions).
     std::vector<double> person_weights, expression_weights;
+    std::string method;  // empty: the defaults' own
     std::string save;
 };
 
@@ -174,6 +178,10 @@ Options parse(int argc, char** argv) {
             o.person_weights = numbers(value);
         else if (key == "--expression-weights")
             o.expression_weights = numbers(value);
+        else if (key == "--method")
+            o.method = value;
+        else if (key == "--real-photos")
+            o.real_photos = value == "yes";
         else {
             std::fprintf(stderr, "unknown option %s\n", key.c_str());
             std::exit(2);
@@ -307,10 +315,11 @@ void print_correspondence(const Model& model, const PhotoSet& set) {
 
 void print_score_header() {
     std::printf(
-        "\n| landmarks | prior weights: person / expression | neutral read neutral | level 1 | level 2 | level 3 | level 4 | strength "
+        "\n| landmarks | prior weights: person / expression | neutral read neutral | neutral at strength <= 1.5 | level 1 | level 2 | "
+        "level 3 | level 4 | strength "
         "error, median (levels 3-4) | "
         "neutral 3D error mm, median | head distance, median | max | within the farthest training person | reprojection px, median |\n");
-    std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
 }
 
 // `ideal_noise_px` >= 0: instead of dlib's points, the model's landmark vertices of the true face
@@ -324,7 +333,7 @@ void print_score(const Model& model, const PhotoSet& set, const std::vector<int>
     const FactoredDataset& data = set.cohort.data;
     std::map<int, std::pair<int, int>> by_level;  // level -> (right, total)
     std::vector<double> strength_errors, neutral_errors, distances, reprojection;
-    int within = 0;
+    int within = 0, neutrals = 0, neutrals_weak = 0;
     std::map<std::string, int> misread;
     for (const Sample& s : set.samples) {
         if (!s.found) continue;
@@ -344,6 +353,7 @@ void print_score(const Model& model, const PhotoSet& set, const std::vector<int>
         auto& tally = by_level[label.level];
         tally.first += right, ++tally.second;
         if (right && label.level >= 3) strength_errors.push_back(std::abs(r.strength - label.level));
+        if (label.is_neutral()) neutrals_weak += std::abs(r.strength) <= 1.5, ++neutrals;
         if (label.is_neutral())
             neutral_errors.push_back(
                 aligned_error_mm(model.synthesize(fit.shape.u2, fit.shape.u3), data.shape(s.person, s.expression), face_vertices));
@@ -360,11 +370,47 @@ void print_score(const Model& model, const PhotoSet& set, const std::vector<int>
         const auto& t = by_level[level];
         return t.second ? 100.0 * t.first / t.second : std::nan("");
     };
-    std::printf("| %s | %g / %g | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.2f | %.2f | %.2f | %.2f | %.0f%% | %.2f |\n", landmarks,
-                fit_options.person_prior_weight, fit_options.expression_prior_weight, share(0), share(1), share(2), share(3), share(4),
-                median(strength_errors), median(neutral_errors), median(distances),
+    std::printf("| %s | %g / %g | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.0f%% | %.2f | %.2f | %.2f | %.2f | %.0f%% | %.2f |\n",
+                landmarks, fit_options.person_prior_weight, fit_options.expression_prior_weight, share(0),
+                100.0 * neutrals_weak / std::max(1, neutrals), share(1), share(2), share(3), share(4), median(strength_errors),
+                median(neutral_errors), median(distances),
                 distances.empty() ? std::nan("") : *std::max_element(distances.begin(), distances.end()),
                 100.0 * within / std::max<size_t>(1, distances.size()), median(reprojection));
+}
+
+// The labelled real photos (tests/photos/expressions.csv): each labelled face's dlib points.
+struct LabelledPoints {
+    std::string label;
+    Eigen::Matrix2Xd points;
+};
+std::vector<LabelledPoints> labelled_photo_points() {
+    std::ifstream in(std::string(APATHY_SOURCE_DIR) + "/tests/photos/expressions.csv");
+    std::map<std::string, std::pair<Image, std::vector<FaceBox>>> photos;
+    std::vector<LabelledPoints> out;
+    for (std::string line; std::getline(in, line);) {
+        if (line.empty() || line[0] == '#' || line.rfind("photo,", 0) == 0) continue;
+        std::istringstream fields(line);
+        std::vector<std::string> f;
+        for (std::string field; std::getline(fields, field, ',');) f.push_back(field);
+        auto& [photo, boxes] = photos[f[0]];
+        if (photo.width == 0) photo = read_image(kPhotoFolder + f[0]), boxes = detect_faces(photo, f[0]);
+        out.push_back({f[6], face_landmarks(photo, boxes, std::stoi(f[1]), f[0]).landmarks});
+    }
+    return out;
+}
+
+void print_real_photos(const Model& model, const std::vector<LabelledPoints>& faces, const LandmarkFitOptions& options, const char* name) {
+    int smiles = 0, smiles_read = 0, neutrals = 0, neutrals_weak = 0;
+    double smile_strength = 0;
+    for (const LabelledPoints& face : faces) {
+        const StarReading r = fit_landmarks(model, face.points, options).shape.reading;
+        if (face.label == "smile")
+            ++smiles, smiles_read += r.emotion == "happiness", smile_strength += r.emotion == "happiness" ? r.strength : 0;
+        if (face.label == "neutral") ++neutrals, neutrals_weak += std::abs(r.strength) <= 1.5;
+    }
+    std::printf("| %s | %s | %g / %g | %d of %d | %.2f | %d of %d |\n", name, fit_method_name(options.method), options.person_prior_weight,
+                options.expression_prior_weight, smiles_read, smiles, smiles_read ? smile_strength / smiles_read : 0.0, neutrals_weak,
+                neutrals);
 }
 
 }  // namespace
@@ -384,6 +430,7 @@ int main(int argc, char** argv) {
     // are spelled out, so that the images stay the same when the defaults under test change.
     std::vector<Eigen::Matrix3Xf> skins;
     LandmarkFitOptions skin_fit;
+    skin_fit.method = FitMethod::prop1;
     skin_fit.slide_contour = false;
     skin_fit.person_prior_weight = 3000;
     skin_fit.expression_prior_weight = 300;
@@ -399,6 +446,24 @@ int main(int argc, char** argv) {
     std::printf("training persons: farthest at %.2f x their RMS distance from the mean person (%.2f mm per vertex)\n", spread.farthest,
                 spread.rms_mm / std::sqrt(static_cast<double>(model.vertex_count())));
 
+    if (options.real_photos) {
+        const std::vector<LabelledPoints> faces = labelled_photo_points();
+        std::printf(
+            "\nlabelled real photos (tests/photos/expressions.csv), %zu faces:\n\n| fit | method | prior weights: person / "
+            "expression | smiles read as happiness | their mean strength | neutral faces at strength <= 1.5 |\n| --- | --- | --- | --- "
+            "| --- | --- |\n",
+            faces.size());
+        print_real_photos(model, faces, LandmarkFitOptions{}, "the defaults");
+        for (const char* method : {"prop1", "prop2"})
+            for (double person_weight : options.person_weights.empty() ? std::vector<double>{3000} : options.person_weights)
+                for (double expression_weight : options.expression_weights.empty() ? std::vector<double>{30} : options.expression_weights) {
+                    LandmarkFitOptions o;
+                    o.method = parse_fit_method(method);
+                    o.person_prior_weight = person_weight, o.expression_prior_weight = expression_weight;
+                    print_real_photos(model, faces, o, "group spreads, fixed jaw, coordinates");
+                }
+        return 0;
+    }
     const PhotoSet test = make_photo_set(model, skins, options, 2027, options.save);
     std::printf("test: %zu images of %d unseen persons (seed 2027), dlib found %d faces\n", test.samples.size(),
                 test.cohort.data.person_count(), test.found);
@@ -471,6 +536,7 @@ int main(int argc, char** argv) {
         for (double person_weight : person_weights)
             for (double expression_weight : expression_weights) {
                 LandmarkFitOptions fit_options;
+                if (!options.method.empty()) fit_options.method = parse_fit_method(options.method);
                 fit_options.person_prior_weight = person_weight;
                 fit_options.expression_prior_weight = expression_weight;
                 fit_options.slide_contour = v.slide;

@@ -27,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Options {
-    std::string model, data, landmarks, image, method = "prop1", out, mesh, textured_mesh, overlay, morph_to, frames_out, face = "0";
+    std::string model, data, landmarks, image, method, out, mesh, textured_mesh, overlay, morph_to, frames_out, face = "0";
     int frames = 10;
     bool fixed_contour = false, slide_contour = false, exact_points = false, force = false, list_faces = false, json = false;
 };
@@ -137,7 +137,7 @@ int fit_photo(const Options& o) {
     refuse_existing(outputs, existing);
 
     LandmarkFitOptions options = o.exact_points ? exact_point_options() : LandmarkFitOptions{};
-    options.method = parse_fit_method(o.method);
+    if (!o.method.empty()) options.method = parse_fit_method(o.method);
     options.slide_contour = o.slide_contour;
     std::vector<std::pair<LandmarkFit, LandmarkFitRecord>> results;
     Image overlay = photo;
@@ -220,7 +220,10 @@ void register_fit_landmarks(CLI::App& app, Action& run) {
                     "Which detected face: 0 = most confident (default), 1, ..., or 'all' (RESULT.json then holds a list)");
     cmd->add_flag("--list-faces", o->list_faces, "Print the detected faces' boxes and confidences, most confident first, and exit");
     cmd->add_flag("--json", o->json, "With --list-faces: print JSON");
-    cmd->add_option("--method", o->method, "prop1 (Eq. 5) or prop2 (on the apathy-centred axes)")->check(CLI::IsMember({"prop1", "prop2"}));
+    cmd->add_option("--method", o->method,
+                    "prop2 (the default for a detector's points: the expression's prior pulls towards apathy) or prop1 (Eq. 5; the "
+                    "default with --exact-points)")
+        ->check(CLI::IsMember({"prop1", "prop2"}));
     cmd->add_option("--out", o->out,
                     "RESULT.json: camera, coefficients, reprojection_error_px, emotion, strength, the face's box and confidence");
     cmd->add_flag("--slide-contour", o->slide_contour,

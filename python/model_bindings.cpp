@@ -296,14 +296,14 @@ about apathy). Returns a Fit: person_weights, expression_coefficients, relative_
 strength, ...)")
         .def(
             "fit_landmarks",
-            [](const Model& model, const DoubleArray& points, const std::string& method, const std::string& landmark_set,
+            [](const Model& model, const DoubleArray& points, const std::optional<std::string>& method, const std::string& landmark_set,
                bool slide_contour, bool exact_points) {
                 const auto it = model.landmarks.find(landmark_set);
                 if (it == model.landmarks.end()) throw InputError("this model has no landmark set '" + landmark_set + "'");
                 const auto values = matrix_values(points, static_cast<py::ssize_t>(it->second.size()), 2, "fit_landmarks: points");
                 const Eigen::Matrix2Xd image_points = Eigen::Map<const Eigen::Matrix2Xd>(values.data(), 2, values.size() / 2);
                 LandmarkFitOptions options = exact_points ? exact_point_options() : LandmarkFitOptions{};
-                options.method = parse_fit_method(method);
+                if (method) options.method = parse_fit_method(*method);
                 options.landmark_set = landmark_set;
                 options.slide_contour = slide_contour;
                 py::gil_scoped_release unlocked;
@@ -311,11 +311,12 @@ strength, ...)")
                 fit.shape = named_fit(FitResult(fit.result.shape));
                 return fit;
             },
-            py::arg("points"), py::arg("method") = "prop1", py::kw_only(), py::arg("landmark_set") = "ibug68",
+            py::arg("points"), py::arg("method") = py::none(), py::kw_only(), py::arg("landmark_set") = "ibug68",
             py::arg("slide_contour") = false, py::arg("exact_points") = false,
             R"(Fits a camera and the face to 2D landmarks on a photo: (68, 2) pixels, y down, in iBUG order.
 
-The priors suit a detector's points (dlib's, or a hand's in iBUG's convention); exact_points=True
+method: "prop2" (the default: the expression's prior pulls towards apathy) or "prop1" (the default
+with exact_points). The priors suit a detector's points (dlib's, or a hand's in iBUG's convention); exact_points=True
 is for synthetic points that are the model's own landmark vertices projected: light priors, every
 point alike. Returns a LandmarkFit: camera (rotation, scale, translation, yaw_pitch_roll, project),
 the face's person_weights, expression_coefficients, emotion, strength, reprojection_error_px and

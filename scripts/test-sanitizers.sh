@@ -35,11 +35,12 @@ cd build-sanitize
 # with its rank search, the engines' equivalence on planted and real-face cohorts (265 s for the
 # planted one), the built-in cohort's draws beyond one ("counts, IDs"), its classification and
 # apathy, the kit comparison of the face asset, the 43 annotated real photos detected and fitted
-# one by one (134 s: dlib's detector templates are compiled into the photo layer), the built-in
+# one by one (134 s: dlib's detector templates are compiled into the photo layer) and the 68
+# labelled ones, the built-in
 # face's 180 read-back fits and 108 landmark fits. Their code paths run here on planted data ("the
 # rank rule on a planted tensor", "train_cross_validated", the fold tests, "lambdas from the
 # evaluation's own folds", the CLI's fits of a planted shape, the procedural cohort's landmark
 # fits), on the built-in face's readings of its own faces ("reading: the residual grows"), on one
 # drawing of the built-in cohort and on real photos ("photo edit on real photos").
-slow_numeric_repeats="recorded ranks are the ones the rank rule chooses|reading: every method reads back|reading: with 0.5 mm Gaussian noise|evaluate writes report.json with every figure|folds of a factored real-face cohort from its coefficients give the evaluation|folds in the span of the data|cohort: nearest-centroid emotion classification|real photos: faces ranked by confidence match the annotated|reading a landmark fit|builtin cohort: 100 x 25|the rank rule keeps every planted person|cohort: the synthesised apathy shape|cohort: neutral is not apathy|cohort: the same seed|cohort: the mouth is closed|cohort: no degenerate|built-in face asset: equal to the kit"
+slow_numeric_repeats="recorded ranks are the ones the rank rule chooses|reading: every method reads back|reading: with 0.5 mm Gaussian noise|evaluate writes report.json with every figure|folds of a factored real-face cohort from its coefficients give the evaluation|folds in the span of the data|cohort: nearest-centroid emotion classification|real photos: faces ranked by confidence match the annotated|reading a landmark fit|builtin cohort: 100 x 25|the rank rule keeps every planted person|cohort: the synthesised apathy shape|cohort: neutral is not apathy|cohort: the same seed|cohort: the mouth is closed|cohort: no degenerate|built-in face asset: equal to the kit|labelled real photos"
 ctest --output-on-failure --parallel 2 -L "$labels" -E "$slow_numeric_repeats" "$@"

@@ -22,6 +22,7 @@ add_executable(test_core
   core/test_model_file.cpp
   core/test_morph.cpp
   core/test_person_typicality.cpp
+  core/test_photo_expressions.cpp
   core/test_photo_texture.cpp
   core/test_pursuit.cpp
   core/test_rank_selection.cpp
@@ -33,6 +34,8 @@ find_package(TinyGLTF CONFIG REQUIRED)
 target_link_libraries(test_core PRIVATE apathy_core apathy_testing apathy_app doctest::doctest TinyGLTF::TinyGLTF)
 # The folds test compares the two fold engines of core/report/src/folds.hpp, a private header.
 target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/core/report/src)
+# The labelled real photos' CSV (tests/photos/expressions.csv) is read from the source tree.
+target_compile_definitions(test_core PRIVATE APATHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 doctest_discover_tests(test_core PROPERTIES LABELS core)
 
 if(TARGET apathy)  # the command-line program's tests

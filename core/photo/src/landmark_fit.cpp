@@ -170,6 +170,7 @@ std::vector<int> visible_landmark_vertices(const Eigen::VectorXd& shape, const s
 
 LandmarkFitOptions exact_point_options() {
     LandmarkFitOptions options;
+    options.method = FitMethod::prop1;
     options.person_prior_weight = 3;
     options.expression_prior_weight = 3;
     options.equal_spreads = true;

@@ -31,7 +31,10 @@ struct OrthoCamera {
 OrthoCamera estimate_camera(const Eigen::Matrix3Xd& points3d, const Eigen::Matrix2Xd& points2d);
 
 struct LandmarkFitOptions {
-    FitMethod method = FitMethod::prop1;
+    /// prop2 by default: its expression prior pulls towards apathy, where prop1's pulls towards
+    /// the mean training expression; on the labelled real photos prop1 read 15 of 17 neutral faces
+    /// at strength 1.4-2.3, prop2 none above 0.4 (docs/PHOTO_BENCHMARK.md).
+    FitMethod method = FitMethod::prop2;
     std::string landmark_set = "ibug68";
     int max_iterations = 30;
     /// Let the jaw points (iBUG 0-16) slide to the silhouette. Off by default: on the photo
@@ -42,9 +45,10 @@ struct LandmarkFitOptions {
     /// are few and biased, so both need far more than a dense fit: at 3 the photo benchmark's
     /// heads lay beyond every training person. Chosen on that benchmark (docs/PHOTO_BENCHMARK.md)
     /// over 300..3000 x 1..300: the least neutral-face error, every head within the training
-    /// persons, and the most emotions read right within two points of the best.
+    /// persons, and with prop2 the most smiles read as happiness and every neutral face weak on the
+    /// labelled real photos.
     double person_prior_weight = 3000;
-    double expression_prior_weight = 300;
+    double expression_prior_weight = 30;
     /// How the expression is read (reading.hpp): off the star in the points' own metric, with the
     /// person as `anchor` says, or (`star_reading` false) from the fitted expression coordinates
     /// by the nearest half-line.
@@ -59,8 +63,9 @@ struct LandmarkFitOptions {
 };
 
 /// Options for points that are the model's own landmark vertices projected with about a pixel of
-/// noise (synthetic data): light priors, as 3 gave the least shape error on held-out procedural
-/// cohort faces at 1 px noise, and every point alike. A detector's points need the defaults.
+/// noise (synthetic data): prop1 with light priors, as 3 gave the least shape error on held-out
+/// procedural cohort faces at 1 px noise, and every point alike. A detector's points need the
+/// defaults.
 LandmarkFitOptions exact_point_options();
 
 /// How far a face detector's 68 iBUG points lie from the model's landmark vertices, by group
