@@ -32,8 +32,8 @@ OrthoCamera estimate_camera(const Eigen::Matrix3Xd& points3d, const Eigen::Matri
 
 struct LandmarkFitOptions {
     /// prop2 by default: its expression prior pulls towards apathy, where prop1's pulls towards
-    /// the mean training expression; on the labelled real photos prop1 read 15 of 17 neutral faces
-    /// at strength 1.4-2.3, prop2 none above 0.4 (docs/PHOTO_BENCHMARK.md).
+    /// the mean training expression; on the labelled real photos prop1 (3000 / 300) read 15 of 17
+    /// neutral faces above strength 1.5, prop2 (3000 / 30) none above 1.01 (docs/PHOTO_BENCHMARK.md).
     FitMethod method = FitMethod::prop2;
     std::string landmark_set = "ibug68";
     int max_iterations = 30;
