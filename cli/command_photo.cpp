@@ -76,6 +76,7 @@ std::vector<FaceToFit> faces_to_fit(const Options& o, const Model& model, const 
     if (!o.landmarks.empty()) {
         if (o.face != "0") throw InputError("--face picks among detected faces; --landmarks gives one face's points");
         FaceToFit f{read_pts(o.landmarks), o.landmarks, false, {}};
+        if (photo.width > 0) check_points_on_photo(f.points, photo.width, photo.height, o.landmarks);
         const auto set = model.landmarks.find("ibug68");
         if (set != model.landmarks.end() && f.points.cols() != static_cast<Eigen::Index>(set->second.size()))
             throw InputError(o.landmarks,

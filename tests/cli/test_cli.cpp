@@ -261,6 +261,11 @@ TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and e
         "joy_9");
     expect_bad(run("fit-landmarks --model " + model + " --out " + w.at("x.json")), "--landmarks");
     expect_bad(run("fit-landmarks --model " + model + " --landmarks " + w.at("none.pts") + " --out " + w.at("x.json")), w.at("none.pts"));
+    // Points that belong to another photo: face.pts lies around (300, 250), off a 100 x 80 photo.
+    write_png(Image{100, 80, std::vector<uint8_t>(100 * 80 * 4, 200)}, w.at("small.png"));
+    expect_bad(run("fit-landmarks --model " + model + " --image " + w.at("small.png") + " --landmarks " + w.at("face.pts") + " --out " +
+                   w.at("x.json")),
+               w.at("face.pts") + ": point 1 at (");
     CHECK(!fs::exists(w.at("x.json")));
 }
 

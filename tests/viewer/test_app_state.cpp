@@ -234,6 +234,14 @@ TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders 
     hide_photo(s);
     CHECK_FALSE(s.photo.shown);
     CHECK(s.photo.generation == generation);
+    // Points that belong to another photo: an error naming the file; the photo open stays.
+    Eigen::Matrix2Xd far = points;
+    far.row(0).array() += 5000;
+    std::ofstream(dir / "far.pts") << pts_text(far);
+    open_photo(s, (dir / "photo.png").string(), (dir / "far.pts").string());
+    CHECK(s.error.find("far.pts: point 1 at (") != std::string::npos);
+    CHECK(s.photo.generation == generation);
+    CHECK(s.photo.fitted);
     fs::remove_all(dir);
 }
 

@@ -263,6 +263,7 @@ void open_photo(AppState& s, const std::string& image_path, const std::string& p
         photo.image = read_image(image_path);
         if (!pts_path.empty()) {
             photo.points = read_pts(pts_path);
+            check_points_on_photo(photo.points, photo.image.width, photo.image.height, pts_path);
             photo.points_from = pts_path;
         } else {
             photo.faces = detect_faces(photo.image, image_path);

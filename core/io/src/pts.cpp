@@ -5,6 +5,7 @@
 #include "apathy/error.hpp"
 #include "apathy/mesh_io.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -73,6 +74,19 @@ Eigen::Matrix2Xd parse_pts(const std::string& text, const std::string& source) {
 }
 
 Eigen::Matrix2Xd read_pts(const std::string& path) { return parse_pts(read_file(path), path); }
+
+void check_points_on_photo(const Eigen::Matrix2Xd& points, int width, int height, const std::string& source) {
+    const double margin = 0.1 * std::max(width, height);
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+        const double x = points(0, i), y = points(1, i);
+        if (x < -margin || y < -margin || x > width + margin || y > height + margin) {
+            char what[160];
+            std::snprintf(what, sizeof what, "point %ld at (%.1f, %.1f) lies off the %d x %d photo", static_cast<long>(i + 1), x, y, width,
+                          height);
+            throw InputError(source, what);
+        }
+    }
+}
 
 std::string pts_text(const Eigen::Matrix2Xd& points) {
     std::string out = "version: 1\nn_points: " + std::to_string(points.cols()) + "\n{\n";
