@@ -299,8 +299,7 @@ void fit_photo(AppState& s) {
         s.person_dirty = s.expression_dirty = true;
         follow_expression(s);
         char line[160];
-        std::snprintf(line, sizeof line,
-                      "fitted: reprojection error %.2f px; head %.2f from the mean person (training persons: up to %.2f)",
+        std::snprintf(line, sizeof line, "fitted: %.2f px reprojection; head %.2f from the mean person (training: up to %.2f)",
                       fit.reprojection_error_px, fit.head_distance, fit.farthest_training_person);
         s.status = line;
     } catch (const Error& e) {
