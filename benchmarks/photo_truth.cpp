@@ -357,7 +357,7 @@ void print_score(const Model& model, const PhotoSet& set, const std::vector<int>
         if (label.is_neutral())
             neutral_errors.push_back(
                 aligned_error_mm(model.synthesize(fit.shape.u2, fit.shape.u3), data.shape(s.person, s.expression), face_vertices));
-        const double d = person_distance(model, spread, fit.shape.u2);
+        const double d = person_distance(spread, fit.shape.u2);
         distances.push_back(d);
         within += d <= spread.farthest;
         reprojection.push_back(fit.reprojection_error_px);

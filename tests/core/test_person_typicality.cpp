@@ -30,16 +30,15 @@ TEST_CASE("person typicality: each training person's distance is their apathy fa
     CHECK(spread.farthest == doctest::Approx(largest / rms).epsilon(1e-9));
     for (int p = 0; p < model.person_count(); ++p) {
         const double dense = (model.synthesize(model.person_coefficients(p), apathy) - mean_face).norm() / rms;
-        CHECK(person_distance(model, spread, model.person_coefficients(p)) == doctest::Approx(dense).epsilon(1e-9));
-        CHECK(person_distance(model, spread, model.person_coefficients(p)) <= spread.farthest + 1e-12);
+        CHECK(person_distance(spread, model.person_coefficients(p)) == doctest::Approx(dense).epsilon(1e-9));
+        CHECK(person_distance(spread, model.person_coefficients(p)) <= spread.farthest + 1e-12);
     }
-    CHECK(person_distance(model, spread, spread.mean) < 1e-9);
+    CHECK(person_distance(spread, spread.mean) < 1e-9);
     // A head three times as far from the mean as the farthest person lies beyond every one.
     int farthest = 0;
     for (int p = 1; p < model.person_count(); ++p)
-        if (person_distance(model, spread, model.person_coefficients(p)) >
-            person_distance(model, spread, model.person_coefficients(farthest)))
+        if (person_distance(spread, model.person_coefficients(p)) > person_distance(spread, model.person_coefficients(farthest)))
             farthest = p;
     const Eigen::VectorXd beyond = spread.mean + 3 * (model.person_coefficients(farthest) - spread.mean);
-    CHECK(person_distance(model, spread, beyond) == doctest::Approx(3 * spread.farthest).epsilon(1e-9));
+    CHECK(person_distance(spread, beyond) == doctest::Approx(3 * spread.farthest).epsilon(1e-9));
 }

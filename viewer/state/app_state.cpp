@@ -287,7 +287,6 @@ void fit_photo(AppState& s) {
         const LandmarkFit fit = fit_landmarks(*s.model, s.photo.points, s.photo.fit_options);
         s.photo.camera = fit.camera;
         s.photo.reprojection_error_px = fit.reprojection_error_px;
-        s.photo.head_distance = fit.head_distance;
         s.photo.fitted = s.photo.shown = true;
         s.photo.fitted_shape = s.model->synthesize(fit.shape.u2, fit.shape.u3);
         s.photo.texture = extract_texture(*s.model, s.photo.fitted_shape, fit.camera, s.photo.image, 0).vertex_colours;

@@ -42,7 +42,6 @@ struct PhotoFit {
     LandmarkFitOptions fit_options;
     OrthoCamera camera;
     double reprojection_error_px = 0;
-    double head_distance = 0;       ///< the fitted head's distance from the mean training person (LandmarkFit)
     Eigen::VectorXd fitted_shape;   ///< 3N: the source of the texture and of the edit
     Eigen::VectorXd fitted_person;  ///< the person coefficients the fit gave
     Eigen::Matrix3Xf texture;       ///< per-vertex colours from the photo (3 x N)

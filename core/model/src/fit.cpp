@@ -104,13 +104,13 @@ FitResult fit_projected(const Model& model, const Eigen::VectorXd& projection, d
 
 namespace {
 
-// One fit of Eq. 2 in the core space, in the order it runs: a start (start), a few sweeps of
-// alternating least squares (alternate), Levenberg-Marquardt until it converges (descend), and
-// the result's derived fields (finish). The energy never increases from one step to the next.
 double expression_scale(const ReducedTarget& target) {
     return target.expression_prior_scale > 0 ? target.expression_prior_scale : target.prior_scale;
 }
 
+// One fit of Eq. 2 in the core space, in the order it runs: a start (start), a few sweeps of
+// alternating least squares (alternate), Levenberg-Marquardt until it converges (descend), and
+// the result's derived fields (finish). The energy never increases from one step to the next.
 class ReducedFit {
 public:
     ReducedFit(const Model& model, const ReducedTarget& target, FitMethod method, const FitOptions& options)

@@ -2,6 +2,7 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
+#include "apathy/person_typicality.hpp"
 #include "apathy/reading.hpp"
 #include "apathy/reading_json.hpp"
 #include "apathy/values.hpp"
@@ -288,7 +289,7 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         best.shape.reading = read_star(m.star, best.shape.u3);
     }
     const PersonSpread persons = person_spread(m);
-    best.head_distance = person_distance(m, persons, best.shape.u2);
+    best.head_distance = person_distance(persons, best.shape.u2);
     best.farthest_training_person = persons.farthest;
     return best;
 }

@@ -11,8 +11,10 @@ namespace apathy {
 
 struct PersonSpread {
     Eigen::VectorXd mean;  ///< u2 of the mean training person
-    double rms_mm = 0;     ///< RMS distance of a training person's apathy face from the mean's
-    double farthest = 0;   ///< the farthest training person, in units of rms_mm
+    /// L2 x L2: |apathy face of (mean + z) - apathy face of mean|^2 = z^T apathy_gram z.
+    Eigen::MatrixXd apathy_gram;
+    double rms_mm = 0;    ///< RMS distance of a training person's apathy face from the mean's
+    double farthest = 0;  ///< the farthest training person, in units of rms_mm
 };
 
 /// The training persons' spread about their mean, measured on apathy faces (in the core space:
@@ -20,6 +22,6 @@ struct PersonSpread {
 PersonSpread person_spread(const Model& model);
 
 /// The distance of person u2's apathy face from the mean training person's, over `spread.rms_mm`.
-double person_distance(const Model& model, const PersonSpread& spread, const Eigen::VectorXd& u2);
+double person_distance(const PersonSpread& spread, const Eigen::VectorXd& u2);
 
 }  // namespace apathy

@@ -4,7 +4,6 @@
 #include "apathy/face_detection.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"
-#include "apathy/person_typicality.hpp"
 #include "apathy/reading.hpp"
 
 #include <Eigen/Core>
