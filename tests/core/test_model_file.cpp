@@ -82,6 +82,18 @@ TEST_CASE("foreign, truncated, corrupt and wrong-version model files are clear e
     NpzWriter other;
     other.add_raw("header.json", "{\"format\": \"something-else\", \"version\": 1}");
     check_rejected(other.finish(), "not an apathy model");
+    // Floats where integers belong, beyond int's range: errors, not casts (found by fuzzing).
+    NpzWriter huge_version;
+    huge_version.add_raw("header.json", "{\"format\": \"apathy-model\", \"version\": 1e300}");
+    check_rejected(huge_version.finish(), "version is not an integer");
+    NpzWriter huge_count;
+    huge_count.add_raw("header.json",
+                       "{\"format\": \"apathy-model\", \"version\": 1, \"persons\": [], \"expressions\": [], \"vertex_count\": 1e300}");
+    check_rejected(huge_count.finish(), "vertex_count is not an integer");
+    NpzWriter zero_count;
+    zero_count.add_raw("header.json",
+                       "{\"format\": \"apathy-model\", \"version\": 1, \"persons\": [], \"expressions\": [], \"vertex_count\": 0}");
+    check_rejected(zero_count.finish(), "vertex_count is 0, outside 1..1000000000");
     CHECK_THROWS_AS(load_model("/nonexistent/model.npz"), InputError);
 }
 

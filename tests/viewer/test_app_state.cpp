@@ -162,6 +162,10 @@ TEST_CASE("scene JSON round-trips the whole state exactly, bad scenes are clear 
     std::string future = text;
     future.replace(future.find("\"version\": 1"), 12, "\"version\": 9");
     CHECK_THROWS_WITH_AS(parse_scene(future, "x.json"), doctest::Contains("scene version 9"), InputError);
+    // A float where an integer belongs, beyond int's range: an error, not a cast (found by fuzzing).
+    std::string huge = text;
+    huge.replace(huge.find("\"version\": 1"), 12, "\"version\": 1e300");
+    CHECK_THROWS_WITH_AS(parse_scene(huge, "x.json"), doctest::Contains("x.json: version is not an integer"), InputError);
     Scene wrong = parse_scene(text, "x.json");
     wrong.expression = Eigen::VectorXd::Zero(2);
     const AppState before = t;

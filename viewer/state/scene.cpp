@@ -4,6 +4,7 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
+#include "apathy/json_integers.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -65,9 +66,9 @@ Scene parse_scene(const std::string& text, const std::string& source) {
     Scene scene;
     try {  // every access: a field of the wrong type is json::type_error
         if (!j.is_object() || j.value("format", "") != "apathy-scene") throw InputError(source, "not an apathy scene file");
-        if (j.value("version", -1) != kSceneVersion)
-            throw InputError(
-                source, "scene version " + std::to_string(j.value("version", -1)) + "; this build reads " + std::to_string(kSceneVersion));
+        const long long version = json_integer_or(j, "version", -1, source);
+        if (version != kSceneVersion)
+            throw InputError(source, "scene version " + std::to_string(version) + "; this build reads " + std::to_string(kSceneVersion));
         scene.model_source = j.at("model").get<std::string>();
         scene.person = json_vector(j.at("person").at("u2"));
         scene.person_weights = json_vector(j.at("person").at("weights"));

@@ -3,6 +3,7 @@
 #include "apathy/dataset_io.hpp"
 #include "apathy/error.hpp"
 #include "apathy/face_kit.hpp"
+#include "apathy/json_integers.hpp"
 #include "apathy/memory.hpp"
 #include "apathy/npz.hpp"
 
@@ -117,7 +118,7 @@ FaceKit read_face_asset(const std::string& bytes, const std::string& source) {
             throw InputError(source, "not an apathy face asset of version " + std::to_string(kAssetVersion));
         kit.identity_names = header.at("identity_names").get<std::vector<std::string>>();
         kit.shape_names = header.at("shape_names").get<std::vector<std::string>>();
-        kit.landmarks = header.at("landmarks").at("ibug68").get<std::vector<int>>();
+        kit.landmarks = json_int_vector(header.at("landmarks").at("ibug68"), source, "landmarks.ibug68");
         const NpyArray neutral = npz.array("neutral");
         if (neutral.shape.size() != 2 || neutral.shape[1] != 3) throw InputError(source, "face asset: 'neutral' is not (N, 3)");
         const int64_t N = neutral.shape[0];

@@ -8,6 +8,7 @@
 #include "apathy/atomic_file.hpp"
 #include "apathy/dataset_io.hpp"
 #include "apathy/error.hpp"
+#include "apathy/json_integers.hpp"
 #include "apathy/npz.hpp"
 
 #include "apathy/memory.hpp"
@@ -206,7 +207,8 @@ std::optional<Dataset> read_dataset_cache(const std::string& folder, const std::
         Dataset data;
         data.persons = header.at("persons").get<std::vector<std::string>>();
         for (const auto& label : header.at("expressions")) data.expressions.push_back(parse_expression_label(label.get<std::string>()));
-        data.landmarks = header.at("landmarks").get<LandmarkSets>();
+        for (const auto& [name, indices] : header.at("landmarks").items())  // ranges: validate_dataset below
+            data.landmarks[name] = json_int_vector(indices, path, "landmarks." + name);
         zip.read_matrix("shapes.npy", data.shapes);
         if (data.shapes.cols() != static_cast<Eigen::Index>(data.persons.size() * data.expressions.size()))
             throw InputError(path, "shapes do not match the labels");

@@ -2,6 +2,7 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
+#include "apathy/json_integers.hpp"
 #include "apathy/memory.hpp"
 #include "apathy/mesh_io.hpp"
 #include "dataset_cache.hpp"
@@ -128,7 +129,9 @@ VertexParts parts_from_json(const std::string& text, int vertex_count, const std
         parts.names = j.at("names").get<std::vector<std::string>>();
         parts.of_vertex.assign(static_cast<size_t>(vertex_count), -1);
         for (const auto& run : j.at("runs")) {
-            const long long part = run.at(0).get<long long>(), first = run.at(1).get<long long>(), count = run.at(2).get<long long>();
+            const long long part = json_integer(run.at(0), source, "parts: a run's part"),
+                            first = json_integer(run.at(1), source, "parts: a run's first vertex"),
+                            count = json_integer(run.at(2), source, "parts: a run's vertex count");
             if (part < 0 || part >= static_cast<long long>(parts.names.size()) || first < 0 || count < 0 || first + count > vertex_count)
                 throw InputError(source, "parts: run [" + std::to_string(part) + ", " + std::to_string(first) + ", " +
                                              std::to_string(count) + "] is out of range");

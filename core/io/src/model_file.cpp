@@ -3,6 +3,7 @@
 
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
+#include "apathy/json_integers.hpp"
 #include "apathy/npz.hpp"
 
 #include <nlohmann/json.hpp>
@@ -24,17 +25,18 @@ json rank_reason_json(const RankReason& reason) {
     return {{"rule", reason.rule}, {"summary", reason.summary}, {"scores", scores}};
 }
 
-RankReason rank_reason_from_json(const json& j) {
+RankReason rank_reason_from_json(const json& j, const std::string& source) {
     RankReason reason;
     reason.rule = j.at("rule").get<std::string>();
     reason.summary = j.at("summary").get<std::string>();
     // Figures a file's version did not write read as 0 (apathy_spread, person_residual before the
     // rank rule of issue 25; the fitted ones after it).
     for (const json& s : j.at("scores"))
-        reason.scores.push_back({s.at("person_rank").get<int>(), s.at("expression_rank").get<int>(), s.value("expression_transfer", 0.0),
-                                 s.value("person_transfer", 0.0), s.value("centroid_error", 0.0), s.value("star_error", 0.0),
-                                 s.value("star_transfer", 0.0), s.value("score", 0.0), s.value("apathy_spread", 0.0),
-                                 s.value("person_residual", 0.0)});
+        reason.scores.push_back({static_cast<int>(json_integer(s.at("person_rank"), source, "rank_choice.person_rank", 0)),
+                                 static_cast<int>(json_integer(s.at("expression_rank"), source, "rank_choice.expression_rank", 0)),
+                                 s.value("expression_transfer", 0.0), s.value("person_transfer", 0.0), s.value("centroid_error", 0.0),
+                                 s.value("star_error", 0.0), s.value("star_transfer", 0.0), s.value("score", 0.0),
+                                 s.value("apathy_spread", 0.0), s.value("person_residual", 0.0)});
     return reason;
 }
 
@@ -121,18 +123,17 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
     try {  // every header access: a field of the wrong type is json::type_error (found by fuzzing)
         if (!header.is_object() || header.value("format", "") != "apathy-model")
             throw InputError(source, "not an apathy model (header format is not 'apathy-model')");
-        const int version = header.value("version", -1);
+        const long long version = json_integer_or(header, "version", -1, source);
         if (version != kModelFormatVersion)
             throw InputError(source, "model format version " + std::to_string(version) + "; this build reads version " +
                                          std::to_string(kModelFormatVersion));
         model.persons = header.at("persons").get<std::vector<std::string>>();
         for (const auto& e : header.at("expressions")) model.expressions.push_back(parse_expression_label(e.get<std::string>()));
         const Eigen::Index P = model.person_count(), E = model.expression_count();
-        const Eigen::Index vertices = header.at("vertex_count").get<Eigen::Index>();
-        if (vertices < 1 || vertices > 1'000'000'000) throw InputError(source, "corrupt model header: vertex_count out of range");
+        const Eigen::Index vertices = json_integer(header.at("vertex_count"), source, "vertex_count", 1, 1'000'000'000);
         const Eigen::Index n3 = 3 * vertices;
-        const Eigen::Index L2 = header.at("person_rank").get<Eigen::Index>();
-        const Eigen::Index L3 = header.at("expression_rank").get<Eigen::Index>();
+        const Eigen::Index L2 = json_integer(header.at("person_rank"), source, "person_rank");
+        const Eigen::Index L3 = json_integer(header.at("expression_rank"), source, "expression_rank");
         Hosvd h;
         h.total_energy = header.at("total_energy").get<double>();
         h.mean_shape = npz.vector("mean_shape", n3);
@@ -149,10 +150,7 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
         model.lambdas = {l.at("person_tikhonov").get<double>(), l.at("person_sum").get<double>(), l.at("expression_tikhonov").get<double>(),
                          l.at("expression_sum").get<double>()};
         for (auto it = header.at("landmarks").begin(); it != header.at("landmarks").end(); ++it) {
-            auto indices = it.value().get<std::vector<int>>();
-            for (int i : indices)
-                if (i < 0 || i >= n3 / 3) throw InputError(source, "landmark index out of range");
-            model.landmarks[it.key()] = indices;
+            model.landmarks[it.key()] = json_int_vector(it.value(), source, "landmarks." + it.key(), 0, static_cast<int>(n3 / 3 - 1));
         }
         if (npz.has("face_uv.npy")) {
             model.texture.uv = npz.matrix("uv", 2);
@@ -166,7 +164,7 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
         if (header.contains("parts")) model.parts = parts_from_json(header.at("parts").dump(), static_cast<int>(n3 / 3), source);
         const json& star = header.at("star");
         model.star.available = star.at("available").get<bool>();
-        model.star.iterations = star.at("iterations").get<int>();
+        model.star.iterations = static_cast<int>(json_integer(star.at("iterations"), source, "star.iterations"));
         model.star.residual = star.at("residual").get<double>();
         // Files from before the readings (issue 25) have none: the default.
         model.star.neutral_threshold = star.value("neutral_threshold", kDefaultNeutralThreshold);
@@ -179,8 +177,8 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
             for (const auto& entry : star.at("lines")) {
                 EmotionLine line;
                 line.emotion = entry.at("emotion").get<std::string>();
-                line.expressions = entry.at("expressions").get<std::vector<int>>();
-                line.levels = entry.at("levels").get<std::vector<int>>();
+                line.expressions = json_int_vector(entry.at("expressions"), source, "star.lines.expressions");
+                line.levels = json_int_vector(entry.at("levels"), source, "star.lines.levels");
                 line.positions = entry.at("positions").get<std::vector<double>>();
                 line.residual = entry.at("residual").get<double>();
                 for (int j : line.expressions)
@@ -196,11 +194,11 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
             model.pursuit.to_axes = npz.matrix("pursuit_to_axes", L3, L3);
             model.pursuit.kurtosis = npz.vector("pursuit_kurtosis", L3);
             model.pursuit.moment_eigenvalues = npz.vector("pursuit_moment_eigenvalues", L3 * L3);
-            model.pursuit.sweeps = header.value("pursuit_sweeps", 0);
+            model.pursuit.sweeps = static_cast<int>(json_integer_or(header, "pursuit_sweeps", 0, source));
         }
         // Optional: a model written before ranks were cross-validated says nothing of its choice.
         if (header.contains("rank_choice"))
-            model.rank_reason = rank_reason_from_json(header.at("rank_choice"));
+            model.rank_reason = rank_reason_from_json(header.at("rank_choice"), source);
         else
             model.rank_reason = {"unknown", "the model file does not say how its ranks were chosen", {}};
     } catch (const json::exception& e) {
