@@ -24,3 +24,8 @@ target_compile_definitions(apathy_validate_ranks PRIVATE APATHY_SOURCE_DIR="${PR
 add_executable(apathy_photo_truth photo_truth.cpp)
 target_link_libraries(apathy_photo_truth PRIVATE apathy_core apathy_app)
 target_compile_definitions(apathy_photo_truth PRIVATE APATHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The photo edit on the real example photos (docs/PHOTO_EDITS.md): holes and specks, and drawn
+# marks that must stay in place, over every face and six emotions (a report, not a timing).
+add_executable(apathy_photo_edits photo_edits.cpp)
+target_link_libraries(apathy_photo_edits PRIVATE apathy_core apathy_testing apathy_app)

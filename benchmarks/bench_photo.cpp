@@ -59,4 +59,33 @@ void BM_photo_edit_512_png(benchmark::State& state) {
 }
 BENCHMARK(BM_photo_edit_512_png)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+// The occluders alone (part of both the texture and every edit's set-up).
+void BM_occluders_512(benchmark::State& state) {
+    const FittedPhoto& f = fitted_photo();
+    if (!f.ok) return state.SkipWithError("needs dlib and the libdlib19.1 example photos");
+    for (auto _ : state) benchmark::DoNotOptimize(find_occluders(f.model, f.shape, f.fit.camera, f.photo).data());
+}
+BENCHMARK(BM_occluders_512)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// One step of a live edit (the viewer's slider on a fitted photo): the PhotoEditor made once, an
+// edit per new expression. At 1024 x 1024 (issue "Photo edits that look like photographs":
+// <= 50 ms): the 512 crop at twice the size, its camera scaled with it.
+void BM_photo_edit_step(benchmark::State& state) {
+    const FittedPhoto& f = fitted_photo();
+    if (!f.ok) return state.SkipWithError("needs dlib and the libdlib19.1 example photos");
+    const int factor = static_cast<int>(state.range(0)) / 512;
+    Image photo{512 * factor, 512 * factor, std::vector<uint8_t>(static_cast<size_t>(512 * factor) * 512 * factor * 4)};
+    for (int y = 0; y < photo.height; ++y)
+        for (int x = 0; x < photo.width; ++x)
+            std::copy_n(&f.photo.rgba[(static_cast<size_t>(y / factor) * 512 + static_cast<size_t>(x / factor)) * 4], 4,
+                        &photo.rgba[(static_cast<size_t>(y) * photo.width + static_cast<size_t>(x)) * 4]);
+    OrthoCamera camera = f.fit.camera;
+    camera.scale *= factor;
+    camera.translation = factor * (camera.translation + Eigen::Vector2d(0.5, 0.5)) - Eigen::Vector2d(0.5, 0.5);
+    const PhotoEditor editor(f.model, f.shape, camera, photo);
+    const Eigen::VectorXd surprised = f.model.synthesize(f.fit.shape.u2, f.model.emotion_coefficients("surprise", 4));
+    for (auto _ : state) benchmark::DoNotOptimize(editor.edit(surprised).rgba.data());
+}
+BENCHMARK(BM_photo_edit_step)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
 }  // namespace

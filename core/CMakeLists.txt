@@ -40,8 +40,8 @@ target_include_directories(apathy_core INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRE
 target_link_libraries(apathy_core INTERFACE apathy_model apathy_io apathy_data apathy_photo apathy_report)
 
 # Planted data with known structure, for the tests, benchmarks and fuzz seeds: not installed.
-add_library(apathy_testing STATIC testing/src/planted.cpp)
+add_library(apathy_testing STATIC testing/src/planted.cpp testing/src/planted_photo.cpp)
 target_include_directories(apathy_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)
-target_link_libraries(apathy_testing PUBLIC apathy_model PRIVATE apathy_io)
+target_link_libraries(apathy_testing PUBLIC apathy_model apathy_photo PRIVATE apathy_io)
 
 include(install.cmake)

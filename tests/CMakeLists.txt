@@ -23,6 +23,7 @@ add_executable(test_core
   core/test_morph.cpp
   core/test_person_typicality.cpp
   core/test_photo_expressions.cpp
+  core/test_photo_edit.cpp
   core/test_photo_texture.cpp
   core/test_pursuit.cpp
   core/test_rank_selection.cpp

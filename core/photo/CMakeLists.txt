@@ -4,7 +4,12 @@ find_package(nlohmann_json 3 REQUIRED)
 apathy_layer(photo
   src/face_detection.cpp
   src/landmark_fit.cpp
-  src/photo_texture.cpp)
+  src/photo_texture.cpp
+  src/photo_view.cpp
+  src/photo_fill.cpp
+  src/photo_blend.cpp
+  src/photo_edit.cpp
+  src/photo_occluders.cpp)
 target_link_libraries(apathy_photo PUBLIC apathy_io apathy_model PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # Face and landmark detection in photos (apathy fit-landmarks --image, the viewer's photo fit).

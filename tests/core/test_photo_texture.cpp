@@ -197,10 +197,12 @@ TEST_CASE("photo edit on real photos: a round trip returns the photo, and the ba
         // ... and the re-render alone, before any blending, is the photo wherever it covers.
         const PhotoRender same = render_with_photo(model, fitted, fitted, fit.camera, photo);
         // (Pixels where the fitted face hid part of itself, beside the nose and inside the lips,
-        // take a material: the rest take their own pixel.)
+        // take the filled texture, and so do occluders, whose colours are not the face's: the
+        // rest take their own pixel.)
+        const std::vector<char> occluders = find_occluders(model, fitted, fit.camera, photo);
         int covered = 0, off = 0;
         for (size_t i = 0; i < photo.rgba.size(); i += 4) {
-            if (!same.image.rgba[i + 3]) continue;
+            if (!same.image.rgba[i + 3] || (!occluders.empty() && occluders[i / 4])) continue;
             int worst = 0;
             for (int c = 0; c < 3; ++c)
                 worst = std::max(worst,

@@ -292,6 +292,7 @@ void fit_photo(AppState& s) {
         s.photo.texture = extract_texture(*s.model, s.photo.fitted_shape, fit.camera, s.photo.image, 0).vertex_colours;
         ++s.photo.texture_generation;
         s.photo.edited_stale = true;
+        s.photo.editor.reset();  // the next edit makes one for this fit
         s.person = s.photo.fitted_person = fit.shape.u2;
         s.person_weights = fit.shape.p2;
         s.expression = fit.shape.u3;
@@ -324,7 +325,11 @@ void update_photo_edit(AppState& s) {
     if (!s.photo.edit || !s.photo.fitted) return;
     if (!s.photo.edited_stale && !s.person_dirty && !s.expression_dirty && s.photo.edited.width > 0) return;
     try {
-        s.photo.edited = edit_photo(*s.model, s.photo.fitted_shape, current_shape(s), s.photo.camera, s.photo.image);
+        if (!s.photo.editor || s.photo.editor_model != s.model) {
+            s.photo.editor = std::make_shared<const PhotoEditor>(*s.model, s.photo.fitted_shape, s.photo.camera, s.photo.image);
+            s.photo.editor_model = s.model;
+        }
+        s.photo.edited = s.photo.editor->edit(current_shape(s));
         s.photo.edited_stale = false;
         ++s.photo.generation;
     } catch (const Error& e) {

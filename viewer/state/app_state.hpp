@@ -8,6 +8,7 @@
 #include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/morph.hpp"
+#include "apathy/photo_texture.hpp"
 #include "apathy/star.hpp"
 
 #include <Eigen/Core>
@@ -46,6 +47,9 @@ struct PhotoFit {
     Eigen::VectorXd fitted_person;  ///< the person coefficients the fit gave
     Eigen::Matrix3Xf texture;       ///< per-vertex colours from the photo (3 x N)
     Image edited;                   ///< the photo edited to the current shape (while `edit`)
+    /// What every edit of this fit shares (made on the first edit), with the model it refers to.
+    std::shared_ptr<const PhotoEditor> editor;
+    std::shared_ptr<const Model> editor_model;
     bool edited_stale = true;
     uint64_t generation = 0;  ///< changes with the image shown, so the renderer re-uploads it
     uint64_t texture_generation = 0;

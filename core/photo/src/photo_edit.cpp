@@ -1,0 +1,313 @@
+// The photo edited to a new expression: the edited face re-rendered with the photo's own pixels
+// and a filled texture (photo_fill.hpp), occluders found and kept, and the result blended in the
+// gradient domain so that the edit's border carries the photo's colours.
+#include "apathy/photo_texture.hpp"
+
+#include "photo_blend.hpp"
+#include "photo_fill.hpp"
+#include "photo_view.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace apathy {
+using namespace photo_detail;
+namespace {
+
+float luminance_at(const Image& image, size_t i) {
+    return (static_cast<float>(image.rgba[4 * i]) + static_cast<float>(image.rgba[4 * i + 1]) + static_cast<float>(image.rgba[4 * i + 2])) /
+           (3 * 255.0f);
+}
+
+// The luminance of the pixel and the median of its 5 x 5 neighbourhood (`usable` of them).
+template <class Usable>
+std::pair<float, float> against_neighbourhood(const Image& image, int x, int y, Usable&& usable) {
+    std::array<float, 25> around{};
+    size_t count = 0;
+    for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+            const int nx = std::clamp(x + dx, 0, image.width - 1), ny = std::clamp(y + dy, 0, image.height - 1);
+            const size_t j = pixel_index(nx, ny, image.width);
+            if (usable(j)) around[count++] = luminance_at(image, j);
+        }
+    const float own = luminance_at(image, pixel_index(x, y, image.width));
+    if (count == 0) return {own, own};
+    std::nth_element(around.begin(), around.begin() + static_cast<std::ptrdiff_t>(count / 2),
+                     around.begin() + static_cast<std::ptrdiff_t>(count));
+    return {own, around[count / 2]};
+}
+
+// A speck: a pixel far (0.16) from its neighbourhood's median, by more (0.1) than the photo's
+// own pixel there is from its own (edges the photo has are not specks).
+constexpr float kSpeck = 0.16f, kSpeckOverPhoto = 0.1f;
+
+// Specks (a sliver of a hidden surface, a dark line of the photo sampled at a few points of a
+// stretched face, a blend's overshoot beside an occluder) take their neighbourhood's median
+// colour: every pixel `candidate(i)` says may be one, against the neighbours `usable(j)` says
+// count.
+template <class Candidate, class Usable>
+void repair_specks(Image& image, const Image& photo, const PixelWindow& window, Candidate&& candidate, Usable&& usable) {
+    const int W = photo.width, H = photo.height;
+    if (window.width() <= 0 || window.height() <= 0) return;
+    const Image before = image;
+    // A pixel within 0.16 of every usable neighbour cannot be one, which rules out nearly all of
+    // them without a sort: the 5 x 5 luminance range, by a row pass and a column pass over the
+    // window and a two-pixel ring (coordinates clamped to the photo, as the neighbourhoods are).
+    const int x0 = std::max(0, window.x0 - 2), y0 = std::max(0, window.y0 - 2);
+    const int x1 = std::min(W, window.x1 + 2), y1 = std::min(H, window.y1 + 2), w = x1 - x0, h = y1 - y0;
+    constexpr float kNone = std::numeric_limits<float>::infinity();
+    std::vector<float> low(static_cast<size_t>(w) * static_cast<size_t>(h)), high(low.size()), row_low(low.size()), row_high(low.size());
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const size_t j = pixel_index(x0 + x, y0 + y, W);
+            const bool use = usable(j);
+            const float l = use ? luminance_at(before, j) : 0.0f;
+            low[pixel_index(x, y, w)] = use ? l : kNone, high[pixel_index(x, y, w)] = use ? l : -kNone;
+        }
+    auto range_pass = [&](const std::vector<float>& lo_in, const std::vector<float>& hi_in, std::vector<float>& lo_out,
+                          std::vector<float>& hi_out, bool along_rows) {
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                float lo = kNone, hi = -kNone;
+                for (int d = -2; d <= 2; ++d) {
+                    const int nx = along_rows ? std::clamp(x0 + x + d, 0, W - 1) - x0 : x;
+                    const int ny = along_rows ? y : std::clamp(y0 + y + d, 0, H - 1) - y0;
+                    if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                    lo = std::min(lo, lo_in[pixel_index(nx, ny, w)]), hi = std::max(hi, hi_in[pixel_index(nx, ny, w)]);
+                }
+                lo_out[pixel_index(x, y, w)] = lo, hi_out[pixel_index(x, y, w)] = hi;
+            }
+    };
+    range_pass(low, high, row_low, row_high, true);
+    range_pass(row_low, row_high, low, high, false);
+#pragma omp parallel for schedule(static)
+    for (int y = window.y0; y < window.y1; ++y)
+        for (int x = window.x0; x < window.x1; ++x) {
+            const size_t i = pixel_index(x, y, W), k = pixel_index(x - x0, y - y0, w);
+            if (!(high[k] - low[k] > kSpeck) || !candidate(i)) continue;
+            const auto [own, middle] = against_neighbourhood(before, x, y, usable);
+            if (std::abs(own - middle) <= kSpeck) continue;
+            const auto [photo_own, photo_middle] = against_neighbourhood(photo, x, y, [](size_t) { return true; });
+            if (std::abs(own - middle) <= std::abs(photo_own - photo_middle) + kSpeckOverPhoto) continue;
+            for (int c = 0; c < 3; ++c) {
+                std::array<uint8_t, 25> values{};
+                size_t count = 0;
+                for (int dy = -2; dy <= 2; ++dy)
+                    for (int dx = -2; dx <= 2; ++dx) {
+                        const size_t j = pixel_index(std::clamp(x + dx, 0, W - 1), std::clamp(y + dy, 0, H - 1), W);
+                        if (usable(j)) values[count++] = before.rgba[4 * j + static_cast<size_t>(c)];
+                    }
+                std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(count / 2),
+                                 values.begin() + static_cast<std::ptrdiff_t>(count));
+                image.rgba[4 * i + static_cast<size_t>(c)] = values[count / 2];
+            }
+        }
+}
+
+}  // namespace
+
+std::vector<char> mouth_pixels(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, int width, int height) {
+    const Raster raster = rasterize(shape, model.faces, camera, width, height);
+    std::vector<char> out(raster.triangle.size(), 0);
+    if (model.parts.empty()) return out;
+    for (size_t i = 0; i < out.size(); ++i) {
+        const int t = raster.triangle[i];
+        if (t < 0) continue;
+        const std::string& part = model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(model.faces(0, t))])];
+        out[i] = part == "mouth" || part == "teeth" || part == "gums";
+    }
+    // And the lips' inner edge beside them, two pixels wide, where teeth meet lips.
+    return grow_mask(out, width, height, 2);
+}
+
+// What an edit of one fitted photo needs whatever the new expression: the photo's view of the
+// fitted face, its occluders, the filled colours and the fitted face's raster.
+struct PhotoEditor::State {
+    const Model& model;
+    Eigen::VectorXd fitted;
+    OrthoCamera camera;
+    Image photo;
+    PhotoEditOptions options;
+    PhotoView source;
+    std::vector<char> occluders;
+    FilledColours filled;
+    const Raster& before = source.raster;  // the fitted face's
+    int head_part = -1;
+
+    State(const Model& m, Eigen::VectorXd f, const OrthoCamera& c, Image p, const PhotoEditOptions& o)
+        : model(m),
+          fitted((check_inputs(m, f, p, "photo edit"), std::move(f))),
+          camera(c),
+          photo(std::move(p)),
+          options(o),
+          source(model, fitted, camera, photo, options.visibility, /*with_triangles=*/true),
+          occluders(options.keep_occluders ? find_occluders_in(model, source, photo, kOccluderSpread, kOccluderDarkShare)
+                                           : std::vector<char>()) {
+        const Eigen::Index n = model.vertex_count();
+        std::vector<char> seen(static_cast<size_t>(n));
+        for (Eigen::Index v = 0; v < n; ++v)
+            seen[static_cast<size_t>(v)] = source.vertex_seen(v) && !occluded(source.projected(0, v), source.projected(1, v));
+        filled = fill_colours(model, source, photo, seen, camera_normals(fitted, model.faces, camera));
+        if (!model.parts.empty())
+            head_part = static_cast<int>(std::find(model.parts.names.begin(), model.parts.names.end(), "head") - model.parts.names.begin());
+    }
+    // Occluders' colours are never the face's.
+    bool occluded(float x, float y) const { return occluded_at(occluders, photo, x, y); }
+    int part_of_triangle(int t) const { return model.parts.empty() ? -1 : model.parts.of_vertex[static_cast<size_t>(model.faces(0, t))]; }
+    bool is_inside_mouth(int t) const {
+        if (model.parts.empty()) return false;
+        const std::string& part = model.parts.names[static_cast<size_t>(part_of_triangle(t))];
+        return part == "mouth" || part == "teeth" || part == "gums";
+    }
+};
+
+PhotoEditor::PhotoEditor(const Model& model, Eigen::VectorXd fitted, const OrthoCamera& camera, Image photo,
+                         const PhotoEditOptions& options)
+    : state_(std::make_shared<const State>(model, std::move(fitted), camera, std::move(photo), options)) {}
+
+const Image& PhotoEditor::photo() const { return state_->photo; }
+
+PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
+    const State& s = *state_;
+    const Model& model = s.model;
+    check_inputs(model, edited, s.photo, "photo edit");
+    const int W = s.photo.width, H = s.photo.height;
+    const Eigen::Index n = model.vertex_count();
+    // Per vertex: its filled colour (lit for the edited pose), and how far it moved.
+    const Eigen::Matrix3Xf edited_normals = camera_normals(edited, model.faces, s.camera);
+    std::vector<float> moved(static_cast<size_t>(n));
+    Eigen::Matrix3Xf fallback(3, n);
+    for (Eigen::Index v = 0; v < n; ++v) {
+        moved[static_cast<size_t>(v)] = static_cast<float>(
+            std::min(1.0, (edited.segment<3>(3 * v) - s.fitted.segment<3>(3 * v)).norm() / std::max(s.options.moved_mm, 1e-9)));
+        fallback.col(v) = s.filled.at(v, edited_normals.col(v));
+    }
+    const Raster target = rasterize(edited, model.faces, s.camera, W, H);
+    PhotoRender out;
+    // What stays on top: whatever was in front of the face's skin, and what was in front of the
+    // scalp or neck (a collar, hair) unless the edited face itself now lies there (a dropped chin
+    // is in front of the collar).
+    if (!s.occluders.empty()) {
+        out.occluder.assign(s.occluders.size(), 0);
+        for (size_t i = 0; i < s.occluders.size(); ++i) {
+            const int t = target.triangle[i];
+            const bool face_there = t >= 0 && s.part_of_triangle(t) != s.head_part;
+            out.occluder[i] = s.occluders[i] == kInFrontOfFace || (s.occluders[i] == kInFrontOfHead && !face_there);
+        }
+    }
+    // The scalp and neck never move over what lies around them (hair, a collar): where the edited
+    // one reaches beyond the fitted face, or over an occluder, the photo stays.
+    auto head_over_surroundings = [&](size_t i, int t) {
+        return s.head_part >= 0 && s.part_of_triangle(t) == s.head_part &&
+               (s.before.triangle[i] < 0 || (!s.occluders.empty() && s.occluders[i]));
+    };
+    out.image = s.photo;
+    out.moved.assign(static_cast<size_t>(W) * static_cast<size_t>(H), 0.0f);
+    out.inside_mouth.assign(out.moved.size(), 0);
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < target.triangle.size(); ++i) {
+        const int t = target.triangle[i];
+        if (t < 0 || head_over_surroundings(i, t)) {
+            out.image.rgba[4 * i + 3] = 0;
+            continue;
+        }
+        out.inside_mouth[i] = s.is_inside_mouth(t);
+        const Eigen::Vector3f& w = target.weights[i];
+        const Eigen::Vector3i f = model.faces.col(t);
+        // The same surface point at the fitted pose: where the photo showed it (the projective
+        // texture coordinate), and whether it was in front there, tested at that very point.
+        const Eigen::Vector3f from =
+            w[0] * s.source.projected.col(f[0]) + w[1] * s.source.projected.col(f[1]) + w[2] * s.source.projected.col(f[2]);
+        const bool seen_here = s.source.takes_photo[static_cast<size_t>(f[0])] && s.source.unoccluded(from.x(), from.y(), from.z()) &&
+                               !s.occluded(from.x(), from.y());
+        const Eigen::Vector3f colour =
+            seen_here ? sample(s.photo, from.x(), from.y())
+                      : Eigen::Vector3f(w[0] * fallback.col(f[0]) + w[1] * fallback.col(f[1]) + w[2] * fallback.col(f[2]));
+        for (int c = 0; c < 3; ++c) out.image.rgba[4 * i + static_cast<size_t>(c)] = to_byte(colour[c]);
+        out.image.rgba[4 * i + 3] = 255;
+        out.moved[i] =
+            w[0] * moved[static_cast<size_t>(f[0])] + w[1] * moved[static_cast<size_t>(f[1])] + w[2] * moved[static_cast<size_t>(f[2])];
+    }
+    // The inside of the mouth keeps its own (small teeth in a dark mouth are not specks).
+    const Image covered = out.image;
+    repair_specks(
+        out.image, s.photo, PixelWindow{0, 0, W, H},
+        [&](size_t i) { return target.triangle[i] >= 0 && out.moved[i] > 0.02f && !out.inside_mouth[i]; },
+        // Occluders' pixels hold filled colours, not what the photo shows around a pixel.
+        [&](size_t j) { return covered.rgba[4 * j + 3] != 0 && (s.occluders.empty() || !s.occluders[j]); });
+    // Where the fitted face moved off: it covered the pixel and moved there, the edited one does not.
+    out.uncovered.assign(out.moved.size(), 0);
+    for (size_t i = 0; i < s.before.triangle.size(); ++i) {
+        const int t = s.before.triangle[i];
+        if (t < 0 || target.triangle[i] >= 0) continue;
+        const Eigen::Vector3f& w = s.before.weights[i];
+        const float m = w[0] * moved[static_cast<size_t>(model.faces(0, t))] + w[1] * moved[static_cast<size_t>(model.faces(1, t))] +
+                        w[2] * moved[static_cast<size_t>(model.faces(2, t))];
+        out.uncovered[i] = m > 0.02f && (out.occluder.empty() || !out.occluder[i]);
+    }
+    // Everything the edit may change: both faces' cover, grown by a margin the blends need.
+    int x0 = W, y0 = H, x1 = 0, y1 = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const size_t i = pixel_index(x, y, W);
+            if (target.triangle[i] < 0 && s.before.triangle[i] < 0) continue;
+            x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x + 1), y1 = std::max(y1, y + 1);
+        }
+    const int margin = 2 * std::max(0, s.options.feather_pixels) + 4;
+    if (x0 < x1) out.window = {std::max(0, x0 - margin), std::max(0, y0 - margin), std::min(W, x1 + margin), std::min(H, y1 + margin)};
+    return out;
+}
+
+Image PhotoEditor::edit(const Eigen::VectorXd& edited) const {
+    const State& s = *state_;
+    const Image& photo = s.photo;
+    const PhotoRender render = this->render(edited);
+    Image out = s.options.gradient_blend ? gradient_blend(render, photo) : alpha_blend(render, photo, s.options.feather_pixels);
+    const Image blended = out;
+    repair_specks(
+        out, photo, render.window,
+        [&](size_t i) {
+            return !render.inside_mouth[i] && (render.occluder.empty() || !render.occluder[i]) &&
+                   !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &blended.rgba[4 * i]);
+        },
+        [](size_t) { return true; });
+    for (size_t i = 0; i < render.occluder.size(); ++i)  // on top, as they were
+        if (render.occluder[i]) std::copy_n(&photo.rgba[4 * i], 4, &out.rgba[4 * i]);
+    return out;
+}
+
+PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const OrthoCamera& camera,
+                              const Image& photo, const PhotoEditOptions& options) {
+    return PhotoEditor(model, fitted, camera, photo, options).render(edited);
+}
+
+Image edit_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const OrthoCamera& camera,
+                 const Image& photo, const PhotoEditOptions& options) {
+    return PhotoEditor(model, fitted, camera, photo, options).edit(edited);
+}
+
+double speckle_fraction(const Image& photo, const Image& edited, const std::vector<char>& ignored) {
+    if (photo.width != edited.width || photo.height != edited.height ||
+        (!ignored.empty() && ignored.size() != static_cast<size_t>(photo.width) * static_cast<size_t>(photo.height)))
+        throw Error("speckle_fraction: the images (and the ignored pixels) differ in size");
+    const int W = photo.width, H = photo.height;
+    auto deviation = [](const Image& image, int x, int y) {
+        const auto [own, middle] = against_neighbourhood(image, x, y, [](size_t) { return true; });
+        return std::abs(own - middle);
+    };
+    long changed = 0, specks = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const size_t i = 4 * pixel_index(x, y, W);
+            if (std::equal(&photo.rgba[i], &photo.rgba[i] + 3, &edited.rgba[i])) continue;
+            if (!ignored.empty() && ignored[i / 4]) continue;
+            ++changed;
+            const float own = deviation(edited, x, y);
+            specks += own > kSpeck && own > deviation(photo, x, y) + kSpeckOverPhoto;
+        }
+    return changed == 0 ? 0.0 : static_cast<double>(specks) / static_cast<double>(changed);
+}
+
+}  // namespace apathy

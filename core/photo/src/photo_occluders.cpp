@@ -1,0 +1,224 @@
+// What lies in front of a photographed face: a skin colour model learned from the fitted face
+// itself, the face's own features kept out of it (see find_occluders in photo_texture.hpp).
+#include "apathy/photo_texture.hpp"
+
+#include "photo_view.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace apathy {
+using namespace photo_detail;
+namespace {
+
+// Marks every pixel within `radius` of the segment a-b.
+void paint_segment(std::vector<char>& mask, int width, int height, const Eigen::Vector2f& a, const Eigen::Vector2f& b, float radius) {
+    const Eigen::Vector2f lo = a.cwiseMin(b).array() - radius, hi = a.cwiseMax(b).array() + radius;
+    if (!lo.allFinite() || !hi.allFinite()) return;
+    const int x0 = std::max(0, static_cast<int>(std::floor(lo.x()))), x1 = std::min(width - 1, static_cast<int>(std::ceil(hi.x())));
+    const int y0 = std::max(0, static_cast<int>(std::floor(lo.y()))), y1 = std::min(height - 1, static_cast<int>(std::ceil(hi.y())));
+    const Eigen::Vector2f d = b - a;
+    const float length2 = std::max(d.squaredNorm(), 1e-12f);
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const Eigen::Vector2f p(static_cast<float>(x), static_cast<float>(y));
+            const float t = std::clamp((p - a).dot(d) / length2, 0.0f, 1.0f);
+            if ((a + t * d - p).squaredNorm() <= radius * radius) mask[pixel_index(x, y, width)] = 1;
+        }
+}
+
+// Where the face's own features are, the 68 landmarks' contours grown by a sixth of the eye-corner
+// distance: the eyes, the nose's tip and the mouth (kFeature: neither skin-coloured nor
+// occluders), and the brows (kBrow: dark hair that is the face's own, so only a colour no skin or
+// hair has is an occluder there).
+constexpr char kFeature = 1, kBrow = 2;
+std::vector<char> feature_zones(const Model& model, const Eigen::Matrix3Xf& projected, int width, int height) {
+    std::vector<char> zones(static_cast<size_t>(width) * static_cast<size_t>(height), 0);
+    const auto it = model.landmarks.find("ibug68");
+    if (it == model.landmarks.end() || it->second.size() != 68) return zones;
+    auto point = [&](int k) -> Eigen::Vector2f { return projected.col(it->second[static_cast<size_t>(k)]).head<2>(); };
+    const float radius = std::max(2.0f, (point(36) - point(45)).norm() / 6);
+    std::vector<char> brows(zones.size(), 0);
+    auto contour = [&](std::vector<char>& mask, int first, int last, bool closed) {
+        for (int k = first; k < last; ++k) paint_segment(mask, width, height, point(k), point(k + 1), radius);
+        if (closed) paint_segment(mask, width, height, point(last), point(first), radius);
+    };
+    contour(brows, 17, 21, false);
+    contour(brows, 22, 26, false);
+    contour(zones, 30, 35, true);  // the nose's tip and nostrils
+    contour(zones, 36, 41, true);  // eyes
+    contour(zones, 42, 47, true);
+    contour(zones, 48, 59, true);  // the lips' outer contour, and inside it
+    for (int k = 48; k <= 59; ++k) paint_segment(zones, width, height, point(k), point(48 + (k - 48 + 6) % 12), radius);
+    for (size_t i = 0; i < zones.size(); ++i) zones[i] = zones[i] ? kFeature : brows[i] ? kBrow : 0;
+    return zones;
+}
+
+// Clears every 8-connected component of `mask` smaller than `least` pixels that holds no pixel
+// `keep` marks.
+void drop_small_components(std::vector<char>& mask, const std::vector<char>& keep, int width, int height, long least) {
+    std::vector<char> visited(mask.size(), 0);
+    std::vector<size_t> component, stack;
+    for (size_t start = 0; start < mask.size(); ++start) {
+        if (!mask[start] || visited[start]) continue;
+        component.clear();
+        stack.assign(1, start);
+        visited[start] = 1;
+        while (!stack.empty()) {
+            const size_t i = stack.back();
+            stack.pop_back();
+            component.push_back(i);
+            const int x = static_cast<int>(i % static_cast<size_t>(width)), y = static_cast<int>(i / static_cast<size_t>(width));
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int nx = x + dx, ny = y + dy;
+                    if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+                    const size_t j = pixel_index(nx, ny, width);
+                    if (mask[j] && !visited[j]) visited[j] = 1, stack.push_back(j);
+                }
+        }
+        const bool kept = std::any_of(component.begin(), component.end(), [&](size_t i) { return keep[i] != 0; });
+        if (static_cast<long>(component.size()) < least && !kept)
+            for (size_t i : component) mask[i] = 0;
+    }
+}
+
+// Skin's colour, in two chromatic axes that lighting leaves nearly alone: warmth (red over blue:
+// skin is always warm, a shirt, the sky or a grey wall is not) and green over magenta (green
+// leaves, red or blue marks), with the luminance apart.
+struct SkinColour {
+    float warmth, green, luminance;  // (r - b) / (r + g + b), (g - (r + b) / 2) / (r + g + b), (r + g + b) / 3
+};
+SkinColour skin_colour(const Eigen::Vector3f& c) {
+    const float sum = std::max(c.sum(), 1e-3f);
+    return {(c.x() - c.z()) / sum, (c.y() - (c.x() + c.z()) / 2) / sum, c.sum() / 3};
+}
+
+float median(std::vector<float> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
+}  // namespace
+
+std::vector<char> find_occluders(const Model& model, const Eigen::VectorXd& fitted, const OrthoCamera& camera, const Image& photo,
+                                 double spread, double dark_share) {
+    check_inputs(model, fitted, photo, "occluders");
+    return find_occluders_in(model, PhotoView(model, fitted, camera, photo, PhotoVisibility{}, /*with_triangles=*/true), photo, spread,
+                             dark_share);
+}
+
+std::vector<char> photo_detail::find_occluders_in(const Model& model, const PhotoView& view, const Image& photo, double spread,
+                                                  double dark_share) {
+    const int W = photo.width, H = photo.height;
+    const Raster& raster = view.raster;
+    const std::vector<char> zones = feature_zones(model, view.projected, W, H);
+    auto is_skin = [&](int v) {
+        return model.parts.empty() || model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])] == "skin";
+    };
+    // Over the scalp and the neck a photo shows hair and clothes as often as skin: tested too.
+    auto is_head = [&](int v) {
+        return !model.parts.empty() && model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])] == "head";
+    };
+    auto pixel_of = [&](Eigen::Index v) -> long {
+        const int x = static_cast<int>(std::lround(view.projected(0, v))), y = static_cast<int>(std::lround(view.projected(1, v)));
+        return x >= 0 && y >= 0 && x < W && y < H ? static_cast<long>(pixel_index(x, y, W)) : -1;
+    };
+    // The skin model: robust centre and spread of the seen, camera-facing skin's colours.
+    std::vector<float> warmth, green, luminance;
+    for (Eigen::Index v = 0; v < model.vertex_count(); ++v) {
+        const long p = pixel_of(v);
+        if (p < 0 || !is_skin(static_cast<int>(v)) || zones[static_cast<size_t>(p)] || view.facing[static_cast<size_t>(v)] < 0.5f ||
+            !view.vertex_seen(v))
+            continue;
+        const SkinColour s = skin_colour(sample(photo, view.projected(0, v), view.projected(1, v)));
+        warmth.push_back(s.warmth), green.push_back(s.green), luminance.push_back(s.luminance);
+    }
+    if (warmth.size() < 100) return {};
+    const float warmth_centre = median(warmth), green_centre = median(green), luminance_centre = median(luminance);
+    // A chromatic axis's limit: `spread` robust deviations of the skin, but never so tight that
+    // JPEG's chroma noise trips it (0.06, 0.05) nor so loose that a pale shirt passes (0.12, 0.1).
+    auto limit = [spread](std::vector<float> v, float centre, float lowest, float highest) {
+        for (float& x : v) x = std::abs(x - centre);
+        return std::clamp(static_cast<float>(spread) * 1.4826f * median(v), lowest, highest);
+    };
+    const float warmth_limit = limit(warmth, warmth_centre, 0.06f, 0.12f), green_limit = limit(green, green_centre, 0.05f, 0.1f);
+    // The side of the line through the eyes away from the mouth (every pixel, without landmarks).
+    std::function<bool(int, int)> above_eyes = [](int, int) { return true; };
+    if (const auto it = model.landmarks.find("ibug68"); it != model.landmarks.end() && it->second.size() == 68) {
+        auto point = [&](int k) -> Eigen::Vector2f { return view.projected.col(it->second[static_cast<size_t>(k)]).head<2>(); };
+        Eigen::Vector2f left = Eigen::Vector2f::Zero(), right = Eigen::Vector2f::Zero();
+        for (int k = 0; k < 6; ++k) left += point(36 + k) / 6, right += point(42 + k) / 6;
+        const Eigen::Vector2f along = right - left, mouth = (point(48) + point(54)) / 2 - left;
+        Eigen::Vector2f down(-along.y(), along.x());
+        if (down.dot(mouth) < 0) down = -down;
+        above_eyes = [left, down](int x, int y) {
+            return (Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)) - left).dot(down) < 0;
+        };
+    }
+    std::vector<char> candidate(static_cast<size_t>(W) * static_cast<size_t>(H), 0), unmistakable(candidate.size(), 0);
+    for (size_t i = 0; i < candidate.size(); ++i) {
+        const int t = raster.triangle[i];
+        if (t < 0 || zones[i] == kFeature || !(is_skin(model.faces(0, t)) || is_head(model.faces(0, t)))) continue;
+        const SkinColour s = skin_colour(Eigen::Vector3f(photo.rgba[4 * i], photo.rgba[4 * i + 1], photo.rgba[4 * i + 2]) / 255.0f);
+        // Twice the limits: no skin is that colour, however it is lit (a drawn ring, a blue shirt).
+        unmistakable[i] = (std::abs(s.warmth - warmth_centre) > 2 * warmth_limit || std::abs(s.green - green_centre) > 2 * green_limit) &&
+                          !(zones[i] == kBrow && s.luminance < 0.5f * luminance_centre);
+        // Over the scalp and neck (hair, a collar) and the skin above the eyes (hair, a hat's
+        // brim) any colour off the skin's is an occluder; on the skin below the eyes and in the
+        // brows only an unmistakable one, for a smile's folds, a highlight, the shadow or
+        // stubble under the jaw are the face's own and move with it.
+        const bool upper = !is_skin(model.faces(0, t)) ||
+                           above_eyes(static_cast<int>(i % static_cast<size_t>(W)), static_cast<int>(i / static_cast<size_t>(W)));
+        const bool not_skin = zones[i] == kBrow || !upper
+                                  ? unmistakable[i]
+                                  : std::abs(s.warmth - warmth_centre) > warmth_limit || std::abs(s.green - green_centre) > green_limit ||
+                                        s.luminance < static_cast<float>(dark_share) * luminance_centre;
+        candidate[i] = not_skin ? (is_skin(model.faces(0, t)) ? kInFrontOfFace : kInFrontOfHead) : 0;
+    }
+    // A pixel most of whose neighbours are occluders is one (a crack between two of the mesh's
+    // triangles, a pixel of skin-like colour in hair).
+    {
+        const std::vector<char> before = candidate;
+        for (int y = 1; y + 1 < H; ++y)
+            for (int x = 1; x + 1 < W; ++x) {
+                if (before[pixel_index(x, y, W)]) continue;
+                int neighbours = 0;
+                char value = 0;
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const char c = before[pixel_index(x + dx, y + dy, W)];
+                        neighbours += c != 0, value = std::max(value, c);
+                    }
+                if (neighbours >= 5) candidate[pixel_index(x, y, W)] = value;
+            }
+    }
+    // Lone pixels are the skin's own texture; what remains is grown by one pixel.
+    std::vector<char> kept(candidate.size(), 0);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            if (!candidate[pixel_index(x, y, W)]) continue;
+            int neighbours = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int nx = x + dx, ny = y + dy;
+                    neighbours += (dx || dy) && nx >= 0 && ny >= 0 && nx < W && ny < H && candidate[pixel_index(nx, ny, W)];
+                }
+            kept[pixel_index(x, y, W)] = neighbours >= 3 ? candidate[pixel_index(x, y, W)] : 0;
+        }
+    // So are small patches inside the face (a fold's shadow, a mole) unless some pixel of theirs
+    // is unmistakably not skin (a thin drawn stroke): an occluder worth keeping otherwise covers a
+    // share of the skin (hair, a hat, a hand).
+    long skin_pixels = 0;
+    for (size_t i = 0; i < candidate.size(); ++i) skin_pixels += raster.triangle[i] >= 0 && is_skin(model.faces(0, raster.triangle[i]));
+    drop_small_components(kept, unmistakable, W, H, std::max(30L, skin_pixels / 500));
+    std::vector<char> out = grow_mask(kept, W, H, 1);
+    // In front of what: the face's skin, or the scalp and neck (a pixel the fitted face does not
+    // cover at all is in front of the head: what lies around it).
+    for (size_t i = 0; i < out.size(); ++i)
+        if (out[i]) out[i] = raster.triangle[i] >= 0 && is_skin(model.faces(0, raster.triangle[i])) ? kInFrontOfFace : kInFrontOfHead;
+    return out;
+}
+
+}  // namespace apathy

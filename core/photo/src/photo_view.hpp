@@ -1,0 +1,128 @@
+#pragma once
+// (Private to apathy::photo.) What the texture and the edit share: the mesh projected into the
+// photo's pixels, a CPU rasteriser at the photo's own pixel centres, bilinear sampling, and what
+// of the fitted face the photo shows.
+#include "apathy/image.hpp"
+#include "apathy/landmark_fit.hpp"
+#include "apathy/model.hpp"
+#include "apathy/photo_texture.hpp"
+
+#include <omp.h>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace apathy::photo_detail {
+
+// A row-major image's pixel (x, y).
+inline size_t pixel_index(int x, int y, int width) { return static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x); }
+
+// `mask` (row-major, width x height) grown by `radius` pixels in every direction (a square).
+inline std::vector<char> grow_mask(const std::vector<char>& mask, int width, int height, int radius) {
+    std::vector<char> grown = mask;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            if (!mask[pixel_index(x, y, width)]) continue;
+            for (int ny = std::max(0, y - radius); ny <= std::min(height - 1, y + radius); ++ny)
+                for (int nx = std::max(0, x - radius); nx <= std::min(width - 1, x + radius); ++nx) grown[pixel_index(nx, ny, width)] = 1;
+        }
+    return grown;
+}
+
+// Every vertex in the photo's pixels: x right, y down, depth towards the camera (all in pixels).
+Eigen::Matrix3Xf project_vertices(const Eigen::VectorXd& shape, const OrthoCamera& camera);
+// How steeply each vertex's surface faces the camera: |n . view axis|, 0 edge-on, 1 head-on.
+std::vector<float> facing(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const OrthoCamera& camera);
+
+// Calls visit(x, y, weights) for every integer point (pixel centre) inside the 2D triangle, on
+// rows [row_begin, row_end) of a width x height grid. Threads that scan disjoint rows write
+// disjoint pixels, so the result is the same for any number of them.
+template <class Visit>
+void scan_triangle(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c, int width, int row_begin, int row_end,
+                   Visit&& visit) {
+    const float area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+    if (!(std::abs(area) > 1e-12f)) return;
+    const float top = std::min({a.y(), b.y(), c.y()}), bottom = std::max({a.y(), b.y(), c.y()});
+    if (bottom < static_cast<float>(row_begin) || top > static_cast<float>(row_end)) return;
+    // Bounds clamped as floats first: a far-out vertex must not overflow the conversion to int.
+    auto clamp_to = [](float v, int hi) { return std::clamp(v, -1.0f, static_cast<float>(hi) + 1.0f); };
+    const float left = std::min({a.x(), b.x(), c.x()}), right = std::max({a.x(), b.x(), c.x()});
+    if (!(left <= right) || !(top <= bottom)) return;  // NaN
+    const int x0 = std::max(0, static_cast<int>(std::ceil(clamp_to(left, width))));
+    const int x1 = std::min(width - 1, static_cast<int>(std::floor(clamp_to(right, width))));
+    const int y0 = std::max(row_begin, static_cast<int>(std::ceil(clamp_to(top, row_end))));
+    const int y1 = std::min(row_end - 1, static_cast<int>(std::floor(clamp_to(bottom, row_end))));
+    // The weights are affine in x: one step per pixel along a row.
+    const float inverse = 1 / area;
+    const float dwa = -(c.y() - b.y()) * inverse, dwb = -(a.y() - c.y()) * inverse;
+    for (int y = y0; y <= y1; ++y) {
+        const float px = static_cast<float>(x0), py = static_cast<float>(y);
+        float wa = ((b.x() - px) * (c.y() - py) - (b.y() - py) * (c.x() - px)) * inverse;
+        float wb = ((c.x() - px) * (a.y() - py) - (c.y() - py) * (a.x() - px)) * inverse;
+        for (int x = x0; x <= x1; ++x, wa += dwa, wb += dwb) {
+            const float wc = 1 - wa - wb;
+            if (wa < -1e-6f || wb < -1e-6f || wc < -1e-6f) continue;
+            visit(x, y, Eigen::Vector3f(wa, wb, wc));
+        }
+    }
+}
+
+// Runs work(row_begin, row_end) on bands of rows, one per thread.
+template <class Work>
+void for_row_bands(int height, Work&& work) {
+    const int bands = std::max(1, std::min(omp_get_max_threads(), height));
+#pragma omp parallel for schedule(static)
+    for (int band = 0; band < bands; ++band) work(height * band / bands, height * (band + 1) / bands);
+}
+
+// `depth_only`: the visibility tests need the front depth alone, and the triangle and weight
+// buffers (4 of every 5 bytes) would cost more in fresh pages than the scan.
+Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& faces, int width, int height, bool depth_only = false);
+
+// Bilinear, pixel centres at integers; 0..1.
+Eigen::Vector3f sample(const Image& photo, float x, float y);
+
+// What the photo shows of the shape, per vertex and per point on a triangle.
+struct PhotoView {
+    Eigen::Matrix3Xf projected;
+    Raster raster;
+    std::vector<float> facing;
+    std::vector<char> takes_photo;  // per vertex: may take the photo's colour (the face, or all)
+    float tolerance = 0, min_facing = 0;
+
+    /// `with_triangles`: the raster keeps each pixel's triangle and weights too (for the occluders
+    /// and the edit, which need them), not the depth alone.
+    PhotoView(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, const Image& photo, const PhotoVisibility& v,
+              bool with_triangles = false);
+
+    // A point at (x, y) with depth d is seen unless a surface lies in front of it at all four
+    // pixel centres around it: one pixel's front alone would hide points on every silhouette,
+    // where the neighbouring pixel already shows the nearer side.
+    bool unoccluded(float x, float y, float depth) const;
+    bool vertex_seen(Eigen::Index v) const {
+        return takes_photo[static_cast<size_t>(v)] && facing[static_cast<size_t>(v)] >= min_facing &&
+               unoccluded(projected(0, v), projected(1, v), projected(2, v));
+    }
+};
+
+// +0.5 and truncation round the clamped, non-negative value to nearest (what the baselines hold).
+inline uint8_t to_byte(float v) {
+    return static_cast<uint8_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);  // NOLINT(bugprone-incorrect-roundings)
+}
+
+// find_occluders on a view whose raster has its triangles.
+std::vector<char> find_occluders_in(const Model& model, const PhotoView& view, const Image& photo, double spread, double dark_share);
+
+// Whether the photo's pixel nearest (x, y) is an occluder (find_occluders; empty: none is).
+inline bool occluded_at(const std::vector<char>& occluder, const Image& photo, float x, float y) {
+    if (occluder.empty() || !std::isfinite(x) || !std::isfinite(y)) return false;
+    const int px = std::clamp(static_cast<int>(std::lround(x)), 0, photo.width - 1);
+    const int py = std::clamp(static_cast<int>(std::lround(y)), 0, photo.height - 1);
+    return occluder[static_cast<size_t>(py) * static_cast<size_t>(photo.width) + static_cast<size_t>(px)] != 0;
+}
+
+void check_inputs(const Model& model, const Eigen::VectorXd& shape, const Image& photo, const char* what);
+
+}  // namespace apathy::photo_detail

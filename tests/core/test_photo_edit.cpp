@@ -1,0 +1,167 @@
+// The photo edit and the filled texture on planted photos whose answers are known: the built-in
+// face rendered through a known camera with plain part colours, marks drawn over it (a ring
+// round an eye, a hat's brim, a stroke across the cheek), a head turned so that one cheek is hidden.
+#include "apathy/image.hpp"
+#include "apathy/landmark_fit.hpp"
+#include "apathy/morph.hpp"
+#include "apathy/photo_texture.hpp"
+#include "apathy/planted_photo.hpp"
+#include "sources.hpp"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+using namespace apathy;
+
+namespace {
+
+const Model& real_face() {
+    static const Model model = train_on_data("builtin");
+    return model;
+}
+
+uint8_t* pixel(Image& image, int x, int y) { return &image.rgba[(static_cast<size_t>(y) * image.width + static_cast<size_t>(x)) * 4]; }
+
+long changed_pixels(const Image& a, const Image& b) {
+    long n = 0;
+    for (size_t i = 0; i < a.rgba.size(); i += 4) n += !std::equal(&a.rgba[i], &a.rgba[i] + 3, &b.rgba[i]);
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the face moves, and the edit has no holes") {
+    const Model& model = real_face();
+    const Eigen::VectorXd u2 = model.person_coefficients(7);
+    const Eigen::VectorXd fitted = model.synthesize(u2, model.apathy_coefficients());
+    const OrthoCamera camera = OrthoCamera::from_angles(10, 0, 0, 2.2, {256, 300});
+    Image photo = planted_photo(model, fitted, camera, 512, 600);
+    const std::vector<char> mark = draw_marks(photo, model, fitted, camera);
+    // The marks lying on the face's skin are what find_occluders must find.
+    const Raster raster = rasterize(fitted, model.faces, camera, photo.width, photo.height);
+    const std::vector<char> occluders = find_occluders(model, fitted, camera, photo);
+    long on_skin = 0, found = 0;
+    for (size_t i = 0; i < mark.size(); ++i) {
+        const int t = raster.triangle[i];
+        if (!mark[i] || t < 0 ||
+            model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(model.faces(0, t))])] != "skin")
+            continue;
+        ++on_skin;
+        found += occluders[i] != 0;
+    }
+    MESSAGE(found << " of the " << on_skin << " mark pixels on the skin found as occluders");
+    CHECK(on_skin > 500);
+    CHECK(found >= 0.95 * static_cast<double>(on_skin));
+    const PhotoEditor editor(model, fitted, camera, photo);
+    for (const auto& [emotion, strength] : std::vector<std::pair<std::string, double>>{{"surprise", 4}, {"happiness", 4}, {"sadness", 4}}) {
+        CAPTURE(emotion);
+        const Eigen::VectorXd edited = model.synthesize(u2, model.emotion_coefficients(emotion, strength));
+        const Image out = editor.edit(edited);
+        const double iou = mark_iou(photo, out, mark);
+        const double specks = speckle_fraction(photo, out, mouth_pixels(model, edited, camera, photo.width, photo.height));
+        const long changed = changed_pixels(photo, out);
+        // Every pixel found in front of the face's skin is exactly where it was; of all the marks'
+        // pixels (some cross the brows and an eye's corner, which move) nearly all.
+        long found_moved = 0;
+        for (size_t i = 0; i < occluders.size(); ++i)
+            found_moved += occluders[i] == kInFrontOfFace && !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &out.rgba[4 * i]);
+        MESSAGE(emotion << " 4: marks in place " << iou << ", " << found_moved << " occluder pixels moved, " << changed
+                        << " pixels changed, specks " << 100 * specks << "%");
+        CHECK(found_moved == 0);
+        CHECK(iou >= 0.97);
+        CHECK(changed > 3000);
+        CHECK(specks <= 0.001);
+        // The editor is the function: the same bytes.
+        CHECK(out.rgba == edit_photo(model, fitted, edited, camera, photo).rgba);
+    }
+    // Without keeping occluders the marks move with the face: the measure can fail.
+    PhotoEditOptions bend;
+    bend.keep_occluders = false;
+    const Image bent = edit_photo(model, fitted, model.synthesize(u2, model.emotion_coefficients("surprise", 4)), camera, photo, bend);
+    MESSAGE("occluders not kept: marks in place " << mark_iou(photo, bent, mark));
+    CHECK(mark_iou(photo, bent, mark) < 0.93);
+    // The round trip is the photo, byte for byte.
+    CHECK(editor.edit(fitted).rgba == photo.rgba);
+}
+
+TEST_CASE("texture of a turned head: the hidden cheek from its mirror, the rest filled from the seen skin, never a dark default") {
+    const Model& model = real_face();
+    const Eigen::VectorXd shape = model.synthesize(model.person_coefficients(3), model.apathy_coefficients());
+    const OrthoCamera camera = OrthoCamera::from_angles(40, 0, 0, 2.0, {256, 280});
+    const Image photo = planted_photo(model, shape, camera, 512, 560);
+    const FaceTexture texture = extract_texture(model, shape, camera, photo, 0);
+    REQUIRE(texture.source.size() == static_cast<size_t>(model.vertex_count()));
+    std::map<TextureSource, int> count;
+    for (TextureSource s : texture.source) ++count[s];
+    MESSAGE("photo " << count[TextureSource::photo] << ", mirror " << count[TextureSource::mirror] << ", fill "
+                     << count[TextureSource::fill] << ", material " << count[TextureSource::material]);
+    CHECK(count[TextureSource::mirror] > 300);
+    CHECK(count[TextureSource::fill] > 300);
+    auto part = [&](Eigen::Index v) { return model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])]; };
+    // The seen skin's range of colours: every mirrored or filled skin, scalp and neck vertex lies in it.
+    Eigen::Vector3f lowest = Eigen::Vector3f::Constant(1), highest = Eigen::Vector3f::Zero();
+    for (Eigen::Index v = 0; v < model.vertex_count(); ++v)
+        if (texture.source[static_cast<size_t>(v)] == TextureSource::photo && part(v) == "skin")
+            lowest = lowest.cwiseMin(texture.vertex_colours.col(v)), highest = highest.cwiseMax(texture.vertex_colours.col(v));
+    int outside = 0, checked = 0;
+    for (Eigen::Index v = 0; v < model.vertex_count(); ++v) {
+        const TextureSource s = texture.source[static_cast<size_t>(v)];
+        if ((s != TextureSource::mirror && s != TextureSource::fill) || (part(v) != "skin" && part(v) != "head")) continue;
+        ++checked;
+        const Eigen::Vector3f c = texture.vertex_colours.col(v);
+        outside += (c.array() < lowest.array() - 1e-4f).any() || (c.array() > highest.array() + 1e-4f).any();
+    }
+    MESSAGE(checked << " skin, scalp and neck vertices mirrored or filled; " << outside << " outside the seen skin's colours");
+    CHECK(checked > 3000);
+    CHECK(outside == 0);
+    // A mirrored vertex has the colour of the seen vertex nearest its reflection (the midline of
+    // the mean face is the plane x = its median x).
+    const Eigen::VectorXd& mean = model.hosvd().mean_shape;
+    std::vector<double> xs;
+    for (Eigen::Index v = 0; v < model.vertex_count(); ++v) xs.push_back(mean[3 * v]);
+    std::nth_element(xs.begin(), xs.begin() + static_cast<std::ptrdiff_t>(xs.size() / 2), xs.end());
+    const double mid = xs[xs.size() / 2];
+    int mirrored = 0, matching = 0;
+    for (Eigen::Index v = 0; v < model.vertex_count() && mirrored < 200; v += 7) {
+        if (texture.source[static_cast<size_t>(v)] != TextureSource::mirror) continue;
+        Eigen::Vector3d r = mean.segment<3>(3 * v);
+        r.x() = 2 * mid - r.x();
+        double best = 1e30;
+        Eigen::Index nearest = -1;
+        for (Eigen::Index u = 0; u < model.vertex_count(); ++u) {
+            const double d = (mean.segment<3>(3 * u) - r).squaredNorm();
+            if (d < best && part(u) == part(v)) best = d, nearest = u;
+        }
+        ++mirrored;
+        matching += nearest >= 0 && (texture.vertex_colours.col(v) - texture.vertex_colours.col(nearest)).norm() < 1e-6f;
+    }
+    MESSAGE(matching << " of " << mirrored << " mirrored vertices sampled have their reflection's colour");
+    CHECK(mirrored > 50);
+    CHECK(matching >= 0.9 * mirrored);
+}
+
+TEST_CASE("speckle_fraction: isolated dark and bright pixels among the changed ones, the photo's own edges not") {
+    Image photo{60, 40, std::vector<uint8_t>(60 * 40 * 4, 255)};
+    for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 60; ++x) {
+            uint8_t* p = pixel(photo, x, y);
+            const uint8_t v = x < 30 ? 60 : 200;  // a hard edge of the photo's own at x = 30
+            p[0] = p[1] = p[2] = v;
+        }
+    Image edited = photo;
+    for (int y = 10; y < 30; ++y)
+        for (int x = 20; x < 40; ++x) pixel(edited, x, y)[1] = static_cast<uint8_t>(pixel(edited, x, y)[1] + 5);  // 400 changed
+    for (const auto& [x, y] : std::vector<std::pair<int, int>>{{22, 12}, {26, 20}, {35, 15}, {37, 27}}) {
+        uint8_t* p = pixel(edited, x, y);
+        p[0] = p[1] = p[2] = x < 30 ? 250 : 5;  // bright specks on the dark side, dark on the bright
+    }
+    CHECK(speckle_fraction(photo, edited) == doctest::Approx(4.0 / 400));
+    std::vector<char> ignored(60 * 40, 0);
+    ignored[static_cast<size_t>(12) * 60 + 22] = 1;
+    CHECK(speckle_fraction(photo, edited, ignored) == doctest::Approx(3.0 / 399));
+    CHECK(speckle_fraction(photo, photo) == 0.0);
+    CHECK_THROWS_AS(speckle_fraction(photo, Image{10, 10, std::vector<uint8_t>(400, 0)}), Error);
+}
