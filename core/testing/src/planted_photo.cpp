@@ -37,7 +37,7 @@ Image planted_photo(const Model& model, const Eigen::VectorXd& shape, const Orth
             const int v = model.faces(0, t);
             const Eigen::Vector3f n = camera.rotation.cast<float>() * normals.segment<3>(3 * v);
             const float shade = 0.45f + 0.55f * std::abs(n.z());
-            const Eigen::Vector3f c = colours.at(model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])]);
+            const Eigen::Vector3f& c = colours.at(model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])]);
             const int grain = static_cast<int>((static_cast<unsigned>(x) * 2654435761u ^ static_cast<unsigned>(y) * 40503u) % 7) - 3;
             uint8_t* p = pixel(photo, x, y);
             for (int k = 0; k < 3; ++k) p[k] = static_cast<uint8_t>(std::clamp(static_cast<int>(c[k] * shade) + grain, 0, 255));
