@@ -56,9 +56,9 @@ TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the fac
     CHECK(on_skin > 500);
     CHECK(found >= 0.95 * static_cast<double>(on_skin));
     const PhotoEditor editor(model, fitted, camera, photo);
-    for (const auto& [emotion, strength] : std::vector<std::pair<std::string, double>>{{"surprise", 4}, {"happiness", 4}, {"sadness", 4}}) {
+    for (const std::string emotion : {"surprise", "happiness", "sadness"}) {
         CAPTURE(emotion);
-        const Eigen::VectorXd edited = model.synthesize(u2, model.emotion_coefficients(emotion, strength));
+        const Eigen::VectorXd edited = model.synthesize(u2, model.emotion_coefficients(emotion, 4));
         const Image out = editor.edit(edited);
         const double iou = mark_iou(photo, out, mark);
         const double specks = speckle_fraction(photo, out, mouth_pixels(model, edited, camera, photo.width, photo.height));
