@@ -79,8 +79,12 @@ void membrane_fill_grid(std::vector<Eigen::Vector3f>& field, const std::vector<c
         Eigen::SparseMatrix<double> A(N, N);
         A.setFromTriplets(entries.begin(), entries.end());
         const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-        const Eigen::MatrixXd solved = solver.solve(rhs);
-        for (Eigen::Index k = 0; k < N; ++k) value[unknown[static_cast<size_t>(k)]] = solved.row(k).transpose();
+        // A failed factorisation leaves the unknown cells at the known mean: never NaN, which
+        // the byte conversion would turn into undefined behaviour.
+        const Eigen::MatrixXd solved =
+            solver.info() == Eigen::Success ? Eigen::MatrixXd(solver.solve(rhs)) : mean.transpose().replicate(N, 1);
+        for (Eigen::Index k = 0; k < N; ++k)
+            value[unknown[static_cast<size_t>(k)]] = solved.row(k).allFinite() ? Eigen::Vector3d(solved.row(k).transpose()) : mean;
     }
     auto has_value = [&](int cx, int cy) {
         if (cx < 0 || cy < 0 || cx >= cw || cy >= ch) return false;
