@@ -45,7 +45,7 @@ void register_import(CLI::App& app, Action& run) {
     auto* ict = cmd->add_subcommand(
         "ict", "A cohort from an ICT-FaceKit checkout: random identities, the 25 BU-3DFE expressions by an emotion recipe");
     struct Options {
-        std::string facekit, out, region = "face", recipe;
+        std::string facekit, out, region = "face", recipe, difficulty;
         int persons = 20;
         uint64_t seed = 1;
         bool force = false;
@@ -61,6 +61,9 @@ void register_import(CLI::App& app, Action& run) {
            "face (9,409 vertices, default), narrow (6,706), head (24,591: face, head, sockets, gums, teeth, eyeballs) or full (26,719)")
         ->check(CLI::IsMember({"face", "narrow", "head", "full"}));
     ict->add_option("--recipe", o->recipe, "Emotion recipe JSON (default: the built-in ict-bu3dfe, assets/recipes/ict-bu3dfe.json)");
+    ict->add_option("--scan-difficulty", o->difficulty,
+                    "The difficulty of real scans: none (default), mild, strong, or "
+                    "style=S,asymmetry=A,levels=L,drift=MM,noise=MM,holes=SHARE (docs/COHORT.md)");
     add_force_flag(ict, o->force);
     ict->callback([&run, o] {
         run = [o] {
@@ -69,11 +72,13 @@ void register_import(CLI::App& app, Action& run) {
             options.seed = o->seed;
             options.region = parse_ict_region(o->region);
             if (!o->recipe.empty()) options.recipe = parse_recipe(read_file(o->recipe), o->recipe);
+            options.difficulty = parse_scan_difficulty(o->difficulty);
             const IctCohort cohort = import_ict(o->facekit, options);
             write_ict_cohort(cohort, options, o->out, existing_policy(o->force));
             std::printf("wrote %s: %d persons x %d expressions, %d vertices, %d identity modes, recipe %s\n", o->out.c_str(),
                         cohort.data.person_count(), cohort.data.expression_count(), cohort.data.vertex_count(), cohort.identity_modes,
                         options.recipe.name.c_str());
+            if (options.difficulty.any()) std::printf("scan difficulty: %s\n", describe_scan_difficulty(options.difficulty).c_str());
             return 0;
         };
     });

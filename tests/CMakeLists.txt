@@ -27,6 +27,7 @@ add_executable(test_core
   core/test_photo_texture.cpp
   core/test_pursuit.cpp
   core/test_rank_selection.cpp
+  core/test_scan_difficulty.cpp
   core/test_reading.cpp
   core/test_star.cpp
 )

@@ -8,7 +8,8 @@ apathy_layer(data
   src/cohort_landmarks.cpp
   src/face_asset.cpp
   src/face_kit.cpp
-  src/ict_import.cpp)
+  src/ict_import.cpp
+  src/scan_difficulty.cpp)
 target_link_libraries(apathy_data PUBLIC apathy_io apathy_model
   PRIVATE ZLIB::ZLIB $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 

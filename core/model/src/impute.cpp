@@ -8,6 +8,43 @@
 
 namespace apathy {
 
+namespace {
+
+// From a first guess of the missing vertices (`missing_vertices[column]`), alternately the HOSVD
+// and the reconstruction of those vertices, until they change by less than 1e-6 of the shapes'
+// size (per vertex). Ranks from the first guess, at 99.9% of the energy in both modes, then held:
+// letting them grow with the guesses would give the missing shapes freedom to fit nothing.
+int refine_low_rank(Dataset& data, const std::vector<std::vector<int>>& missing_vertices, int max_iterations) {
+    const int P = data.person_count(), E = data.expression_count();
+    const double scale = std::sqrt(data.shapes.squaredNorm() / data.shapes.cols() / std::max(1, data.vertex_count()));
+    RankChoice ranks;
+    ranks.person_energy = ranks.expression_energy = 0.999;
+    int iteration = 0;
+    for (iteration = 1; iteration <= max_iterations; ++iteration) {
+        const Hosvd h = compute_hosvd(data.shapes, P, E, ranks);
+        ranks.person_rank = h.person_rank(), ranks.expression_rank = h.expression_rank();  // fixed from now on
+        double change = 0;
+        long count = 0;
+        for (int e = 0; e < E; ++e)
+            for (int p = 0; p < P; ++p) {
+                const auto c = data.column(p, e);
+                const std::vector<int>& vertices = missing_vertices[static_cast<size_t>(c)];
+                if (vertices.empty()) continue;
+                const Eigen::VectorXd guess =
+                    h.mean_shape + contract(h.projected, h.person_basis.row(p).transpose(), h.expression_basis.row(e).transpose());
+                for (int v : vertices) {
+                    change += (guess.segment<3>(3 * v) - data.shapes.col(c).segment<3>(3 * v)).squaredNorm();
+                    data.shapes.col(c).segment<3>(3 * v) = guess.segment<3>(3 * v);
+                    ++count;
+                }
+            }
+        if (count == 0 || std::sqrt(change / static_cast<double>(count)) < 1e-6 * scale) break;
+    }
+    return std::min(iteration, max_iterations);
+}
+
+}  // namespace
+
 int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iterations) {
     const int P = data.person_count(), E = data.expression_count();
     if (missing.size() != static_cast<size_t>(P) * E) throw Error("impute: mask size does not match the dataset");
@@ -38,29 +75,31 @@ int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iter
             if (missing[static_cast<size_t>(data.column(p, e))])
                 data.shapes.col(data.column(p, e)) = person_mean.col(p) + expression_mean.col(e) - overall;
 
-    const double scale = std::sqrt(data.shapes.squaredNorm() / data.shapes.cols());
-    // Ranks from the first guess, at 99.9% of the energy in both modes, then held: letting them
-    // grow with the guesses would give the missing shapes freedom to fit nothing.
-    RankChoice ranks;
-    ranks.person_energy = ranks.expression_energy = 0.999;
-    int iteration = 0;
-    for (iteration = 1; iteration <= max_iterations; ++iteration) {
-        const Hosvd h = compute_hosvd(data.shapes, P, E, ranks);
-        ranks.person_rank = h.person_rank(), ranks.expression_rank = h.expression_rank();  // fixed from now on
-        double change = 0;
-        int count = 0;
-        for (int e = 0; e < E; ++e)
-            for (int p = 0; p < P; ++p) {
-                if (!missing[static_cast<size_t>(data.column(p, e))]) continue;
-                const Eigen::VectorXd guess =
-                    h.mean_shape + contract(h.projected, h.person_basis.row(p).transpose(), h.expression_basis.row(e).transpose());
-                change += (guess - data.shapes.col(data.column(p, e))).squaredNorm();
-                data.shapes.col(data.column(p, e)) = guess;
-                ++count;
-            }
-        if (count == 0 || std::sqrt(change / count) < 1e-6 * scale) break;
-    }
-    return std::min(iteration, max_iterations);
+    std::vector<std::vector<int>> rows(missing.size());
+    for (size_t c = 0; c < missing.size(); ++c)
+        if (missing[c])
+            for (int v = 0; v < data.vertex_count(); ++v) rows[c].push_back(v);
+    return refine_low_rank(data, rows, max_iterations);
+}
+
+int impute_missing_vertices(Dataset& data, const std::vector<std::vector<int>>& missing_vertices, int max_iterations) {
+    const int P = data.person_count(), E = data.expression_count();
+    if (missing_vertices.size() != static_cast<size_t>(P) * E) throw Error("impute: mask size does not match the dataset");
+    const int N = data.vertex_count();
+    for (const auto& vertices : missing_vertices)
+        for (int v : vertices)
+            if (v < 0 || v >= N) throw Error("impute: a missing vertex is out of range");
+    // The starting guess from the whole scans, as impute_missing starts from the known shapes.
+    std::vector<char> whole(missing_vertices.size());
+    for (size_t c = 0; c < whole.size(); ++c) whole[c] = !missing_vertices[c].empty();
+    Dataset guess = data;
+    impute_missing(guess, whole, 0);
+    for (size_t c = 0; c < whole.size(); ++c)
+        for (int v : missing_vertices[c])
+            data.shapes.col(static_cast<Eigen::Index>(c)).segment<3>(3 * v) =
+                guess.shapes.col(static_cast<Eigen::Index>(c)).segment<3>(3 * v);
+
+    return refine_low_rank(data, missing_vertices, max_iterations);
 }
 
 }  // namespace apathy

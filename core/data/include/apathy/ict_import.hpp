@@ -6,6 +6,7 @@
 #include "apathy/atomic_file.hpp"
 #include "apathy/dataset.hpp"
 #include "apathy/face_kit.hpp"
+#include "apathy/scan_difficulty.hpp"
 
 #include <cstdint>
 #include <map>
@@ -32,6 +33,9 @@ struct IctImportOptions {
     uint64_t seed = 1;
     IctRegion region = IctRegion::face;
     EmotionRecipe recipe = default_recipe();
+    /// What real scans add (scan_difficulty.hpp). Its factored knobs (style, asymmetry, levels,
+    /// drift) are drawn here; noise and holes need the shapes formed (scanned_shapes).
+    ScanDifficulty difficulty;
 };
 
 /// One person's drawn parameters (truth.json).
@@ -42,12 +46,20 @@ struct IctPerson {
     std::map<std::string, double> intensity;                   ///< per emotion
     std::map<std::string, std::map<std::string, double>> mix;  ///< per emotion, per unit
     std::map<std::string, double> neutral;                     ///< unit activations of the neutral
+    /// Scan difficulty (empty when its knob is 0): the style field's coefficient on each of the
+    /// nine smooth fields; each emotion's left-right imbalance a; each emotion's strength factor
+    /// at levels 1..4.
+    std::vector<double> style;
+    std::map<std::string, double> asymmetry;
+    std::map<std::string, std::vector<double>> level_gain;
 };
 
 struct IctCohort {
     /// Millimetres (the kit's centimetres x 10), landmarks "ibug68", the kit's parts. Every shape
     /// is the kit's neutral plus the kit's identity modes and expression shapes (the basis, in
-    /// that order) times the drawn coefficients.
+    /// that order) times the drawn coefficients, then the scan difficulty's columns when a
+    /// factored knob is on: each unit's displacement times each style field and times the
+    /// left-right ramp, and the drift fields along each axis.
     FactoredDataset data;
     std::vector<IctPerson> people;
     int identity_modes = 0;  ///< found in the kit (the basis's first columns)

@@ -96,6 +96,12 @@ bool expression_order(const ExpressionLabel& a, const ExpressionLabel& b);
 /// Returns the iterations used.
 int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iterations = 100);
 
+/// Fills the missing vertices of partly missing shapes (`missing_vertices[column]`: the vertices a
+/// scan lacks, in Dataset::column order; empty for a whole scan) the same way: first the person's
+/// mean plus the expression's mean minus the overall mean over the whole scans, then alternating
+/// HOSVD at fixed ranks and the reconstruction of the missing rows only. Returns the iterations.
+int impute_missing_vertices(Dataset& data, const std::vector<std::vector<int>>& missing_vertices, int max_iterations = 100);
+
 /// Checks shape/label consistency (counts, finite values, landmark range); throws InputError
 /// naming `source` when something is off. read_dataset calls it; generators should too.
 void validate_dataset(const Dataset& data, const std::string& source);
