@@ -1,5 +1,5 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(apathy main.cpp command_demo.cpp command_evaluate.cpp command_export.cpp command_import.cpp command_model.cpp command_photo.cpp command_shape.cpp progress.cpp summary.cpp)
+add_executable(apathy main.cpp command_demo.cpp command_evaluate.cpp command_export.cpp command_import.cpp command_model.cpp command_photo.cpp command_shape.cpp progress.cpp reproduction.cpp summary.cpp)
 target_link_libraries(apathy PRIVATE apathy_app CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS apathy RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "exit_codes.hpp"
 #include "progress.hpp"
+#include "reproduction.hpp"
 
 #include "apathy/values.hpp"
 
@@ -14,6 +15,7 @@
 #include "apathy/figures.hpp"
 #include "apathy/ict_import.hpp"
 #include "apathy/rank_selection.hpp"
+#include "apathy/scan_difficulty.hpp"
 #include "sources.hpp"
 
 #include <nlohmann/json.hpp>
@@ -233,10 +235,14 @@ void register_evaluate(CLI::App& app, Action& run) {
         std::string data, out, experiments = "transfer,classify,lambda,space";
         int jobs = 0;
         RankOption ranks;
+        std::string difficulty;
         bool force = false;
     };
     auto o = std::make_shared<Options>();
     cmd->add_option("--data", o->data, "Dataset folder or 'builtin'")->required();
+    cmd->add_option("--scan-difficulty", o->difficulty,
+                    "With --data builtin: the built-in cohort with the difficulty of real scans: none, mild, strong, or "
+                    "style=S,asymmetry=A,levels=L,drift=MM,noise=MM,holes=SHARE (docs/COHORT.md)");
     cmd->add_option("--out", o->out, "Report folder (report.json, report.md, figures as SVG and PNG)")->required();
     cmd->add_option("--experiments", o->experiments, "Comma-separated: transfer, classify, lambda, space (default all)");
     cmd->add_option("--jobs", o->jobs, "Threads to use (default: every core)");
@@ -248,8 +254,15 @@ void register_evaluate(CLI::App& app, Action& run) {
             EvaluationOptions options;
             // The models evaluated are those `apathy train` makes: ranks by cross-validation unless
             // given (the built-in cohort: its recorded cross-validated ranks, unless --ranks says).
-            const bool factored = o->data == "builtin";
-            options.ranks = apply_rank_option(o->ranks, options.train.ranks) && !(factored && o->ranks.text.empty());
+            const ScanDifficulty difficulty = parse_scan_difficulty(o->difficulty);
+            if (difficulty.any() && o->data != "builtin")
+                throw InputError(
+                    "--scan-difficulty applies to --data builtin (apathy import ict --scan-difficulty writes a dataset folder)");
+            // A cohort with scan difficulty is not the one the recorded ranks were chosen on: the
+            // rule chooses its ranks, as `apathy train` would.
+            const bool recorded_ranks = o->data == "builtin" && !difficulty.any() && o->ranks.text.empty();
+            const bool factored = o->data == "builtin" && !difficulty.dense_knobs();
+            options.ranks = apply_rank_option(o->ranks, options.train.ranks) && !recorded_ranks;
             const Existing existing = existing_policy(o->force);
             refuse_existing(report_files(o->out, chosen, options.ranks), existing);  // before the folds
             if (o->jobs < 0) throw InputError("--jobs must be 1 or more");
@@ -261,9 +274,15 @@ void register_evaluate(CLI::App& app, Action& run) {
             // evaluated with the options it trains with everywhere else.
             FactoredDataset builtin;
             Dataset dense;
-            if (factored) {
-                builtin = builtin_cohort().data;
-                if (o->ranks.text.empty()) options.train = builtin_train_options(options.train);
+            if (o->data == "builtin") {
+                IctImportOptions cohort_options = builtin_cohort_options();
+                cohort_options.difficulty = difficulty;
+                builtin = draw_face_cohort(builtin_face(), cohort_options).data;
+                if (recorded_ranks) options.train = builtin_train_options(options.train);
+                if (!factored) {  // noise and holes: every scan formed, the holes imputed
+                    dense = scanned_shapes(builtin, difficulty, cohort_options.seed);
+                    builtin = FactoredDataset{};
+                }
             } else {
                 dense = load_data(o->data);
             }
@@ -284,7 +303,7 @@ void register_evaluate(CLI::App& app, Action& run) {
                 full = factored ? train_model(builtin, final_options) : train_model(dense, final_options);
                 if (ev.ranks)
                     full->rank_reason = ev.ranks->reason;
-                else if (factored && o->ranks.text.empty())
+                else if (recorded_ranks)
                     full->rank_reason = builtin_rank_reason();
             } catch (const Error& e) {
                 finish_progress();
@@ -296,6 +315,7 @@ void register_evaluate(CLI::App& app, Action& run) {
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             nlohmann::json report;
             report["data"] = o->data;
+            report["scan_difficulty"] = describe_scan_difficulty(difficulty);
             report["persons"] = data.person_count();
             report["expressions"] = data.expression_count();
             report["vertices"] = factored ? builtin.vertex_count() : dense.vertex_count();
@@ -314,6 +334,15 @@ void register_evaluate(CLI::App& app, Action& run) {
                                     {"folds", ev.lambda.folds}};
             if (chosen.count("space")) report["space"] = space_json(*full);
             report["ranks"] = ranks_json(full->rank_reason, full->person_rank(), full->expression_rank());
+            // The model keeps the data's order of persons and expressions (both sorted on reading).
+            const ShapeOf shape_of = [&](int person, int expression) -> Eigen::VectorXd {
+                if (full->persons[static_cast<size_t>(person)] != data.persons[static_cast<size_t>(person)] ||
+                    full->expressions[static_cast<size_t>(expression)].name() != data.expressions[static_cast<size_t>(expression)].name())
+                    throw Error("evaluate: the model's persons or expressions are not in the data's order");
+                return factored ? builtin.shape(person, expression) : Eigen::VectorXd(dense.shape(person, expression));
+            };
+            const std::vector<Claim> claims = reproduction_claims(ev, *full, shape_of);
+            report["reproduction"] = reproduction_json(claims);
 
             std::error_code ec;
             std::filesystem::create_directories(o->out, ec);
@@ -334,7 +363,9 @@ void register_evaluate(CLI::App& app, Action& run) {
             if (ev.ranks) figure(rank_curves_figure(*ev.ranks), "fig_ranks");
             report["figures"] = figures;
             std::string md =
-                markdown(ev, o->data, seconds) + "\n" + ranks_markdown(full->rank_reason, full->person_rank(), full->expression_rank());
+                markdown(ev, o->data + (difficulty.any() ? " with scan difficulty " + describe_scan_difficulty(difficulty) : ""), seconds) +
+                "\n" + ranks_markdown(full->rank_reason, full->person_rank(), full->expression_rank());
+            md += "\n" + reproduction_markdown(claims);
             if (chosen.count("space"))
                 md += "\n" + space_markdown(*full) + "![Fig. 1](fig1_expression_space.svg)\n\n![mode spectra](fig_mode_spectra.svg)\n";
             write_file_atomically(folder + "report.json", report.dump(2) + "\n", existing);
