@@ -29,3 +29,8 @@ target_compile_definitions(apathy_photo_truth PRIVATE APATHY_SOURCE_DIR="${PROJE
 # marks that must stay in place, over every face and six emotions (a report, not a timing).
 add_executable(apathy_photo_edits photo_edits.cpp)
 target_link_libraries(apathy_photo_edits PRIVATE apathy_core apathy_testing apathy_app)
+
+# The reproduction table's mechanism (docs/REPRODUCTION.md): the built-in cohort's scan-difficulty
+# knobs swept at fixed ranks, the classification and transfer gaps read off (a report, not a timing).
+add_executable(apathy_difficulty_sweep difficulty_sweep.cpp)
+target_link_libraries(apathy_difficulty_sweep PRIVATE apathy_core apathy_app)

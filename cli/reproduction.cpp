@@ -39,21 +39,36 @@ Claim lines_claim(const Model& m) {
         c.holds = "not measured";
         return c;
     }
-    double length = 0, level_one = 0;
+    // In U3's coordinates (where the star is fitted and Fig. 1 is drawn) every direction counts
+    // alike; in the shape each counts by its energy (the mode-3 Gram's eigenvalue).
+    const Eigen::VectorXd energy = m.hosvd().expression_spectrum.head(m.expression_rank()).cwiseMax(0);
+    double length = 0, level_one = 0, shape_length = 0, shape_off = 0;
+    int points = 0;
     for (const EmotionLine& line : m.star.lines) {
+        const Eigen::VectorXd last = m.expression_coefficients(line.expressions.back()) - m.star.apathy;
         length += std::abs(line.positions.back());
+        shape_length += std::sqrt(energy.dot(last.cwiseAbs2()));
         level_one += (m.expression_coefficients(line.expressions.front()) - m.star.apathy).norm();
+        for (size_t i = 0; i < line.expressions.size(); ++i) {
+            const Eigen::VectorXd r = m.expression_coefficients(line.expressions[i]) - m.star.apathy - line.positions[i] * line.direction;
+            shape_off += energy.dot(r.cwiseAbs2()), ++points;
+        }
     }
-    length /= static_cast<double>(m.star.lines.size());
-    level_one /= static_cast<double>(m.star.lines.size());
-    const double straightness = m.star.residual / length;
+    const double lines = static_cast<double>(m.star.lines.size());
+    length /= lines, level_one /= lines, shape_length /= lines;
+    const double straightness = m.star.residual / length, shape_straightness = std::sqrt(shape_off / points) / shape_length;
     const double neutral = m.neutral_index() >= 0 ? (m.expression_coefficients(m.neutral_index()) - m.star.apathy).norm() / level_one : 0;
-    c.ours = format("RMS distance off the lines %.3f of their length to the last level; neutral %.2f of level 1's distance from apathy",
-                    straightness, neutral);
+    c.ours = format(
+        "RMS distance off the lines %.3f of their length to the last level in U3's coordinates, %.3f in the shape (each "
+        "direction by its energy); neutral %.2f of level 1's distance from apathy",
+        straightness, shape_straightness, neutral);
     const bool straight = straightness <= 0.1, apart = m.neutral_index() < 0 || neutral >= 0.25;
     c.holds = straight && apart ? "yes" : "no";
     c.holds += " (rule: off the lines <= 0.1 of their length, neutral >= 0.25 of level 1's distance)";
-    c.why = !straight ? "the levels bend away from one line (each person's own level spacing and style blur the lines)"
+    c.why = !straight ? (shape_straightness <= 0.1 ? "in U3's coordinates the low-energy directions (each person's own style, the "
+                                                     "neutral's small activations) count as much as the lines' own; in the shape the "
+                                                     "lines are straight"
+                                                   : "the levels bend away from one line (each person's own strength curve and style)")
             : !apart  ? "the neutral face lies close to apathy here: the cohort's neutral has little expression of its own"
                       : "the cohort's expressions are made along lines of action-unit strength, so the star is there by construction "
                         "in its noise-free part";
@@ -166,8 +181,8 @@ Claim classification_claim(const Evaluation& ev) {
         c.ours += format("; the star rule %.1f%%", 100 * ev.classification.at("apathy_angular").accuracy);
     const bool gap = p2 - b >= 0.2;
     c.holds = std::string(gap ? "yes" : "no") + " (rule: prop2 at least 20 points above the baseline)";
-    c.why = gap ? (p2 > 0.8 ? "the gap holds; both models classify far better than on BU-3DFE, whose levels and styles are each "
-                              "person's own and whose scans are noisy"
+    c.why = gap ? (p2 > 0.8 ? "the gap holds, and the proposed model reads far more than the paper's 60% (see docs/REPRODUCTION.md for "
+                              "what this data lacks of BU-3DFE's)"
                             : "the gap holds")
                 : "the baseline does not overfit here: its expression coefficients stay near the training expressions, so the "
                   "nearest centroid reads them as well as the proposed models'";

@@ -157,6 +157,30 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
     CHECK(report["space"]["lines"].size() == 6);
     CHECK(report["space"]["expressions"].size() == 25);
     CHECK(report["space"]["neutral_distance_to_apathy"].get<double>() > 0);  // neutral is not apathy
+    // The reproduction table on the planted star: exact lines meeting off the neutral, levels
+    // evenly along them (so level 4 follows from levels 1-3), and no 68 landmarks to fit.
+    const auto& claims = report["reproduction"];
+    REQUIRE(claims.size() == 8);
+    CHECK(claims[0]["claim"].get<std::string>().rfind("Fig. 1", 0) == 0);
+    CHECK(claims[0]["holds"].get<std::string>().rfind("yes", 0) == 0);
+    CHECK(claims[1]["holds"].get<std::string>().rfind("yes", 0) == 0);
+    CHECK(claims[1]["ours"].get<std::string>().find("off by 0.000") != std::string::npos);
+    CHECK(claims[6]["claim"].get<std::string>().rfind("Sec. VII", 0) == 0);
+    CHECK(claims[6]["ours"].get<std::string>().find("baseline") != std::string::npos);
+    CHECK(claims[7]["holds"] == "not measured");
+    std::ifstream md_in(w.at("report/report.md"));
+    const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+    CHECK(md.find("## Reproduction: the paper's claims on this data") != std::string::npos);
+    // Scan difficulty is the built-in cohort's; a folder's scans are what they are.
+    auto expect_bad = [](const Run& bad, const std::string& fragment) {
+        CAPTURE(bad.err);
+        CHECK(bad.code == 2);
+        CHECK(line_count(bad.err) == 1);
+        CHECK(bad.err.find(fragment) != std::string::npos);
+    };
+    expect_bad(run("evaluate --data " + w.at("data") + " --out " + w.at("r5") + " --scan-difficulty mild"), "applies to --data builtin");
+    expect_bad(run("evaluate --data builtin --out " + w.at("r5") + " --scan-difficulty style=lots"), "style needs a number");
+    CHECK(!fs::exists(w.at("r5")));
     CHECK(run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --experiments magic").code == 2);
     const Run bad_jobs = run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --jobs -1");
     CHECK(bad_jobs.code == 2);
