@@ -181,6 +181,9 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
     expect_bad(run("evaluate --data " + w.at("data") + " --out " + w.at("r5") + " --scan-difficulty mild"), "applies to --data builtin");
     expect_bad(run("evaluate --data builtin --out " + w.at("r5") + " --scan-difficulty style=lots"), "style needs a number");
     CHECK(!fs::exists(w.at("r5")));
+    expect_bad(run("import ict --facekit " + w.at("nokit") + " --out " + w.at("scans") + " --scan-difficulty holes=3"),
+               "holes needs a number in 0..1");
+    CHECK(!fs::exists(w.at("scans")));
     CHECK(run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --experiments magic").code == 2);
     const Run bad_jobs = run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --jobs -1");
     CHECK(bad_jobs.code == 2);

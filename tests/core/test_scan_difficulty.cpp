@@ -1,6 +1,7 @@
 // The built-in cohort with the difficulty of real scans (scan_difficulty.hpp): every knob at zero
 // leaves today's draws alone, and each knob does to the shapes what it says, read back from the
 // truth the cohort records.
+#include "apathy/dataset_io.hpp"
 #include "apathy/error.hpp"
 #include "apathy/ict_import.hpp"
 #include "apathy/scan_difficulty.hpp"
@@ -8,7 +9,12 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 using namespace apathy;
 
@@ -216,4 +222,26 @@ TEST_CASE("scan difficulty options: presets, knobs and bad input") {
     CHECK_THROWS_WITH_AS(parse_scan_difficulty("colour=1"), doctest::Contains("unknown knob 'colour'"), InputError);
     CHECK_THROWS_WITH_AS(parse_scan_difficulty("hard"), doctest::Contains("not NAME=VALUE"), InputError);
     CHECK_THROWS_WITH_AS(parse_scan_difficulty("noise=-1"), doctest::Contains("noise needs"), InputError);
+}
+
+TEST_CASE("a cohort with scan difficulty written as files: the scans as drawn, the knobs and each person's draws in truth.json") {
+    namespace fs = std::filesystem;
+    const fs::path folder = fs::temp_directory_path() / ("apathy_scans_" + std::to_string(::getpid()));
+    fs::remove_all(folder);
+    IctImportOptions options = builtin_cohort_options(2, 5);
+    options.difficulty = parse_scan_difficulty("style=0.3,noise=0.2");
+    const IctCohort cohort = draw_face_cohort(builtin_face(), options);
+    write_ict_cohort(cohort, options, folder.string());
+    const Dataset written = read_dataset(folder.string());
+    const Dataset scans = scanned_shapes(cohort.data, options.difficulty, options.seed);
+    REQUIRE(written.shapes.cols() == scans.shapes.cols());
+    CHECK((written.shapes - scans.shapes).cwiseAbs().maxCoeff() < 1e-4);  // the OBJ files' precision
+    // The noise is there: the written scans are not the factored cohort's noise-free shapes.
+    CHECK((written.shapes - cohort.data.dense().shapes).cwiseAbs().maxCoeff() > 0.3);
+    std::ifstream in(folder / "truth" / "truth.json");
+    const auto truth = nlohmann::json::parse(in);
+    CHECK(truth["scan_difficulty"] == "style=0.3,asymmetry=0,levels=0,drift=0,noise=0.2,holes=0");
+    CHECK(truth["persons"][1]["style"].get<std::vector<double>>() == cohort.people[1].style);
+    CHECK_FALSE(truth["persons"][1].contains("asymmetry"));
+    fs::remove_all(folder);
 }
