@@ -6,7 +6,8 @@
 // against the proposed models) and Fig. 5(c)'s expression transfer.
 //
 // Run: build/benchmarks/apathy_difficulty_sweep [--save DIR]   (DIR/difficulty_sweep.svg and .png)
-// Noise and holes are left out: they need every shape formed and imputed (minutes a cohort).
+//      build/benchmarks/apathy_difficulty_sweep --noise yes      (scanner noise alone, 0.05-0.6 mm, at 38 x 9)
+// Holes are left out: they need every shape formed and imputed (many minutes a cohort).
 #include "apathy/experiments.hpp"
 #include "apathy/figures.hpp"
 #include "apathy/ict_import.hpp"
@@ -39,7 +40,9 @@ Outcome evaluate_at(const ScanDifficulty& difficulty, int person_rank, int expre
     options.train.ranks.person_rank = person_rank;
     options.train.ranks.expression_rank = expression_rank;
     options.transfer = options.classify = true;
-    const Evaluation ev = evaluate(data, options);
+    // Noise (or holes) needs every scan formed: the dense evaluation.
+    const Evaluation ev =
+        difficulty.dense_knobs() ? evaluate(scanned_shapes(data, difficulty, cohort_options.seed), options) : evaluate(data, options);
     Outcome o;
     o.baseline = ev.classification.at("baseline").accuracy;
     o.prop1 = ev.classification.at("prop1").accuracy;
@@ -61,8 +64,25 @@ ScanDifficulty scaled(double t) {
 
 int main(int argc, char** argv) {
     std::string save;
-    for (int i = 1; i + 1 < argc; i += 2)
+    bool noise = false;
+    for (int i = 1; i + 1 < argc; i += 2) {
         if (std::string(argv[i]) == "--save") save = argv[i + 1];
+        if (std::string(argv[i]) == "--noise") noise = std::string(argv[i + 1]) == "yes";
+    }
+    if (noise) {  // scanner noise alone, at the recorded ranks (each cohort formed densely: minutes)
+        std::printf(
+            "| knobs | ranks | baseline | prop1 | prop2 | star rule | (c) baseline median | (c) prop1 median |\n"
+            "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+        for (double mm : {0.05, 0.1, 0.3, 0.6}) {
+            ScanDifficulty d;
+            d.noise_mm = mm;
+            const Outcome o = evaluate_at(d, 38, 9);
+            std::printf("| noise alone (%s) | 38 x 9 | %.3f | %.3f | %.3f | %.3f | %.4f | %.4f |\n", describe_scan_difficulty(d).c_str(),
+                        o.baseline, o.prop1, o.prop2, o.star, o.baseline_transfer, o.prop1_transfer);
+            std::fflush(stdout);
+        }
+        return 0;
+    }
     const std::vector<std::pair<int, int>> ranks = {{38, 9}, {65, 10}};
     std::vector<Setting> path, alone;
     for (double t : {0.0, 0.25, 0.5, 1.0, 1.5, 2.0}) path.push_back({"all four x " + std::to_string(t).substr(0, 4), t, scaled(t)});

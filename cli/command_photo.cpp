@@ -188,10 +188,12 @@ int fit_photo(const Options& o) {
                     static_cast<int>(face.points.cols()), fit.iterations);
         std::printf("head: %.2f x the training persons' RMS distance from the mean person (the farthest training person: %.2f)\n",
                     fit.head_distance, fit.farthest_training_person);
+        // The landmark fit reads the nearest half-line to its fitted expression coordinates,
+        // which says nothing of how far off the star the face is (docs/MODEL.md, "Reading a
+        // landmark fit"), so no such figure is printed.
         if (model.star.available && fit.shape.reading.line >= 0)
-            std::printf("reads as %s (nearest emotion %s at strength %.3f, off the star by %.0f%% of its distance from apathy)\n",
-                        describe_reading(fit.shape.reading).c_str(), fit.shape.reading.emotion.c_str(), fit.shape.reading.strength,
-                        100 * fit.shape.reading.off_star);
+            std::printf("reads as %s (the nearest emotion line to the fitted expression coordinates, at strength %.3f)\n",
+                        describe_reading(fit.shape.reading).c_str(), fit.shape.reading.strength);
         results.push_back({fit, record});
     }
     if (!o.overlay.empty()) write_png(overlay, o.overlay, existing);
