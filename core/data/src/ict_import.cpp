@@ -126,8 +126,6 @@ IctPerson draw_person(Random& rng, const EmotionRecipe& recipe, Eigen::Index ide
     return person;
 }
 
-// The person's expression as coefficients over the kit's expression shapes: the neutral's units, or
-// the emotion's units at the person's strength for the level, times the person's mix.
 // The strength of an emotion's level for the person, with their own level spacing when drawn.
 double strength_of(const IctPerson& person, const ExpressionLabel& label) {
     const double strength = person.intensity.at(label.emotion) * std::pow(label.level / 4.0, person.curve_exponent);
@@ -135,6 +133,8 @@ double strength_of(const IctPerson& person, const ExpressionLabel& label) {
     return gain == person.level_gain.end() ? strength : strength * gain->second.at(static_cast<size_t>(label.level - 1));
 }
 
+// The person's expression as coefficients over the kit's expression shapes: the neutral's units, or
+// the emotion's units at the person's strength for the level, times the person's mix.
 Eigen::VectorXd expression_of(const IctPerson& person, const ExpressionLabel& label, const EmotionRecipe& recipe,
                               const std::map<std::string, Eigen::VectorXd>& unit_weights, Eigen::Index shape_count) {
     Eigen::VectorXd expression = Eigen::VectorXd::Zero(shape_count);
