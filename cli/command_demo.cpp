@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include "apathy/cohort.hpp"
+#include "apathy/error.hpp"
 #include "apathy/ict_import.hpp"
 
 #include <iostream>
@@ -12,7 +13,7 @@ namespace apathy::cli {
 void register_demo_data(CLI::App& app, Action& run) {
     auto* cmd = app.add_subcommand("demo-data", "Write the built-in demo cohort (manifest.csv + OBJ + truth/) to a folder");
     struct Options {
-        std::string out;
+        std::string out, difficulty;
         int persons = 100;
         uint64_t seed = 1;
         bool procedural = false, force = false;
@@ -22,10 +23,16 @@ void register_demo_data(CLI::App& app, Action& run) {
     cmd->add_option("--persons", o->persons, "Number of persons (default 100)")->check(CLI::Range(1, 100000));
     cmd->add_option("--seed", o->seed, "Random seed (default 1); the same seed gives byte-identical files");
     cmd->add_flag("--procedural", o->procedural, "The procedural face (--data procedural) instead of the real one (--data builtin)");
+    cmd->add_option("--scan-difficulty", o->difficulty,
+                    "The real face's cohort with the difficulty of real scans: none (default), mild, strong, or "
+                    "style=S,asymmetry=A,levels=L,drift=MM,noise=MM,holes=SHARE (docs/COHORT.md)");
     add_force_flag(cmd, o->force);
     cmd->callback([&run, o] {
         run = [o] {
             int persons = 0, expressions = 0, vertices = 0;
+            const ScanDifficulty difficulty = parse_scan_difficulty(o->difficulty);
+            if (o->procedural && difficulty.any())
+                throw InputError("--scan-difficulty is the real face's (the procedural face has its own noise)");
             if (o->procedural) {
                 CohortSpec spec;
                 spec.persons = o->persons;
@@ -34,8 +41,9 @@ void register_demo_data(CLI::App& app, Action& run) {
                 write_cohort(cohort, o->out, existing_policy(o->force));
                 persons = cohort.data.person_count(), expressions = cohort.data.expression_count(), vertices = cohort.data.vertex_count();
             } else {
-                const IctImportOptions options = builtin_cohort_options(o->persons, o->seed);
-                const IctCohort cohort = builtin_cohort(o->persons, o->seed);
+                IctImportOptions options = builtin_cohort_options(o->persons, o->seed);
+                options.difficulty = difficulty;
+                const IctCohort cohort = draw_face_cohort(builtin_face(), options);
                 write_ict_cohort(cohort, options, o->out, existing_policy(o->force));
                 persons = cohort.data.person_count(), expressions = cohort.data.expression_count(), vertices = cohort.data.vertex_count();
             }

@@ -184,6 +184,8 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
     expect_bad(run("import ict --facekit " + w.at("nokit") + " --out " + w.at("scans") + " --scan-difficulty holes=3"),
                "holes needs a number in 0..1");
     CHECK(!fs::exists(w.at("scans")));
+    expect_bad(run("demo-data --procedural --scan-difficulty mild --out " + w.at("scans")), "the real face's");
+    CHECK(!fs::exists(w.at("scans")));
     CHECK(run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --experiments magic").code == 2);
     const Run bad_jobs = run("evaluate --data " + w.at("data") + " --out " + w.at("r2") + " --jobs -1");
     CHECK(bad_jobs.code == 2);
