@@ -16,6 +16,7 @@ add_executable(test_core
   core/test_folds.cpp
   core/test_gltf_export.cpp
   core/test_hosvd.cpp
+  core/test_image.cpp
   core/test_ict_import.cpp
   core/test_landmark_fit.cpp
   core/test_layouts.cpp

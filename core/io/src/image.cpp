@@ -62,6 +62,11 @@ Image decode_image(const std::string& bytes, const std::string& source) {
     if (w <= 0 || h <= 0 || static_cast<long long>(w) * h > kMaxImagePixels)
         throw InputError(source, std::to_string(w) + " x " + std::to_string(h) + " pixels: more than the " +
                                      std::to_string(kMaxImagePixels / 1'000'000) + " megapixels apathy reads");
+    // PNM's pixels are raw bytes after the header: a file shorter than its header's size is
+    // truncated, and Debian's stb reads past the end of such a file (a fuzzer found it crash).
+    if (format && std::string(format) == "PNM" && static_cast<long long>(w) * h * channels > static_cast<long long>(bytes.size()))
+        throw InputError(source, "cannot read PNM image: " + std::to_string(w) + " x " + std::to_string(h) +
+                                     " pixels named, but the file is too short to hold them (truncated)");
     unsigned char* pixels = stbi_load_from_memory(data, length, &w, &h, &channels, 4);
     if (!pixels) {
         const char* reason = stbi_failure_reason();
