@@ -20,13 +20,6 @@ std::string format(const char* pattern, double a, double b = 0, double c = 0, do
     return text;
 }
 
-double median_of(std::vector<double> v) {
-    if (v.empty()) return std::nan("");
-    std::sort(v.begin(), v.end());
-    const size_t m = v.size() / 2;
-    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 // Fig. 1: how straight the lines are against their length, and how far neutral is from apathy
 // against level 1.
 Claim lines_claim(const Model& m) {
@@ -113,7 +106,7 @@ Claim synthesis_claim(const Model& m) {
         c.holds = "not measured";
         return c;
     }
-    const double error = median_of(errors);
+    const double error = quantile(errors, 0.5);
     c.ours = format(
         "level 4 predicted by the star of levels 1-3 (extrapolated along each line): off by %.3f of its distance from "
         "apathy (median of the emotions; worst %.3f)",
@@ -266,7 +259,7 @@ Claim landmark_claim(const Model& m, const ShapeOf& shape_of) {
     c.ours = format(
         "levels 3-4 read right %.1f%%; fitted face %.2f mm from the truth (median mean over vertices, after a similarity); "
         "the neutral's fit morphed to level 4: %.2f mm from the person's own",
-        100.0 * read_right / read_all, median_of(fit_errors), median_of(morph_errors));
+        100.0 * read_right / read_all, quantile(fit_errors, 0.5), quantile(morph_errors, 0.5));
     c.holds =
         "not a measured claim in the paper; ours on the training persons' own 68 vertices, not a detector's (docs/PHOTO_BENCHMARK.md)";
     c.why = "the paper shows one photo; real detector points are 2.5-7 mm off the model's vertices, which this row leaves out";

@@ -43,12 +43,11 @@ int refine_low_rank(Dataset& data, const std::vector<std::vector<int>>& missing_
     return std::min(iteration, max_iterations);
 }
 
-}  // namespace
-
-int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iterations) {
+// The first guess of every missing vertex (`missing_vertices[column]`, empty for a whole scan):
+// the person's mean plus the expression's mean minus the overall mean, over the whole scans.
+// Every person and every expression needs one whole scan.
+void start_from_means(Dataset& data, const std::vector<std::vector<int>>& missing_vertices) {
     const int P = data.person_count(), E = data.expression_count();
-    if (missing.size() != static_cast<size_t>(P) * E) throw Error("impute: mask size does not match the dataset");
-    // Every person and every expression needs one real shape for the starting guess.
     Eigen::MatrixXd person_mean = Eigen::MatrixXd::Zero(data.shapes.rows(), P),
                     expression_mean = Eigen::MatrixXd::Zero(data.shapes.rows(), E);
     Eigen::VectorXi person_count = Eigen::VectorXi::Zero(P), expression_count = Eigen::VectorXi::Zero(E);
@@ -56,7 +55,7 @@ int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iter
     int known = 0;
     for (int e = 0; e < E; ++e)
         for (int p = 0; p < P; ++p)
-            if (!missing[static_cast<size_t>(data.column(p, e))]) {
+            if (missing_vertices[static_cast<size_t>(data.column(p, e))].empty()) {
                 person_mean.col(p) += data.shape(p, e), ++person_count[p];
                 expression_mean.col(e) += data.shape(p, e), ++expression_count[e];
                 overall += data.shape(p, e), ++known;
@@ -71,34 +70,35 @@ int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iter
     for (int p = 0; p < P; ++p) person_mean.col(p) /= person_count[p];
     for (int e = 0; e < E; ++e) expression_mean.col(e) /= expression_count[e];
     for (int e = 0; e < E; ++e)
-        for (int p = 0; p < P; ++p)
-            if (missing[static_cast<size_t>(data.column(p, e))])
-                data.shapes.col(data.column(p, e)) = person_mean.col(p) + expression_mean.col(e) - overall;
+        for (int p = 0; p < P; ++p) {
+            const auto c = data.column(p, e);
+            for (int v : missing_vertices[static_cast<size_t>(c)])
+                data.shapes.col(c).segment<3>(3 * v) =
+                    person_mean.col(p).segment<3>(3 * v) + expression_mean.col(e).segment<3>(3 * v) - overall.segment<3>(3 * v);
+        }
+}
 
+}  // namespace
+
+int impute_missing(Dataset& data, const std::vector<char>& missing, int max_iterations) {
+    if (missing.size() != static_cast<size_t>(data.person_count()) * data.expression_count())
+        throw Error("impute: mask size does not match the dataset");
     std::vector<std::vector<int>> rows(missing.size());
     for (size_t c = 0; c < missing.size(); ++c)
         if (missing[c])
             for (int v = 0; v < data.vertex_count(); ++v) rows[c].push_back(v);
+    start_from_means(data, rows);
     return refine_low_rank(data, rows, max_iterations);
 }
 
 int impute_missing_vertices(Dataset& data, const std::vector<std::vector<int>>& missing_vertices, int max_iterations) {
-    const int P = data.person_count(), E = data.expression_count();
-    if (missing_vertices.size() != static_cast<size_t>(P) * E) throw Error("impute: mask size does not match the dataset");
+    if (missing_vertices.size() != static_cast<size_t>(data.person_count()) * data.expression_count())
+        throw Error("impute: mask size does not match the dataset");
     const int N = data.vertex_count();
     for (const auto& vertices : missing_vertices)
         for (int v : vertices)
             if (v < 0 || v >= N) throw Error("impute: a missing vertex is out of range");
-    // The starting guess from the whole scans, as impute_missing starts from the known shapes.
-    std::vector<char> whole(missing_vertices.size());
-    for (size_t c = 0; c < whole.size(); ++c) whole[c] = !missing_vertices[c].empty();
-    Dataset guess = data;
-    impute_missing(guess, whole, 0);
-    for (size_t c = 0; c < whole.size(); ++c)
-        for (int v : missing_vertices[c])
-            data.shapes.col(static_cast<Eigen::Index>(c)).segment<3>(3 * v) =
-                guess.shapes.col(static_cast<Eigen::Index>(c)).segment<3>(3 * v);
-
+    start_from_means(data, missing_vertices);
     return refine_low_rank(data, missing_vertices, max_iterations);
 }
 
