@@ -68,7 +68,7 @@ void BM_headless_snapshot_1024x768(benchmark::State& state) {
     set_emotion_strength(s, 3, 3.0f);
     const std::string path = (std::filesystem::temp_directory_path() / "apathy_bench_snapshot.png").string();
     for (auto _ : state) {
-        s.expression_dirty = true;
+        ++s.expression_version;
         write_png(render_state(s, 1024, 768), path, Existing::replace);  // the same scratch file each time
     }
     std::filesystem::remove(path);

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # README command 1: install what is missing, build, and open the viewer on the built-in cohort.
-# Without a display (no DISPLAY), it runs under xvfb-run and saves a screenshot instead.
+# Only the viewer is built (no tests, benchmarks, command line or Python module: scripts/test.sh
+# builds those). Without a display (no DISPLAY), it runs under xvfb-run and saves a screenshot.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/install-deps.sh
-scripts/build.sh
+scripts/install-deps.sh --viewer
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DAPATHY_BUILD_TESTS=OFF -DAPATHY_BUILD_BENCHMARKS=OFF \
+      -DAPATHY_BUILD_CLI=OFF -DAPATHY_BUILD_PYTHON=OFF -DAPATHY_BUILD_FUZZ=OFF >/dev/null
+cmake --build build --parallel 2 --target apathy-viewer
 if [ -n "${DISPLAY:-}" ]; then
   exec build/viewer/apathy-viewer "$@"
 fi

@@ -1,30 +1,35 @@
 #!/usr/bin/env bash
 # Installs the Debian packages apathy needs, only those missing (sudo when not root), then the
 # Khronos glTF validator for the export tests (npm, into tools/gltf-validator, from its lock file).
-# --tests adds the style checks' tools (clang-format, clang-tidy); --sanitizers what the clang
-# sanitizer and fuzzing build needs.
+#   install-deps.sh              everything the whole build needs (CLI, viewer, Python, tests, benchmarks)
+#   install-deps.sh --viewer     only what the viewer needs (scripts/demo.sh): no test tools, no npm
+#   install-deps.sh --tests      everything, and the style checks' tools (clang-format, clang-tidy)
+#   install-deps.sh --sanitizers everything, and what the clang sanitizer and fuzzing build needs
 set -euo pipefail
+mode=${1:-}
 
+# The library and the viewer (a window under Xvfb when there is no display).
 packages=(
   cmake ninja-build g++ pkg-config
   libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
-  doctest-dev libbenchmark-dev python3-numpy
   libglfw3-dev libimgui-dev libglm-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libstb-dev
   libdlib-dev libdlib-data
-  xvfb xauth xdotool
-  libtinygltf-dev
-  pybind11-dev python3-dev
+  xvfb xauth
 )
-# The glTF validator runs on Node.js: Debian's, unless a node and npm are already installed.
-if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
-  packages+=(nodejs npm)
+if [ "$mode" != "--viewer" ]; then
+  # The tests, the benchmarks, the Python module, and the glTF validator (on Node.js: Debian's,
+  # unless a node and npm are already installed).
+  packages+=(doctest-dev libbenchmark-dev python3-numpy xdotool libtinygltf-dev pybind11-dev python3-dev)
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    packages+=(nodejs npm)
+  fi
 fi
 # The test suite checks the layout (.clang-format) and the library's lint (.clang-tidy).
-if [ "${1:-}" = "--tests" ]; then
+if [ "$mode" = "--tests" ]; then
   packages+=(clang-format clang-tidy)
 fi
 # scripts/test-sanitizers.sh builds with clang: its sanitizer and libFuzzer runtimes, and OpenMP.
-if [ "${1:-}" = "--sanitizers" ]; then
+if [ "$mode" = "--sanitizers" ]; then
   packages+=(clang libclang-rt-14-dev libomp-14-dev)
 fi
 
@@ -43,6 +48,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive "${run_as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+[ "$mode" = "--viewer" ] && exit 0
 validator="$(cd "$(dirname "$0")/../tools/gltf-validator" && pwd)"
 if [ ! -f "$validator/node_modules/gltf-validator/package.json" ]; then
   echo "installing the glTF validator (npm ci in tools/gltf-validator)"

@@ -78,7 +78,7 @@ endif()
 
 if(APATHY_BUILD_VIEWER AND TARGET apathy)
   # The panels' actions and the scene file, without a window.
-  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_materials.cpp viewer/test_viewer_files.cpp)
+  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_materials.cpp viewer/test_requests.cpp viewer/test_viewer_files.cpp)
   target_link_libraries(test_viewer PRIVATE apathy_viewer_logic apathy_testing apathy_app doctest::doctest)
   doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
 

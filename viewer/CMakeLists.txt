@@ -17,10 +17,11 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_library(apathy_viewer_logic STATIC
-  state/app_state.cpp state/camera.cpp state/files.cpp state/history.cpp state/materials.cpp state/scene.cpp)
+  state/app_state.cpp state/camera.cpp state/files.cpp state/history.cpp state/materials.cpp state/requests.cpp state/scene.cpp)
 # The scene reader takes integers through the library's own checked helper (core/internal/).
 target_include_directories(apathy_viewer_logic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/state PRIVATE ${PROJECT_SOURCE_DIR}/core/internal)
-target_link_libraries(apathy_viewer_logic PUBLIC apathy_core glm::glm PRIVATE nlohmann_json::nlohmann_json)
+# Opening a model goes through the programs' shared sources (app/: --data, --model, builtin).
+target_link_libraries(apathy_viewer_logic PUBLIC apathy_core glm::glm PRIVATE apathy_app nlohmann_json::nlohmann_json)
 
 # Shaders are embedded into the binary at build time.
 set(APATHY_SHADERS ${PROJECT_SOURCE_DIR}/shaders/mesh.vert ${PROJECT_SOURCE_DIR}/shaders/mesh.frag

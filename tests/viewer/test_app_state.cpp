@@ -37,8 +37,19 @@ TEST_CASE("a fresh state shows person 0 at apathy") {
     CHECK(s.person == small_model()->person_coefficients(0));
     CHECK(s.expression == small_model()->apathy_coefficients());
     CHECK(s.person_weights.sum() == doctest::Approx(1));
-    CHECK(s.person_dirty);
-    CHECK(s.expression_dirty);
+}
+
+TEST_CASE("each person or expression action counts a change, so the mesh view and the photo edit catch up") {
+    AppState s = fresh();
+    const uint64_t person = s.person_version, expression = s.expression_version;
+    set_emotion_strength(s, 0, 2.0f);
+    CHECK(s.expression_version > expression);
+    CHECK(s.person_version == person);  // the person's mesh is not re-contracted for an expression
+    select_person(s, 1);
+    CHECK(s.person_version > person);
+    const uint64_t after = s.expression_version;
+    CHECK_THROWS(set_emotion_strength(s, 99, 1.0f));  // refused: nothing changed
+    CHECK(s.expression_version == after);
 }
 
 TEST_CASE("person panel: pick, mix with weights that keep summing to one, morph A to B, random") {
@@ -221,7 +232,7 @@ TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders 
     open_photo(s, (dir / "photo.png").string(), (dir / "photo.pts").string());
     REQUIRE(s.error.empty());
     CHECK(s.photo.points.cols() == 68);
-    const uint64_t generation = s.photo.generation;
+    const uint64_t generation = s.photo.generation, person_version = s.person_version;
     s.photo.fit_options = exact_point_options();  // the model's own vertices, the jaw's on the silhouette
     s.photo.fit_options.slide_contour = true;
     fit_photo(s);
@@ -229,7 +240,7 @@ TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders 
     CHECK(s.photo.shown);
     CHECK(std::abs(s.photo.camera.yaw_pitch_roll()[0] - 15) < 4);
     CHECK(s.photo.reprojection_error_px < 2);
-    CHECK(s.person_dirty);
+    CHECK(s.person_version > person_version);
     CHECK(current_reading(s).line == s.model->star.line_of("surprise"));
     // The sliders go on from the fitted expression.
     const Eigen::VectorXd fitted = s.expression;

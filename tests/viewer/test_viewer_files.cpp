@@ -78,11 +78,12 @@ TEST_CASE("undo and redo walk back and forth over person and expression edits, a
     history.commit(s);
     s = make_state(other, "other");
     history.commit(s);
+    const uint64_t person_version = s.person_version;
     REQUIRE(history.undo(s));
     CHECK(s.model == model);
     CHECK(s.model_source == "planted");
     CHECK(s.expression == model->apathy_coefficients());
-    CHECK(s.person_dirty);
+    CHECK(s.person_version != person_version);
 }
 
 TEST_CASE("the emotion slider follows the axes and the plot, and the morph's A and B say when they apply") {

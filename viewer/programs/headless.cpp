@@ -15,6 +15,7 @@ namespace apathy::viewer {
 Image render_state(AppState& state, int width, int height) {
     OffscreenContext context(width, height);
     MeshView view;
+    update_photo_edit(state);
     view.sync(state);
     view.draw(state, 0, 0, width, height);
     if (state.display.heat_map) {
@@ -59,7 +60,8 @@ Image render_grid(AppState& state, Grid grid, int cell_width, int cell_height) {
             } else {
                 state.expression = m.star.point(r, columns[static_cast<size_t>(c)]);
             }
-            state.expression_dirty = true;
+            ++state.expression_version;
+            update_photo_edit(state);
             view.sync(state);
             // GL viewports count from the bottom; row 0 is drawn at the top.
             view.draw(state, label_width + c * cell_width, height - header - (r + 1) * cell_height, cell_width, cell_height, first);

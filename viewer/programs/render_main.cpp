@@ -155,7 +155,7 @@ int render_and_write(AppState& state, const RenderOptions& o) {
         const std::vector<std::string> files =
             write_morph_frames(*state.model, state.expression, o.morph_to, o.frames, o.out, o.existing(), [&](const Eigen::VectorXd& u3) {
                 state.expression = u3;
-                state.expression_dirty = true;
+                ++state.expression_version;
                 return render_state(state, w, h);
             });
         std::cout << "wrote " << files.size() << " frames to " << o.out << "\n";

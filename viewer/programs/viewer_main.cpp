@@ -4,16 +4,14 @@
 #include "image.hpp"
 #include "layout_check.hpp"
 #include "mesh_view.hpp"
-#include "scene.hpp"
+#include "requests.hpp"
 #include "thumbnails.hpp"
 #include "ui.hpp"
 
 #include "startup.hpp"
 
 #include "apathy/error.hpp"
-#include "apathy/mesh_io.hpp"
 #include "exit_codes.hpp"
-#include "sources.hpp"
 
 #include <GL/gl.h>
 #include <GLFW/glfw3.h>
@@ -136,22 +134,6 @@ void save_window(int width, int height, const std::string& path, Existing existi
 /// True when zenity (the desktop's file dialog) is on PATH.
 bool have_zenity() { return std::system("command -v zenity >/dev/null 2>&1") == 0; }
 
-std::shared_ptr<const Model> load_shared(const std::string& source) { return std::make_shared<const Model>(load_source(source)); }
-
-// Opens what the user typed in the Export panel: a scene (.json), a model file or a dataset folder.
-void open_path(AppState& state, const std::string& path) {
-    if (path.size() > 5 && path.substr(path.size() - 5) == ".json") {
-        const Scene scene = load_scene(path);
-        AppState next = state;
-        if (scene.model_source != state.model_source) next = make_state(load_shared(scene.model_source), scene.model_source);
-        apply_scene(next, scene);
-        state = next;
-    } else {
-        state = make_state(load_shared(path), path);
-    }
-    state.status = "opened " + path;
-}
-
 // The 3D view is the part of the window between the panels (or all of it without the UI), in
 // window or framebuffer pixels (`pixel_ratio` = framebuffer / window width).
 void view_rect(const AppState& s, const UiContext& ui, int width, float pixel_ratio, int& x, int& w) {
@@ -164,12 +146,6 @@ void view_rect(const AppState& s, const UiContext& ui, int width, float pixel_ra
     }
     x = static_cast<int>(left * pixel_ratio);
     w = std::max(1, width - static_cast<int>((left + right) * pixel_ratio));
-}
-
-// An export's error as the window shows it: a refused replacement says how to allow it.
-std::string export_error(const Error& e) {
-    if (dynamic_cast<const FileExistsError*>(&e)) return std::string(e.what()) + " (tick 'replace existing files' in Export)";
-    return e.what();
 }
 
 }  // namespace
@@ -228,7 +204,11 @@ public:
             glfwGetWindowSize(window_, &win_w_, &win_h_);
             read_mouse();
             apply_keys();
+            // Undo, redo and opening before the panels and again after them (for their buttons),
+            // so the panels, the face and a screenshot pressed with them all show the result.
+            apply_edits(state_, ui_.requests, ui_.paths, history_, &recent_);
             draw_panels();
+            apply_edits(state_, ui_.requests, ui_.paths, history_, &recent_);
             update_face();
             draw_frame();
             carry_out_requests();
@@ -300,13 +280,13 @@ private:
     void apply_keys() {
         const KeyPresses keys = g_keys;
         g_keys = KeyPresses{};
+        // The keys ask what the panels' buttons ask: one path for each action.
         if (keys.screenshot > 0) ui_.requests.screenshot = true;
+        ui_.requests.undo = ui_.requests.undo || keys.undo;
+        ui_.requests.redo = ui_.requests.redo || keys.redo;
         if (keys.toggle_ui) state_.display.show_ui = !state_.display.show_ui;
         if (keys.frame) reset_view(state_);
         if (keys.help) ui_.show_help = !ui_.show_help;
-        // Undo and redo apply before this frame is drawn (and before a screenshot pressed with them).
-        if (keys.undo && !history_.undo(state_)) state_.status = "nothing to undo";
-        if (keys.redo && !history_.redo(state_)) state_.status = "nothing to redo";
         if (keys.open) open_file_browser(ui_, FileBrowser::Purpose::open_model);
         if (keys.quit) glfwSetWindowShouldClose(window_, GLFW_TRUE);
         if (keys.dismiss) {  // the frontmost thing closes: the error, else the help, else the browser
@@ -340,6 +320,7 @@ private:
     // are made (then the loop idles again). The first frame only starts them off (their meshes
     // and shapes are made on another thread), so the window shows the face as soon as it can.
     void update_face() {
+        update_photo_edit(state_);
         try {
             view_.sync(state_);
         } catch (const Error& e) {
@@ -363,7 +344,7 @@ private:
             try {
                 save_screenshots();
             } catch (const Error& e) {
-                state_.error = export_error(e);
+                state_.error = error_text(e);
             }
             ui_.requests.screenshot = false;
         }
@@ -378,43 +359,18 @@ private:
         } while (extra_screenshots_-- > 0);
     }
 
-    // The panels' one-shot requests (exports, opening, undo); a failed one leaves the state as it was.
+    // After the frame: a screenshot with the panels, the file exports, the undo step.
     void carry_out_requests() {
-        UiRequests& r = ui_.requests;
-        try {
-            if (r.screenshot) save_screenshots();
-            if (r.export_obj) {
-                const Eigen::VectorXd shape = current_shape(state_);
-                state_.status = "wrote " + write_numbered(ui_.paths.mesh, ui_.paths.existing(), [&](const std::string& path, Existing e) {
-                                    write_obj(path, shape, state_.model->faces, e);
-                                });
+        if (ui_.requests.screenshot) {
+            try {
+                save_screenshots();
+            } catch (const Error& e) {
+                state_.error = error_text(e);
             }
-            if (r.export_gltf)
-                write_numbered(ui_.paths.gltf, ui_.paths.existing(),
-                               [&](const std::string& path, Existing e) { export_gltf(state_, path, r.gltf_axes, e); });
-            if (r.save_scene)
-                state_.status = "saved " + write_numbered(ui_.paths.scene, ui_.paths.existing(),
-                                                          [&](const std::string& path, Existing e) { save_scene(state_, path, e); });
-            if (r.load) {
-                open_path(state_, ui_.paths.load);
-                recent_.add(ui_.paths.load);
-            }
-            if (r.export_edited_photo)
-                write_numbered(ui_.paths.edited_photo, ui_.paths.existing(),
-                               [&](const std::string& path, Existing e) { export_edited_photo(state_, path, e); });
-            if (r.undo && !history_.undo(state_)) state_.status = "nothing to undo";
-            if (r.redo && !history_.redo(state_)) state_.status = "nothing to redo";
-        } catch (const Error& e) {
-            state_.error = export_error(e);
-        } catch (const std::exception& e) {
-            state_.error = e.what();
         }
+        write_exports(state_, ui_.requests, ui_.paths);
         // A whole drag is one undo step: the face is recorded once the mouse is released.
-        if (!ImGui::IsAnyMouseDown() && !r.undo && !r.redo) history_.commit(state_);
-        UiRequests next;  // one-shot requests cleared, the panel's boxes kept
-        next.screenshot_with_ui = r.screenshot_with_ui;
-        next.gltf_axes = r.gltf_axes;
-        r = next;
+        if (!ImGui::IsAnyMouseDown()) history_.commit(state_);
     }
 
     int write_screenshot_and_exit() {

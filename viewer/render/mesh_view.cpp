@@ -6,11 +6,11 @@ namespace apathy::viewer {
 
 MeshView::MeshView() = default;
 
-void MeshView::sync(AppState& s) {
+void MeshView::sync(const AppState& s) {
     const Model& m = *s.model;
-    update_photo_edit(s);  // before the dirty flags are cleared: the edit follows the shape
-    if (model_ != &m) {
-        model_ = &m;
+    bool person_changed = s.person_version != person_version_, expression_changed = s.expression_version != expression_version_;
+    if (model_ != s.model) {
+        model_ = s.model;
         morpher_ = std::make_unique<Morpher>(m);
         std::vector<int> landmarks;
         auto it = m.landmarks.find("ibug68");
@@ -19,7 +19,7 @@ void MeshView::sync(AppState& s) {
         renderer_.set_topology(m.faces, m.vertex_count(), landmarks);
         renderer_.set_materials(vertex_materials(m.parts, m.vertex_count()));
         texture_generation_ = 0;
-        s.person_dirty = s.expression_dirty = true;
+        person_changed = expression_changed = true;
     }
     // The photo's colours on the mesh while textured, else the parts' materials.
     const bool textured = s.photo.textured && s.photo.fitted && s.photo.texture.cols() == m.vertex_count();
@@ -31,8 +31,8 @@ void MeshView::sync(AppState& s) {
             renderer_.set_materials(vertex_materials(m.parts, m.vertex_count()));
         texture_generation_ = wanted;
     }
-    if (!s.person_dirty && !s.expression_dirty && heat_was_on_ == s.display.heat_map) return;
-    if (s.person_dirty) {
+    if (!person_changed && !expression_changed && heat_was_on_ == s.display.heat_map) return;
+    if (person_changed) {
         morpher_->set_person(s.person);
         // The heat map's reference: this person at apathy (or at the mean expression).
         const Eigen::VectorXd reference =
@@ -51,7 +51,8 @@ void MeshView::sync(AppState& s) {
     }
     renderer_.update_vertices(morpher_->positions(), morpher_->normals(), heat);
     heat_was_on_ = s.display.heat_map;
-    s.person_dirty = s.expression_dirty = false;
+    person_version_ = s.person_version;
+    expression_version_ = s.expression_version;
 }
 
 void MeshView::draw(const AppState& s, int x, int y, int width, int height, bool clear) {

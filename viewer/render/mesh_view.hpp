@@ -1,5 +1,5 @@
 #pragma once
-// Keeps the renderer's buffers in step with an AppState: re-uploads only what the dirty flags
+// Keeps the renderer's buffers in step with an AppState: re-uploads only what the state's versions
 // say changed (a person change re-contracts the core; an expression change is one product).
 #include "app_state.hpp"
 #include "renderer.hpp"
@@ -13,8 +13,10 @@ namespace apathy::viewer {
 class MeshView {
 public:
     MeshView();
-    /// Brings the GPU mesh up to date with the state and clears its dirty flags.
-    void sync(AppState& state);
+    /// Brings the GPU mesh up to date with the state: re-uploads what changed since the last sync
+    /// (the state's person and expression versions, the model, the texture, the heat map). The
+    /// photo edit is the state's (update_photo_edit before drawing).
+    void sync(const AppState& state);
     /// Draws the mesh with the orbit camera, or over the photo through its fitted camera
     /// (letterboxed to the photo's aspect inside the viewport).
     void draw(const AppState& state, int x, int y, int width, int height, bool clear = true);
@@ -22,7 +24,8 @@ public:
 
 private:
     Renderer renderer_;
-    const Model* model_ = nullptr;
+    std::shared_ptr<const Model> model_;  // held, so a new model never takes an old one's address
+    uint64_t person_version_ = 0, expression_version_ = 0;
     std::unique_ptr<Morpher> morpher_;
     Eigen::VectorXd apathy_shape_;  // the current person's, for the heat map
     Eigen::VectorXf heat_;

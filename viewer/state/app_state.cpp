@@ -52,7 +52,7 @@ namespace {
 // Another person: the photo's colours belong to the fitted face (on another head they land on the
 // wrong places: a beard down the neck), so the texture goes off.
 void person_changed(AppState& s) {
-    s.person_dirty = true;
+    ++s.person_version;
     s.photo.textured = false;
 }
 
@@ -76,7 +76,7 @@ AppState make_state(std::shared_ptr<const Model> model, std::string source) {
     else
         s.expression = m.hosvd().expression_basis.colwise().mean().transpose();
     frame_shape(s.camera, m.hosvd().mean_shape);
-    s.expression_dirty = s.person_dirty = true;
+    ++s.expression_version, ++s.person_version;
     return s;
 }
 
@@ -167,7 +167,7 @@ void set_axis(AppState& s, int axis, double value) {
     if (axis < 0 || axis >= c.size()) throw InputError("no axis " + std::to_string(axis));
     c[axis] = value;
     s.expression = m.axes_to_expression(c);
-    s.expression_dirty = true;
+    ++s.expression_version;
     follow_expression(s);
 }
 
@@ -191,13 +191,13 @@ void set_emotion_strength(AppState& s, int emotion, float strength) {
     s.emotion = emotion;
     s.strength = strength;
     s.expression = m.star.point(emotion, strength);
-    s.expression_dirty = true;
+    ++s.expression_version;
 }
 
 void set_apathy(AppState& s) {
     s.expression = model_of(s).apathy_coefficients();
     s.strength = 0;
-    s.expression_dirty = true;
+    ++s.expression_version;
 }
 
 void set_training_expression(AppState& s, int expression) {
@@ -210,7 +210,7 @@ void set_training_expression(AppState& s, int expression) {
         s.emotion = line;
         s.strength = static_cast<float>(label.level);
     }
-    s.expression_dirty = true;
+    ++s.expression_version;
 }
 
 void set_neutral(AppState& s) {
@@ -223,7 +223,7 @@ void set_plot_point(AppState& s, int dim_x, int dim_y, double x, double y) {
     if (dim_x < 0 || dim_y < 0 || dim_x >= s.expression.size() || dim_y >= s.expression.size()) throw InputError("no such plot axis");
     s.expression[dim_x] = x;
     s.expression[dim_y] = y;
-    s.expression_dirty = true;
+    ++s.expression_version;
     follow_expression(s);
 }
 
@@ -296,7 +296,7 @@ void fit_photo(AppState& s) {
         s.person = s.photo.fitted_person = fit.shape.u2;
         s.person_weights = fit.shape.p2;
         s.expression = fit.shape.u3;
-        s.person_dirty = s.expression_dirty = true;
+        ++s.person_version, ++s.expression_version;
         follow_expression(s);
         char line[160];
         std::snprintf(line, sizeof line, "fitted: %.2f px reprojection; head %.2f from the mean person (training: up to %.2f)",
@@ -323,7 +323,9 @@ void choose_photo_face(AppState& s, int face) {
 
 void update_photo_edit(AppState& s) {
     if (!s.photo.edit || !s.photo.fitted) return;
-    if (!s.photo.edited_stale && !s.person_dirty && !s.expression_dirty && s.photo.edited.width > 0) return;
+    const bool shows_this_face =
+        s.photo.edited_person_version == s.person_version && s.photo.edited_expression_version == s.expression_version;
+    if (!s.photo.edited_stale && shows_this_face && s.photo.edited.width > 0) return;
     try {
         if (!s.photo.editor || s.photo.editor_model != s.model) {
             s.photo.editor = std::make_shared<const PhotoEditor>(*s.model, s.photo.fitted_shape, s.photo.camera, s.photo.image);
@@ -331,6 +333,8 @@ void update_photo_edit(AppState& s) {
         }
         s.photo.edited = s.photo.editor->edit(current_shape(s));
         s.photo.edited_stale = false;
+        s.photo.edited_person_version = s.person_version;
+        s.photo.edited_expression_version = s.expression_version;
         ++s.photo.generation;
     } catch (const Error& e) {
         s.error = e.what();

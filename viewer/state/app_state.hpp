@@ -51,7 +51,8 @@ struct PhotoFit {
     std::shared_ptr<const PhotoEditor> editor;
     std::shared_ptr<const Model> editor_model;
     bool edited_stale = true;
-    uint64_t generation = 0;  ///< changes with the image shown, so the renderer re-uploads it
+    uint64_t edited_person_version = 0, edited_expression_version = 0;  ///< of the face `edited` shows
+    uint64_t generation = 0;                                            ///< changes with the image shown, so the renderer re-uploads it
     uint64_t texture_generation = 0;
 };
 
@@ -77,8 +78,10 @@ struct AppState {
     std::string error;  ///< shown in the window; the state stays as it was
     std::string status;
 
-    // What changed since the mesh was last updated (libigl-style dirty flags).
-    bool person_dirty = true, expression_dirty = true;
+    // How often the person and the expression have changed. What shows the face (the mesh view,
+    // the photo edit) keeps the counts it last showed and catches up when they differ: drawing
+    // reads a const state, and two views of one state never clear each other's flags.
+    uint64_t person_version = 1, expression_version = 1;
 };
 
 /// A fresh state for a model: person p000, expression at apathy (or the mean expression when

@@ -7,17 +7,18 @@ bool same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) { return a.size() 
 
 }  // namespace
 
-bool History::Face::operator==(const Face& o) const {
+bool FaceState::operator==(const FaceState& o) const {
     return model == o.model && model_source == o.model_source && same(person, o.person) && same(person_weights, o.person_weights) &&
            morph_a == o.morph_a && morph_b == o.morph_b && morph_t == o.morph_t && same(expression, o.expression) && emotion == o.emotion &&
            strength == o.strength;
 }
 
-History::Face History::face_of(const AppState& s) {
-    return Face{s.model, s.model_source, s.person, s.person_weights, s.morph_a, s.morph_b, s.morph_t, s.expression, s.emotion, s.strength};
+FaceState face_of(const AppState& s) {
+    return FaceState{s.model,   s.model_source, s.person,     s.person_weights, s.morph_a,
+                     s.morph_b, s.morph_t,      s.expression, s.emotion,        s.strength};
 }
 
-void History::restore(AppState& s, const Face& f) {
+void restore_face(AppState& s, const FaceState& f) {
     if (s.model != f.model) {
         // Another model: a fresh state for it (camera framed, photo closed), then the face.
         s = make_state(f.model, f.model_source);
@@ -27,11 +28,11 @@ void History::restore(AppState& s, const Face& f) {
     s.morph_a = f.morph_a, s.morph_b = f.morph_b, s.morph_t = f.morph_t;
     s.expression = f.expression;
     s.emotion = f.emotion, s.strength = f.strength;
-    s.person_dirty = s.expression_dirty = true;
+    ++s.person_version, ++s.expression_version;
 }
 
 void History::commit(const AppState& state) {
-    Face now = face_of(state);
+    FaceState now = face_of(state);
     if (!done_.empty() && done_.back() == now) return;
     done_.push_back(std::move(now));
     undone_.clear();
@@ -43,7 +44,7 @@ bool History::undo(AppState& state) {
     if (done_.size() < 2) return false;
     undone_.push_back(std::move(done_.back()));
     done_.pop_back();
-    restore(state, done_.back());
+    restore_face(state, done_.back());
     return true;
 }
 
@@ -52,7 +53,7 @@ bool History::redo(AppState& state) {
     if (undone_.empty()) return false;
     done_.push_back(std::move(undone_.back()));
     undone_.pop_back();
-    restore(state, done_.back());
+    restore_face(state, done_.back());
     return true;
 }
 

@@ -9,6 +9,24 @@
 
 namespace apathy::viewer {
 
+/// What the person and expression actions change: a step of the undo history, and what a refused
+/// action puts back (a copy of this, not of the whole state with its photos).
+struct FaceState {
+    std::shared_ptr<const Model> model;
+    std::string model_source;
+    Eigen::VectorXd person, person_weights;
+    int morph_a = 0, morph_b = 1;
+    float morph_t = 0;
+    Eigen::VectorXd expression;
+    int emotion = 0;
+    float strength = 0;
+    bool operator==(const FaceState& o) const;
+};
+FaceState face_of(const AppState& s);
+/// Puts a face back; another model than the state's gives a fresh state for it (camera framed,
+/// photo closed) first.
+void restore_face(AppState& s, const FaceState& face);
+
 class History {
 public:
     explicit History(size_t limit = 200) : limit_(limit) {}
@@ -21,23 +39,9 @@ public:
     size_t undo_steps() const { return done_.empty() ? 0 : done_.size() - 1; }
     size_t redo_steps() const { return undone_.size(); }
 
-    struct Face {
-        std::shared_ptr<const Model> model;
-        std::string model_source;
-        Eigen::VectorXd person, person_weights;
-        int morph_a = 0, morph_b = 1;
-        float morph_t = 0;
-        Eigen::VectorXd expression;
-        int emotion = 0;
-        float strength = 0;
-        bool operator==(const Face& o) const;
-    };
-
 private:
-    static Face face_of(const AppState& s);
-    static void restore(AppState& s, const Face& face);
-    std::deque<Face> done_;    // back() is the current face
-    std::deque<Face> undone_;  // back() is the next redo
+    std::deque<FaceState> done_;    // back() is the current face
+    std::deque<FaceState> undone_;  // back() is the next redo
     size_t limit_;
 };
 

@@ -110,7 +110,7 @@ void apply_scene(AppState& state, const Scene& scene) {
     state.expression = scene.expression;
     state.camera = scene.camera;
     state.display = scene.display;
-    state.person_dirty = state.expression_dirty = true;
+    ++state.person_version, ++state.expression_version;
 }
 
 }  // namespace apathy::viewer

@@ -216,7 +216,7 @@ void view_panel(AppState& s, UiContext& ui) {
     same_line_if_fits(checkbox_width("landmarks"));
     ImGui::Checkbox("landmarks", &s.display.landmarks);
     same_line_if_fits(checkbox_width("heat map"));
-    if (ImGui::Checkbox("heat map", &s.display.heat_map)) s.expression_dirty = true;
+    ImGui::Checkbox("heat map", &s.display.heat_map);
     if (s.display.heat_map) ImGui::SliderFloat("scale (mm)", &s.display.heat_max_mm, 0.5f, 30.0f, "%.1f");
     ImGui::PushTextWrapPos(0);
     ImGui::TextDisabled("%.0f fps. Left drag: orbit, right drag: pan, wheel: zoom, F1: all keys", ui.fps);

@@ -3,32 +3,13 @@
 // drag does is an action from app_state.hpp, so the logic is tested without a window.
 #include "app_state.hpp"
 #include "files.hpp"
+#include "requests.hpp"
 
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace apathy::viewer {
-
-/// What the panels ask the host program to do after the frame (file output needs the host).
-struct UiRequests {
-    bool screenshot = false;
-    bool screenshot_with_ui = true;
-    bool export_obj = false;
-    bool save_scene = false;
-    bool load = false;
-    bool export_edited_photo = false;
-    bool export_gltf = false;
-    bool gltf_axes = false;  ///< the Export panel's "with axes" box (export-gltf --axes)
-    bool undo = false, redo = false;
-};
-
-struct UiPaths {
-    std::string screenshot = "apathy.png", mesh = "apathy.obj", scene = "apathy-scene.json", load = "", edited_photo = "apathy-edited.png",
-                gltf = "apathy.glb";
-    bool replace_existing = false;  ///< the Export panel's "replace existing files" box (the CLI's --force)
-    Existing existing() const { return replace_existing ? Existing::replace : Existing::keep; }
-};
 
 /// The file browser panel (no Debian package gives ImGui one): a folder listing, filtered by the
 /// extensions the field takes; choosing a file fills the field and runs what the field is for.
@@ -49,8 +30,8 @@ struct FileBrowser {
 void default_panel_widths(float width, float& left, float& right);
 
 struct UiContext {
-    UiRequests requests;
-    UiPaths paths;
+    Requests requests;
+    ExportPaths paths;
     int plot_x = 1, plot_y = 2;  ///< expression coordinates shown in the Fig. 1 plot (0-based; shown from 1)
     bool plot_dragging = false;  ///< a drag that began on the plot off the dots moves the expression
     uint64_t random_seed = 1;
@@ -83,7 +64,7 @@ struct UiContext {
 unsigned emotion_colour(const std::string& emotion);
 
 /// All panels, the heat-map legend and the error popup, for one frame (between ImGui::NewFrame
-/// and ImGui::Render). Panel widths are fixed so screenshots are stable.
+/// and ImGui::Render). The panels start at default_panel_widths' widths; the user may resize them.
 void draw_ui(AppState& state, UiContext& ui);
 
 /// Opens the file browser for a purpose, in the folder of the field's current path (or the

@@ -1,19 +1,24 @@
 #pragma once
 // What the viewer's panel files (ui.cpp, ui_plot.cpp, ui_files.cpp) share.
+#include "history.hpp"
 #include "ui.hpp"
 
 #include <exception>
 
 namespace apathy::viewer {
 
-/// Runs an action; a failure becomes the window's error message and the state stays as it was.
+/// Runs a person or expression action; a failure becomes the window's error message and the face
+/// stays as it was. Only the face is kept aside (every slider event comes through here: a copy of
+/// the whole state would copy the photo and its edit each time).
 template <typename F>
 void guarded(AppState& s, F&& action) {
-    AppState before = s;
+    const FaceState before = face_of(s);
+    const bool textured = s.photo.textured;
     try {
         action();
     } catch (const std::exception& e) {
-        s = before;
+        restore_face(s, before);
+        s.photo.textured = textured;
         s.error = e.what();
     }
 }
