@@ -4,7 +4,7 @@
 #include "scene.hpp"
 
 #include "apathy/model_file.hpp"
-#include "apathy/planted.hpp"
+#include "viewer_fixtures.hpp"
 
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -15,28 +15,11 @@
 using namespace apathy;
 using namespace apathy::viewer;
 namespace fs = std::filesystem;
-
-namespace {
-
-std::shared_ptr<const Model> planted_model(int persons) {
-    PlantedSpec spec;
-    spec.persons = persons;
-    spec.grid = 8;
-    spec.noise = 0.01;
-    return std::make_shared<const Model>(train_model(make_planted_dataset(spec).data));
-}
-
-fs::path fresh_folder(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("apathy_requests_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-}  // namespace
+using apathy::viewer::testing::fresh_folder;
+using apathy::viewer::testing::planted_model;
 
 TEST_CASE("open: a model file, then a scene of it, applied in place, and a bad file is one error and the face is kept") {
-    const fs::path dir = fresh_folder("open");
+    const fs::path dir = fresh_folder("requests_open");
     const auto model = planted_model(5);
     const std::string model_path = (dir / "model.npz").string();
     save_model(*model, model_path);
@@ -105,7 +88,7 @@ TEST_CASE("undo and redo requests, from a key or a button alike, step the histor
 }
 
 TEST_CASE("exports: the mesh under a numbered name, the one-shot requests cleared and the boxes kept, a refused replace says how") {
-    const fs::path dir = fresh_folder("exports");
+    const fs::path dir = fresh_folder("requests_exports");
     AppState s = make_state(planted_model(4), "planted");
     Requests requests;
     ExportPaths paths;

@@ -5,7 +5,7 @@
 #include "history.hpp"
 
 #include "apathy/error.hpp"
-#include "apathy/planted.hpp"
+#include "viewer_fixtures.hpp"
 
 #include <doctest/doctest.h>
 #include <unistd.h>
@@ -17,24 +17,10 @@
 using namespace apathy;
 using namespace apathy::viewer;
 namespace fs = std::filesystem;
+using apathy::viewer::testing::fresh_folder;
+using apathy::viewer::testing::planted_model;
 
 namespace {
-
-std::shared_ptr<const Model> planted_model(int persons) {
-    PlantedSpec spec;
-    spec.persons = persons;
-    spec.grid = 8;
-    spec.noise = 0.01;
-    return std::make_shared<const Model>(train_model(make_planted_dataset(spec).data));
-}
-
-fs::path fresh_folder(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("apathy_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
 void touch(const fs::path& p) { std::ofstream(p) << "x"; }
 
 }  // namespace
