@@ -107,7 +107,7 @@ apathy::Evaluation evaluate_everything(const apathy::Dataset& data) {
     options.lambda = true;
     apathy::Evaluation ev = apathy::evaluate(data, options);
     apathy::Model full = apathy::train_model(data, options.train);
-    benchmark::DoNotOptimize(full.star.apathy.data());
+    benchmark::DoNotOptimize(full.star().apathy.data());
     return ev;
 }
 
@@ -171,7 +171,7 @@ void BM_train_ranks_cv_paper_sized(benchmark::State& state) {
     paper_sized();
     int L2 = 0, L3 = 0;
     for (auto _ : state) {
-        const apathy::CrossValidatedTraining trained = apathy::train_cross_validated(paper_sized().data, {}, true, false);
+        const apathy::CrossValidatedTraining trained = apathy::train_cross_validated(paper_sized().data, {}, apathy::CrossValidate::ranks);
         L2 = trained.model.person_rank(), L3 = trained.model.expression_rank();
         benchmark::DoNotOptimize(trained.model.hosvd().projected.data());
     }

@@ -14,7 +14,7 @@ inline void measure_glb_export(benchmark::State& state, const Model& model, int 
         benchmark::DoNotOptimize(glb.data());
     }
     state.counters["vertices"] = model.vertex_count();
-    state.counters["targets"] = static_cast<double>(model.star.lines.size());
+    state.counters["targets"] = static_cast<double>(model.star().lines.size());
 }
 
 }  // namespace apathy::bench

@@ -7,12 +7,12 @@
 // The viewer runs in an Xvfb display the benchmark starts once (Debian's xvfb).
 #include <benchmark/benchmark.h>
 
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -21,12 +21,17 @@ namespace {
 
 struct Finished {
     double seconds = 0;
-    long peak_kib = 0;  ///< the child's peak resident set (ru_maxrss)
+    long peak_kib = 0;  ///< the program's peak resident set, as GNU time measured it
     int status = -1;
 };
 
-// Runs a program to its end with stdout and stderr discarded.
+// Runs a program to its end with stdout and stderr discarded, through GNU time (Debian's `time`),
+// which reports the program's peak resident set. The program's own wait4 figure would not do: a
+// child forked from this process starts with its resident set as high-water mark (gigabytes after
+// the training benchmarks), and exec keeps it.
 Finished run_program(std::vector<std::string> argv, const std::vector<std::string>& environment = {}) {
+    const std::string peak_file = std::filesystem::temp_directory_path() / ("apathy_bench_peak_" + std::to_string(getpid()));
+    argv.insert(argv.begin(), {"/usr/bin/time", "--format=%M", "--output=" + peak_file});
     const auto start = std::chrono::steady_clock::now();
     const pid_t child = fork();
     if (child == 0) {
@@ -40,10 +45,10 @@ Finished run_program(std::vector<std::string> argv, const std::vector<std::strin
         _exit(127);
     }
     Finished f;
-    rusage usage{};
-    wait4(child, &f.status, 0, &usage);
+    waitpid(child, &f.status, 0);
     f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    f.peak_kib = usage.ru_maxrss;
+    std::ifstream(peak_file) >> f.peak_kib;  // kilobytes; 0 (and the target unmet) if time wrote none
+    std::filesystem::remove(peak_file);
     return f;
 }
 

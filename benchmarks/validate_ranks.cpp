@@ -51,14 +51,14 @@ Model train(const Cohort& c, int L2, int L3) {
 Truth measure(const Cohort& c, const Model& model) {
     Truth out;
     const int count = std::min(25, model.person_count()), neutral = model.neutral_index();
-    if (!model.star.available || neutral < 0) return {std::nan(""), std::nan("")};
+    if (!model.star().available || neutral < 0) return {std::nan(""), std::nan("")};
     const double P = count;
     for (int i = 0; i < count; ++i) {
         const int p = i * model.person_count() / count;
         const Eigen::VectorXd truth = c.true_apathy(p), neutral_shape = c.true_neutral(p);
         const double distance = (neutral_shape - truth).norm();
         const Eigen::VectorXd u2 = model.person_coefficients(p);
-        out.apathy += (model.synthesize(u2, model.star.apathy) - truth).norm() / distance / P;
+        out.apathy += (model.synthesize(u2, model.star().apathy) - truth).norm() / distance / P;
         out.neutral += (model.synthesize(u2, model.expression_coefficients(neutral)) - neutral_shape).norm() / distance / P;
     }
     return out;

@@ -69,18 +69,18 @@ nlohmann::json space_json(const Model& m) {
                                         {"emotion", m.expressions[static_cast<size_t>(j)].emotion},
                                         {"level", m.expressions[static_cast<size_t>(j)].level},
                                         {"coordinates", values_of(m.expression_coefficients(j))}});
-    space["star_available"] = m.star.available;
-    if (m.star.available) {
-        space["apathy"] = values_of(m.star.apathy);
-        space["star_residual"] = m.star.residual;
-        for (const EmotionLine& line : m.star.lines)
+    space["star_available"] = m.star().available;
+    if (m.star().available) {
+        space["apathy"] = values_of(m.star().apathy);
+        space["star_residual"] = m.star().residual;
+        for (const EmotionLine& line : m.star().lines)
             space["lines"].push_back({{"emotion", line.emotion},
                                       {"direction", values_of(line.direction)},
                                       {"levels", line.levels},
                                       {"positions", line.positions},
                                       {"residual", line.residual}});
         if (m.neutral_index() >= 0)
-            space["neutral_distance_to_apathy"] = (m.expression_coefficients(m.neutral_index()) - m.star.apathy).norm();
+            space["neutral_distance_to_apathy"] = (m.expression_coefficients(m.neutral_index()) - m.star().apathy).norm();
     }
     return space;
 }
@@ -93,21 +93,21 @@ std::string space_markdown(const Model& m) {
                   m.person_rank(), m.expression_rank(),
                   100 * (m.hosvd().total_energy > 0 ? m.hosvd().kept_energy() / m.hosvd().total_energy : 1.0));
     md << line;
-    if (!m.star.available) {
+    if (!m.star().available) {
         md << "No emotion has two or more levels, so the star-shape features (lines, apathy) are unavailable.\n\n";
         return md.str();
     }
     md << "| emotion line | RMS residual | last level position |\n| --- | --- | --- |\n";
-    for (const EmotionLine& l : m.star.lines) {
+    for (const EmotionLine& l : m.star().lines) {
         std::snprintf(line, sizeof line, "| %s | %.4g | %.4g |\n", l.emotion.c_str(), l.residual,
                       l.positions.empty() ? 0.0 : l.positions.back());
         md << line;
     }
-    std::snprintf(line, sizeof line, "\nStar residual (all points) %.4g.", m.star.residual);
+    std::snprintf(line, sizeof line, "\nStar residual (all points) %.4g.", m.star().residual);
     md << line;
     if (m.neutral_index() >= 0) {
         std::snprintf(line, sizeof line, " Neutral lies %.4g from the point of apathy.",
-                      (m.expression_coefficients(m.neutral_index()) - m.star.apathy).norm());
+                      (m.expression_coefficients(m.neutral_index()) - m.star().apathy).norm());
         md << line;
     }
     md << "\n\n";

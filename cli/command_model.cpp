@@ -84,11 +84,11 @@ void register_train(CLI::App& app, Action& run) {
                 // an explicit --ranks cv runs that cross-validation again, in factored form.
                 const bool recorded = o->ranks.text.empty();  // the default: the recorded choice, not again
                 if (recorded) ranks_cv = false, options = builtin_train_options(options);
-                trained = train_cross_validated(builtin_cohort().data, options, ranks_cv, lambdas_cv, progress);
+                trained = train_cross_validated(builtin_cohort().data, options, cross_validate(ranks_cv, lambdas_cv), progress);
                 if (recorded && options.ranks.person_rank == kBuiltinPersonRank && options.ranks.expression_rank == kBuiltinExpressionRank)
                     trained.model.rank_reason = builtin_rank_reason();
             } else {
-                trained = train_cross_validated(load_data(o->data, read, &info), options, ranks_cv, lambdas_cv, progress);
+                trained = train_cross_validated(load_data(o->data, read, &info), options, cross_validate(ranks_cv, lambdas_cv), progress);
             }
             finish_progress();
             if (trained.lambdas)

@@ -191,7 +191,7 @@ int fit_photo(const Options& o) {
         // The landmark fit reads the nearest half-line to its fitted expression coordinates,
         // which says nothing of how far off the star the face is (docs/MODEL.md, "Reading a
         // landmark fit"), so no such figure is printed.
-        if (model.star.available && fit.shape.reading.line >= 0)
+        if (model.star().available && fit.shape.reading.line >= 0)
             std::printf("reads as %s (the nearest emotion line to the fitted expression coordinates, at strength %.3f)\n",
                         describe_reading(fit.shape.reading).c_str(), fit.shape.reading.strength);
         results.push_back({fit, record});

@@ -27,7 +27,7 @@ Claim lines_claim(const Model& m) {
             "each emotion's levels lie approximately on a line; the six lines meet in one point, apathy, which is not the "
             "neutral face (pictures, no figure)",
             "", "", ""};
-    if (!m.star.available) {
+    if (!m.star().available) {
         c.ours = "no emotion has two levels";
         c.holds = "not measured";
         return c;
@@ -37,20 +37,20 @@ Claim lines_claim(const Model& m) {
     const Eigen::VectorXd energy = m.hosvd().expression_spectrum.head(m.expression_rank()).cwiseMax(0);
     double length = 0, level_one = 0, shape_length = 0, shape_off = 0;
     int points = 0;
-    for (const EmotionLine& line : m.star.lines) {
-        const Eigen::VectorXd last = m.expression_coefficients(line.expressions.back()) - m.star.apathy;
+    for (const EmotionLine& line : m.star().lines) {
+        const Eigen::VectorXd last = m.expression_coefficients(line.expressions.back()) - m.star().apathy;
         length += std::abs(line.positions.back());
         shape_length += std::sqrt(energy.dot(last.cwiseAbs2()));
-        level_one += (m.expression_coefficients(line.expressions.front()) - m.star.apathy).norm();
+        level_one += (m.expression_coefficients(line.expressions.front()) - m.star().apathy).norm();
         for (size_t i = 0; i < line.expressions.size(); ++i) {
-            const Eigen::VectorXd r = m.expression_coefficients(line.expressions[i]) - m.star.apathy - line.positions[i] * line.direction;
+            const Eigen::VectorXd r = m.expression_coefficients(line.expressions[i]) - m.star().apathy - line.positions[i] * line.direction;
             shape_off += energy.dot(r.cwiseAbs2()), ++points;
         }
     }
-    const double lines = static_cast<double>(m.star.lines.size());
+    const double lines = static_cast<double>(m.star().lines.size());
     length /= lines, level_one /= lines, shape_length /= lines;
-    const double straightness = m.star.residual / length, shape_straightness = std::sqrt(shape_off / points) / shape_length;
-    const double neutral = m.neutral_index() >= 0 ? (m.expression_coefficients(m.neutral_index()) - m.star.apathy).norm() / level_one : 0;
+    const double straightness = m.star().residual / length, shape_straightness = std::sqrt(shape_off / points) / shape_length;
+    const double neutral = m.neutral_index() >= 0 ? (m.expression_coefficients(m.neutral_index()) - m.star().apathy).norm() / level_one : 0;
     c.ours = format(
         "RMS distance off the lines %.3f of their length to the last level in U3's coordinates, %.3f in the shape (each "
         "direction by its energy); neutral %.2f of level 1's distance from apathy",
@@ -73,7 +73,7 @@ Claim synthesis_claim(const Model& m) {
     Claim c{"Fig. 3-4: synthesis along and beyond the lines",
             "new expressions along each line, beyond the training levels and on the conjugate side, look natural (pictures, no figure)", "",
             "", ""};
-    if (!m.star.available) {
+    if (!m.star().available) {
         c.ours = "no emotion has two levels";
         c.holds = "not measured";
         return c;
@@ -86,7 +86,7 @@ Claim synthesis_claim(const Model& m) {
     for (size_t i = 0; i < rows.size(); ++i) x.row(static_cast<Eigen::Index>(i)) = m.expression_coefficients(rows[i]).transpose();
     const StarStructure lower = fit_pencil_of_lines(x, labels);
     std::vector<double> errors;
-    for (const EmotionLine& line : m.star.lines) {
+    for (const EmotionLine& line : m.star().lines) {
         const int k = lower.line_of(line.emotion);
         if (k < 0 || line.levels.back() != 4) continue;
         const EmotionLine& l = lower.lines[static_cast<size_t>(k)];
@@ -99,7 +99,7 @@ Claim synthesis_claim(const Model& m) {
         const Eigen::Vector2d fit = a.colPivHouseholderQr().solve(t);
         const Eigen::VectorXd predicted = lower.apathy + (fit[0] + 4 * fit[1]) * l.direction;
         const Eigen::VectorXd truth = m.expression_coefficients(line.expressions.back());
-        errors.push_back((predicted - truth).norm() / (truth - m.star.apathy).norm());
+        errors.push_back((predicted - truth).norm() / (truth - m.star().apathy).norm());
     }
     if (errors.empty()) {
         c.ours = "no emotion has levels 1-4";

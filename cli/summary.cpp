@@ -16,8 +16,8 @@ double kept_fraction(const Eigen::VectorXd& spectrum, int rank) {
 }
 double neutral_distance(const Model& m) {
     const int n = m.neutral_index();
-    if (n < 0 || !m.star.available) return -1;
-    return (m.expression_coefficients(n) - m.star.apathy).norm();
+    if (n < 0 || !m.star().available) return -1;
+    return (m.expression_coefficients(n) - m.star().apathy).norm();
 }
 }  // namespace
 
@@ -37,12 +37,12 @@ json model_summary(const Model& m) {
                   {"why", m.rank_reason.summary}};
     s["person_spectrum"] = to_json(m.hosvd().person_spectrum);
     s["expression_spectrum"] = to_json(m.hosvd().expression_spectrum);
-    s["star_available"] = m.star.available;
-    if (m.star.available) {
-        s["apathy"] = to_json(m.star.apathy);
+    s["star_available"] = m.star().available;
+    if (m.star().available) {
+        s["apathy"] = to_json(m.star().apathy);
         json lines = json::array();
-        for (size_t k = 0; k < m.star.lines.size(); ++k) {
-            const auto& line = m.star.lines[k];
+        for (size_t k = 0; k < m.star().lines.size(); ++k) {
+            const auto& line = m.star().lines[k];
             lines.push_back({{"emotion", line.emotion},
                              {"direction", to_json(line.direction)},
                              {"levels", line.levels},
@@ -50,10 +50,10 @@ json model_summary(const Model& m) {
                              {"residual", line.residual}});
         }
         s["lines"] = lines;
-        s["line_residual"] = m.star.residual;
+        s["line_residual"] = m.star().residual;
         s["neutral_distance_to_apathy"] = neutral_distance(m);
-        s["neutral_threshold_levels"] = m.star.neutral_threshold;
-        if (m.pursuit.axes.size() > 0) s["axes_kurtosis"] = to_json(m.pursuit.kurtosis);
+        s["neutral_threshold_levels"] = m.star().neutral_threshold;
+        if (m.pursuit().axes.size() > 0) s["axes_kurtosis"] = to_json(m.pursuit().kurtosis);
     } else {
         s["apathy"] = nullptr;
         s["lines"] = json::array();
@@ -78,21 +78,21 @@ std::string model_summary_text(const Model& m) {
                   100 * kept_fraction(m.hosvd().person_spectrum, m.person_rank()), m.expression_rank(),
                   100 * kept_fraction(m.hosvd().expression_spectrum, m.expression_rank()));
     out << buffer << "ranks chosen by " << m.rank_reason.rule << ": " << m.rank_reason.summary << "\n";
-    if (!m.star.available) {
+    if (!m.star().available) {
         out << "star: unavailable (no emotion has two or more levels)\n";
         return out.str();
     }
     out << "point of apathy:";
-    for (Eigen::Index i = 0; i < m.star.apathy.size(); ++i) {
-        std::snprintf(buffer, sizeof buffer, " %.4f", m.star.apathy[i]);
+    for (Eigen::Index i = 0; i < m.star().apathy.size(); ++i) {
+        std::snprintf(buffer, sizeof buffer, " %.4f", m.star().apathy[i]);
         out << buffer;
     }
     std::snprintf(buffer, sizeof buffer,
                   "\nneutral's distance to apathy: %.4f; RMS line residual: %.5f; a face within %.2f levels of apathy reads as neutral\n",
-                  neutral_distance(m), m.star.residual, m.star.neutral_threshold);
+                  neutral_distance(m), m.star().residual, m.star().neutral_threshold);
     out << buffer;
     out << "emotion lines (position of each level along the line, residual):\n";
-    for (const auto& line : m.star.lines) {
+    for (const auto& line : m.star().lines) {
         std::snprintf(buffer, sizeof buffer, "  %-10s", line.emotion.c_str());
         out << buffer;
         for (size_t i = 0; i < line.levels.size(); ++i) {
@@ -102,10 +102,10 @@ std::string model_summary_text(const Model& m) {
         std::snprintf(buffer, sizeof buffer, "  residual %.5f\n", line.residual);
         out << buffer;
     }
-    if (m.pursuit.axes.size() > 0) {
+    if (m.pursuit().axes.size() > 0) {
         out << "apathy-centred axes (fourth-order moment):";
-        for (Eigen::Index i = 0; i < m.pursuit.kurtosis.size(); ++i) {
-            std::snprintf(buffer, sizeof buffer, " %.3f", m.pursuit.kurtosis[i]);
+        for (Eigen::Index i = 0; i < m.pursuit().kurtosis.size(); ++i) {
+            std::snprintf(buffer, sizeof buffer, " %.3f", m.pursuit().kurtosis[i]);
             out << buffer;
         }
         out << "\n";

@@ -1,12 +1,13 @@
 # The apathy library, in layers that each build on the ones before:
 #   apathy::model   HOSVD, star, pursuit, fits, morphs, the dataset in memory (Eigen and OpenMP only)
-#   apathy::io      files: npz, model files, OBJ, pts, images, datasets, layouts, glTF, atomic writes
+#   apathy::io      files: npz, model files, OBJ, pts, images, plots, datasets, layouts, glTF, atomic writes
 #   apathy::data    cohorts: the built-in real face, the procedural face, ICT-FaceKit import
 #   apathy::photo   photos: face detection (the only dlib user), landmark fits, texture and edit
-#   apathy::report  the paper's experiments, rank and lambda cross-validation, figures and plots
+#   apathy::report  the paper's experiments, rank and lambda cross-validation, the report's figures
 #   apathy::core    all of them (what the programs link; the installed umbrella apathy/apathy.hpp)
 # No layer has OpenGL or window code. Headers a layer keeps to itself stay in its src/; the ones
-# several layers share without publishing them (memory accounting) are in internal/.
+# several layers share without publishing them (memory accounting, the model's kernels the folds
+# reuse, the parallel loop, JSON helpers) are in internal/, which is not installed.
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

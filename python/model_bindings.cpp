@@ -223,7 +223,7 @@ void bind_model(py::module_& m) {
             "emotions",
             [](const Model& model) {
                 std::vector<std::string> names;
-                for (const EmotionLine& line : model.star.lines) names.push_back(line.emotion);
+                for (const EmotionLine& line : model.star().lines) names.push_back(line.emotion);
                 return names;
             },
             "The emotions with a fitted line through the point of apathy.")

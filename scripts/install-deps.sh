@@ -19,7 +19,7 @@ packages=(
 if [ "$mode" != "--viewer" ]; then
   # The tests, the benchmarks, the Python module, and the glTF validator (on Node.js: Debian's,
   # unless a node and npm are already installed).
-  packages+=(doctest-dev libbenchmark-dev python3-numpy xdotool libtinygltf-dev pybind11-dev python3-dev)
+  packages+=(doctest-dev libbenchmark-dev python3-numpy xdotool libtinygltf-dev pybind11-dev python3-dev time)
   if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
     packages+=(nodejs npm)
   fi

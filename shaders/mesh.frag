@@ -16,18 +16,15 @@ uniform int photo_colours;  // 1: the albedo is a photo's, already lit: soft sha
 
 out vec4 fragment;
 
-// A compact approximation of the "turbo" colour map (Mikhailov 2019), t in [0, 1].
+// The "turbo" colour map's polynomials (red, green, blue; six coefficients each, constant first),
+// uploaded by the renderer from the one table, viewer/state/heat_colours.hpp.
+uniform float heat_polynomials[18];
+
 vec3 heat_colour(float t) {
     t = clamp(t, 0.0, 1.0);
-    const vec4 kr = vec4(0.13572138, 4.61539260, -42.66032258, 132.13108234);
-    const vec4 kg = vec4(0.09140261, 2.19418839, 4.84296658, -14.18503333);
-    const vec4 kb = vec4(0.10667330, 12.64194608, -60.58204836, 110.36276771);
-    const vec2 kr2 = vec2(-152.94239396, 59.28637943);
-    const vec2 kg2 = vec2(4.27729857, 2.82956604);
-    const vec2 kb2 = vec2(-89.90310912, 27.34824973);
-    vec4 v4 = vec4(1.0, t, t * t, t * t * t);
-    vec2 v2 = v4.zw * v4.z;
-    return vec3(dot(v4, kr) + dot(v2, kr2), dot(v4, kg) + dot(v2, kg2), dot(v4, kb) + dot(v2, kb2));
+    vec3 c = vec3(0.0);
+    for (int i = 5; i >= 0; --i) c = c * t + vec3(heat_polynomials[i], heat_polynomials[6 + i], heat_polynomials[12 + i]);
+    return clamp(c, 0.0, 1.0);
 }
 
 void main() {

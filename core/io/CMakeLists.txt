@@ -15,6 +15,7 @@ apathy_layer(io
   src/mesh_io.cpp
   src/model_file.cpp
   src/npz.cpp
+  src/plot.cpp
   src/pts.cpp)
 # JSON is header-only: needed to build the layer, not to link against it. Debian's stb is a
 # library (libstb.so, pkg-config's -lstb): a consumer of the installed static layer links it by

@@ -17,7 +17,7 @@ int main(int argc, char** argv) try {
     // recorded parameters: each person's true apathy shape is known.
     const apathy::IctCohort cohort = apathy::builtin_cohort(20);
     // Ranks chosen by cross-validation (apathy::report), as `apathy train` chooses them.
-    const apathy::Model model = apathy::train_cross_validated(cohort.data, {}, /*ranks=*/true, /*lambdas=*/false).model;
+    const apathy::Model model = apathy::train_cross_validated(cohort.data, {}, apathy::CrossValidate::ranks).model;
     std::printf("trained on %d persons x %d expressions, %d vertices: ranks %d x %d\n", cohort.data.person_count(),
                 cohort.data.expression_count(), cohort.data.vertex_count(), model.person_rank(), model.expression_rank());
 

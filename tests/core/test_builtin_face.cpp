@@ -123,8 +123,8 @@ TEST_CASE("factored training equals dense training on a small real-face cohort (
     CHECK(relative_difference(factored.hosvd().projected, dense.hosvd().projected) < 1e-9);
     CHECK(relative_difference(factored.hosvd().expression_spectrum, dense.hosvd().expression_spectrum) < 1e-9);
     CHECK(std::abs(factored.hosvd().total_energy - dense.hosvd().total_energy) < 1e-9 * dense.hosvd().total_energy);
-    REQUIRE(factored.star.available);
-    CHECK(relative_difference(factored.star.apathy, dense.star.apathy) < 1e-9);
+    REQUIRE(factored.star().available);
+    CHECK(relative_difference(factored.star().apathy, dense.star().apathy) < 1e-9);
     CHECK(factored.parts.of_vertex == builtin_face().parts.of_vertex);
 }
 
@@ -135,13 +135,13 @@ TEST_CASE("builtin cohort: 100 x 25 real-face shapes, and the trained model find
     CHECK(cohort.data.vertex_count() == 24591);
     CHECK(cohort.data.labels.landmarks.at("ibug68").size() == 68);
     const Model model = train_on_data("builtin");
-    REQUIRE(model.star.available);
+    REQUIRE(model.star().available);
     CHECK(model.person_rank() == kBuiltinPersonRank);  // as cross-validation chose them (test_rank_selection.cpp)
     CHECK(model.expression_rank() == kBuiltinExpressionRank);
     double ratio_sum = 0, worst = 0;
     int closer = 0;
     for (int p = 0; p < cohort.data.person_count(); ++p) {
-        const Eigen::VectorXd recovered = model.synthesize(model.person_coefficients(p), model.star.apathy);
+        const Eigen::VectorXd recovered = model.synthesize(model.person_coefficients(p), model.star().apathy);
         const double error = (recovered - cohort.apathy_shape(p)).norm();
         const double neutral = (cohort.data.shape(p, 0) - cohort.apathy_shape(p)).norm();
         REQUIRE(neutral > 0);  // the neutral is not apathy
@@ -155,8 +155,8 @@ TEST_CASE("builtin cohort: 100 x 25 real-face shapes, and the trained model find
     CHECK(closer == 100);
     CHECK(ratio <= 0.25);  // the cross-validated ranks' target (docs/MODEL.md); 0.12 as measured
     // Each emotion's level-4 shape moves the face visibly from apathy (mean over vertices > 0.3 mm).
-    for (const auto& line : model.star.lines) {
-        const Eigen::VectorXd apathy = model.synthesize(model.person_coefficients(0), model.star.apathy);
+    for (const auto& line : model.star().lines) {
+        const Eigen::VectorXd apathy = model.synthesize(model.person_coefficients(0), model.star().apathy);
         const Eigen::VectorXd full = model.synthesize(model.person_coefficients(0), model.emotion_coefficients(line.emotion, 4));
         CHECK_MESSAGE((full - apathy).norm() / std::sqrt(model.vertex_count()) > 0.3, line.emotion);
     }

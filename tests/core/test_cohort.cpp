@@ -158,9 +158,9 @@ TEST_CASE("cohort: neutral is not apathy") {
         CHECK(sum > 0.2);
     }
     const Model& m = default_model();
-    REQUIRE(m.star.available);
-    const double neutral_distance = (m.expression_coefficients(0) - m.star.apathy).norm();
-    CHECK(neutral_distance > 5 * m.star.residual);
+    REQUIRE(m.star().available);
+    const double neutral_distance = (m.expression_coefficients(0) - m.star().apathy).norm();
+    CHECK(neutral_distance > 5 * m.star().residual);
 }
 
 TEST_CASE("cohort: the synthesised apathy shape of each person is far closer to the truth than its neutral") {

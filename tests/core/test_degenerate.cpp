@@ -54,7 +54,7 @@ void check_reproduces(const Model& m, const Dataset& data, double tolerance) {
 
 bool model_is_finite(const Model& m) {
     return m.hosvd().projected.allFinite() && m.hosvd().person_basis.allFinite() && m.hosvd().expression_basis.allFinite() &&
-           m.hosvd().mean_shape.allFinite() && (!m.star.available || m.star.apathy.allFinite());
+           m.hosvd().mean_shape.allFinite() && (!m.star().available || m.star().apathy.allFinite());
 }
 
 // The planted tensor's full ranks (1 + person_dims persons at most, 1 + 6 emotions), so a
@@ -84,8 +84,8 @@ TEST_CASE("one person: trains at person rank 1, reproduces its shapes and keeps 
     CHECK(m.person_rank() == 1);
     CHECK(model_is_finite(m));
     check_reproduces(m, one.data, 1e-8);  // noise-free planted data: the expression rank holds all of it
-    REQUIRE(m.star.available);
-    CHECK(m.star.lines.size() == 6);
+    REQUIRE(m.star().available);
+    CHECK(m.star().lines.size() == 6);
     // Within the priors' bias (errors are relative to the shape minus the mean, a few mm here).
     const FitResult fit = fit_shape(m, one.data.shape(0, 9), FitMethod::prop2);
     CHECK(fit.relative_error < 0.02);
@@ -100,7 +100,7 @@ TEST_CASE("one expression: trains at expression rank 1, reproduces its shapes, a
     CHECK(m.expression_rank() == 1);
     CHECK(model_is_finite(m));
     check_reproduces(m, neutral_only, 1e-8);
-    CHECK_FALSE(m.star.available);
+    CHECK_FALSE(m.star().available);
     CHECK(fit_shape(m, neutral_only.shape(3, 0), FitMethod::prop1).relative_error < 0.02);  // the priors' bias
     CHECK_THROWS_WITH_AS(fit_shape(m, neutral_only.shape(3, 0), FitMethod::prop2), doctest::Contains("emotion"), InputError);
     CHECK_THROWS_AS(m.emotion_coefficients("happiness", 2), InputError);

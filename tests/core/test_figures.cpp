@@ -8,14 +8,11 @@
 using namespace apathy;
 
 namespace {
-struct Rgb {
-    int r, g, b;
-};
-Rgb pixel(const Image& image, int x, int y) {
+Colour pixel(const Image& image, int x, int y) {
     const uint8_t* p = &image.rgba[(static_cast<size_t>(y) * image.width + x) * 4];
     return {p[0], p[1], p[2]};
 }
-bool is_white(Rgb c) { return c.r == 255 && c.g == 255 && c.b == 255; }
+bool is_white(Colour c) { return c.r == 255 && c.g == 255 && c.b == 255; }
 
 // Bounding box of the non-white pixels.
 struct Box {
@@ -33,7 +30,7 @@ Box ink_box(const Image& image) {
 bool has_colour(const Image& image, Colour c) {
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x) {
-            const Rgb p = pixel(image, x, y);
+            const Colour p = pixel(image, x, y);
             if (p.r == c.r && p.g == c.g && p.b == c.b) return true;
         }
     return false;
@@ -48,7 +45,7 @@ TEST_CASE("raster: discs, lines and rectangles cover the pixels they are drawn o
     const Image image = f.raster();
     REQUIRE(image.width == 100);
     REQUIRE(image.height == 80);
-    const Rgb centre = pixel(image, 30, 30), line = pixel(image, 50, 70), square = pixel(image, 70, 20);
+    const Colour centre = pixel(image, 30, 30), line = pixel(image, 50, 70), square = pixel(image, 70, 20);
     CHECK((centre.r == 255 && centre.g == 0 && centre.b == 0));
     CHECK((line.r == 0 && line.b == 255));
     CHECK((square.g == 255 && square.r == 0));
@@ -107,7 +104,7 @@ TEST_CASE("a planted two-emotion star lies in the plane Fig. 1 draws, and every 
     options.ranks.person_rank = 5;
     options.ranks.expression_rank = 3;
     const Model model = train_model(make_planted_dataset(spec).data, options);
-    REQUIRE(model.star.available);
+    REQUIRE(model.star().available);
     const StarPlane plane = star_plane(model);
     CHECK((plane.axes.transpose() * plane.axes - Eigen::Matrix2d::Identity()).norm() < 1e-12);
     for (int j = 0; j < model.expression_count(); ++j) {

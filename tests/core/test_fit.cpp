@@ -84,7 +84,7 @@ TEST_CASE("prop1 and prop2 on a new person: the fitted person's apathy shape is 
             // The nearest emotion and strength match the planted label.
             const auto& label = f.model.expressions[static_cast<size_t>(e)];
             REQUIRE(fit.reading.line >= 0);
-            CHECK(f.model.star.lines[static_cast<size_t>(fit.reading.line)].emotion == label.emotion);
+            CHECK(f.model.star().lines[static_cast<size_t>(fit.reading.line)].emotion == label.emotion);
             CHECK(fit.reading.strength == doctest::Approx(label.level).epsilon(0.15));
         }
     }

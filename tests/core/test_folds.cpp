@@ -35,11 +35,11 @@ void check_same_fold(const folds::Fold& gram, const folds::Fold& direct, double 
     CHECK(relative_difference(g.core_gram(), d.core_gram()) < tolerance);
     CHECK(relative_difference(gram.projections, direct.projections) < tolerance);
     CHECK(relative_difference(gram.energies, direct.energies) < tolerance);
-    REQUIRE(g.star.available == d.star.available);
-    if (d.star.available) {
-        CHECK(relative_difference(g.star.apathy, d.star.apathy) < 1e-8);
-        CHECK(relative_difference(g.pursuit.moment_eigenvalues, d.pursuit.moment_eigenvalues) < 1e-8);
-        if (axes_well_defined) CHECK(relative_difference(g.pursuit.axes, d.pursuit.axes) < 1e-8);
+    REQUIRE(g.star().available == d.star().available);
+    if (d.star().available) {
+        CHECK(relative_difference(g.star().apathy, d.star().apathy) < 1e-8);
+        CHECK(relative_difference(g.pursuit().moment_eigenvalues, d.pursuit().moment_eigenvalues) < 1e-8);
+        if (axes_well_defined) CHECK(relative_difference(g.pursuit().axes, d.pursuit().axes) < 1e-8);
     }
 }
 

@@ -115,7 +115,7 @@ TEST_CASE("glTF: base + target equals synthesize to float32 precision, normals a
     const Eigen::VectorXd base = read_vec3(e.gltf, primitive.attributes.at("POSITION"));
     const double size = max_abs(base);
     CHECK(max_abs(base - model.synthesize(u2, model.apathy_coefficients())) <= 1e-7 * size);
-    const int axes = static_cast<int>(model.pursuit.axes.cols());
+    const int axes = static_cast<int>(model.pursuit().axes.cols());
     REQUIRE(axes > 0);
     REQUIRE(static_cast<int>(primitive.targets.size()) == 6 + axes);
     for (int k = 0; k < 6 + axes; ++k) {
@@ -172,10 +172,10 @@ TEST_CASE("glTF: vertex colours come from the parts' materials, and models witho
     CHECK(colours[colours.size() - 3] != doctest::Approx(skin.red));
 
     Model no_star = e.model;
-    no_star.star = StarStructure{};
+    no_star.set_star(StarStructure{});
     CHECK_THROWS_AS(make_blendshapes(no_star, no_star.person_coefficients(0)), InputError);
     Model no_axes = e.model;
-    no_axes.pursuit = PursuitBasis{};
+    no_axes.set_star(no_axes.star(), PursuitBasis{});
     BlendshapeOptions with_axes;
     with_axes.axes = true;
     CHECK_THROWS_AS(make_blendshapes(no_axes, no_axes.person_coefficients(0), with_axes), InputError);

@@ -62,11 +62,11 @@ TEST_CASE("ICT-FaceKit cohort: the star holds and the model recovers each person
     options.persons = 12;
     const IctCohort cohort = import_ict(facekit(), options);
     const Model model = train_model(cohort.data);
-    REQUIRE(model.star.available);
+    REQUIRE(model.star().available);
     double ratio_sum = 0;
     int closer = 0;
     for (int p = 0; p < cohort.data.person_count(); ++p) {
-        const Eigen::VectorXd recovered = model.synthesize(model.person_coefficients(p), model.star.apathy);
+        const Eigen::VectorXd recovered = model.synthesize(model.person_coefficients(p), model.star().apathy);
         const double error = (recovered - cohort.apathy_shape(p)).norm();
         const double neutral = (cohort.data.shape(p, 0) - cohort.apathy_shape(p)).norm();
         ratio_sum += error / neutral;
@@ -74,7 +74,7 @@ TEST_CASE("ICT-FaceKit cohort: the star holds and the model recovers each person
     }
     const double ratio = ratio_sum / cohort.data.person_count();
     MESSAGE("apathy error / neutral distance " << ratio << ", " << closer << " of " << cohort.data.person_count()
-                                               << " persons closer to their true apathy; star residual " << model.star.residual);
+                                               << " persons closer to their true apathy; star residual " << model.star().residual);
     CHECK(ratio < 0.5);
     CHECK(closer == cohort.data.person_count());
 }

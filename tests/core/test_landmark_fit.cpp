@@ -115,7 +115,7 @@ TEST_CASE("a cohort face seen by a known camera (yaw -40..40 degrees) with 1 px 
             const double rotation_error = rotation_error_degrees(fit.camera.rotation, camera.rotation);
             const double scale_error = std::abs(fit.camera.scale / camera.scale - 1);
             const double shape_error = aligned_rms_mm(shape, truth);
-            const std::string emotion = m.star.lines[static_cast<size_t>(fit.shape.reading.line)].emotion;
+            const std::string emotion = m.star().lines[static_cast<size_t>(fit.shape.reading.line)].emotion;
             MESSAGE(std::string(person == 0 ? "unseen" : "training")
                     << " person, yaw " << yaw << ": rotation error " << rotation_error << " deg, scale error " << 100 * scale_error
                     << "%, reprojection " << fit.reprojection_error_px << " px, aligned shape RMS " << shape_error << " mm (mean shape "

@@ -83,9 +83,9 @@ TEST_CASE("BU-3DFE: the database's folders and .bnd names read as a points-only 
         options.ranks.person_rank = 5;
         options.ranks.expression_rank = 7;
         const Model m = train_model(d, options);
-        CHECK(m.star.available);
+        CHECK(m.star().available);
         const FitResult fit = fit_shape(m, d.shape(2, m.expression_index("surprise_3")), FitMethod::prop1);
-        CHECK(m.star.lines[static_cast<size_t>(fit.reading.line)].emotion == "surprise");
+        CHECK(m.star().lines[static_cast<size_t>(fit.reading.line)].emotion == "surprise");
     }
 }
 
@@ -135,7 +135,7 @@ TEST_CASE("FaceWarehouse: Tester_*/Blendshape/shape_k.obj read with their own la
     CHECK(d.faces == planted.faces);
     CHECK((d.shape(3, 7) - planted.shape(3, 7)).norm() < 1e-9);
     const Model m = train_model(d);
-    CHECK_FALSE(m.star.available);
+    CHECK_FALSE(m.star().available);
     const FitResult fit = fit_shape(m, d.shape(1, 4), FitMethod::prop1);
     CHECK(fit.reading.line == -1);  // no emotion lines to read
     CHECK_THROWS_AS(fit_shape(m, d.shape(1, 4), FitMethod::prop2), InputError);

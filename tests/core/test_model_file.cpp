@@ -46,15 +46,15 @@ TEST_CASE("model save/load round-trips exactly") {
     CHECK(loaded.hosvd().total_energy == model.hosvd().total_energy);
     CHECK(loaded.faces == model.faces);
     CHECK(loaded.landmarks == model.landmarks);
-    CHECK(loaded.star.apathy == model.star.apathy);
-    REQUIRE(loaded.star.lines.size() == model.star.lines.size());
-    for (size_t k = 0; k < model.star.lines.size(); ++k) {
-        CHECK(loaded.star.lines[k].direction == model.star.lines[k].direction);
-        CHECK(loaded.star.lines[k].positions == model.star.lines[k].positions);
-        CHECK(loaded.star.lines[k].residual == model.star.lines[k].residual);
+    CHECK(loaded.star().apathy == model.star().apathy);
+    REQUIRE(loaded.star().lines.size() == model.star().lines.size());
+    for (size_t k = 0; k < model.star().lines.size(); ++k) {
+        CHECK(loaded.star().lines[k].direction == model.star().lines[k].direction);
+        CHECK(loaded.star().lines[k].positions == model.star().lines[k].positions);
+        CHECK(loaded.star().lines[k].residual == model.star().lines[k].residual);
     }
-    CHECK(loaded.pursuit.axes == model.pursuit.axes);
-    CHECK(loaded.pursuit.to_axes == model.pursuit.to_axes);
+    CHECK(loaded.pursuit().axes == model.pursuit().axes);
+    CHECK(loaded.pursuit().to_axes == model.pursuit().to_axes);
     CHECK(loaded.core_gram() == model.core_gram());
     // Saving the loaded model gives the same bytes.
     CHECK(model_bytes(loaded) == model_bytes(model));

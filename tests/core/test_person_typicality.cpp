@@ -14,7 +14,7 @@ TEST_CASE("person typicality: each training person's distance is their apathy fa
     spec.persons = 12;
     spec.grid = 9;
     const Model model = train_model(make_planted_dataset(spec).data);
-    REQUIRE(model.star.available);
+    REQUIRE(model.star().available);
     const PersonSpread spread = person_spread(model);
     const Eigen::VectorXd apathy = model.apathy_coefficients();
     const Eigen::VectorXd mean_face = model.synthesize(spread.mean, apathy);

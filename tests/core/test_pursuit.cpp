@@ -59,13 +59,13 @@ TEST_CASE("projection pursuit about apathy recovers the emotion lines of a plant
     options.ranks.person_rank = 5;
     options.ranks.expression_rank = 6;  // one axis per emotion
     const Model model = train_model(planted.data, options);
-    REQUIRE(model.pursuit.axes.cols() == 6);
+    REQUIRE(model.pursuit().axes.cols() == 6);
     Eigen::MatrixXd lines(6, 6);
-    for (int k = 0; k < 6; ++k) lines.col(k) = model.star.lines[static_cast<size_t>(k)].direction;
-    for (double c : match_up_to_sign_and_order(model.pursuit.axes, lines)) CHECK(c > 0.99);
+    for (int k = 0; k < 6; ++k) lines.col(k) = model.star().lines[static_cast<size_t>(k)].direction;
+    for (double c : match_up_to_sign_and_order(model.pursuit().axes, lines)) CHECK(c > 0.99);
     // Axes are signed towards the emotions: each line direction has positive coordinates on its axis.
-    for (int k = 0; k < 6; ++k) CHECK((model.pursuit.to_axes * lines.col(k)).maxCoeff() > 0);
+    for (int k = 0; k < 6; ++k) CHECK((model.pursuit().to_axes * lines.col(k)).maxCoeff() > 0);
     // Sorted by |fourth-order moment|.
-    for (Eigen::Index i = 1; i < model.pursuit.kurtosis.size(); ++i)
-        CHECK(std::abs(model.pursuit.kurtosis[i]) <= std::abs(model.pursuit.kurtosis[i - 1]) + 1e-12);
+    for (Eigen::Index i = 1; i < model.pursuit().kurtosis.size(); ++i)
+        CHECK(std::abs(model.pursuit().kurtosis[i]) <= std::abs(model.pursuit().kurtosis[i - 1]) + 1e-12);
 }

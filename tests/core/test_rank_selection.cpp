@@ -49,10 +49,10 @@ TEST_CASE("the rank rule on a planted tensor: its person rank, and a star that f
     TrainOptions options;
     options.ranks.person_rank = chosen.person_rank, options.ranks.expression_rank = chosen.expression_rank;
     const Model model = train_model(truth.data, options);
-    REQUIRE(model.star.available);
+    REQUIRE(model.star().available);
     double ratio = 0;
     for (int p = 0; p < 30; ++p)
-        ratio += (model.synthesize(model.person_coefficients(p), model.star.apathy) - truth.apathy_shape(p)).norm() /
+        ratio += (model.synthesize(model.person_coefficients(p), model.star().apathy) - truth.apathy_shape(p)).norm() /
                  (truth.data.shape(p, 0) - truth.apathy_shape(p)).norm();
     MESSAGE("planted: L3 = " << chosen.expression_rank << ", apathy error / neutral distance " << ratio / 30);
     CHECK(ratio / 30 <= 0.25);
@@ -87,7 +87,7 @@ TEST_CASE("the rank rule keeps every planted person: L2 is the person space's ow
 TEST_CASE(
     "train_cross_validated: the reason for the ranks travels with the model through its file, and small cohorts fall back to energy") {
     const Dataset data = planted(12, 3, 0.05).data;
-    const CrossValidatedTraining trained = train_cross_validated(data, {}, true, true);
+    const CrossValidatedTraining trained = train_cross_validated(data, {}, CrossValidate::ranks_and_lambdas);
     REQUIRE(trained.ranks);
     REQUIRE(trained.lambdas);
     CHECK(trained.model.person_rank() == trained.ranks->person_rank);
@@ -99,10 +99,10 @@ TEST_CASE(
     REQUIRE(loaded.rank_reason.scores.size() == trained.ranks->reason.scores.size());
     CHECK(loaded.rank_reason.scores.back().person_residual == trained.ranks->reason.scores.back().person_residual);
     CHECK(loaded.rank_reason.scores.front().apathy_spread == trained.ranks->reason.scores.front().apathy_spread);
-    CHECK(loaded.star.neutral_threshold == trained.lambdas->neutral_threshold);
+    CHECK(loaded.star().neutral_threshold == trained.lambdas->neutral_threshold);
 
     const Dataset three = planted(3, 2, 0.05).data;  // too few persons to hold some out
-    const CrossValidatedTraining small = train_cross_validated(three, {}, true, false);
+    const CrossValidatedTraining small = train_cross_validated(three, {}, CrossValidate::ranks);
     CHECK(!small.ranks);
     CHECK(small.model.rank_reason.rule == "energy");
     CHECK(small.model.rank_reason.summary.find("from 4 persons") != std::string::npos);

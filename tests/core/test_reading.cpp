@@ -38,7 +38,7 @@ double worst_round_trip(const Model& m, FitMethod method, double noise_mm, uint6
     std::normal_distribution<double> noise(0, noise_mm);
     double worst = 0;
     for (const Person& person : persons_to_read(m))
-        for (const EmotionLine& line : m.star.lines)
+        for (const EmotionLine& line : m.star().lines)
             for (double strength : {-1.0, 0.5, 2.5, 4.0, 5.5}) {
                 Eigen::VectorXd shape = m.synthesize(person.u2, m.emotion_coefficients(line.emotion, strength));
                 if (noise_mm > 0)
@@ -75,11 +75,11 @@ TEST_CASE("reading: with 0.5 mm Gaussian noise on the built-in face, within 0.3 
 TEST_CASE("reading: the residual grows as a face leaves the star, and a face between two lines names both") {
     const Model& m = real_face();
     const Eigen::VectorXd u2 = m.person_coefficients(m.person_index("p020"));
-    const int happy = m.star.line_of("happiness"), surprise = m.star.line_of("surprise");
+    const int happy = m.star().line_of("happiness"), surprise = m.star().line_of("surprise");
     REQUIRE(happy >= 0);
     REQUIRE(surprise >= 0);
-    const Eigen::VectorXd on_line = m.star.point(happy, 3);
-    const Eigen::VectorXd other = m.star.point(surprise, 3);
+    const Eigen::VectorXd on_line = m.star().point(happy, 3);
+    const Eigen::VectorXd other = m.star().point(surprise, 3);
 
     // Moving from happiness 3 towards surprise 3: off_star rises from zero.
     double previous = -1;
@@ -110,15 +110,15 @@ TEST_CASE("reading: the residual grows as a face leaves the star, and a face bet
     for (Eigen::Index c = 0; c < L3; ++c)
         for (Eigen::Index d = 0; d < L3; ++d)
             metric(c, d) = core_kron(u2, Eigen::VectorXd::Unit(L3, c)).dot(m.core_gram() * core_kron(u2, Eigen::VectorXd::Unit(L3, d)));
-    Eigen::MatrixXd span(L3, static_cast<Eigen::Index>(m.star.lines.size()) + 1);
-    span.col(0) = m.star.apathy;
-    for (size_t k = 0; k < m.star.lines.size(); ++k) span.col(static_cast<Eigen::Index>(k) + 1) = m.star.lines[k].direction;
+    Eigen::MatrixXd span(L3, static_cast<Eigen::Index>(m.star().lines.size()) + 1);
+    span.col(0) = m.star().apathy;
+    for (size_t k = 0; k < m.star().lines.size(); ++k) span.col(static_cast<Eigen::Index>(k) + 1) = m.star().lines[k].direction;
     Eigen::VectorXd orthogonal = Eigen::VectorXd::Unit(L3, L3 - 1);
     for (int pass = 0; pass < 2; ++pass)  // (L3 = 9 > 7 leaves some)
         orthogonal -= span * (span.transpose() * metric * span).ldlt().solve(span.transpose() * metric * orthogonal);
     REQUIRE(std::sqrt(orthogonal.dot(metric * orthogonal)) > 1e-6);
-    const Eigen::VectorXd step = on_line - m.star.apathy;
-    const Eigen::VectorXd away = m.star.apathy + orthogonal * std::sqrt(step.dot(metric * step) / orthogonal.dot(metric * orthogonal));
+    const Eigen::VectorXd step = on_line - m.star().apathy;
+    const Eigen::VectorXd away = m.star().apathy + orthogonal * std::sqrt(step.dot(metric * step) / orthogonal.dot(metric * orthogonal));
     const StarReading lost = read_face(m, u2, away);
     INFO(describe_reading(lost), " off_star ", lost.off_star);
     CHECK(lost.off_star == doctest::Approx(1.0).epsilon(1e-6));
@@ -129,11 +129,11 @@ TEST_CASE("reading: the residual grows as a face leaves the star, and a face bet
 TEST_CASE("reading: apathy and faces near it read as neutral, the training levels do not") {
     const Model& m = real_face();
     const Eigen::VectorXd u2 = m.person_coefficients(m.person_index("p007"));
-    CHECK(read_face(m, u2, m.star.apathy).clarity == Clarity::neutral);
-    for (const EmotionLine& line : m.star.lines) {
-        const int k = m.star.line_of(line.emotion);
-        CHECK(read_face(m, u2, m.star.point(k, 0.5 * m.star.neutral_threshold)).clarity == Clarity::neutral);
-        const StarReading one = read_face(m, u2, m.star.point(k, 1.0));
+    CHECK(read_face(m, u2, m.star().apathy).clarity == Clarity::neutral);
+    for (const EmotionLine& line : m.star().lines) {
+        const int k = m.star().line_of(line.emotion);
+        CHECK(read_face(m, u2, m.star().point(k, 0.5 * m.star().neutral_threshold)).clarity == Clarity::neutral);
+        const StarReading one = read_face(m, u2, m.star().point(k, 1.0));
         CHECK(one.clarity == Clarity::clear);
         CHECK(one.emotion == line.emotion);
         CHECK(one.strength == doctest::Approx(1.0).epsilon(1e-6));
@@ -142,7 +142,7 @@ TEST_CASE("reading: apathy and faces near it read as neutral, the training level
 
 TEST_CASE("reading: a fit of a shape with another vertex count or a NaN is one clear error") {
     const Model& m = real_face();
-    Eigen::VectorXd shape = m.synthesize(m.person_coefficients(0), m.star.apathy);
+    Eigen::VectorXd shape = m.synthesize(m.person_coefficients(0), m.star().apathy);
     CHECK_THROWS_WITH_AS(fit_shape(m, shape.head(shape.size() - 3), FitMethod::prop1), doctest::Contains("vertices"), InputError);
     shape[5] = std::nan("");
     CHECK_THROWS_WITH_AS(fit_shape(m, shape, FitMethod::prop1), doctest::Contains("non-finite"), InputError);
@@ -159,7 +159,7 @@ TEST_CASE("reading a landmark fit: the built-in face's own expressions seen from
     int right = 0, total = 0;
     double strength_error = 0;
     for (const Person& person : persons_to_read(m))
-        for (const EmotionLine& line : m.star.lines)
+        for (const EmotionLine& line : m.star().lines)
             for (const double strength : {2.0, 4.0})
                 for (const double yaw : {-30.0, 0.0, 30.0}) {
                     const Eigen::VectorXd shape = m.synthesize(person.u2, m.emotion_coefficients(line.emotion, strength));

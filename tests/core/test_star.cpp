@@ -90,7 +90,7 @@ TEST_CASE("trained on planted shapes: the point of apathy gives each person's pl
         options.ranks.person_rank = 5;
         options.ranks.expression_rank = 7;  // the planted ranks
         const Model model = train_model(planted.data, options);
-        REQUIRE(model.star.available);
+        REQUIRE(model.star().available);
         for (int p = 0; p < spec.persons; ++p) {
             const Eigen::VectorXd truth = planted.apathy_shape(p);
             const Eigen::VectorXd apathy = model.synthesize(model.person_coefficients(p), model.apathy_coefficients());
@@ -108,7 +108,7 @@ TEST_CASE("trained on planted shapes: the point of apathy gives each person's pl
                 }
         }
         // Neutral is not apathy.
-        const double neutral_distance = (model.expression_coefficients(model.neutral_index()) - model.star.apathy).norm();
-        CHECK(neutral_distance > 10 * model.star.residual);
+        const double neutral_distance = (model.expression_coefficients(model.neutral_index()) - model.star().apathy).norm();
+        CHECK(neutral_distance > 10 * model.star().residual);
     }
 }

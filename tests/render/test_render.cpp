@@ -92,7 +92,7 @@ TEST_CASE("snapshot: apathy and neutral") {
 }
 
 TEST_CASE("snapshot: each emotion at level 4") {
-    const auto& lines = cohort_model()->star.lines;
+    const auto& lines = cohort_model()->star().lines;
     for (int k = 0; k < static_cast<int>(lines.size()); ++k) {
         AppState s = base_state();
         set_emotion_strength(s, k, 4);
@@ -102,28 +102,28 @@ TEST_CASE("snapshot: each emotion at level 4") {
 
 TEST_CASE("snapshot: extrapolated and conjugate expressions") {
     AppState s = base_state();
-    set_emotion_strength(s, cohort_model()->star.line_of("happiness"), 6);
+    set_emotion_strength(s, cohort_model()->star().line_of("happiness"), 6);
     check_snapshot("happiness_extrapolated_6", s);
-    set_emotion_strength(s, cohort_model()->star.line_of("surprise"), -2);
+    set_emotion_strength(s, cohort_model()->star().line_of("surprise"), -2);
     check_snapshot("surprise_conjugate_-2", s);
 }
 
 TEST_CASE("snapshot: a person-morph midpoint, wireframe and heat-map modes, another view") {
     AppState s = base_state();
     morph_persons(s, 3, 41, 0.5f);
-    set_emotion_strength(s, cohort_model()->star.line_of("happiness"), 3);
+    set_emotion_strength(s, cohort_model()->star().line_of("happiness"), 3);
     check_snapshot("morph_p003_p041_half", s);
     AppState w = base_state();
     w.display.wireframe = true;
     w.display.landmarks = true;
     check_snapshot("wireframe_landmarks", w);
     AppState h = base_state();
-    set_emotion_strength(h, cohort_model()->star.line_of("surprise"), 4);
+    set_emotion_strength(h, cohort_model()->star().line_of("surprise"), 4);
     h.display.heat_map = true;
     check_snapshot("heat_map_surprise_4", h);
     AppState side = base_state();
     side.camera.three_quarter();
-    set_emotion_strength(side, cohort_model()->star.line_of("fear"), 3);
+    set_emotion_strength(side, cohort_model()->star().line_of("fear"), 3);
     check_snapshot("three_quarter_fear_3", side);
 }
 
@@ -142,7 +142,7 @@ double share_of(const Image& image, double x0, double x1, double y0, double y1, 
 
 TEST_CASE("snapshot: an open mouth shows teeth in a dark mouth, and closed lips hide them") {
     AppState open = base_state();
-    set_emotion_strength(open, cohort_model()->star.line_of("surprise"), 5);
+    set_emotion_strength(open, cohort_model()->star().line_of("surprise"), 5);
     open.camera.zoom(4);
     check_snapshot("open_mouth_teeth", open);
     AppState closed = base_state();

@@ -31,7 +31,7 @@ Image full_mesh_tile(const Model& model, int person) {
     renderer.set_materials(vertex_materials(model.parts, model.vertex_count()));
     Morpher morpher(model);
     morpher.set_person(model.person_coefficients(person));
-    morpher.set_expression(model.star.apathy);
+    morpher.set_expression(model.star().apathy);
     renderer.update_vertices(morpher.positions(), morpher.normals(), nullptr);
     Camera camera;
     frame_shape(camera, morpher.shape(), 0.3);

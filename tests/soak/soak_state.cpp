@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
                         set_axis(s, uniform_int(axis_count(s) + 1), random.uniform(-5, 5));
                         break;
                     case 5:
-                        set_emotion_strength(s, uniform_int(static_cast<int>(m.star.lines.size()) + 1),
+                        set_emotion_strength(s, uniform_int(static_cast<int>(m.star().lines.size()) + 1),
                                              static_cast<float>(random.uniform(-6, 10)));
                         break;
                     case 6:

@@ -96,7 +96,7 @@ TEST_CASE("expression panel: axes, emotion strength, apathy, neutral, training e
         CHECK(c > lo);
         CHECK(c < hi);
     }
-    const int happiness = m.star.line_of("happiness");
+    const int happiness = m.star().line_of("happiness");
     set_emotion_strength(s, happiness, 2.5f);
     StarReading r = current_reading(s);
     CHECK(r.line == happiness);
@@ -107,7 +107,7 @@ TEST_CASE("expression panel: axes, emotion strength, apathy, neutral, training e
     set_neutral(s);
     CHECK(s.expression == m.expression_coefficients(m.neutral_index()));
     set_training_expression(s, m.expression_index("surprise_3"));
-    CHECK(s.emotion == m.star.line_of("surprise"));
+    CHECK(s.emotion == m.star().line_of("surprise"));
     CHECK(s.strength == 3);
     set_plot_point(s, 0, 2, 0.1, -0.2);
     CHECK(s.expression[0] == 0.1);
@@ -117,17 +117,17 @@ TEST_CASE("expression panel: axes, emotion strength, apathy, neutral, training e
 TEST_CASE("expression read-out: on its line, off the star by a share, between two lines, neutral") {
     const Model& m = *small_model();
     AppState s = fresh();
-    const int happiness = m.star.line_of("happiness"), surprise = m.star.line_of("surprise");
+    const int happiness = m.star().line_of("happiness"), surprise = m.star().line_of("surprise");
     set_emotion_strength(s, happiness, 2.5f);
     CHECK(reading_text(current_reading(s)) == "now: happiness 2.50, on its line");
     // A tenth of the way to surprise 2.5: still happiness, now some per cent off the star.
-    s.expression = 0.9 * m.star.point(happiness, 2.5) + 0.1 * m.star.point(surprise, 2.5);
+    s.expression = 0.9 * m.star().point(happiness, 2.5) + 0.1 * m.star().point(surprise, 2.5);
     const StarReading near = current_reading(s);
     CHECK(near.emotion == "happiness");
     CHECK(near.off_star > 0.01);
     CHECK(reading_text(near).find("% off the star") != std::string::npos);
     // Halfway: both are named, neither is claimed.
-    s.expression = 0.5 * m.star.point(happiness, 2.5) + 0.5 * m.star.point(surprise, 2.5);
+    s.expression = 0.5 * m.star().point(happiness, 2.5) + 0.5 * m.star().point(surprise, 2.5);
     const std::string half = reading_text(current_reading(s));
     CHECK((half == "now: between happiness and surprise" || half == "now: between surprise and happiness"));
     set_apathy(s);
@@ -241,10 +241,10 @@ TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders 
     CHECK(std::abs(s.photo.camera.yaw_pitch_roll()[0] - 15) < 4);
     CHECK(s.photo.reprojection_error_px < 2);
     CHECK(s.person_version > person_version);
-    CHECK(current_reading(s).line == s.model->star.line_of("surprise"));
+    CHECK(current_reading(s).line == s.model->star().line_of("surprise"));
     // The sliders go on from the fitted expression.
     const Eigen::VectorXd fitted = s.expression;
-    set_emotion_strength(s, s.model->star.line_of("happiness"), 2);
+    set_emotion_strength(s, s.model->star().line_of("happiness"), 2);
     CHECK((s.expression - fitted).norm() > 0);
     hide_photo(s);
     CHECK_FALSE(s.photo.shown);
@@ -290,7 +290,7 @@ TEST_CASE("photo panel actions on a real photo: pick a face, fit, texture, edit 
     s.photo.edit = true;
     update_photo_edit(s);
     CHECK(s.photo.edited.rgba == s.photo.image.rgba);
-    set_emotion_strength(s, s.model->star.line_of("surprise"), 4);
+    set_emotion_strength(s, s.model->star().line_of("surprise"), 4);
     update_photo_edit(s);
     CHECK(s.photo.edited.rgba != s.photo.image.rgba);
     const fs::path out = fs::temp_directory_path() / ("apathy_edited_" + std::to_string(::getpid()) + ".png");
@@ -303,7 +303,7 @@ TEST_CASE("photo panel actions on a real photo: pick a face, fit, texture, edit 
     fs::remove(out);
     // The texture stays on through expression changes, and goes off with another person.
     s.photo.textured = true;
-    set_emotion_strength(s, s.model->star.line_of("happiness"), 2);
+    set_emotion_strength(s, s.model->star().line_of("happiness"), 2);
     CHECK(s.photo.textured);
     CHECK(person_text(s) == fitted);
     select_person(s, 12);

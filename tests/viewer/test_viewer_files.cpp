@@ -48,7 +48,7 @@ TEST_CASE("undo and redo walk back and forth over person and expression edits, a
     REQUIRE(history.redo(s));
     CHECK(s.emotion == 2);
     CHECK(s.strength == 3.5f);
-    CHECK(s.expression == model->emotion_coefficients(model->star.lines[2].emotion, 3.5));
+    CHECK(s.expression == model->emotion_coefficients(model->star().lines[2].emotion, 3.5));
     CHECK_FALSE(history.redo(s));
 
     // An edit after an undo drops the redo list; an edit not yet recorded is what undo takes back.
@@ -82,7 +82,7 @@ TEST_CASE("the emotion slider follows the axes and the plot, and the morph's A a
     // Moving the axes to fear 3's coordinates reads fear at (about) level 3 again.
     const Eigen::VectorXd c = model->expression_to_axes(model->expression_coefficients(model->expression_index("fear_3")));
     for (int k = 0; k < c.size(); ++k) set_axis(s, k, c[k]);
-    CHECK(model->star.lines[static_cast<size_t>(s.emotion)].emotion == "fear");
+    CHECK(model->star().lines[static_cast<size_t>(s.emotion)].emotion == "fear");
     CHECK(s.strength == doctest::Approx(current_reading(s).strength));
     CHECK(std::abs(s.strength - fear_strength) < 0.5);
     // The plot: a click on a training dot finds it; far from every dot finds none.

@@ -35,7 +35,7 @@ Grid parse_grid(const std::string& name) {
 
 Image render_grid(AppState& state, Grid grid, int cell_width, int cell_height) {
     const Model& m = *state.model;
-    if (!m.star.available) throw InputError("the grids need emotion levels (this model has no point of apathy)");
+    if (!m.star().available) throw InputError("the grids need emotion levels (this model has no point of apathy)");
     const int label_width = 110, header = 28;
     std::vector<double> columns;
     std::vector<std::string> row_names;
@@ -44,7 +44,7 @@ Image render_grid(AppState& state, Grid grid, int cell_width, int cell_height) {
         for (int k = 0; k < axis_count(state); ++k) row_names.push_back("axis " + std::to_string(k + 1));
     } else {
         columns = {-2, -1, 0, 1, 2, 3, 4, 5, 6};
-        for (const auto& line : m.star.lines) row_names.push_back(line.emotion);
+        for (const auto& line : m.star().lines) row_names.push_back(line.emotion);
     }
     const int rows = static_cast<int>(row_names.size()), cols = static_cast<int>(columns.size());
     const int width = label_width + cols * cell_width, height = header + rows * cell_height;
@@ -58,7 +58,7 @@ Image render_grid(AppState& state, Grid grid, int cell_width, int cell_height) {
                 axes[r] = columns[static_cast<size_t>(c)];
                 state.expression = m.axes_to_expression(axes);
             } else {
-                state.expression = m.star.point(r, columns[static_cast<size_t>(c)]);
+                state.expression = m.star().point(r, columns[static_cast<size_t>(c)]);
             }
             ++state.expression_version;
             update_photo_edit(state);
@@ -76,7 +76,7 @@ Image render_grid(AppState& state, Grid grid, int cell_width, int cell_height) {
     }
     for (int r = 0; r < rows; ++r)
         draw_label(8, static_cast<float>(header + r * cell_height + cell_height / 2 - 8), row_names[static_cast<size_t>(r)],
-                   grid == Grid::emotions ? emotion_colour(row_names[static_cast<size_t>(r)]) : 0xFFFFFFFF);
+                   grid == Grid::emotions ? panel_colour(row_names[static_cast<size_t>(r)]) : 0xFFFFFFFF);
     draw_label(8, 6, grid == Grid::axes ? "apathy-centred axes" : "emotion lines", 0xFFB0B0B0);
     imgui.end_frame();
     return context.read();

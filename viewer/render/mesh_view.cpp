@@ -36,7 +36,7 @@ void MeshView::sync(const AppState& s) {
         morpher_->set_person(s.person);
         // The heat map's reference: this person at apathy (or at the mean expression).
         const Eigen::VectorXd reference =
-            m.star.available ? m.star.apathy : Eigen::VectorXd(m.hosvd().expression_basis.colwise().mean().transpose());
+            m.star().available ? m.star().apathy : Eigen::VectorXd(m.hosvd().expression_basis.colwise().mean().transpose());
         morpher_->set_expression(reference);
         apathy_shape_ = morpher_->shape();
     }

@@ -1,5 +1,6 @@
 #include "renderer.hpp"
 
+#include "heat_colours.hpp"
 #include "shader_sources.hpp"
 
 #include "apathy/error.hpp"
@@ -57,6 +58,10 @@ void upload_attribute(unsigned buffer, GLuint location, int size, const float* d
 Renderer::Renderer() {
     if (!glGetString(GL_VERSION)) throw Error("no current OpenGL context");
     program_ = link(k_mesh_vert, k_mesh_frag, "mesh");
+    glUseProgram(program_);
+    glUniform1fv(glGetUniformLocation(program_, "heat_polynomials"), static_cast<GLsizei>(kHeatPolynomials.size()),
+                 kHeatPolynomials.data());
+    glUseProgram(0);
     photo_program_ = link(k_photo_vert, k_photo_frag, "photo");
     glGenVertexArrays(1, &vao_);
     glGenVertexArrays(1, &empty_vao_);

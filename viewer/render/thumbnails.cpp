@@ -58,7 +58,7 @@ namespace {
 Eigen::MatrixXd coarse_apathy_shapes(const Model& model, const CoarseMesh& coarse, int persons) {
     const Eigen::MatrixXd& projected = model.hosvd().projected;
     const Eigen::VectorXd expression =
-        model.star.available ? model.star.apathy : Eigen::VectorXd(model.hosvd().expression_basis.colwise().mean().transpose());
+        model.star().available ? model.star().apathy : Eigen::VectorXd(model.hosvd().expression_basis.colwise().mean().transpose());
     Eigen::MatrixXd kron(projected.cols(), persons);
     for (int p = 0; p < persons; ++p) kron.col(p) = core_kron(model.person_coefficients(p), expression);
     const Eigen::Index kept = static_cast<Eigen::Index>(coarse.kept.size()), block = 256;

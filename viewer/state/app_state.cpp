@@ -28,7 +28,7 @@ const Model& model_of(const AppState& s) {
 /// line and the strength along it.
 void follow_expression(AppState& s) {
     const Model& m = model_of(s);
-    if (!m.star.available) return;
+    if (!m.star().available) return;
     const StarReading r = read_face(m, s.person, s.expression);
     if (r.line < 0) return;
     s.emotion = r.line;
@@ -71,7 +71,7 @@ AppState make_state(std::shared_ptr<const Model> model, std::string source) {
     const Model& m = *s.model;
     select_person(s, 0);
     s.morph_b = std::min(1, m.person_count() - 1);
-    if (m.star.available)
+    if (m.star().available)
         set_apathy(s);
     else
         s.expression = m.hosvd().expression_basis.colwise().mean().transpose();
@@ -157,7 +157,7 @@ void random_person(AppState& s, uint64_t seed) {
     person_changed(s);
 }
 
-int axis_count(const AppState& s) { return static_cast<int>(model_of(s).pursuit.axes.cols()); }
+int axis_count(const AppState& s) { return static_cast<int>(model_of(s).pursuit().axes.cols()); }
 
 double axis_value(const AppState& s, int axis) { return model_of(s).expression_to_axes(s.expression)[axis]; }
 
@@ -187,10 +187,10 @@ void axis_range(const AppState& s, int axis, float& lo, float& hi) {
 
 void set_emotion_strength(AppState& s, int emotion, float strength) {
     const Model& m = model_of(s);
-    if (emotion < 0 || emotion >= static_cast<int>(m.star.lines.size())) throw InputError("no emotion line " + std::to_string(emotion));
+    if (emotion < 0 || emotion >= static_cast<int>(m.star().lines.size())) throw InputError("no emotion line " + std::to_string(emotion));
     s.emotion = emotion;
     s.strength = strength;
-    s.expression = m.star.point(emotion, strength);
+    s.expression = m.star().point(emotion, strength);
     ++s.expression_version;
 }
 
@@ -205,7 +205,7 @@ void set_training_expression(AppState& s, int expression) {
     if (expression < 0 || expression >= m.expression_count()) throw InputError("no expression " + std::to_string(expression));
     s.expression = m.expression_coefficients(expression);
     const auto& label = m.expressions[static_cast<size_t>(expression)];
-    const int line = m.star.line_of(label.emotion);
+    const int line = m.star().line_of(label.emotion);
     if (line >= 0) {
         s.emotion = line;
         s.strength = static_cast<float>(label.level);

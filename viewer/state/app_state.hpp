@@ -69,7 +69,7 @@ struct AppState {
 
     // Expression: the coefficients u3 (the truth), and the emotion slider's state.
     Eigen::VectorXd expression;
-    int emotion = 0;  ///< index into model->star.lines
+    int emotion = 0;  ///< index into model->star().lines
     float strength = 0;
 
     DisplayOptions display;

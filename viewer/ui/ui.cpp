@@ -1,5 +1,7 @@
 #include "ui_parts.hpp"
 
+#include "heat_colours.hpp"
+
 #include "apathy/emotions.hpp"
 #include "apathy/face_detection.hpp"
 
@@ -8,6 +10,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
@@ -17,19 +20,16 @@
 namespace apathy::viewer {
 namespace {
 
-// The same colour map as shaders/mesh.frag ("turbo"), for the legend.
-ImU32 turbo(float t) {
-    t = std::clamp(t, 0.0f, 1.0f);
-    const float r = 0.13572138f + t * (4.61539260f + t * (-42.66032258f + t * (132.13108234f + t * (-152.94239396f + t * 59.28637943f))));
-    const float g = 0.09140261f + t * (2.19418839f + t * (4.84296658f + t * (-14.18503333f + t * (4.27729857f + t * 2.82956604f))));
-    const float b = 0.10667330f + t * (12.64194608f + t * (-60.58204836f + t * (110.36276771f + t * (-89.90310912f + t * 27.34824973f))));
-    return ImGui::ColorConvertFloat4ToU32(ImVec4(std::clamp(r, 0.f, 1.f), std::clamp(g, 0.f, 1.f), std::clamp(b, 0.f, 1.f), 1));
+// The heat map's colour at t, from the shader's table, for the legend.
+ImU32 legend_colour(float t) {
+    const std::array<float, 3> c = heat_colour(t);
+    return ImGui::ColorConvertFloat4ToU32(ImVec4(c[0], c[1], c[2], 1));
 }
 
 void expression_panel(AppState& s, UiContext& ui) {
     const Model& m = *s.model;
     if (!ImGui::CollapsingHeader("Expression", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    if (!m.star.available) {
+    if (!m.star().available) {
         ImGui::TextWrapped("This model has no emotion levels: no point of apathy, lines or axes.");
         return;
     }
@@ -58,7 +58,7 @@ void expression_panel(AppState& s, UiContext& ui) {
     caption("Ctrl+click a slider to type a value");
     ImGui::Separator();
     std::vector<const char*> names;
-    for (const auto& line : m.star.lines) names.push_back(line.emotion.c_str());
+    for (const auto& line : m.star().lines) names.push_back(line.emotion.c_str());
     int emotion = s.emotion;
     if (ImGui::Combo("emotion", &emotion, names.data(), static_cast<int>(names.size())))
         guarded(s, [&] { set_emotion_strength(s, emotion, s.strength); });
@@ -74,15 +74,15 @@ void expression_panel(AppState& s, UiContext& ui) {
     if (ImGui::Button("apathy")) guarded(s, [&] { set_apathy(s); });
     ImGui::SameLine();
     if (m.neutral_index() >= 0 && ImGui::Button("neutral")) guarded(s, [&] { set_neutral(s); });
-    for (size_t k = 0; k < m.star.lines.size(); ++k) {
+    for (size_t k = 0; k < m.star().lines.size(); ++k) {
         ImGui::PushID(static_cast<int>(k));
-        ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(emotion_colour(m.star.lines[k].emotion)), "%-9s",
-                           m.star.lines[k].emotion.c_str());
-        for (size_t i = 0; i < m.star.lines[k].levels.size(); ++i) {
+        ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(panel_colour(m.star().lines[k].emotion)), "%-9s",
+                           m.star().lines[k].emotion.c_str());
+        for (size_t i = 0; i < m.star().lines[k].levels.size(); ++i) {
             ImGui::SameLine();
             char label[8];
-            std::snprintf(label, sizeof label, "%d", m.star.lines[k].levels[i]);
-            if (ImGui::SmallButton(label)) guarded(s, [&] { set_training_expression(s, m.star.lines[k].expressions[i]); });
+            std::snprintf(label, sizeof label, "%d", m.star().lines[k].levels[i]);
+            if (ImGui::SmallButton(label)) guarded(s, [&] { set_training_expression(s, m.star().lines[k].expressions[i]); });
         }
         ImGui::PopID();
     }
@@ -326,10 +326,9 @@ void draw_photo_landmarks(const AppState& s, const UiContext& ui) {
 
 }  // namespace
 
-unsigned emotion_colour(const std::string& emotion) {
-    const Rgb c = emotion_rgb_on_dark(emotion);
-    return IM_COL32(c.red, c.green, c.blue, 255);
-}
+unsigned imgui_colour(Colour c) { return IM_COL32(c.r, c.g, c.b, c.a); }
+
+unsigned panel_colour(const std::string& emotion) { return imgui_colour(lifted(emotion_colour(emotion))); }
 
 void draw_label(float x, float y, const std::string& text, unsigned colour) {
     ImGui::GetForegroundDrawList()->AddText(ImVec2(x, y), colour, text.c_str());
@@ -338,7 +337,8 @@ void draw_label(float x, float y, const std::string& text, unsigned colour) {
 void draw_heat_legend(float max_mm, float width, float height) {
     ImDrawList* draw = ImGui::GetForegroundDrawList();
     const float w = 200, h = 14, x = width - w - 24, y = height - 44;
-    for (int i = 0; i < 50; ++i) draw->AddRectFilled(ImVec2(x + w * i / 50, y), ImVec2(x + w * (i + 1) / 50 + 1, y + h), turbo(i / 49.0f));
+    for (int i = 0; i < 50; ++i)
+        draw->AddRectFilled(ImVec2(x + w * i / 50, y), ImVec2(x + w * (i + 1) / 50 + 1, y + h), legend_colour(i / 49.0f));
     char text[64];
     std::snprintf(text, sizeof text, "0 mm   distance from apathy   %.1f mm", max_mm);
     draw->AddText(ImVec2(x - 10, y + h + 3), IM_COL32(230, 230, 230, 255), text);

@@ -5,6 +5,8 @@
 #include "files.hpp"
 #include "requests.hpp"
 
+#include "apathy/plot.hpp"
+
 #include <functional>
 #include <string>
 #include <vector>
@@ -59,9 +61,10 @@ struct UiContext {
     size_t undo_steps = 0, redo_steps = 0;
 };
 
-/// The emotion's colour from core's table (apathy/emotions.hpp), lifted for the dark panels,
-/// RGBA packed for ImGui.
-unsigned emotion_colour(const std::string& emotion);
+/// A colour packed for ImGui (IM_COL32).
+unsigned imgui_colour(Colour c);
+/// The emotion's colour from the one table (apathy/plot.hpp), lifted for the dark panels.
+unsigned panel_colour(const std::string& emotion);
 
 /// All panels, the heat-map legend and the error popup, for one frame (between ImGui::NewFrame
 /// and ImGui::Render). The panels start at default_panel_widths' widths; the user may resize them.

@@ -44,11 +44,11 @@ void plot_panel(AppState& s, UiContext& ui) {
     const Eigen::MatrixXd& U3 = m.hosvd().expression_basis;
     double x0 = U3.col(dx).minCoeff(), x1 = U3.col(dx).maxCoeff(), y0 = U3.col(dy).minCoeff(), y1 = U3.col(dy).maxCoeff();
     auto include = [&](double x, double y) { x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y); };
-    if (m.star.available) {
-        include(m.star.apathy[dx], m.star.apathy[dy]);
-        for (const auto& line : m.star.lines) {
+    if (m.star().available) {
+        include(m.star().apathy[dx], m.star().apathy[dy]);
+        for (const auto& line : m.star().lines) {
             const double far = line.positions.back() * 1.15;
-            include(m.star.apathy[dx] + far * line.direction[dx], m.star.apathy[dy] + far * line.direction[dy]);
+            include(m.star().apathy[dx] + far * line.direction[dx], m.star().apathy[dy] + far * line.direction[dy]);
         }
     }
     const double pad_x = 0.08 * (x1 - x0 + 1e-9), pad_y = 0.08 * (y1 - y0 + 1e-9);
@@ -107,16 +107,16 @@ void plot_panel(AppState& s, UiContext& ui) {
     draw->AddText(ImVec2(origin.x + 3, origin.y + 2), label, text);
 
     draw->PushClipRect(origin, corner, true);
-    if (m.star.available)
-        for (const auto& line : m.star.lines) {
+    if (m.star().available)
+        for (const auto& line : m.star().lines) {
             const double far = line.positions.back() * 1.15;
-            draw->AddLine(to_screen(m.star.apathy[dx], m.star.apathy[dy]),
-                          to_screen(m.star.apathy[dx] + far * line.direction[dx], m.star.apathy[dy] + far * line.direction[dy]),
-                          emotion_colour(line.emotion), 1.5f);
+            draw->AddLine(to_screen(m.star().apathy[dx], m.star().apathy[dy]),
+                          to_screen(m.star().apathy[dx] + far * line.direction[dx], m.star().apathy[dy] + far * line.direction[dy]),
+                          panel_colour(line.emotion), 1.5f);
         }
     for (int j = 0; j < m.expression_count(); ++j)
-        draw->AddCircleFilled(to_screen(U3(j, dx), U3(j, dy)), 4, emotion_colour(m.expressions[static_cast<size_t>(j)].emotion));
-    if (m.star.available) draw->AddCircleFilled(to_screen(m.star.apathy[dx], m.star.apathy[dy]), 5.5f, IM_COL32(230, 40, 40, 255));
+        draw->AddCircleFilled(to_screen(U3(j, dx), U3(j, dy)), 4, panel_colour(m.expressions[static_cast<size_t>(j)].emotion));
+    if (m.star().available) draw->AddCircleFilled(to_screen(m.star().apathy[dx], m.star().apathy[dy]), 5.5f, IM_COL32(230, 40, 40, 255));
     draw->PopClipRect();
     // The current expression: a white ring, or an arrow at the edge pointing to where it went.
     const ImVec2 now = to_screen(s.expression[dx], s.expression[dy]);
@@ -142,10 +142,10 @@ void plot_panel(AppState& s, UiContext& ui) {
         first = false;
         ImGui::TextColored(ImGui::ColorConvertU32ToFloat4(colour), "%s", text);
     };
-    if (m.star.available)
-        for (const auto& line : m.star.lines) legend_item(emotion_colour(line.emotion), line.emotion.c_str());
+    if (m.star().available)
+        for (const auto& line : m.star().lines) legend_item(panel_colour(line.emotion), line.emotion.c_str());
     legend_item(IM_COL32(230, 40, 40, 255), "apathy");
-    legend_item(emotion_colour("neutral"), "neutral");
+    legend_item(panel_colour("neutral"), "neutral");
     ImGui::PushTextWrapPos(0);
     ImGui::TextDisabled(
         "white ring: now (an arrow at the edge when it is off the plot). Click a dot to pick that expression; "

@@ -7,6 +7,7 @@
 #include "apathy/error.hpp"
 #include "apathy/memory.hpp"
 #include "apathy/mesh_io.hpp"
+#include "apathy/parallel_for.hpp"
 #include "cohort_face.hpp"
 
 #include <nlohmann/json.hpp>
@@ -82,31 +83,24 @@ Cohort make_cohort(const CohortSpec& spec) {
 
     // Each person draws from a generator of their own, so the result does not depend on how
     // the persons are shared between threads.
-    std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic)
-    for (int p = 0; p < P; ++p) {
-        try {
-            Random random(spec.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(p) + 1);
-            const Anatomy anatomy = cohort::draw_anatomy(random);
-            const Performance performance = draw_performance(random);
-            const Eigen::Matrix3Xd apathy = cohort::apathy_face(face, anatomy);
-            c.apathy_shapes.col(p) = flat(apathy);
-            for (int e = 0; e < E; ++e) {
-                const Activations a = activations_for(performance, d.expressions[static_cast<size_t>(e)]);
-                Eigen::VectorXd shape = flat(cohort::expressive_face(face, anatomy, apathy, a));
-                if (spec.noise_mm > 0)
-                    for (Eigen::Index i = 0; i < shape.size(); ++i) shape[i] += spec.noise_mm * random.normal();
-                d.shapes.col(d.column(p, e)) = shape;
-                c.activations[static_cast<size_t>(d.column(p, e))] = a;
-            }
-            c.anatomy[static_cast<size_t>(p)] = anatomy;
-            c.performance[static_cast<size_t>(p)] = performance;
-        } catch (...) {
-#pragma omp critical
-            if (!failure) failure = std::current_exception();
+    parallel_for(P, 1, [&](long person) {
+        const auto p = static_cast<int>(person);
+        Random random(spec.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(p) + 1);
+        const Anatomy anatomy = cohort::draw_anatomy(random);
+        const Performance performance = draw_performance(random);
+        const Eigen::Matrix3Xd apathy = cohort::apathy_face(face, anatomy);
+        c.apathy_shapes.col(p) = flat(apathy);
+        for (int e = 0; e < E; ++e) {
+            const Activations a = activations_for(performance, d.expressions[static_cast<size_t>(e)]);
+            Eigen::VectorXd shape = flat(cohort::expressive_face(face, anatomy, apathy, a));
+            if (spec.noise_mm > 0)
+                for (Eigen::Index i = 0; i < shape.size(); ++i) shape[i] += spec.noise_mm * random.normal();
+            d.shapes.col(d.column(p, e)) = shape;
+            c.activations[static_cast<size_t>(d.column(p, e))] = a;
         }
-    }
-    if (failure) std::rethrow_exception(failure);
+        c.anatomy[static_cast<size_t>(p)] = anatomy;
+        c.performance[static_cast<size_t>(p)] = performance;
+    });
     return c;
 }
 

@@ -3,6 +3,7 @@
 #include "apathy/atomic_file.hpp"
 #include "apathy/error.hpp"
 #include "apathy/mesh_io.hpp"
+#include "apathy/parallel_for.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -250,20 +251,12 @@ FaceKit read_facekit(const std::string& facekit_dir, IctRegion region, const std
     out.identity.resize(3 * N, static_cast<Eigen::Index>(out.identity_names.size()));
     out.shapes.resize(3 * N, static_cast<Eigen::Index>(out.shape_names.size()));
     const long count = static_cast<long>(out.identity_names.size() + out.shape_names.size());
-    std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic)
-    for (long i = 0; i < count; ++i) {
-        try {
-            const bool is_identity = i < static_cast<long>(out.identity_names.size());
-            const size_t k = is_identity ? static_cast<size_t>(i) : static_cast<size_t>(i) - out.identity_names.size();
-            const std::string& name = is_identity ? out.identity_names[k] : out.shape_names[k];
-            (is_identity ? out.identity : out.shapes).col(static_cast<Eigen::Index>(k)) = delta_of((kit / (name + ".obj")).string());
-        } catch (...) {
-#pragma omp critical
-            if (!failure) failure = std::current_exception();
-        }
-    }
-    if (failure) std::rethrow_exception(failure);
+    parallel_for(static_cast<long>(count), 1, [&](long i) {
+        const bool is_identity = i < static_cast<long>(out.identity_names.size());
+        const size_t k = is_identity ? static_cast<size_t>(i) : static_cast<size_t>(i) - out.identity_names.size();
+        const std::string& name = is_identity ? out.identity_names[k] : out.shape_names[k];
+        (is_identity ? out.identity : out.shapes).col(static_cast<Eigen::Index>(k)) = delta_of((kit / (name + ".obj")).string());
+    });
 
     // Triangles inside the region, with their texture corners.
     std::vector<Eigen::Index> kept;

@@ -15,9 +15,8 @@
 #include "apathy/rank_reason.hpp"
 #include "apathy/reading.hpp"
 #include "apathy/star.hpp"
-#include "apathy/values.hpp"
 
-// apathy::io: files: npz, model files, OBJ, pts, images, datasets, layouts, glTF
+// apathy::io: files: npz, model files, OBJ, pts, images, datasets, layouts, glTF, plots (SVG, PNG)
 #include "apathy/atomic_file.hpp"
 #include "apathy/dataset_io.hpp"
 #include "apathy/gltf_export.hpp"
@@ -27,6 +26,7 @@
 #include "apathy/mesh_io.hpp"
 #include "apathy/model_file.hpp"
 #include "apathy/npz.hpp"
+#include "apathy/plot.hpp"
 #include "apathy/pts.hpp"
 
 // apathy::data: cohorts: the built-in real face, the procedural face, ICT-FaceKit import
@@ -42,5 +42,4 @@
 // apathy::report: the paper's experiments, rank and lambda cross-validation, figures
 #include "apathy/experiments.hpp"
 #include "apathy/figures.hpp"
-#include "apathy/plot.hpp"
 #include "apathy/rank_selection.hpp"

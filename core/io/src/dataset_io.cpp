@@ -5,6 +5,7 @@
 #include "apathy/json_integers.hpp"
 #include "apathy/memory.hpp"
 #include "apathy/mesh_io.hpp"
+#include "apathy/parallel_for.hpp"
 #include "dataset_cache.hpp"
 
 #include <nlohmann/json.hpp>
@@ -217,29 +218,19 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
     data.shapes.setZero();
     data.shapes.col(data.column(index_of_person(rows[0].person), index_of_expression(rows[0].expression))) = first.positions;
 
-    std::exception_ptr failure;
-    long failed_row = -1;
-#pragma omp parallel for schedule(dynamic, 8)
-    for (long r = 1; r < static_cast<long>(rows.size()); ++r) {
-        try {
-            const auto& row = rows[static_cast<size_t>(r)];
-            const std::string path = (fs::path(folder) / row.file).string();
-            if (!fs::exists(path)) throw InputError(path, "file not found (listed in manifest.csv line " + std::to_string(row.line) + ")");
-            ObjPositions mesh = read_obj_positions(path);
-            if (mesh.positions.size() != rows3n)
-                throw InputError(path, std::to_string(mesh.positions.size() / 3) + " vertices, expected " + std::to_string(rows3n / 3) +
-                                           " as in " + rows[0].file);
-            if (mesh.face_hash != topology) throw InputError(path, "faces differ from those of " + rows[0].file + " (another topology)");
-            data.shapes.col(data.column(index_of_person(row.person), index_of_expression(row.expression))) = mesh.positions;
-        } catch (...) {
-#pragma omp critical
-            if (failed_row < 0 || r < failed_row) {  // report the first bad row, whatever the thread order
-                failed_row = r;
-                failure = std::current_exception();
-            }
-        }
-    }
-    if (failure) std::rethrow_exception(failure);
+    // The first row is read already; the others in parallel (the first bad one is the error).
+    parallel_for(static_cast<long>(rows.size()) - 1, 8, [&](long i) {
+        const long r = i + 1;
+        const auto& row = rows[static_cast<size_t>(r)];
+        const std::string path = (fs::path(folder) / row.file).string();
+        if (!fs::exists(path)) throw InputError(path, "file not found (listed in manifest.csv line " + std::to_string(row.line) + ")");
+        ObjPositions mesh = read_obj_positions(path);
+        if (mesh.positions.size() != rows3n)
+            throw InputError(path, std::to_string(mesh.positions.size() / 3) + " vertices, expected " + std::to_string(rows3n / 3) +
+                                       " as in " + rows[0].file);
+        if (mesh.face_hash != topology) throw InputError(path, "faces differ from those of " + rows[0].file + " (another topology)");
+        data.shapes.col(data.column(index_of_person(row.person), index_of_expression(row.expression))) = mesh.positions;
+    });
 
     const std::string landmarks_path = (fs::path(folder) / "landmarks.json").string();
     if (fs::exists(landmarks_path)) data.landmarks = read_landmarks_json(landmarks_path, data.vertex_count());
@@ -278,18 +269,10 @@ void write_dataset_files(const Dataset& data, const ShapeOf& shape_of, const std
     fs::create_directories(folder, ec);
     if (ec) throw InputError(folder, "cannot create folder: " + ec.message());
     // Faces are written to every file so each OBJ opens on its own in other tools.
-    std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 8)
-    for (long j = 0; j < static_cast<long>(jobs.size()); ++j) {
-        try {
-            const auto& [file, column] = jobs[static_cast<size_t>(j)];
-            write_obj((fs::path(folder) / file).string(), shape_of(column), data.faces, existing);
-        } catch (...) {
-#pragma omp critical
-            if (!failure) failure = std::current_exception();
-        }
-    }
-    if (failure) std::rethrow_exception(failure);
+    parallel_for(static_cast<long>(jobs.size()), 8, [&](long j) {
+        const auto& [file, column] = jobs[static_cast<size_t>(j)];
+        write_obj((fs::path(folder) / file).string(), shape_of(column), data.faces, existing);
+    });
     if (!data.landmarks.empty()) {
         nlohmann::json document = nlohmann::json::object();
         for (const auto& [name, indices] : data.landmarks) document[name] = indices;
@@ -329,17 +312,8 @@ void write_truth(const std::string& folder, const std::vector<std::string>& pers
     std::error_code ec;
     fs::create_directories(fs::path(folder) / "truth", ec);
     if (ec) throw InputError((fs::path(folder) / "truth").string(), "cannot create folder: " + ec.message());
-    std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic, 4)
-    for (long p = 0; p < static_cast<long>(persons.size()); ++p) {
-        try {
-            write_obj(paths[static_cast<size_t>(p)], apathy_shapes.col(p), faces, existing);
-        } catch (...) {
-#pragma omp critical
-            if (!failure) failure = std::current_exception();
-        }
-    }
-    if (failure) std::rethrow_exception(failure);
+    parallel_for(static_cast<long>(persons.size()), 4,
+                 [&](long p) { write_obj(paths[static_cast<size_t>(p)], apathy_shapes.col(p), faces, existing); });
     write_file_atomically(paths.back(), truth_json, existing);  // last: the record of a complete truth folder
 }
 

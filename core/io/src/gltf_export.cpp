@@ -92,26 +92,26 @@ void append_chunk(std::string& out, const std::string& data, uint32_t type, char
 }  // namespace
 
 Blendshapes make_blendshapes(const Model& model, const Eigen::VectorXd& u2, const BlendshapeOptions& options) {
-    if (!model.star.available) throw InputError("this model has no emotion levels, so no emotion lines to make blendshapes of");
-    if (options.axes && model.pursuit.axes.size() == 0) throw InputError("this model has no apathy-centred axes (--axes)");
+    if (!model.star().available) throw InputError("this model has no emotion levels, so no emotion lines to make blendshapes of");
+    if (options.axes && model.pursuit().axes.size() == 0) throw InputError("this model has no apathy-centred axes (--axes)");
     Blendshapes shapes;
     shapes.name = options.name.empty() ? "apathy face" : options.name;
-    const Eigen::VectorXd& apathy = model.star.apathy;
+    const Eigen::VectorXd& apathy = model.star().apathy;
     shapes.base = model.synthesize(u2, apathy);
-    for (int k = 0; k < static_cast<int>(model.star.lines.size()); ++k) {
-        const EmotionLine& line = model.star.lines[static_cast<size_t>(k)];
+    for (int k = 0; k < static_cast<int>(model.star().lines.size()); ++k) {
+        const EmotionLine& line = model.star().lines[static_cast<size_t>(k)];
         const int top = line.levels.back();
-        const double top_position = model.star.position_at(k, top);
+        const double top_position = model.star().position_at(k, top);
         shapes.target_names.push_back(line.emotion);
-        shapes.targets.push_back(model.synthesize(u2, model.star.point(k, top)) - shapes.base);
+        shapes.targets.push_back(model.synthesize(u2, model.star().point(k, top)) - shapes.base);
         std::vector<std::pair<int, double>> weights;
-        for (int level : line.levels) weights.push_back({level, model.star.position_at(k, level) / top_position});
+        for (int level : line.levels) weights.push_back({level, model.star().position_at(k, level) / top_position});
         shapes.level_weights.push_back(weights);
     }
     if (options.axes)
-        for (Eigen::Index j = 0; j < model.pursuit.axes.cols(); ++j) {
+        for (Eigen::Index j = 0; j < model.pursuit().axes.cols(); ++j) {
             shapes.target_names.push_back("axis_" + std::to_string(j + 1));
-            shapes.targets.push_back(model.synthesize(u2, apathy + model.pursuit.axes.col(j)) - shapes.base);
+            shapes.targets.push_back(model.synthesize(u2, apathy + model.pursuit().axes.col(j)) - shapes.base);
         }
     return shapes;
 }

@@ -64,12 +64,12 @@ std::string model_bytes(const Model& model) {
     header["landmarks"] = landmarks;
     if (!model.parts.empty()) header["parts"] = json::parse(parts_to_json(model.parts));
     json star;
-    star["available"] = model.star.available;
-    star["iterations"] = model.star.iterations;
-    star["residual"] = model.star.residual;
-    star["neutral_threshold"] = model.star.neutral_threshold;
+    star["available"] = model.star().available;
+    star["iterations"] = model.star().iterations;
+    star["residual"] = model.star().residual;
+    star["neutral_threshold"] = model.star().neutral_threshold;
     json lines = json::array();
-    for (const auto& line : model.star.lines)
+    for (const auto& line : model.star().lines)
         lines.push_back({{"emotion", line.emotion},
                          {"expressions", line.expressions},
                          {"levels", line.levels},
@@ -77,7 +77,7 @@ std::string model_bytes(const Model& model) {
                          {"residual", line.residual}});
     star["lines"] = lines;
     header["star"] = star;
-    header["pursuit_sweeps"] = model.pursuit.sweeps;
+    header["pursuit_sweeps"] = model.pursuit().sweeps;
     header["rank_choice"] = rank_reason_json(model.rank_reason);
 
     NpzWriter npz;
@@ -94,18 +94,18 @@ std::string model_bytes(const Model& model) {
         npz.add("uv", Eigen::MatrixXd(model.texture.uv));
         npz.add_triangles("face_uv", model.texture.face_uv);
     }
-    if (model.star.available) {
-        npz.add("apathy", model.star.apathy);
-        Eigen::MatrixXd directions(static_cast<Eigen::Index>(model.star.lines.size()), model.expression_rank());
-        for (size_t k = 0; k < model.star.lines.size(); ++k)
-            directions.row(static_cast<Eigen::Index>(k)) = model.star.lines[k].direction.transpose();
+    if (model.star().available) {
+        npz.add("apathy", model.star().apathy);
+        Eigen::MatrixXd directions(static_cast<Eigen::Index>(model.star().lines.size()), model.expression_rank());
+        for (size_t k = 0; k < model.star().lines.size(); ++k)
+            directions.row(static_cast<Eigen::Index>(k)) = model.star().lines[k].direction.transpose();
         npz.add("line_directions", directions);
     }
-    if (model.pursuit.axes.size() > 0) {
-        npz.add("pursuit_axes", model.pursuit.axes);
-        npz.add("pursuit_to_axes", model.pursuit.to_axes);
-        npz.add("pursuit_kurtosis", model.pursuit.kurtosis);
-        npz.add("pursuit_moment_eigenvalues", model.pursuit.moment_eigenvalues);
+    if (model.pursuit().axes.size() > 0) {
+        npz.add("pursuit_axes", model.pursuit().axes);
+        npz.add("pursuit_to_axes", model.pursuit().to_axes);
+        npz.add("pursuit_kurtosis", model.pursuit().kurtosis);
+        npz.add("pursuit_moment_eigenvalues", model.pursuit().moment_eigenvalues);
     }
     return npz.finish();
 }
@@ -163,15 +163,17 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
         }
         if (header.contains("parts")) model.parts = parts_from_json(header.at("parts").dump(), static_cast<int>(n3 / 3), source);
         const json& star = header.at("star");
-        model.star.available = star.at("available").get<bool>();
-        model.star.iterations = static_cast<int>(json_integer(star.at("iterations"), source, "star.iterations"));
-        model.star.residual = star.at("residual").get<double>();
+        StarStructure loaded_star;
+        PursuitBasis loaded_pursuit;
+        loaded_star.available = star.at("available").get<bool>();
+        loaded_star.iterations = static_cast<int>(json_integer(star.at("iterations"), source, "star.iterations"));
+        loaded_star.residual = star.at("residual").get<double>();
         // Files from before the readings (issue 25) have none: the default.
-        model.star.neutral_threshold = star.value("neutral_threshold", kDefaultNeutralThreshold);
-        if (!std::isfinite(model.star.neutral_threshold) || model.star.neutral_threshold < 0)
+        loaded_star.neutral_threshold = star.value("neutral_threshold", kDefaultNeutralThreshold);
+        if (!std::isfinite(loaded_star.neutral_threshold) || loaded_star.neutral_threshold < 0)
             throw InputError(source, "corrupt model header: star.neutral_threshold must be a non-negative number");
-        if (model.star.available) {
-            model.star.apathy = npz.vector("apathy", L3);
+        if (loaded_star.available) {
+            loaded_star.apathy = npz.vector("apathy", L3);
             const Eigen::MatrixXd directions = npz.matrix("line_directions", static_cast<Eigen::Index>(star.at("lines").size()), L3);
             Eigen::Index k = 0;
             for (const auto& entry : star.at("lines")) {
@@ -186,16 +188,17 @@ Model model_from_bytes(const std::string& bytes, const std::string& source) {
                 if (line.levels.size() != line.expressions.size() || line.positions.size() != line.expressions.size())
                     throw InputError(source, "emotion line '" + line.emotion + "' is inconsistent");
                 line.direction = directions.row(k++).transpose();
-                model.star.lines.push_back(line);
+                loaded_star.lines.push_back(line);
             }
         }
         if (npz.has("pursuit_axes.npy")) {
-            model.pursuit.axes = npz.matrix("pursuit_axes", L3, L3);
-            model.pursuit.to_axes = npz.matrix("pursuit_to_axes", L3, L3);
-            model.pursuit.kurtosis = npz.vector("pursuit_kurtosis", L3);
-            model.pursuit.moment_eigenvalues = npz.vector("pursuit_moment_eigenvalues", L3 * L3);
-            model.pursuit.sweeps = static_cast<int>(json_integer_or(header, "pursuit_sweeps", 0, source));
+            loaded_pursuit.axes = npz.matrix("pursuit_axes", L3, L3);
+            loaded_pursuit.to_axes = npz.matrix("pursuit_to_axes", L3, L3);
+            loaded_pursuit.kurtosis = npz.vector("pursuit_kurtosis", L3);
+            loaded_pursuit.moment_eigenvalues = npz.vector("pursuit_moment_eigenvalues", L3 * L3);
+            loaded_pursuit.sweeps = static_cast<int>(json_integer_or(header, "pursuit_sweeps", 0, source));
         }
+        model.set_star(std::move(loaded_star), std::move(loaded_pursuit));
         // Optional: a model written before ranks were cross-validated says nothing of its choice.
         if (header.contains("rank_choice"))
             model.rank_reason = rank_reason_from_json(header.at("rank_choice"), source);

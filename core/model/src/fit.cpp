@@ -169,11 +169,11 @@ public:
             } else if (method_ == FitMethod::prop1) {
                 result_.u3 = expression_prior_.solve(A, b);
             } else {  // prop2: u3 = a + U3~ c, Tikhonov on c
-                const Eigen::MatrixXd& T = model_.pursuit.axes;
+                const Eigen::MatrixXd& T = model_.pursuit().axes;
                 Eigen::MatrixXd system = T.transpose() * A * T;
                 system.diagonal().array() += axes_tikhonov_;
-                axes_ = system.ldlt().solve(T.transpose() * (b - A * model_.star.apathy));
-                result_.u3 = model_.star.apathy + T * axes_;
+                axes_ = system.ldlt().solve(T.transpose() * (b - A * model_.star().apathy));
+                result_.u3 = model_.star().apathy + T * axes_;
             }
             if (method_ == FitMethod::baseline) rebalance();
             const double current = total_energy();
@@ -189,7 +189,7 @@ public:
     void descend() {
         const Eigen::Index L2 = U2_.cols(), L3 = U3_.cols();
         const bool on_axes = method_ == FitMethod::prop2;
-        const Eigen::MatrixXd& T = model_.pursuit.axes;
+        const Eigen::MatrixXd& T = model_.pursuit().axes;
         Eigen::MatrixXd prior = Eigen::MatrixXd::Zero(L2 + L3, L2 + L3);  // u^T Q u - 2 q^T u
         Eigen::VectorXd prior_linear = Eigen::VectorXd::Zero(L2 + L3);
         if (regularised_) {
@@ -210,7 +210,7 @@ public:
             result_.u2 = theta.head(L2);
             if (on_axes) {
                 axes_ = theta.tail(L3);
-                result_.u3 = model_.star.apathy + T * axes_;
+                result_.u3 = model_.star().apathy + T * axes_;
             } else {
                 result_.u3 = theta.tail(L3);
             }
@@ -264,7 +264,7 @@ public:
         if (method_ == FitMethod::baseline) rebalance();
         if (regularised_) result_.p2 = person_prior_.weights(result_.u2);
         if (method_ == FitMethod::prop1) result_.p3 = expression_prior_.weights(result_.u3);
-        if (model_.pursuit.axes.size() > 0) result_.axes = model_.expression_to_axes(result_.u3);
+        if (model_.pursuit().axes.size() > 0) result_.axes = model_.expression_to_axes(result_.u3);
         result_.relative_error =
             problem_.target_energy > 0 ? std::sqrt(problem_.shape_energy(result_.u2, result_.u3) / problem_.target_energy) : 0.0;
         // Read through the star (reading.hpp), never through the fit's expression prior.
@@ -350,7 +350,7 @@ FitResult fit_reduced(const Model& model, const ReducedTarget& target, FitMethod
     if (target.gram.rows() != L2 * L3 || target.gram.cols() != target.gram.rows())
         throw Error("fit: Gram matrix size does not match the model");
     if (target.projection.size() != L2 * L3) throw Error("fit: projection size does not match the model");
-    if (method == FitMethod::prop2 && model.pursuit.axes.size() == 0)
+    if (method == FitMethod::prop2 && model.pursuit().axes.size() == 0)
         throw InputError("prop2 needs the apathy-centred basis, which this model lacks (no emotion levels)");
 
     // prop2 starts from the same target's prop1 fit (a landmark fit's, not a dense one's:

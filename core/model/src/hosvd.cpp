@@ -1,4 +1,5 @@
 #include "apathy/hosvd.hpp"
+#include "apathy/model_kernels.hpp"
 
 #include "apathy/error.hpp"
 #include "apathy/memory.hpp"

@@ -1,4 +1,5 @@
 #include "apathy/model.hpp"
+#include "apathy/model_kernels.hpp"
 
 #include "apathy/error.hpp"
 
@@ -50,31 +51,31 @@ Eigen::VectorXd Model::person_mix(const std::vector<std::pair<std::string, doubl
 }
 
 Eigen::VectorXd Model::emotion_coefficients(const std::string& emotion, double strength) const {
-    if (!star.available) throw InputError("this model has no emotion levels, so no emotion lines");
+    if (!star_.available) throw InputError("this model has no emotion levels, so no emotion lines");
     if (!std::isfinite(strength)) throw InputError("strength is not a finite number");
-    const int line = star.line_of(emotion);
+    const int line = star_.line_of(emotion);
     if (line < 0) {
         std::string names;
-        for (const auto& l : star.lines) names += (names.empty() ? "" : ", ") + l.emotion;
+        for (const auto& l : star_.lines) names += (names.empty() ? "" : ", ") + l.emotion;
         throw InputError("unknown emotion '" + emotion + "' (the model has " + names + ")");
     }
-    return star.point(line, strength);
+    return star_.point(line, strength);
 }
 
 Eigen::VectorXd Model::apathy_coefficients() const {
-    if (!star.available) throw InputError("this model has no emotion levels, so no point of apathy");
-    return star.apathy;
+    if (!star_.available) throw InputError("this model has no emotion levels, so no point of apathy");
+    return star_.apathy;
 }
 
 Eigen::VectorXd Model::axes_to_expression(const Eigen::VectorXd& c) const {
-    if (pursuit.axes.size() == 0) throw InputError("this model has no apathy-centred axes");
-    if (c.size() != pursuit.axes.cols()) throw InputError("expected " + std::to_string(pursuit.axes.cols()) + " axis coordinates");
-    return star.apathy + pursuit.axes * c;
+    if (pursuit_.axes.size() == 0) throw InputError("this model has no apathy-centred axes");
+    if (c.size() != pursuit_.axes.cols()) throw InputError("expected " + std::to_string(pursuit_.axes.cols()) + " axis coordinates");
+    return star_.apathy + pursuit_.axes * c;
 }
 
 Eigen::VectorXd Model::expression_to_axes(const Eigen::VectorXd& u3) const {
-    if (pursuit.axes.size() == 0) throw InputError("this model has no apathy-centred axes");
-    return pursuit.to_axes * (u3 - star.apathy);
+    if (pursuit_.axes.size() == 0) throw InputError("this model has no apathy-centred axes");
+    return pursuit_.to_axes * (u3 - star_.apathy);
 }
 
 Eigen::VectorXd Model::synthesize(const Eigen::VectorXd& u2, const Eigen::VectorXd& u3) const {
@@ -84,6 +85,23 @@ Eigen::VectorXd Model::synthesize(const Eigen::VectorXd& u2, const Eigen::Vector
     if (!shape.allFinite() || shape.cwiseAbs().maxCoeff() > kMaxCoordinate)
         throw InputError("the shape is out of range (|x| <= 1e7 mm): the coefficients are too large");
     return shape;
+}
+
+void Model::set_star(StarStructure star, PursuitBasis pursuit) {
+    const Eigen::Index L3 = hosvd_.expression_basis.cols();
+    if (star.available) {
+        if (star.apathy.size() != L3) throw Error("model: the point of apathy does not match the expression rank");
+        for (const EmotionLine& line : star.lines) {
+            if (line.direction.size() != L3) throw Error("model: emotion line '" + line.emotion + "' does not match the expression rank");
+            for (const int j : line.expressions)
+                if (j < 0 || j >= expression_count()) throw Error("model: emotion line '" + line.emotion + "' names a missing expression");
+        }
+    }
+    if (pursuit.axes.size() > 0 && (pursuit.axes.rows() != L3 || pursuit.axes.cols() != L3 || pursuit.to_axes.rows() != L3 ||
+                                    pursuit.to_axes.cols() != L3 || !star.available))
+        throw Error("model: the apathy-centred axes do not match the expression rank and the star");
+    star_ = std::move(star);
+    pursuit_ = std::move(pursuit);
 }
 
 void Model::set_hosvd(Hosvd hosvd, Eigen::MatrixXd core_gram) {
@@ -118,7 +136,7 @@ RankReason training_rank_reason(const Hosvd& hosvd, const RankChoice& ranks) {
     return reason;
 }
 
-Model model_from_hosvd(const Dataset& labels, Hosvd hosvd, const Lambdas& lambdas, Eigen::MatrixXd core_gram, bool pursuit) {
+Model model_from_hosvd(const Dataset& labels, Hosvd hosvd, const Lambdas& lambdas, Eigen::MatrixXd core_gram, PursuitAxes axes_wanted) {
     Model model;
     model.persons = labels.persons;
     model.expressions = labels.expressions;
@@ -128,9 +146,11 @@ Model model_from_hosvd(const Dataset& labels, Hosvd hosvd, const Lambdas& lambda
     model.texture = labels.texture;
     model.lambdas = lambdas;
     model.set_hosvd(std::move(hosvd), std::move(core_gram));
-    model.star = fit_pencil_of_lines(model.hosvd().expression_basis, model.expressions);
-    if (pursuit && model.star.available && model.expression_count() >= 2)
-        model.pursuit = projection_pursuit(model.hosvd().expression_basis, model.star.apathy);
+    StarStructure star = fit_pencil_of_lines(model.hosvd().expression_basis, model.expressions);
+    PursuitBasis axes;
+    if (axes_wanted == PursuitAxes::compute && star.available && model.expression_count() >= 2)
+        axes = projection_pursuit(model.hosvd().expression_basis, star.apathy);
+    model.set_star(std::move(star), std::move(axes));
     return model;
 }
 
@@ -139,7 +159,7 @@ Model train_model(const Dataset& data, const TrainOptions& options) {
     const RankChoice ranks = training_ranks(data.expressions, options.ranks);
     Model model = model_from_hosvd(data, compute_hosvd(data.shapes, data.person_count(), data.expression_count(), ranks), options.lambdas);
     model.rank_reason = training_rank_reason(model.hosvd(), ranks);
-    model.star.neutral_threshold = options.neutral_threshold;
+    model.set_neutral_threshold(options.neutral_threshold);
     return model;
 }
 
@@ -151,7 +171,7 @@ Model train_model(const FactoredDataset& data, const TrainOptions& options) {
         compute_hosvd_factored(data.offset, data.basis, data.coefficients, data.person_count(), data.expression_count(), ranks, &core_gram);
     Model model = model_from_hosvd(data.labels, std::move(hosvd), options.lambdas, std::move(core_gram));
     model.rank_reason = training_rank_reason(model.hosvd(), ranks);
-    model.star.neutral_threshold = options.neutral_threshold;
+    model.set_neutral_threshold(options.neutral_threshold);
     return model;
 }
 

@@ -273,7 +273,7 @@ Eigen::MatrixXd plane_of(const StarStructure& star, int first, int second) {
 
 StarReading read_expression(const Model& model, const ReducedTarget& target, const Eigen::VectorXd& u2_fitted, const PersonPrior* prior,
                             PersonAnchor anchor) {
-    const StarStructure& star = model.star;
+    const StarStructure& star = model.star();
     StarReading reading;
     if (!star.available || star.lines.empty()) return reading;
     const Eigen::Index L2 = model.person_rank(), L3 = model.expression_rank();

@@ -279,14 +279,14 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         if (gain < 1e-2 * fit.reprojection_error_px) break;
     }
     best.iterations = std::min(fit.iterations, o.max_iterations);
-    if (o.star_reading && m.star.available) {
+    if (o.star_reading && m.star().available) {
         linearise(best.camera, best.vertices);
         const Eigen::VectorXd g = B.transpose() * y;
         const PersonPrior prior = person_prior(m, prior_scale(o.person_prior_weight));
         best.shape.reading =
             read_expression(m, {H, g, y.squaredNorm(), prior_scale(o.expression_prior_weight)}, best.shape.u2, &prior, o.anchor);
     } else {
-        best.shape.reading = read_star(m.star, best.shape.u3);
+        best.shape.reading = read_star(m.star(), best.shape.u3);
     }
     const PersonSpread persons = person_spread(m);
     best.head_distance = person_distance(persons, best.shape.u2);
@@ -317,7 +317,7 @@ nlohmann::json landmark_fit_document(const Model& m, const LandmarkFit& fit, con
                           {"farthest_training_person", fit.farthest_training_person},
                           {"unit", "the training persons' RMS distance of their apathy faces from the mean person's"}};
     j["landmark_vertices"] = fit.vertices;
-    if (m.star.available && fit.shape.reading.line >= 0) add_reading_json(j, fit.shape.reading);
+    if (m.star().available && fit.shape.reading.line >= 0) add_reading_json(j, fit.shape.reading);
     if (!record.landmarks_from.empty()) j["landmarks_from"] = record.landmarks_from;
     if (record.detected) {
         const FaceBox& b = record.box;

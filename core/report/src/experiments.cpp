@@ -109,7 +109,7 @@ MethodFits fit_methods(const Model& m, const Eigen::VectorXd& projection, double
     unread.reading = FitReading::none;
     read.reading = FitReading::emotion;
     for (int k = 0; k < 3; ++k) {
-        if (kMethods[k] == FitMethod::prop2 && m.pursuit.axes.size() == 0) continue;
+        if (kMethods[k] == FitMethod::prop2 && m.pursuit().axes.size() == 0) continue;
         const FitResult* prop1 = kMethods[k] == FitMethod::prop2 && out.done[1] ? &out.fit[1] : nullptr;
         out.fit[k] = fit_projected(m, projection, energy, kMethods[k], kMethods[k] == FitMethod::prop1 ? read : unread, prop1);
         out.done[k] = true;
@@ -170,7 +170,7 @@ LambdaFoldErrors lambda_errors(const folds::Fold& fold, const std::vector<double
         out.errors.push_back(sum / E);
         out.neutral_levels.emplace_back();
         out.emotion_levels.emplace_back();
-        if (!m.star.available) continue;
+        if (!m.star().available) continue;
         for (int e = 0; e < E; ++e)
             (m.expressions[static_cast<size_t>(e)].is_neutral() ? out.neutral_levels : out.emotion_levels)
                 .back()
@@ -239,7 +239,7 @@ FoldOutcome fit_held_out(const folds::Fold& fold, HeldOut held, bool classify, c
                                         : projected_relative_error(m, projection, energy, m.person_coefficients(i), fit.u3);
             if (classify) out.predicted[static_cast<size_t>(k)][static_cast<size_t>(i)] = classify_by_centroid(m, fit.u3);
         }
-        if (classify && m.star.available) {  // labelled once every fold is in (the neutral threshold is cross-validated)
+        if (classify && m.star().available) {  // labelled once every fold is in (the neutral threshold is cross-validated)
             out.star_emotion[static_cast<size_t>(i)] = fits.fit[1].reading.emotion;
             // A face nearer the neutral face than any line reads as neutral at any threshold.
             out.star_levels[static_cast<size_t>(i)] = fits.fit[1].reading.nearer_neutral ? -1.0 : fits.fit[1].reading.levels_from_apathy;

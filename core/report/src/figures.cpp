@@ -48,7 +48,7 @@ template <class Project>
 void draw_star(Figure& f, const Model& m, Panel panel, Project project, const std::string& title) {
     std::vector<Eigen::Vector2d> points;
     for (int j = 0; j < m.expression_count(); ++j) points.push_back(project(m.expression_coefficients(j)));
-    const StarStructure& star = m.star;
+    const StarStructure& star = m.star();
     std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> solid, dashed;  // segments
     if (star.available) {
         points.push_back(project(star.apathy));
@@ -104,17 +104,12 @@ void draw_cdf(Figure& f, const Axes& axes, std::vector<double> values, Colour co
 
 }  // namespace
 
-Colour emotion_colour(const std::string& emotion) {
-    const Rgb c = emotion_rgb(emotion);
-    return {c.red, c.green, c.blue};
-}
-
 Colour apathy_colour() { return {215, 25, 28}; }
 
 StarPlane star_plane(const Model& m) {
     const int L3 = m.expression_rank();
     StarPlane plane;
-    plane.origin = m.star.available ? m.star.apathy : Eigen::VectorXd(Eigen::VectorXd::Zero(L3));
+    plane.origin = m.star().available ? m.star().apathy : Eigen::VectorXd(Eigen::VectorXd::Zero(L3));
     Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(L3, L3);
     for (int j = 0; j < m.expression_count(); ++j) {
         const Eigen::VectorXd d = m.expression_coefficients(j) - plane.origin;
@@ -155,12 +150,12 @@ Figure expression_space_figure(const Model& m) {
         f.text(903, y, e, kInk, 8);
         y += 20;
     }
-    if (m.star.available) {
+    if (m.star().available) {
         f.circle(892, y - 4, 6, apathy_colour());
         f.text(903, y, "apathy", kInk, 8);
         f.text(40, 505,
                "Solid: apathy to the last training level; dashed: beyond it and the conjugate side. RMS distance of the points" +
-                   format(" from their lines %.3g.", m.star.residual),
+                   format(" from their lines %.3g.", m.star().residual),
                kInk, 8);
     } else {
         f.text(40, 505, "No emotion has two or more levels: the star (lines and apathy) is unavailable.", kInk, 8);
@@ -320,40 +315,6 @@ Figure rank_curves_figure(const RankSelection& ranks) {
         const double x = axes.px(along_person ? ranks.person_rank : ranks.expression_rank);
         f.line(x, axes.top, x, axes.top + axes.height, apathy_colour(), 1.5, true);
         f.text(x + 5, axes.top + axes.height - 8, "chosen", apathy_colour(), 9);
-    }
-    return f;
-}
-
-Figure landmark_fit_overlay(const Model& m, const LandmarkFit& fit, const Eigen::Matrix2Xd& points, int width, int height) {
-    Figure f(width, height);
-    const Eigen::VectorXd shape = m.synthesize(fit.shape.u2, fit.shape.u3);
-    auto vertex = [&](int v) { return Eigen::Vector3d(shape.segment<3>(3 * static_cast<Eigen::Index>(v))); };
-    const double dot = std::max(1.0, std::min(width, height) / 240.0);
-    const Colour mesh{255, 255, 255, 70};
-    std::vector<std::pair<int, int>> edges;
-    for (Eigen::Index t = 0; t < m.faces.cols(); ++t) {
-        const Eigen::Vector3d a = vertex(m.faces(0, t)), b = vertex(m.faces(1, t)), c = vertex(m.faces(2, t));
-        if ((fit.camera.rotation * (b - a).cross(c - a)).z() <= 0) continue;  // facing away from the camera
-        for (int e = 0; e < 3; ++e) {
-            const int i = m.faces(e, t), j = m.faces((e + 1) % 3, t);
-            edges.push_back({std::min(i, j), std::max(i, j)});
-        }
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const auto& [i, j] : edges) {
-        const Eigen::Vector2d a = fit.camera.project(vertex(i)), b = fit.camera.project(vertex(j));
-        f.line(a.x(), a.y(), b.x(), b.y(), mesh, 0.6);
-    }
-    if (m.faces.cols() == 0)  // a point set: its points
-        for (int v = 0; v < m.vertex_count(); ++v) {
-            const Eigen::Vector2d p = fit.camera.project(vertex(v));
-            f.circle(p.x(), p.y(), 0.8, mesh);
-        }
-    for (Eigen::Index i = 0; i < points.cols(); ++i) f.circle(points(0, i), points(1, i), 1.6 * dot, {40, 220, 60});
-    for (size_t i = 0; i < fit.vertices.size(); ++i) {
-        const Eigen::Vector2d p = fit.camera.project(vertex(fit.vertices[i]));
-        f.circle(p.x(), p.y(), 1.0 * dot, {230, 30, 30});
     }
     return f;
 }

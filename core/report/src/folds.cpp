@@ -3,6 +3,7 @@
 #include "apathy/error.hpp"
 #include "apathy/hosvd.hpp"
 #include "apathy/memory.hpp"
+#include "apathy/model_kernels.hpp"
 
 #include <omp.h>
 #include <algorithm>
@@ -85,7 +86,7 @@ FoldWorkspaces::FoldWorkspaces() : spaces_(static_cast<size_t>(omp_get_max_threa
 FoldWorkspaces::Space& FoldWorkspaces::of_this_thread() { return spaces_.at(static_cast<size_t>(omp_get_thread_num())); }
 
 Fold gram_fold(const ShapeGram& shapes, const FoldSpec& spec, const std::vector<Eigen::Index>& held, const TrainOptions& options,
-               bool pursuit, FoldWorkspaces* workspaces) {
+               PursuitAxes axes, FoldWorkspaces* workspaces) {
     const Eigen::MatrixXd& G = shapes.gram;
     const int P = shapes.labels.person_count(), E = shapes.labels.expression_count();
     const int Pf = static_cast<int>(spec.persons.size()), Ef = static_cast<int>(spec.expressions.size());
@@ -126,7 +127,7 @@ Fold gram_fold(const ShapeGram& shapes, const FoldSpec& spec, const std::vector<
     }
     products.a = std::move(a);
     products.b = b;
-    return finish_fold(labels, std::move(h), U2, U3, products, held, options, pursuit);
+    return finish_fold(labels, std::move(h), U2, U3, products, held, options, axes);
 }
 
 void grid_bases(const Hosvd& h, const FoldSpec& spec, int P, int E, Eigen::MatrixXd& U2, Eigen::MatrixXd& U3) {
@@ -137,7 +138,7 @@ void grid_bases(const Hosvd& h, const FoldSpec& spec, int P, int E, Eigen::Matri
 }
 
 Fold finish_fold(const Dataset& labels, Hosvd h, const Eigen::MatrixXd& U2, const Eigen::MatrixXd& U3, const FoldProducts& products,
-                 const std::vector<Eigen::Index>& held, const TrainOptions& options, bool pursuit) {
+                 const std::vector<Eigen::Index>& held, const TrainOptions& options, PursuitAxes axes) {
     const Eigen::VectorXd& a = products.a;
     const double b = products.b;
     // With the fold mean mu: M = X K - mu kappa^T, alpha = K^T a (the formulas at the top of folds.hpp).
@@ -156,12 +157,12 @@ Fold finish_fold(const Dataset& labels, Hosvd h, const Eigen::MatrixXd& U2, cons
         fold.projections.col(column) = products.held_products.col(column) - alpha - kappa * (a[j] - b);
         fold.energies[column] = std::max(0.0, products.held_diagonal[column] - 2 * a[j] + b);
     }
-    fold.model = model_from_hosvd(labels, std::move(h), options.lambdas, std::move(core_gram), pursuit);
-    fold.model.star.neutral_threshold = options.neutral_threshold;
+    fold.model = model_from_hosvd(labels, std::move(h), options.lambdas, std::move(core_gram), axes);
+    fold.model.set_neutral_threshold(options.neutral_threshold);
     return fold;
 }
 
-Fold truncate_fold(const Fold& fold, int L2, int L3, bool pursuit) {
+Fold truncate_fold(const Fold& fold, int L2, int L3, PursuitAxes axes) {
     const Model& m = fold.model;
     const int L2max = m.person_rank(), L3max = m.expression_rank();
     if (L2 < 1 || L3 < 1 || L2 > L2max || L3 > L3max) throw Error("truncate_fold: ranks out of range");
@@ -182,8 +183,8 @@ Fold truncate_fold(const Fold& fold, int L2, int L3, bool pursuit) {
     labels.persons = m.persons;
     labels.expressions = m.expressions;
     Fold out;
-    out.model = model_from_hosvd(labels, std::move(h), m.lambdas, std::move(core_gram), pursuit);
-    out.model.star.neutral_threshold = m.star.neutral_threshold;
+    out.model = model_from_hosvd(labels, std::move(h), m.lambdas, std::move(core_gram), axes);
+    out.model.set_neutral_threshold(m.star().neutral_threshold);
     out.projections = std::move(projections);
     out.energies = fold.energies;
     return out;
@@ -225,7 +226,7 @@ Fold direct_fold(const Dataset& data, const FoldSpec& spec, const std::vector<Ei
 FoldMaker gram_fold_maker(const std::shared_ptr<const ShapeGram>& gram, const TrainOptions& train) {
     auto workspaces = std::make_shared<FoldWorkspaces>();
     return {[gram, train, workspaces](const FoldSpec& spec, const std::vector<Eigen::Index>& held) {
-                return gram_fold(*gram, spec, held, train, true, workspaces.get());
+                return gram_fold(*gram, spec, held, train, PursuitAxes::compute, workspaces.get());
             },
             true};
 }

@@ -15,6 +15,8 @@
 #include "apathy/error.hpp"
 #include "apathy/experiments.hpp"
 #include "apathy/model.hpp"
+#include "apathy/model_kernels.hpp"
+#include "apathy/parallel_for.hpp"
 #include "apathy/rank_selection.hpp"
 
 #include <Eigen/Core>
@@ -115,17 +117,17 @@ struct FoldProducts {
     double b = 0;
 };
 Fold finish_fold(const Dataset& labels, Hosvd hosvd, const Eigen::MatrixXd& U2, const Eigen::MatrixXd& U3, const FoldProducts& products,
-                 const std::vector<Eigen::Index>& held, const TrainOptions& options, bool pursuit);
+                 const std::vector<Eigen::Index>& held, const TrainOptions& options, PursuitAxes axes);
 
 /// The fold of `spec` and the held-out cohort columns `held`.
-/// Without `pursuit` the fold's model has no apathy-centred axes (see truncate_fold).
+/// With PursuitAxes::skip the fold's model has no apathy-centred axes (see truncate_fold).
 Fold gram_fold(const ShapeGram& shapes, const FoldSpec& spec, const std::vector<Eigen::Index>& held, const TrainOptions& options,
-               bool pursuit = true, FoldWorkspaces* workspaces = nullptr);
+               PursuitAxes axes = PursuitAxes::compute, FoldWorkspaces* workspaces = nullptr);
 /// The fold at lower ranks (L2 <= the fold's, L3 <= the fold's): the leading columns of U2 and U3 are
 /// the truncated HOSVD's at those ranks, so this equals gram_fold with those ranks asked for.
-/// Without `pursuit` the truncated model has no apathy-centred axes (rank cross-validation fits with
+/// With PursuitAxes::skip the truncated model has no apathy-centred axes (rank cross-validation fits with
 /// prop1 and reads the star; the pursuit basis is the costly part of a model at L3 = 12).
-Fold truncate_fold(const Fold& fold, int person_rank, int expression_rank, bool pursuit = true);
+Fold truncate_fold(const Fold& fold, int person_rank, int expression_rank, PursuitAxes axes = PursuitAxes::compute);
 
 /// The same by training on a copy of the kept shapes (`buffer` is reused between folds).
 Fold direct_fold(const Dataset& data, const FoldSpec& spec, const std::vector<Eigen::Index>& held, const TrainOptions& options,
@@ -139,7 +141,7 @@ struct FoldRequest {
 /// The requested folds together, in two passes over the shapes and without the Gram matrix (see
 /// streamed_folds.cpp): for few folds, cheaper than shape_gram; equal to gram_fold's folds.
 std::vector<Fold> streamed_folds(const Dataset& data, const std::vector<FoldRequest>& requests, const TrainOptions& options,
-                                 bool pursuit = true);
+                                 PursuitAxes axes = PursuitAxes::compute);
 
 /// Makes the fold of a spec with the given held-out columns; `parallel` when folds may be made from
 /// several threads at once (each then runs on one thread).
@@ -165,28 +167,23 @@ template <typename Outcome>
 void for_each_fold(int count, bool parallel, const std::string& step, const Progress& progress, const std::atomic<bool>* cancel,
                    const std::function<Outcome(int)>& run, const std::function<void(int, Outcome&)>& merge) {
     std::vector<Outcome> outcomes(static_cast<size_t>(count));
-    std::vector<std::exception_ptr> failures(static_cast<size_t>(count));
     int done = 0;
     if (progress) progress(step, 0, count);
-#pragma omp parallel for schedule(dynamic) if (parallel)
-    for (int f = 0; f < count; ++f) {
-        if (cancel && cancel->load()) continue;
-        try {
-            outcomes[static_cast<size_t>(f)] = run(f);
-        } catch (...) {
-            failures[static_cast<size_t>(f)] = std::current_exception();
-        }
+    auto one_fold = [&](long f) {
+        if (cancel && cancel->load()) return;
+        outcomes[static_cast<size_t>(f)] = run(static_cast<int>(f));
 #pragma omp critical(apathy_fold_progress)
         {
             ++done;
             if (progress && done < count) progress(step, done, count);
         }
-    }
+    };
+    if (parallel)
+        parallel_for(count, 1, one_fold);  // a failed fold's error once the others end
+    else
+        for (long f = 0; f < count; ++f) one_fold(f);
     if (cancel && cancel->load()) throw Error("cancelled");
-    for (int f = 0; f < count; ++f) {
-        if (failures[static_cast<size_t>(f)]) std::rethrow_exception(failures[static_cast<size_t>(f)]);
-        merge(f, outcomes[static_cast<size_t>(f)]);
-    }
+    for (int f = 0; f < count; ++f) merge(f, outcomes[static_cast<size_t>(f)]);
 }
 
 /// The held-out columns of one person (expression by expression), and of one expression.

@@ -2,6 +2,7 @@
 
 #include "apathy/error.hpp"
 #include "apathy/hosvd.hpp"
+#include "apathy/model_kernels.hpp"
 
 namespace apathy::folds {
 namespace {

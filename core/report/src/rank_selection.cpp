@@ -1,4 +1,5 @@
 #include "apathy/rank_selection.hpp"
+#include "apathy/model_kernels.hpp"
 
 #include "apathy/error.hpp"
 #include "folds.hpp"
@@ -306,8 +307,10 @@ RankSelection cross_validate_ranks(const ShapeGram& shapes, const TrainOptions&,
 namespace {
 
 template <typename Data>
-CrossValidatedTraining cross_validated(const Data& data, TrainOptions options, bool ranks, bool lambdas, const Progress& progress,
+CrossValidatedTraining cross_validated(const Data& data, TrainOptions options, CrossValidate what, const Progress& progress,
                                        const std::atomic<bool>* cancel) {
+    bool ranks = what == CrossValidate::ranks || what == CrossValidate::ranks_and_lambdas;
+    const bool lambdas = what == CrossValidate::lambdas || what == CrossValidate::ranks_and_lambdas;
     CrossValidatedTraining out;
     // Too small a cohort to hold persons or expressions out: the energy rule, saying why.
     const Dataset& labels = [&]() -> const Dataset& {
@@ -339,16 +342,16 @@ CrossValidatedTraining cross_validated(const Data& data, TrainOptions options, b
 
 }  // namespace
 
-CrossValidatedTraining train_cross_validated(const Dataset& data, const TrainOptions& options, bool ranks, bool lambdas,
-                                             const Progress& progress, const std::atomic<bool>* cancel) {
+CrossValidatedTraining train_cross_validated(const Dataset& data, const TrainOptions& options, CrossValidate what, const Progress& progress,
+                                             const std::atomic<bool>* cancel) {
     validate_dataset(data, "dataset");
-    return cross_validated(data, options, ranks, lambdas, progress, cancel);
+    return cross_validated(data, options, what, progress, cancel);
 }
 
-CrossValidatedTraining train_cross_validated(const FactoredDataset& data, const TrainOptions& options, bool ranks, bool lambdas,
+CrossValidatedTraining train_cross_validated(const FactoredDataset& data, const TrainOptions& options, CrossValidate what,
                                              const Progress& progress, const std::atomic<bool>* cancel) {
     validate_dataset(data, "dataset");
-    return cross_validated(data, options, ranks, lambdas, progress, cancel);
+    return cross_validated(data, options, what, progress, cancel);
 }
 
 RankSelection cross_validate_ranks(const Dataset& data, const TrainOptions&, const RankSearch& search, const Progress& progress,

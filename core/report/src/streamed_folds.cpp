@@ -11,6 +11,7 @@
 // gram_fold uses. The corrections for the fold's own mean are gram_fold's.
 #include "apathy/error.hpp"
 #include "apathy/hosvd.hpp"
+#include "apathy/model_kernels.hpp"
 #include "folds.hpp"
 
 #include <omp.h>
@@ -175,7 +176,7 @@ std::vector<CoreSums> pass_core_sums(const Dataset& data, const std::vector<Fold
     return std::move(sums[0]);
 }
 
-Fold finished(FoldWork& w, CoreSums& sums, const BlockSums& blocks, int P, const TrainOptions& options, bool pursuit) {
+Fold finished(FoldWork& w, CoreSums& sums, const BlockSums& blocks, int P, const TrainOptions& options, PursuitAxes axes) {
     FoldProducts products;
     products.core_gram = sums.core_gram.selfadjointView<Eigen::Lower>();
     products.held_products = std::move(sums.held_products);
@@ -186,12 +187,13 @@ Fold finished(FoldWork& w, CoreSums& sums, const BlockSums& blocks, int P, const
     }
     products.a = std::move(w.a);
     products.b = w.b;
-    return finish_fold(w.labels, std::move(w.hosvd), w.U2, w.U3, products, w.held, options, pursuit);
+    return finish_fold(w.labels, std::move(w.hosvd), w.U2, w.U3, products, w.held, options, axes);
 }
 
 }  // namespace
 
-std::vector<Fold> streamed_folds(const Dataset& data, const std::vector<FoldRequest>& requests, const TrainOptions& options, bool pursuit) {
+std::vector<Fold> streamed_folds(const Dataset& data, const std::vector<FoldRequest>& requests, const TrainOptions& options,
+                                 PursuitAxes axes) {
     const int P = data.person_count(), E = data.expression_count();
     if (data.shapes.cols() != static_cast<Eigen::Index>(P) * E) throw Error("streamed folds: shape matrix does not have P*E columns");
     std::vector<std::vector<Eigen::Index>> outside_columns;
@@ -207,7 +209,7 @@ std::vector<Fold> streamed_folds(const Dataset& data, const std::vector<FoldRequ
     std::vector<Fold> out(requests.size());
 #pragma omp parallel for schedule(dynamic)
     for (long f = 0; f < folds; ++f)
-        out[static_cast<size_t>(f)] = finished(work[static_cast<size_t>(f)], cores[static_cast<size_t>(f)], blocks[0], P, options, pursuit);
+        out[static_cast<size_t>(f)] = finished(work[static_cast<size_t>(f)], cores[static_cast<size_t>(f)], blocks[0], P, options, axes);
     return out;
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// The one emotion table: the six BU-3DFE emotions in the project's order and the colour of each
-// (the paper's Fig. 1), for the figures, the viewer and the generators alike.
+// The six BU-3DFE emotions in the project's order, for the models, the generators and the readers
+// alike (their colours are the report layer's: apathy/plot.hpp).
 #include <array>
 #include <string>
 
@@ -11,16 +11,5 @@ constexpr std::array<const char*, 6> kBu3dfeEmotions = {"anger", "disgust", "fea
 
 /// Whether `name` is one of the six.
 bool is_bu3dfe_emotion(const std::string& name);
-
-struct Rgb {
-    unsigned char red = 0, green = 0, blue = 0;
-};
-
-/// Fig. 1's colour of an emotion on a white page: neutral grey, anger dark blue, disgust orange,
-/// fear yellow, happiness violet, sadness green, surprise light blue; another emotion name (a
-/// FaceWarehouse label, say) gets a colour of its own from a small palette.
-Rgb emotion_rgb(const std::string& emotion);
-/// The same colour lifted towards white, to read on a dark background (the viewer's panels).
-Rgb emotion_rgb_on_dark(const std::string& emotion);
 
 }  // namespace apathy

@@ -48,27 +48,9 @@ std::string describe_rank_choice(const Hosvd& hosvd, const RankChoice& ranks);
 /// Smallest rank whose leading eigenvalues reach `fraction` of the sum (at least 1).
 int rank_for_energy(const Eigen::VectorXd& descending_eigenvalues, double fraction);
 
-/// The factors of a truncated HOSVD from the Gram matrices of the centred tensor's mode-2 (P x P)
-/// and mode-3 (E x E) unfoldings: spectra, the ranks `ranks` chooses, U2, U3 and the total energy
-/// (the trace). `projected` is left empty for the caller, who has the shapes in some form.
-Hosvd hosvd_from_mode_grams(const Eigen::MatrixXd& person_gram, const Eigen::MatrixXd& expression_gram, const RankChoice& ranks);
-
-/// X (U3 (x) U2) for X of rows x (P*E) (column p + P*e): rows x (L2*L3), column l2 + L2*l3, the
-/// order of M's columns. It is M for X the centred shapes. Two GEMMs: X is read once.
-Eigen::MatrixXd times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd& person_basis, const Eigen::MatrixXd& expression_basis);
-/// The same into `out`, with `workspace` for the intermediate product: both keep their storage
-/// between calls of the same sizes (for loops over folds, where fresh pages cost more than the
-/// products).
-void times_core_kron(const Eigen::MatrixXd& X, const Eigen::MatrixXd& person_basis, const Eigen::MatrixXd& expression_basis,
-                     Eigen::MatrixXd& out, Eigen::MatrixXd& workspace);
-
 /// Truncated HOSVD of a 3N x (P*E) shape matrix (column p + P*e). Memory beyond the input:
 /// O(3N * L2 * L3) for M plus per-thread chunks; the centred tensor is never materialised.
 Hosvd compute_hosvd(const Eigen::MatrixXd& shapes, int person_count, int expression_count, const RankChoice& ranks);
-
-/// Z = L^(1/2) V^T X for the basis Gram B^T B = V L V^T: K x columns coordinates with the same
-/// inner products as the shapes B X themselves (Z^T Z = X^T B^T B X), for factored shapes.
-Eigen::MatrixXd isometric_coordinates(const Eigen::MatrixXd& basis, const Eigen::MatrixXd& coefficients);
 
 /// The same HOSVD of shapes given as offset + basis * coefficients (3N, 3N x K, K x P*E), with
 /// work and memory of O(3N * K * L2 * L3) beyond the basis: the 3N x (P*E) shapes are never formed.

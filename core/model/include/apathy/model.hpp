@@ -42,8 +42,6 @@ struct Model {
     LandmarkSets landmarks;
     VertexParts parts;      ///< the head's parts, for materials (empty when the data had none)
     TextureLayout texture;  ///< UVs for photo textures (empty when the data had none)
-    StarStructure star;
-    PursuitBasis pursuit;  ///< empty (0 x 0) when the star is unavailable
     Lambdas lambdas;
     RankReason rank_reason;  ///< how L2 and L3 were chosen (train_model: "energy" or "given")
 
@@ -56,6 +54,17 @@ struct Model {
     /// compute it from the shapes' Gram matrix and never form M; Error unless r x r), else M^T M.
     /// The only way to change either, so the two cannot disagree.
     void set_hosvd(Hosvd hosvd, Eigen::MatrixXd core_gram = {});
+
+    /// The pencil of emotion lines and its point of apathy (Sec. III-A), and the apathy-centred
+    /// axes (Sec. IV): derived from the HOSVD's U3 and the labels by training, or read back from a
+    /// model file, so they are set only together, after the HOSVD they belong to.
+    const StarStructure& star() const { return star_; }
+    const PursuitBasis& pursuit() const { return pursuit_; }  ///< empty (0 x 0) when the star is unavailable
+    /// Sets both; Error unless they fit the HOSVD (apathy, the lines and the axes L3 long, the
+    /// lines' expressions the model's own).
+    void set_star(StarStructure star, PursuitBasis pursuit = {});
+    /// The strength below which a reading is neutral (StarStructure::neutral_threshold).
+    void set_neutral_threshold(double threshold) { star_.neutral_threshold = threshold; }
 
     int person_count() const { return static_cast<int>(persons.size()); }
     int expression_count() const { return static_cast<int>(expressions.size()); }
@@ -92,21 +101,13 @@ struct Model {
 private:
     Hosvd hosvd_;
     Eigen::MatrixXd core_gram_;
+    StarStructure star_;
+    PursuitBasis pursuit_;
 };
-
-/// The ranks training asks the HOSVD for: `requested`, with the automatic expression rank capped at
-/// emotions + 1 (see RankChoice).
-RankChoice training_ranks(const std::vector<ExpressionLabel>& expressions, const RankChoice& requested);
 
 /// How training chose the HOSVD's ranks from `ranks` (training_ranks' output): "given" when both
 /// were asked for, else "energy", with describe_rank_choice's line.
 RankReason training_rank_reason(const Hosvd& hosvd, const RankChoice& ranks);
-
-/// A model from its HOSVD and the labels of the data it came from: the star, the pursuit basis and
-/// core_gram(), which is M^T M from hosvd.projected or, when given, `core_gram` (cross-validation
-/// folds compute it from the shapes' Gram matrix and never form M). Without `pursuit` the model has
-/// no apathy-centred axes (for rank cross-validation, which needs none).
-Model model_from_hosvd(const Dataset& labels, Hosvd hosvd, const Lambdas& lambdas, Eigen::MatrixXd core_gram = {}, bool pursuit = true);
 
 /// Trains the model on a dataset: HOSVD (Eq. 1), pencil of lines (Sec. III-A) and
 /// projection pursuit about apathy (Sec. IV, Eq. 6).

@@ -46,13 +46,4 @@ struct RankReason {
     std::vector<RankScore> scores;  ///< cv: every pair tried, in the order tried
 };
 
-/// The outcome of cross_validate_ranks (rank_selection.hpp).
-struct RankSelection {
-    int person_rank = 0, expression_rank = 0;
-    RankScore best;                              ///< the L3 with the least star score (the chosen one is within tolerance of it)
-    RankScore chosen;                            ///< the chosen L3's figures
-    RankReason reason;                           ///< rule "cv", the summary and every score
-    int person_folds = 0, expression_folds = 0;  ///< the star score's leave-one-person-out and -expression-out folds
-};
-
 }  // namespace apathy

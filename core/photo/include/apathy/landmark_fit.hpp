@@ -4,6 +4,7 @@
 #include "apathy/face_detection.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"
+#include "apathy/plot.hpp"
 #include "apathy/reading.hpp"
 
 #include <Eigen/Core>
@@ -125,5 +126,10 @@ struct LandmarkFitFile {
 /// `face`: which of a `--face all` list (0 = most confident); a single fit is face 0.
 LandmarkFitFile parse_landmark_fit(const std::string& text, const std::string& source, int face = 0);
 LandmarkFitFile read_landmark_fit(const std::string& path, int face = 0);
+
+/// A landmark fit over its photo (width x height): the camera-facing triangles' edges of the
+/// fitted mesh projected through the fitted camera, the given points (green) and the fitted
+/// landmarks (red). Rasterise with Figure::raster(photo).
+Figure landmark_fit_overlay(const Model& model, const LandmarkFit& fit, const Eigen::Matrix2Xd& points, int width, int height);
 
 }  // namespace apathy

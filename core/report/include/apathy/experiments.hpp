@@ -61,6 +61,15 @@ struct LambdaCurve {
 double choose_neutral_threshold(const std::vector<double>& neutral_levels, const std::vector<double>& emotion_levels,
                                 double* accuracy = nullptr);
 
+/// The outcome of cross_validate_ranks (rank_selection.hpp), and of an evaluation's rank choice.
+struct RankSelection {
+    int person_rank = 0, expression_rank = 0;
+    RankScore best;                              ///< the L3 with the least star score (the chosen one is within tolerance of it)
+    RankScore chosen;                            ///< the chosen L3's figures
+    RankReason reason;                           ///< rule "cv", the summary and every score
+    int person_folds = 0, expression_folds = 0;  ///< the star score's leave-one-person-out and -expression-out folds
+};
+
 /// How the cross-validation folds are computed. `gram`: from one Gram matrix of the shapes
 /// (P*E square), each fold in the span of the data without passes over the 3N-sized shapes, folds
 /// in parallel; the Gram matrix costs about eight trainings, the folds little after it, so it

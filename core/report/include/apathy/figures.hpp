@@ -3,7 +3,6 @@
 // its lines and the point of apathy (paper Fig. 1), the mode spectra with the chosen ranks, the
 // error distributions of Fig. 5, the classification confusion matrices and the lambda curve.
 #include "apathy/experiments.hpp"
-#include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/plot.hpp"
 
@@ -12,9 +11,6 @@
 
 namespace apathy {
 
-/// The paper's colour for an emotion (Fig. 1): neutral grey, anger dark blue, disgust orange,
-/// fear yellow, happiness violet, sadness green, surprise light blue; others from a palette.
-Colour emotion_colour(const std::string& emotion);
 /// The point of apathy's colour (red).
 Colour apathy_colour();
 
@@ -35,11 +31,6 @@ Figure lambda_curve_figure(const LambdaCurve& curve);
 /// The rank cross-validation through the chosen pair: the score and its transfer parts along L2
 /// (at the chosen L3) and along L3 (at the chosen L2), the choice marked.
 Figure rank_curves_figure(const RankSelection& ranks);
-
-/// A landmark fit over its photo (width x height): the camera-facing triangles' edges of the
-/// fitted mesh projected through the fitted camera, the given points (green) and the fitted
-/// landmarks (red). Rasterise with Figure::raster(photo).
-Figure landmark_fit_overlay(const Model& model, const LandmarkFit& fit, const Eigen::Matrix2Xd& points, int width, int height);
 
 /// Projection of expression coordinates for Fig. 1's right panel: the plane through the point
 /// of apathy spanned by the two leading principal directions of the points about it.

@@ -38,17 +38,26 @@ RankSelection cross_validate_ranks(const Dataset& data, const TrainOptions& trai
 RankSelection cross_validate_ranks(const FactoredDataset& data, const TrainOptions& train, const RankSearch& search = {},
                                    const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
+/// What train_cross_validated chooses by cross-validation.
+enum class CrossValidate { nothing, ranks, lambdas, ranks_and_lambdas };
+/// The choice for `apathy train`'s --ranks cv and --lambdas cv.
+constexpr CrossValidate cross_validate(bool ranks, bool lambdas) {
+    return ranks ? (lambdas ? CrossValidate::ranks_and_lambdas : CrossValidate::ranks)
+                 : (lambdas ? CrossValidate::lambdas : CrossValidate::nothing);
+}
+
 /// What `apathy train` does with --ranks cv and --lambdas cv: ranks by cross_validate_ranks (when
-/// `ranks`), then lambdas and the neutral threshold by cross_validate_lambdas at those ranks (when
-/// `lambdas`, streamed folds), then the training. The model's rank_reason says what was chosen and why.
+/// `what` has them), then lambdas and the neutral threshold by cross_validate_lambdas at those ranks
+/// (when it has them, streamed folds), then the training. The model's rank_reason says what was
+/// chosen and why.
 struct CrossValidatedTraining {
     Model model;
     std::optional<RankSelection> ranks;
     std::optional<LambdaCurve> lambdas;
 };
-CrossValidatedTraining train_cross_validated(const Dataset& data, const TrainOptions& options, bool ranks, bool lambdas,
+CrossValidatedTraining train_cross_validated(const Dataset& data, const TrainOptions& options, CrossValidate what,
                                              const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
-CrossValidatedTraining train_cross_validated(const FactoredDataset& data, const TrainOptions& options, bool ranks, bool lambdas,
+CrossValidatedTraining train_cross_validated(const FactoredDataset& data, const TrainOptions& options, CrossValidate what,
                                              const Progress& progress = {}, const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace apathy

@@ -1,6 +1,7 @@
 #pragma once
 // Eigen vectors as plain std::vector<double>: what every JSON writer of the project (reports,
-// fits, scenes, the CLI's summaries) turns into a JSON array, in one place.
+// fits, scenes, the CLI's summaries) turns into a JSON array, in one place. Shared by the layers
+// and the programs, not installed: the JSON libraries are not part of the API.
 #include <Eigen/Core>
 
 #include <vector>

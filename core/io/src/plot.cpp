@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <sstream>
 
 // stb_easy_font is header-only with static functions; its quads are the raster text.
@@ -81,6 +82,24 @@ struct Canvas {
 };
 
 }  // namespace
+
+Colour emotion_colour(const std::string& emotion) {
+    if (emotion == "neutral") return {150, 150, 150};
+    if (emotion == "anger") return {25, 45, 140};
+    if (emotion == "disgust") return {240, 130, 20};
+    if (emotion == "fear") return {225, 195, 0};
+    if (emotion == "happiness") return {140, 60, 190};
+    if (emotion == "sadness") return {40, 150, 60};
+    if (emotion == "surprise") return {80, 180, 235};
+    static const Colour palette[] = {{140, 86, 75}, {227, 119, 194}, {188, 189, 34}, {23, 190, 207}, {127, 127, 127}};
+    return palette[std::hash<std::string>{}(emotion) % 5];
+}
+
+Colour lifted(Colour c) {
+    // A fifth of the way to white: anger's dark blue reads on a dark panel.
+    auto lift = [](uint8_t v) { return static_cast<uint8_t>(v + (255 - v) / 5); };
+    return {lift(c.r), lift(c.g), lift(c.b), c.a};
+}
 
 void Figure::line(double x0, double y0, double x1, double y1, Colour colour, double width, bool dashed) {
     Item item{Kind::line, x0, y0, x1, y1, width, colour};

@@ -9,9 +9,18 @@
 
 namespace apathy {
 
+/// The project's one colour type: the figures', and the viewer's through imgui_colour.
 struct Colour {
     uint8_t r = 0, g = 0, b = 0, a = 255;
 };
+
+/// The one emotion colour table, Fig. 1's on a white page: neutral grey, anger dark blue, disgust
+/// orange, fear yellow, happiness violet, sadness green, surprise light blue; another emotion name
+/// (a FaceWarehouse label, say) gets a colour of its own from a small palette.
+Colour emotion_colour(const std::string& emotion);
+/// A colour a fifth of the way to white: to read on a dark background (the viewer's panels), the
+/// hue kept.
+Colour lifted(Colour c);
 
 enum class Anchor { start, middle, end };
 
