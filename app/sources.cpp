@@ -18,7 +18,7 @@ namespace apathy {
 TrainOptions builtin_train_options(TrainOptions options) {
     // Chosen once on the cohort by the default rule of `apathy train` (docs/MODEL.md), recorded
     // so that every command (and the viewer) has the same model without repeating it;
-    // tests/core/test_rank_selection.cpp runs the search again and expects this choice.
+    // tests/core/report/test_rank_selection.cpp runs the search again and expects this choice.
     if (options.ranks.person_rank == 0) options.ranks.person_rank = kBuiltinPersonRank;
     if (options.ranks.expression_rank == 0) options.ranks.expression_rank = kBuiltinExpressionRank;
     return options;

@@ -3,40 +3,28 @@ find_package(nlohmann_json 3 REQUIRED)
 include(doctest)
 
 # One executable per layer keeps link times short; doctest_discover_tests registers each case.
+# The core's tests mirror its layers: tests/core/LAYER/test_FILE.cpp tests core/LAYER/src/FILE.cpp.
 add_executable(test_core
   test_main.cpp
-  core/test_builtin_face.cpp
-  core/test_coarse_mesh.cpp
-  core/test_cohort.cpp
-  core/test_dataset_io.cpp
-  core/test_degenerate.cpp
-  core/test_experiments.cpp
-  core/test_figures.cpp
-  core/test_fit.cpp
-  core/test_folds.cpp
-  core/test_gltf_export.cpp
-  core/test_hosvd.cpp
-  core/test_image.cpp
-  core/test_ict_import.cpp
-  core/test_landmark_fit.cpp
-  core/test_layouts.cpp
-  core/test_model_file.cpp
-  core/test_morph.cpp
-  core/test_person_typicality.cpp
-  core/test_photo_expressions.cpp
-  core/test_photo_edit.cpp
-  core/test_photo_texture.cpp
-  core/test_pursuit.cpp
-  core/test_rank_selection.cpp
-  core/test_scan_difficulty.cpp
-  core/test_reading.cpp
-  core/test_star.cpp
+  core/model/test_coarse_mesh.cpp core/model/test_fit.cpp core/model/test_hosvd.cpp
+  core/model/test_model.cpp core/model/test_morph.cpp core/model/test_person_typicality.cpp
+  core/model/test_pursuit.cpp core/model/test_reading.cpp core/model/test_star.cpp
+  core/io/test_atomic_file.cpp core/io/test_dataset_io.cpp core/io/test_gltf_export.cpp
+  core/io/test_image.cpp core/io/test_layouts.cpp core/io/test_mesh_io.cpp core/io/test_model_file.cpp
+  core/io/test_npz.cpp core/io/test_pts.cpp
+  core/data/test_cohort.cpp core/data/test_face_asset.cpp core/data/test_ict_import.cpp
+  core/data/test_scan_difficulty.cpp
+  core/photo/test_landmark_fit.cpp core/photo/test_photo_edit.cpp core/photo/test_photo_expressions.cpp
+  core/photo/test_photo_texture.cpp
+  core/report/test_experiments.cpp core/report/test_figures.cpp core/report/test_folds.cpp
+  core/report/test_rank_selection.cpp
 )
 # The .glb export is read back with tinygltf, a reader independent of the writer.
 find_package(TinyGLTF CONFIG REQUIRED)
 target_link_libraries(test_core PRIVATE apathy_core apathy_testing apathy_app doctest::doctest TinyGLTF::TinyGLTF)
-# The folds test compares the two fold engines of core/report/src/folds.hpp, a private header.
-target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/core/report/src)
+# The folds test compares the fold engines of core/report/src/folds.hpp, a private header; the
+# shared scratch folder is tests/core/temp_folder.hpp.
+target_include_directories(test_core PRIVATE ${PROJECT_SOURCE_DIR}/core/report/src ${CMAKE_CURRENT_SOURCE_DIR}/core)
 # The labelled real photos' CSV (tests/photos/expressions.csv) is read from the source tree.
 target_compile_definitions(test_core PRIVATE APATHY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 doctest_discover_tests(test_core PROPERTIES LABELS core)

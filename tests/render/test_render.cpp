@@ -1,9 +1,15 @@
 // Snapshot tests in the f3d way: fixed size and camera, a baseline PNG per case, a stated
 // threshold, and on failure the actual image and a diff image written for a person to look
-// at. A missing baseline is written and the test fails, so a new case starts with a look.
+// at. A missing baseline is written to the build folder and the test fails, so a new case starts
+// with a look (and the source tree changes only when a person copies the image in). The panels
+// themselves have a baseline too, drawn headless as the window draws them.
 #include "app_state.hpp"
 #include "headless.hpp"
 #include "image.hpp"
+#include "imgui_headless.hpp"
+#include "mesh_view.hpp"
+#include "offscreen.hpp"
+#include "ui.hpp"
 
 #include "apathy/planted.hpp"
 #include "sources.hpp"
@@ -53,14 +59,15 @@ Difference compare(const Image& a, const Image& b, Image& diff) {
 
 // Threshold: mean channel difference <= 0.5 and at most 0.3% of pixels visibly different;
 // llvmpipe is deterministic, so a baseline from this driver matches exactly in practice.
-void check_snapshot(const std::string& name, AppState state) {
-    const Image actual = render_state(state, kWidth, kHeight);
+void check_image(const std::string& name, const Image& actual) {
     const fs::path baseline = fs::path(APATHY_BASELINE_DIR) / (name + ".png");
     const fs::path output = fs::path(APATHY_RENDER_OUTPUT_DIR);
     fs::create_directories(output);
     if (!fs::exists(baseline)) {
-        write_png(actual, baseline.string());
-        FAIL_CHECK("no baseline for '" << name << "': wrote " << baseline.string() << "; look at it, then commit it");
+        const fs::path written = output / (name + ".png");
+        write_png(actual, written.string(), Existing::replace);
+        FAIL_CHECK("no baseline for '" << name << "': wrote " << written.string() << "; look at it, then copy it to " << baseline.string()
+                                       << " and commit it");
         return;
     }
     const Image expected = read_image(baseline.string());
@@ -73,11 +80,32 @@ void check_snapshot(const std::string& name, AppState state) {
     CAPTURE(d.changed);
     const bool ok = d.mean <= 0.5 && d.changed <= 0.003;
     if (!ok) {
-        write_png(actual, (output / (name + ".actual.png")).string());
-        write_png(diff, (output / (name + ".diff.png")).string());
+        write_png(actual, (output / (name + ".actual.png")).string(), Existing::replace);
+        write_png(diff, (output / (name + ".diff.png")).string(), Existing::replace);
         MESSAGE("wrote " << (output / (name + ".actual.png")).string() << " and .diff.png");
     }
     CHECK(ok);
+}
+
+void check_snapshot(const std::string& name, AppState state) { check_image(name, render_state(state, kWidth, kHeight)); }
+
+// A frame of the window drawn headless: the face, the panels over it, with the window's own
+// panel code (the window centres the face between the panels; here it fills the frame). The
+// panels size themselves over their first frames, so the fourth is the one read back.
+Image render_window(AppState& state, int width, int height) {
+    OffscreenContext context(width, height);
+    HeadlessImGui imgui(width, height);
+    MeshView view;
+    UiContext ui;
+    for (int frame = 0; frame < 4; ++frame) {
+        update_photo_edit(state);
+        view.sync(state);
+        view.draw(state, 0, 0, width, height, true);
+        imgui.begin_frame();
+        draw_ui(state, ui);
+        imgui.end_frame();
+    }
+    return context.read();
 }
 
 AppState base_state() { return make_state(cohort_model(), "builtin"); }
@@ -184,4 +212,10 @@ TEST_CASE("a points-only dataset (BU-3DFE feature points) renders as points in t
     MESSAGE(skin << " skin-tone pixels of " << lit << " bright ones");
     CHECK(skin > 81 * 4);         // 81 points of several pixels each
     CHECK(skin >= lit * 9 / 10);  // and nothing else bright: flat points, no shaded surface
+}
+
+TEST_CASE("snapshot: the panels over the face at 1280 x 720, headless") {
+    AppState s = make_state(cohort_model(), "builtin");
+    set_emotion_strength(s, s.model->star().line_of("happiness"), 3);
+    check_image("window_panels_1280x720", render_window(s, 1280, 720));
 }

@@ -150,20 +150,6 @@ TEST_CASE("landmark fit: wrong point counts, missing landmark sets and non-finit
     CHECK_THROWS_WITH_AS(fit_landmarks(m, Eigen::Matrix2Xd::Zero(2, 68), options), "a point spread is not a positive number", InputError);
 }
 
-TEST_CASE(".pts files: round trip, and every malformed file names its line") {
-    Eigen::Matrix2Xd points(2, 3);
-    points << 1.5, 2, 3, 4, 5.25, 6;
-    const Eigen::Matrix2Xd back = parse_pts(pts_text(points), "p.pts");
-    CHECK((back - points).norm() < 1e-6);
-    CHECK_THROWS_WITH(parse_pts("version: 1\nn_points: 2\n{\n1 2\n3 x\n}\n", "a.pts"), "a.pts:5: expected two numbers 'x y'");
-    CHECK_THROWS_WITH(parse_pts("version: 1\nn_points: 3\n{\n1 2\n3 4\n}\n", "b.pts"), "b.pts: n_points says 3, the file has 2");
-    CHECK_THROWS_WITH(parse_pts("version: 1\nn_points: 2\n{\n1 2\n3 4\n", "c.pts"), "c.pts:5: missing '}' at the end of the points");
-    CHECK_THROWS_WITH(parse_pts("hello\n", "d.pts"), doctest::Contains("d.pts:1:"));
-    CHECK_THROWS_WITH(parse_pts("", "e.pts"), "e.pts: not a .pts file (no n_points line)");
-    CHECK_THROWS_WITH(parse_pts("n_points: -4\n", "f.pts"), "f.pts:1: n_points is not a positive whole number");
-    CHECK_THROWS_WITH(parse_pts("n_points: 1\n{\n1 nan\n}\n", "g.pts"), "g.pts:3: expected two numbers 'x y'");
-}
-
 TEST_CASE("fit-landmarks results round-trip through RESULT.json") {
     const Setup& s = setup();
     const Model& m = s.model;

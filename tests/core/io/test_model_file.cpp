@@ -96,18 +96,3 @@ TEST_CASE("foreign, truncated, corrupt and wrong-version model files are clear e
     check_rejected(zero_count.finish(), "vertex_count is 0, outside 1..1000000000");
     CHECK_THROWS_AS(load_model("/nonexistent/model.npz"), InputError);
 }
-
-TEST_CASE("a model's core Gram follows its HOSVD: set_hosvd is the only way to change either") {
-    Model model = small_model();
-    Hosvd doubled = model.hosvd();
-    doubled.projected *= 2;  // a different core: its Gram is four times the old one
-    const Eigen::MatrixXd old_gram = model.core_gram();
-    model.set_hosvd(doubled);
-    CHECK((model.core_gram() - 4 * old_gram).norm() <= 1e-12 * old_gram.norm());
-    // The Gram the folds supply is taken as given, when its size fits.
-    const Eigen::MatrixXd given = Eigen::MatrixXd::Identity(old_gram.rows(), old_gram.cols());
-    model.set_hosvd(doubled, given);
-    CHECK(model.core_gram() == given);
-    CHECK_THROWS_AS(model.set_hosvd(doubled, Eigen::MatrixXd::Identity(2, 2)), Error);
-    CHECK(model.core_gram() == given);  // a refused HOSVD leaves the model as it was
-}

@@ -1,6 +1,7 @@
-// Degenerate and extreme data: one person, one expression, identical shapes (a centred tensor of
-// rank 0), huge and negative numbers. Each is a clear error or a correct result, never a crash,
-// a NaN or a hang.
+// The trained model (core/model/src/model.cpp): its derived parts set only with the HOSVD they
+// belong to, and degenerate and extreme data: one person, one expression, identical shapes (a
+// centred tensor of rank 0), huge and negative numbers. Each is a clear error or a correct result,
+// never a crash, a NaN or a hang.
 #include "apathy/dataset.hpp"
 #include "apathy/dataset_io.hpp"
 #include "apathy/error.hpp"
@@ -161,4 +162,41 @@ TEST_CASE("negative and large coordinates train exactly, and beyond 1e7 every re
     std::ofstream(s.at("manifest.csv"))
         << "file,person,emotion,level\nnegative.obj,p0,neutral,0\nnegative.obj,p0,anger,99999999999999999999\n";
     CHECK_THROWS_WITH_AS(read_dataset(s.path.string()), doctest::Contains("manifest.csv:3: level"), InputError);
+}
+
+TEST_CASE("a model's core Gram follows its HOSVD: set_hosvd is the only way to change either") {
+    Model model = train_model(planted(8).data);
+    Hosvd doubled = model.hosvd();
+    doubled.projected *= 2;  // a different core: its Gram is four times the old one
+    const Eigen::MatrixXd old_gram = model.core_gram();
+    model.set_hosvd(doubled);
+    CHECK((model.core_gram() - 4 * old_gram).norm() <= 1e-12 * old_gram.norm());
+    // The Gram the folds supply is taken as given, when its size fits.
+    const Eigen::MatrixXd given = Eigen::MatrixXd::Identity(old_gram.rows(), old_gram.cols());
+    model.set_hosvd(doubled, given);
+    CHECK(model.core_gram() == given);
+    CHECK_THROWS_AS(model.set_hosvd(doubled, Eigen::MatrixXd::Identity(2, 2)), Error);
+    CHECK(model.core_gram() == given);  // a refused HOSVD leaves the model as it was
+}
+
+TEST_CASE("the star and the axes are set together and only when they fit the HOSVD") {
+    Model model = train_model(planted(6).data);
+    REQUIRE(model.star().available);
+    REQUIRE(model.pursuit().axes.size() > 0);
+    const StarStructure star = model.star();
+    const PursuitBasis axes = model.pursuit();
+    StarStructure short_apathy = star;
+    short_apathy.apathy.conservativeResize(star.apathy.size() - 1);
+    CHECK_THROWS_WITH_AS(model.set_star(short_apathy, axes), doctest::Contains("point of apathy"), Error);
+    StarStructure missing_expression = star;
+    missing_expression.lines[0].expressions.push_back(model.expression_count());
+    CHECK_THROWS_WITH_AS(model.set_star(missing_expression, axes), doctest::Contains("missing expression"), Error);
+    CHECK_THROWS_AS(model.set_star(StarStructure{}, axes), Error);  // axes about an apathy that is not there
+    CHECK(model.star().apathy == star.apathy);                      // refused: the model as it was
+    model.set_star(StarStructure{});
+    CHECK_FALSE(model.star().available);
+    CHECK(model.pursuit().axes.size() == 0);
+    CHECK_THROWS_AS(model.apathy_coefficients(), InputError);
+    model.set_star(star, axes);
+    CHECK(model.apathy_coefficients() == star.apathy);
 }

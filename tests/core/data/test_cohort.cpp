@@ -1,6 +1,6 @@
 // The built-in cohort: determinism, counts, mesh sanity, and that the core finds the planted
 // ground truth (apathy shapes, emotion labels) on it.
-#include "../../core/data/src/cohort_face.hpp"
+#include "../../../core/data/src/cohort_face.hpp"
 #include "apathy/cohort.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"

@@ -4,26 +4,19 @@
 #include "apathy/error.hpp"
 #include "apathy/mesh_io.hpp"
 #include "apathy/planted.hpp"
+#include "temp_folder.hpp"
 
 #include <doctest/doctest.h>
 
-#include <sys/stat.h>
 #include <filesystem>
 #include <fstream>
 
 using namespace apathy;
 namespace fs = std::filesystem;
+using apathy::testing::TempFolder;
+using apathy::testing::write_text;
 
 namespace {
-struct TempFolder {
-    fs::path path;
-    explicit TempFolder(const std::string& name) : path(fs::temp_directory_path() / ("apathy_test_" + name)) {
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempFolder() { fs::remove_all(path); }
-    std::string str() const { return path.string(); }
-};
 Dataset small() {
     PlantedSpec spec;
     spec.persons = 3;
@@ -32,7 +25,6 @@ Dataset small() {
     spec.grid = 3;
     return make_planted_dataset(spec).data;
 }
-void write_text(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 std::string error_of(const std::string& folder) {
     try {
         read_dataset(folder);
@@ -131,43 +123,6 @@ TEST_CASE("every bad dataset input is one clear error naming the file (and line)
     CHECK(error_of(t.str()) == t.str() + ": dataset folder not found");
     fs::create_directories(t.path);
     CHECK(error_of(t.str()) == manifest + ": file not found");
-}
-
-TEST_CASE("OBJ reader: polygons are triangulated, points-only files have no faces") {
-    TempFolder t("obj");
-    write_text(t.path / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
-    const Mesh quad = read_obj((t.path / "quad.obj").string());
-    CHECK(quad.vertex_count() == 4);
-    CHECK(quad.faces.cols() == 2);
-    write_text(t.path / "points.obj", "# landmarks\nv 0 0 0\nv 1 2 3\n");
-    const Mesh points = read_obj((t.path / "points.obj").string());
-    CHECK(points.vertex_count() == 2);
-    CHECK(points.faces.cols() == 0);
-    CHECK(points.positions[5] == 3);
-}
-
-TEST_CASE("atomic writes leave no temporary file, never replace a file unless asked, and report unwritable folders") {
-    TempFolder t("atomic");
-    const std::string path = (t.path / "out.txt").string();
-    write_file_atomically(path, "first");
-    CHECK_THROWS_WITH_AS(write_file_atomically(path, "second"), doctest::Contains("out.txt: already exists, not replaced"),
-                         FileExistsError);
-    CHECK(read_file(path) == "first");
-    write_file_atomically(path, "second", Existing::replace);
-    CHECK(read_file(path) == "second");
-    // Several outputs: one existing file stops them all before anything is written.
-    CHECK_THROWS_AS(refuse_existing({(t.path / "new.txt").string(), path}, Existing::keep), FileExistsError);
-    refuse_existing({path}, Existing::replace);
-    int files = 0;
-    for (const auto& entry : fs::directory_iterator(t.path)) files += entry.is_regular_file();
-    CHECK(files == 1);
-    CHECK_THROWS_AS(write_file_atomically("/nonexistent-folder/x.txt", "x"), InputError);
-    CHECK_THROWS_AS(write_file_atomically(t.str(), "x"), InputError);  // a folder is not replaced
-    // A device is written in place, never replaced by a regular file.
-    write_file_atomically("/dev/null", "discarded");
-    struct stat info {};
-    REQUIRE(::stat("/dev/null", &info) == 0);
-    CHECK(S_ISCHR(info.st_mode));
 }
 
 TEST_CASE("binary cache: written on the first read, reused while the sources are unchanged, rebuilt when stale or corrupt") {
