@@ -226,19 +226,176 @@ std::vector<std::string> report_files(const std::string& folder, const std::set<
     return files;
 }
 
+struct EvaluateOptions {
+    std::string data, out, experiments = "transfer,classify,lambda,space";
+    int jobs = 0;
+    RankOption ranks;
+    std::string difficulty;
+    bool force = false;
+};
+
+// What is evaluated: the built-in real face stays factored (its 1.5 GB of shapes are never formed)
+// unless noise or holes need every scan formed; a dataset folder is read whole.
+struct EvaluatedData {
+    FactoredDataset builtin;
+    Dataset dense;
+    bool factored = false;
+    const Dataset& labels() const { return factored ? builtin.labels : dense; }
+    int vertex_count() const { return factored ? builtin.vertex_count() : dense.vertex_count(); }
+    Eigen::VectorXd shape(int person, int expression) const {
+        return factored ? builtin.shape(person, expression) : Eigen::VectorXd(dense.shape(person, expression));
+    }
+};
+
+EvaluatedData evaluated_data(const EvaluateOptions& o, const ScanDifficulty& difficulty) {
+    EvaluatedData d;
+    d.factored = o.data == "builtin" && !difficulty.dense_knobs();
+    if (o.data != "builtin") {
+        d.dense = load_data(o.data);
+        return d;
+    }
+    IctImportOptions cohort_options = builtin_cohort_options();
+    cohort_options.difficulty = difficulty;
+    d.builtin = draw_face_cohort(builtin_face(), cohort_options).data;
+    if (!d.factored) {  // noise and holes: every scan formed, the holes imputed
+        d.dense = scanned_shapes(d.builtin, difficulty, cohort_options.seed);
+        d.builtin = FactoredDataset{};
+    }
+    return d;
+}
+
+// The experiments, then the model on all the data at the ranks they chose (or were given); an
+// interrupt (Ctrl+C) ends the folds and is reported as such.
+std::pair<Evaluation, Model> evaluate_and_train(const EvaluatedData& d, const EvaluationOptions& options, bool recorded_ranks) {
+    Evaluation ev;
+    std::optional<Model> full;
+    try {
+        if (options.transfer || options.classify || options.lambda || options.ranks)
+            ev = d.factored ? evaluate(d.builtin, options) : evaluate(d.dense, options);
+        TrainOptions final_options = options.train;
+        if (ev.ranks)
+            final_options.ranks.person_rank = ev.ranks->person_rank, final_options.ranks.expression_rank = ev.ranks->expression_rank;
+        full = d.factored ? train_model(d.builtin, final_options) : train_model(d.dense, final_options);
+        if (ev.ranks)
+            full->rank_reason = ev.ranks->reason;
+        else if (recorded_ranks)
+            full->rank_reason = builtin_rank_reason();
+    } catch (const Error& e) {
+        finish_progress();
+        if (g_interrupted) throw Interrupted();
+        throw;
+    }
+    finish_progress();
+    if (g_interrupted) throw Interrupted();
+    return {std::move(ev), std::move(*full)};
+}
+
+nlohmann::json report_json(const EvaluateOptions& o, const ScanDifficulty& difficulty, const EvaluatedData& d, const Evaluation& ev,
+                           const EvaluationOptions& options, const Model& full, bool space, double seconds) {
+    nlohmann::json report;
+    report["data"] = o.data;
+    report["scan_difficulty"] = describe_scan_difficulty(difficulty);
+    report["persons"] = d.labels().person_count();
+    report["expressions"] = d.labels().expression_count();
+    report["vertices"] = d.vertex_count();
+    report["seconds"] = seconds;
+    report["threads"] = omp_get_max_threads();
+    for (const auto& [model, t] : ev.transfer)
+        report["transfer"][model] = {{"fit", summary_json(t.fit)},
+                                     {"person_transfer", summary_json(t.person_transfer)},
+                                     {"expression_transfer", summary_json(t.expression_transfer)}};
+    for (const auto& [rule, c] : ev.classification)
+        report["classification"][rule] = {{"accuracy", c.accuracy}, {"labels", c.labels}, {"confusion", c.confusion}};
+    if (options.lambda)
+        report["lambda"] = {
+            {"grid", ev.lambda.grid}, {"expression_transfer_error", ev.lambda.error}, {"best", ev.lambda.best}, {"folds", ev.lambda.folds}};
+    if (space) report["space"] = space_json(full);
+    report["ranks"] = ranks_json(full.rank_reason, full.person_rank(), full.expression_rank());
+    return report;
+}
+
+// The report's figures as SVG and PNG in `folder`: their stems.
+std::vector<std::string> write_figures(const std::string& folder, const Evaluation& ev, const Model& full, bool space, bool lambda,
+                                       Existing existing) {
+    std::vector<std::string> figures;
+    auto figure = [&](const Figure& f, const std::string& stem) {
+        f.write(folder + stem, existing);
+        figures.push_back(stem);
+    };
+    if (space) {
+        figure(expression_space_figure(full), "fig1_expression_space");
+        figure(mode_spectra_figure(full), "fig_mode_spectra");
+    }
+    if (!ev.transfer.empty()) figure(error_distributions_figure(ev.transfer), "fig5_errors");
+    if (!ev.classification.empty()) figure(confusion_figure(ev.classification), "fig_confusion");
+    if (lambda) figure(lambda_curve_figure(ev.lambda), "fig_lambda");
+    if (ev.ranks) figure(rank_curves_figure(*ev.ranks), "fig_ranks");
+    return figures;
+}
+
+int run_evaluate(const EvaluateOptions& o) {
+    const std::set<std::string> chosen = parse_experiments(o.experiments);
+    const bool space = chosen.count("space") > 0;
+    EvaluationOptions options;
+    // The models evaluated are those `apathy train` makes: ranks by cross-validation unless
+    // given (the built-in cohort: its recorded cross-validated ranks, unless --ranks says).
+    const ScanDifficulty difficulty = parse_scan_difficulty(o.difficulty);
+    if (difficulty.any() && o.data != "builtin")
+        throw InputError("--scan-difficulty applies to --data builtin (apathy import ict --scan-difficulty writes a dataset folder)");
+    // A cohort with scan difficulty is not the one the recorded ranks were chosen on: the
+    // rule chooses its ranks, as `apathy train` would.
+    const bool recorded_ranks = o.data == "builtin" && !difficulty.any() && o.ranks.text.empty();
+    options.ranks = apply_rank_option(o.ranks, options.train.ranks) && !recorded_ranks;
+    const Existing existing = existing_policy(o.force);
+    refuse_existing(report_files(o.out, chosen, options.ranks), existing);  // before the folds
+    if (o.jobs < 0) throw InputError("--jobs must be 1 or more");
+    if (o.jobs > 0) omp_set_num_threads(o.jobs);
+    options.transfer = chosen.count("transfer") > 0;
+    options.classify = chosen.count("classify") > 0;
+    options.lambda = chosen.count("lambda") > 0;
+    const EvaluatedData data = evaluated_data(o, difficulty);
+    if (recorded_ranks) options.train = builtin_train_options(options.train);  // as it trains everywhere else
+    std::signal(SIGINT, on_interrupt);
+    options.cancel = &g_interrupted;
+    const auto start = std::chrono::steady_clock::now();
+    options.progress = progress_reporter(true);
+    const auto [ev, full] = evaluate_and_train(data, options, recorded_ranks);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    nlohmann::json report = report_json(o, difficulty, data, ev, options, full, space, seconds);
+    // The model keeps the data's order of persons and expressions (both sorted on reading).
+    const Dataset& labels = data.labels();
+    const Model& model = full;
+    const ShapeOf shape_of = [&](int person, int expression) -> Eigen::VectorXd {
+        if (model.persons[static_cast<size_t>(person)] != labels.persons[static_cast<size_t>(person)] ||
+            model.expressions[static_cast<size_t>(expression)].name() != labels.expressions[static_cast<size_t>(expression)].name())
+            throw Error("evaluate: the model's persons or expressions are not in the data's order");
+        return data.shape(person, expression);
+    };
+    const std::vector<Claim> claims = reproduction_claims(ev, full, shape_of);
+    report["reproduction"] = reproduction_json(claims);
+
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec) throw InputError(o.out, "cannot create folder: " + ec.message());
+    const std::string folder = o.out + "/";
+    report["figures"] = write_figures(folder, ev, full, space, options.lambda, existing);
+    std::string md =
+        markdown(ev, o.data + (difficulty.any() ? " with scan difficulty " + describe_scan_difficulty(difficulty) : ""), seconds) + "\n" +
+        ranks_markdown(full.rank_reason, full.person_rank(), full.expression_rank());
+    md += "\n" + reproduction_markdown(claims);
+    if (space) md += "\n" + space_markdown(full) + "![Fig. 1](fig1_expression_space.svg)\n\n![mode spectra](fig_mode_spectra.svg)\n";
+    write_file_atomically(folder + "report.json", report.dump(2) + "\n", existing);
+    write_file_atomically(folder + "report.md", md, existing);
+    std::cout << md;
+    return 0;
+}
+
 }  // namespace
 
 void register_evaluate(CLI::App& app, Action& run) {
     auto* cmd = app.add_subcommand(
         "evaluate", "The paper's experiments: transfer errors (Fig. 5), classification (Sec. VII), lambdas, the expression space (Fig. 1)");
-    struct Options {
-        std::string data, out, experiments = "transfer,classify,lambda,space";
-        int jobs = 0;
-        RankOption ranks;
-        std::string difficulty;
-        bool force = false;
-    };
-    auto o = std::make_shared<Options>();
+    auto o = std::make_shared<EvaluateOptions>();
     cmd->add_option("--data", o->data, "Dataset folder or 'builtin'")->required();
     cmd->add_option("--scan-difficulty", o->difficulty,
                     "With --data builtin: the built-in cohort with the difficulty of real scans: none, mild, strong, or "
@@ -248,132 +405,7 @@ void register_evaluate(CLI::App& app, Action& run) {
     cmd->add_option("--jobs", o->jobs, "Threads to use (default: every core)");
     add_rank_option(cmd, o->ranks);
     add_force_flag(cmd, o->force);
-    cmd->callback([&run, o] {
-        run = [o] {
-            const std::set<std::string> chosen = parse_experiments(o->experiments);
-            EvaluationOptions options;
-            // The models evaluated are those `apathy train` makes: ranks by cross-validation unless
-            // given (the built-in cohort: its recorded cross-validated ranks, unless --ranks says).
-            const ScanDifficulty difficulty = parse_scan_difficulty(o->difficulty);
-            if (difficulty.any() && o->data != "builtin")
-                throw InputError(
-                    "--scan-difficulty applies to --data builtin (apathy import ict --scan-difficulty writes a dataset folder)");
-            // A cohort with scan difficulty is not the one the recorded ranks were chosen on: the
-            // rule chooses its ranks, as `apathy train` would.
-            const bool recorded_ranks = o->data == "builtin" && !difficulty.any() && o->ranks.text.empty();
-            const bool factored = o->data == "builtin" && !difficulty.dense_knobs();
-            options.ranks = apply_rank_option(o->ranks, options.train.ranks) && !recorded_ranks;
-            const Existing existing = existing_policy(o->force);
-            refuse_existing(report_files(o->out, chosen, options.ranks), existing);  // before the folds
-            if (o->jobs < 0) throw InputError("--jobs must be 1 or more");
-            if (o->jobs > 0) omp_set_num_threads(o->jobs);
-            options.transfer = chosen.count("transfer") > 0;
-            options.classify = chosen.count("classify") > 0;
-            options.lambda = chosen.count("lambda") > 0;
-            // The built-in real face stays factored (its 1.5 GB of shapes are never formed) and is
-            // evaluated with the options it trains with everywhere else.
-            FactoredDataset builtin;
-            Dataset dense;
-            if (o->data == "builtin") {
-                IctImportOptions cohort_options = builtin_cohort_options();
-                cohort_options.difficulty = difficulty;
-                builtin = draw_face_cohort(builtin_face(), cohort_options).data;
-                if (recorded_ranks) options.train = builtin_train_options(options.train);
-                if (!factored) {  // noise and holes: every scan formed, the holes imputed
-                    dense = scanned_shapes(builtin, difficulty, cohort_options.seed);
-                    builtin = FactoredDataset{};
-                }
-            } else {
-                dense = load_data(o->data);
-            }
-            const Dataset& data = factored ? builtin.labels : dense;
-            std::signal(SIGINT, on_interrupt);
-            options.cancel = &g_interrupted;
-            const auto start = std::chrono::steady_clock::now();
-            options.progress = progress_reporter(true);
-            Evaluation ev;
-            std::optional<Model> full;
-            try {
-                if (options.transfer || options.classify || options.lambda || options.ranks)
-                    ev = factored ? evaluate(builtin, options) : evaluate(dense, options);
-                TrainOptions final_options = options.train;
-                if (ev.ranks)
-                    final_options.ranks.person_rank = ev.ranks->person_rank,
-                    final_options.ranks.expression_rank = ev.ranks->expression_rank;
-                full = factored ? train_model(builtin, final_options) : train_model(dense, final_options);
-                if (ev.ranks)
-                    full->rank_reason = ev.ranks->reason;
-                else if (recorded_ranks)
-                    full->rank_reason = builtin_rank_reason();
-            } catch (const Error& e) {
-                finish_progress();
-                if (g_interrupted) throw Interrupted();
-                throw;
-            }
-            finish_progress();
-            if (g_interrupted) throw Interrupted();
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            nlohmann::json report;
-            report["data"] = o->data;
-            report["scan_difficulty"] = describe_scan_difficulty(difficulty);
-            report["persons"] = data.person_count();
-            report["expressions"] = data.expression_count();
-            report["vertices"] = factored ? builtin.vertex_count() : dense.vertex_count();
-            report["seconds"] = seconds;
-            report["threads"] = omp_get_max_threads();
-            for (const auto& [model, t] : ev.transfer)
-                report["transfer"][model] = {{"fit", summary_json(t.fit)},
-                                             {"person_transfer", summary_json(t.person_transfer)},
-                                             {"expression_transfer", summary_json(t.expression_transfer)}};
-            for (const auto& [rule, c] : ev.classification)
-                report["classification"][rule] = {{"accuracy", c.accuracy}, {"labels", c.labels}, {"confusion", c.confusion}};
-            if (options.lambda)
-                report["lambda"] = {{"grid", ev.lambda.grid},
-                                    {"expression_transfer_error", ev.lambda.error},
-                                    {"best", ev.lambda.best},
-                                    {"folds", ev.lambda.folds}};
-            if (chosen.count("space")) report["space"] = space_json(*full);
-            report["ranks"] = ranks_json(full->rank_reason, full->person_rank(), full->expression_rank());
-            // The model keeps the data's order of persons and expressions (both sorted on reading).
-            const ShapeOf shape_of = [&](int person, int expression) -> Eigen::VectorXd {
-                if (full->persons[static_cast<size_t>(person)] != data.persons[static_cast<size_t>(person)] ||
-                    full->expressions[static_cast<size_t>(expression)].name() != data.expressions[static_cast<size_t>(expression)].name())
-                    throw Error("evaluate: the model's persons or expressions are not in the data's order");
-                return factored ? builtin.shape(person, expression) : Eigen::VectorXd(dense.shape(person, expression));
-            };
-            const std::vector<Claim> claims = reproduction_claims(ev, *full, shape_of);
-            report["reproduction"] = reproduction_json(claims);
-
-            std::error_code ec;
-            std::filesystem::create_directories(o->out, ec);
-            if (ec) throw InputError(o->out, "cannot create folder: " + ec.message());
-            const std::string folder = o->out + "/";
-            std::vector<std::string> figures;
-            auto figure = [&](const Figure& f, const std::string& stem) {
-                f.write(folder + stem, existing);
-                figures.push_back(stem);
-            };
-            if (chosen.count("space")) {
-                figure(expression_space_figure(*full), "fig1_expression_space");
-                figure(mode_spectra_figure(*full), "fig_mode_spectra");
-            }
-            if (!ev.transfer.empty()) figure(error_distributions_figure(ev.transfer), "fig5_errors");
-            if (!ev.classification.empty()) figure(confusion_figure(ev.classification), "fig_confusion");
-            if (options.lambda) figure(lambda_curve_figure(ev.lambda), "fig_lambda");
-            if (ev.ranks) figure(rank_curves_figure(*ev.ranks), "fig_ranks");
-            report["figures"] = figures;
-            std::string md =
-                markdown(ev, o->data + (difficulty.any() ? " with scan difficulty " + describe_scan_difficulty(difficulty) : ""), seconds) +
-                "\n" + ranks_markdown(full->rank_reason, full->person_rank(), full->expression_rank());
-            md += "\n" + reproduction_markdown(claims);
-            if (chosen.count("space"))
-                md += "\n" + space_markdown(*full) + "![Fig. 1](fig1_expression_space.svg)\n\n![mode spectra](fig_mode_spectra.svg)\n";
-            write_file_atomically(folder + "report.json", report.dump(2) + "\n", existing);
-            write_file_atomically(folder + "report.md", md, existing);
-            std::cout << md;
-            return 0;
-        };
-    });
+    cmd->callback([&run, o] { run = [o] { return run_evaluate(*o); }; });
 }
 
 }  // namespace apathy::cli

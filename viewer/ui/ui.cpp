@@ -93,13 +93,10 @@ void expression_panel(AppState& s, UiContext& ui) {
     (void)ui;
 }
 
-void person_panel(AppState& s, UiContext& ui) {
+// The persons' list (with thumbnails in the window), filtered; it scrolls to a person another
+// action picked.
+void person_list(AppState& s, UiContext& ui, int current) {
     const Model& m = *s.model;
-    if (!ImGui::CollapsingHeader("Person", ImGuiTreeNodeFlags_DefaultOpen)) return;
-    const int current = shown_training_person(s);
-    ImGui::TextWrapped("current: %s", person_text(s).c_str());
-    ImGui::SetNextItemWidth(-1);
-    ImGui::InputTextWithHint("##filter", "filter persons (e.g. p01)", ui.person_filter, sizeof ui.person_filter);
     const std::vector<int> shown = persons_matching(m, ui.person_filter);
     const float row = (ui.thumbnail ? 44.0f : ImGui::GetTextLineHeight()) * ui.dpi_scale;
     if (ImGui::BeginListBox("##persons", ImVec2(-1, std::min(5.2f * (row + 4), 260.0f * ui.dpi_scale)))) {
@@ -136,9 +133,14 @@ void person_panel(AppState& s, UiContext& ui) {
         ImGui::EndListBox();
     }
     if (shown.empty()) caption("no person matches the filter");
+}
+
+// The A and B pickers and the slider between them. A and B show which persons the morph blends;
+// after a pick, mix or random they say "-".
+void morph_pickers(AppState& s, UiContext& ui, int current) {
+    const Model& m = *s.model;
     std::vector<const char*> ids;
     for (const auto& id : m.persons) ids.push_back(id.c_str());
-    // A and B show which persons the morph blends; after a pick, mix or random they say "-".
     const bool morphing = shows_morph(s);
     int a = s.morph_a, b = s.morph_b;
     float t = s.morph_t;
@@ -176,7 +178,11 @@ void person_panel(AppState& s, UiContext& ui) {
     person_combo("B", b, ui.morph_find[1], sizeof ui.morph_find[1]);
     changed |= ImGui::SliderFloat("A to B", &t, 0, 1, "%.2f");
     if (changed) guarded(s, [&] { morph_persons(s, std::max(a, 0), std::max(b, 0), t); });
-    if (ImGui::Button("random person")) guarded(s, [&] { random_person(s, ui.random_seed++); });
+}
+
+// The mix of persons: the heaviest weights' sliders.
+void person_mix(AppState& s) {
+    const Model& m = *s.model;
     if (ImGui::TreeNode("mix of persons")) {
         if (s.person_weights.size() != m.person_count()) {
             ImGui::PushTextWrapPos(0);
@@ -200,6 +206,18 @@ void person_panel(AppState& s, UiContext& ui) {
         }
         ImGui::TreePop();
     }
+}
+
+void person_panel(AppState& s, UiContext& ui) {
+    if (!ImGui::CollapsingHeader("Person", ImGuiTreeNodeFlags_DefaultOpen)) return;
+    const int current = shown_training_person(s);
+    ImGui::TextWrapped("current: %s", person_text(s).c_str());
+    ImGui::SetNextItemWidth(-1);
+    ImGui::InputTextWithHint("##filter", "filter persons (e.g. p01)", ui.person_filter, sizeof ui.person_filter);
+    person_list(s, ui, current);
+    morph_pickers(s, ui, current);
+    if (ImGui::Button("random person")) guarded(s, [&] { random_person(s, ui.random_seed++); });
+    person_mix(s);
 }
 
 void view_panel(AppState& s, UiContext& ui) {
