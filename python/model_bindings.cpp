@@ -75,7 +75,7 @@ Eigen::VectorXd expression_of(const Model& model, const py::object& expression, 
     throw InputError("needs expression=LABEL, emotion=NAME with strength=S, apathy=True, axes or expression_coefficients");
 }
 
-void bind_results(py::module_& m) {
+void bind_fit(py::module_& m) {
     py::class_<Fit>(m, "Fit", "The result of Model.fit: coefficients, weights, error and the nearest emotion.")
         .def_property_readonly(
             "method", [](const Fit& f) { return fit_method_name(f.result.method); }, "baseline, prop1 or prop2.")
@@ -129,7 +129,9 @@ void bind_results(py::module_& m) {
             return "<apathy.Fit " + std::string(fit_method_name(f.result.method)) +
                    " relative_error=" + std::to_string(f.result.relative_error) + " reading='" + describe_reading(f.result.reading) + "'>";
         });
+}
 
+void bind_camera(py::module_& m) {
     py::class_<OrthoCamera>(m, "Camera",
                             "Scaled orthographic camera: image = scale * [1 0 0; 0 -1 0] * rotation * X + translation (pixels, y down).")
         .def_property_readonly(
@@ -159,7 +161,9 @@ void bind_results(py::module_& m) {
                 return owning_array(std::move(out), static_cast<py::ssize_t>(values.size() / 3), 2);
             },
             py::arg("points"), "Projects (N, 3) model points to (N, 2) pixels.");
+}
 
+void bind_landmark_fit(py::module_& m) {
     py::class_<PhotoFit>(m, "LandmarkFit", "The result of Model.fit_landmarks: the camera, and the face as a Fit.")
         .def_property_readonly(
             "camera", [](const PhotoFit& f) { return f.result.camera; }, "The fitted Camera.")
@@ -204,11 +208,9 @@ void bind_results(py::module_& m) {
         });
 }
 
-}  // namespace
-
-void bind_model(py::module_& m) {
-    bind_results(m);
-    py::class_<Model, ModelPtr>(m, "Model", "A trained star-shaped tensor face model (apathy.train, apathy.load_model).")
+// The model's data: IDs, labels, ranks, the star's lines, landmarks.
+void bind_model_data(py::class_<Model, ModelPtr>& model_class) {
+    model_class
         .def_property_readonly(
             "persons", [](const Model& model) { return model.persons; }, "Training person IDs, sorted.")
         .def_property_readonly(
@@ -251,7 +253,12 @@ void bind_model(py::module_& m) {
                     sets[py::str(name)] = py::array_t<int>(static_cast<py::ssize_t>(vertices.size()), vertices.data());
                 return sets;
             },
-            "Named landmark sets, e.g. {'ibug68': array of 68 vertex indices}.")
+            "Named landmark sets, e.g. {'ibug68': array of 68 vertex indices}.");
+}
+
+// What a model does with shapes: synthesize and fit.
+void bind_model_shapes(py::class_<Model, ModelPtr>& model_class) {
+    model_class
         .def(
             "synthesize",
             [](const Model& model, const py::object& person, const py::object& person_weights, const py::object& person_coefficients,
@@ -293,7 +300,12 @@ training levels, > 4 extrapolates, < 0 the conjugate side), apathy=True, axes=[c
 
 method: "baseline" (Eq. 2), "prop1" (Eq. 5, Tikhonov and sum-to-one priors) or "prop2" (prop1
 about apathy). Returns a Fit: person_weights, expression_coefficients, relative_error, emotion,
-strength, ...)")
+strength, ...)");
+}
+
+// What a model does with photos and files: fit_landmarks, save, export.
+void bind_model_files(py::class_<Model, ModelPtr>& model_class) {
+    model_class
         .def(
             "fit_landmarks",
             [](const Model& model, const DoubleArray& points, const std::optional<std::string>& method, const std::string& landmark_set,
@@ -350,6 +362,18 @@ axes=True the pursuit axes too.)")
                    " expressions x " + std::to_string(model.vertex_count()) + " vertices, ranks (" + std::to_string(model.person_rank()) +
                    ", " + std::to_string(model.expression_rank()) + ")>";
         });
+}
+
+}  // namespace
+
+void bind_model(py::module_& m) {
+    bind_fit(m);
+    bind_camera(m);
+    bind_landmark_fit(m);
+    py::class_<Model, ModelPtr> model_class(m, "Model", "A trained star-shaped tensor face model (apathy.train, apathy.load_model).");
+    bind_model_data(model_class);
+    bind_model_shapes(model_class);
+    bind_model_files(model_class);
 }
 
 }  // namespace apathy::python

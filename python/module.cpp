@@ -69,21 +69,8 @@ Dataset dataset_from_arrays(const py::array& shapes_in, const std::vector<std::s
     return data;
 }
 
-}  // namespace
-
-PYBIND11_MODULE(apathy, m) {
-    m.doc() = R"(Star-shaped tensor face models (Grasshof et al., "Apathy is the Root of all Expressions", FG 2017).
-
-A model factorises face shapes (persons x expressions) by HOSVD; each emotion's strength levels lie
-on a line, and the lines meet at the point of apathy. Shapes are (N, 3) float64 arrays in the
-model's vertex order, in millimetres.
-
-    import apathy
-    model = apathy.train("builtin")                  # or a dataset folder, or arrays
-    face = model.synthesize(person="p007", emotion="happiness", strength=2.5)
-    fit = model.fit(face)                            # fit.emotion == "happiness"
-)";
-
+// The errors: apathy.Error and apathy.InputError (and FileExistsError) for the library's.
+void bind_errors(py::module_& m) {
     // Errors carry the same messages as the CLI's one-line reports (without its "apathy: " prefix).
     static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
     static py::exception<InputError> input_error(m, "InputError", PyExc_ValueError);
@@ -101,9 +88,10 @@ model's vertex order, in millimetres.
     m.attr("Error").attr("__doc__") = "An error inside apathy (the CLI's exit code 1).";
     m.attr("InputError").attr("__doc__") =
         "Bad input: a file, an argument, an ID (the CLI's exit code 2). The message names the file and line where there is one.";
+}
 
-    bind_model(m);
-
+// Reading models, landmark files and photos' landmarks.
+void bind_readers(py::module_& m) {
     m.def(
         "load_model",
         [](const std::string& path) {
@@ -141,7 +129,9 @@ model's vertex order, in millimetres.
 
 Returns {"points": (68, 2) pixels, "box": (left, top, width, height), "confidence": ..., "faces_found": ...};
 InputError when there is no such face, or when this build has no dlib.)");
+}
 
+void bind_train(py::module_& m) {
     m.def(
         "train",
         [](const py::object& dataset, const std::optional<std::vector<std::string>>& expressions,
@@ -182,6 +172,27 @@ For an array, `expressions` gives one label per expression ("neutral_0", "happin
 person_rank, expression_rank: the ranks L2, L3 (default: the built-in face's recorded ranks, else
 the energy rule; `apathy train` cross-validates them, docs/MODEL.md "Ranks", and a model file it
 wrote keeps them).)");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(apathy, m) {
+    m.doc() = R"(Star-shaped tensor face models (Grasshof et al., "Apathy is the Root of all Expressions", FG 2017).
+
+A model factorises face shapes (persons x expressions) by HOSVD; each emotion's strength levels lie
+on a line, and the lines meet at the point of apathy. Shapes are (N, 3) float64 arrays in the
+model's vertex order, in millimetres.
+
+    import apathy
+    model = apathy.train("builtin")                  # or a dataset folder, or arrays
+    face = model.synthesize(person="p007", emotion="happiness", strength=2.5)
+    fit = model.fit(face)                            # fit.emotion == "happiness"
+)";
+
+    bind_errors(m);
+    bind_model(m);
+    bind_readers(m);
+    bind_train(m);
 }
 
 }  // namespace apathy::python
