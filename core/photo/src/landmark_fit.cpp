@@ -189,6 +189,55 @@ std::vector<double> ibug68_detector_spread() {
     return spread;
 }
 
+namespace {
+
+// Each point's expected error in pixels (the options', the detector's, or one each), checked.
+std::vector<double> point_spreads(const LandmarkFitOptions& o, size_t landmark_count) {
+    const std::vector<double> spread = !o.point_spread.empty()                    ? o.point_spread
+                                       : landmark_count == 68 && !o.equal_spreads ? ibug68_detector_spread()
+                                                                                  : std::vector<double>(landmark_count, 1.0);
+    if (spread.size() != landmark_count)
+        throw InputError(std::to_string(spread.size()) + " point spreads given for " + std::to_string(landmark_count) + " landmarks");
+    if (std::any_of(spread.begin(), spread.end(), [](double d) { return !(d > 0) || !std::isfinite(d); }))
+        throw InputError("a point spread is not a positive number");
+    return spread;
+}
+
+// The vertices a fit reads: the landmarks and every contour candidate, each once.
+std::vector<int> active_vertices(const std::vector<int>& landmarks, const std::vector<std::vector<int>>& candidates) {
+    std::vector<int> active = landmarks;
+    for (const auto& list : candidates) active.insert(active.end(), list.begin(), list.end());
+    std::sort(active.begin(), active.end());
+    active.erase(std::unique(active.begin(), active.end()), active.end());
+    return active;
+}
+
+// With the camera fixed the projected landmarks are linear in the core coefficients k:
+// B k + (P W0 + t), so the data term is |B k - y|^2 with H = B^T B (each point's rows over its spread).
+struct LinearisedPoints {
+    Eigen::MatrixXd B, H;
+    Eigen::VectorXd y;
+    void at(const OrthoCamera& camera, const std::vector<int>& vertices, const VertexRows& rows, const Eigen::Matrix2Xd& points,
+            const std::vector<double>& spread) {
+        const Eigen::Index n = points.cols(), r = rows.basis.cols();
+        B.resize(2 * n, r), H.resize(r, r), y.resize(2 * n);
+        Eigen::MatrixXd P(2, 3);  // dynamic, element by element: GCC 12 misreads a fixed 2x3's AVX-512 copy
+        for (int j = 0; j < 3; ++j) P(0, j) = camera.scale * camera.rotation(0, j), P(1, j) = -camera.scale * camera.rotation(1, j);
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const Eigen::Index s = 3 * rows.slot_of[static_cast<size_t>(vertices[static_cast<size_t>(i)])];
+            B.middleRows(2 * i, 2).noalias() = P * rows.basis.middleRows(s, 3);
+            y.segment<2>(2 * i) = points.col(i) - P * rows.mean.segment<3>(s) - camera.translation;
+            B.middleRows(2 * i, 2) /= spread[static_cast<size_t>(i)];
+            y.segment<2>(2 * i) /= spread[static_cast<size_t>(i)];
+        }
+        H.setZero();
+        H.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
+        H = H.selfadjointView<Eigen::Lower>();
+    }
+};
+
+}  // namespace
+
 LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const LandmarkFitOptions& o) {
     const auto set = m.landmarks.find(o.landmark_set);
     if (set == m.landmarks.end()) throw InputError("the model has no '" + o.landmark_set + "' landmarks to fit to");
@@ -197,19 +246,9 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         throw InputError(std::to_string(points.cols()) + " points given, the model's " + o.landmark_set + " set has " +
                          std::to_string(landmarks.size()));
     if (!points.allFinite()) throw InputError("a landmark has a non-finite coordinate");
-    const std::vector<double> spread = !o.point_spread.empty()                      ? o.point_spread
-                                       : landmarks.size() == 68 && !o.equal_spreads ? ibug68_detector_spread()
-                                                                                    : std::vector<double>(landmarks.size(), 1.0);
-    if (spread.size() != landmarks.size())
-        throw InputError(std::to_string(spread.size()) + " point spreads given for " + std::to_string(landmarks.size()) + " landmarks");
-    if (std::any_of(spread.begin(), spread.end(), [](double d) { return !(d > 0) || !std::isfinite(d); }))
-        throw InputError("a point spread is not a positive number");
+    const std::vector<double> spread = point_spreads(o, landmarks.size());
     const std::vector<std::vector<int>> candidates = o.slide_contour ? contour_candidates(m, landmarks) : std::vector<std::vector<int>>{};
-    std::vector<int> active = landmarks;
-    for (const auto& list : candidates) active.insert(active.end(), list.begin(), list.end());
-    std::sort(active.begin(), active.end());
-    active.erase(std::unique(active.begin(), active.end()), active.end());
-    const VertexRows rows(m, active);
+    const VertexRows rows(m, active_vertices(landmarks, candidates));
 
     const Eigen::Index n = points.cols(), r = m.hosvd().projected.cols();
     const double training_shapes = static_cast<double>(std::max(1, m.person_count() * m.expression_count()));
@@ -235,23 +274,10 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         fit.camera = estimate_camera(landmark_positions(fit.vertices), points);
     };
 
-    Eigen::MatrixXd B(2 * n, r), H(r, r);
-    Eigen::VectorXd y(2 * n);
-    // With the camera fixed the projected landmarks are linear in k: B k + (P W0 + t), so the
-    // data term is |B k - y|^2 with H = B^T B and g = B^T y.
+    LinearisedPoints linear;
+    const Eigen::MatrixXd& H = linear.H;
     auto linearise = [&](const OrthoCamera& camera, const std::vector<int>& vertices) {
-        Eigen::MatrixXd P(2, 3);  // dynamic, element by element: GCC 12 misreads a fixed 2x3's AVX-512 copy
-        for (int j = 0; j < 3; ++j) P(0, j) = camera.scale * camera.rotation(0, j), P(1, j) = -camera.scale * camera.rotation(1, j);
-        for (Eigen::Index i = 0; i < n; ++i) {
-            const Eigen::Index s = 3 * rows.slot_of[static_cast<size_t>(vertices[static_cast<size_t>(i)])];
-            B.middleRows(2 * i, 2).noalias() = P * rows.basis.middleRows(s, 3);
-            y.segment<2>(2 * i) = points.col(i) - P * rows.mean.segment<3>(s) - camera.translation;
-            B.middleRows(2 * i, 2) /= spread[static_cast<size_t>(i)];
-            y.segment<2>(2 * i) /= spread[static_cast<size_t>(i)];
-        }
-        H.setZero();
-        H.selfadjointView<Eigen::Lower>().rankUpdate(B.transpose());
-        H = H.selfadjointView<Eigen::Lower>();
+        linear.at(camera, vertices, rows, points, spread);
     };
     // A typical training shape's data term: the mean of |B k|^2 over the training rows,
     // trace(H) / (P E) since those k are orthonormal; the priors scale with it as in a dense
@@ -265,11 +291,12 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
     update_camera();
     for (fit.iterations = 1; fit.iterations <= o.max_iterations; ++fit.iterations) {
         linearise(fit.camera, fit.vertices);
-        const Eigen::VectorXd g = B.transpose() * y;
+        const Eigen::VectorXd g = linear.B.transpose() * linear.y;
         FitOptions unread;  // read once, at the best iterate
         unread.reading = FitReading::none;
-        fit.shape = fit_reduced(m, {H, g, y.squaredNorm(), prior_scale(o.person_prior_weight), prior_scale(o.expression_prior_weight)},
-                                o.method, unread);
+        fit.shape =
+            fit_reduced(m, {H, g, linear.y.squaredNorm(), prior_scale(o.person_prior_weight), prior_scale(o.expression_prior_weight)},
+                        o.method, unread);
         k = core_kron(fit.shape.u2, fit.shape.u3);
         current = rows.positions(k);
         update_camera();  // this shape's best camera (and contour) can only lower the error
@@ -281,10 +308,10 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
     best.iterations = std::min(fit.iterations, o.max_iterations);
     if (o.star_reading && m.star().available) {
         linearise(best.camera, best.vertices);
-        const Eigen::VectorXd g = B.transpose() * y;
+        const Eigen::VectorXd g = linear.B.transpose() * linear.y;
         const PersonPrior prior = person_prior(m, prior_scale(o.person_prior_weight));
         best.shape.reading =
-            read_expression(m, {H, g, y.squaredNorm(), prior_scale(o.expression_prior_weight)}, best.shape.u2, &prior, o.anchor);
+            read_expression(m, {H, g, linear.y.squaredNorm(), prior_scale(o.expression_prior_weight)}, best.shape.u2, &prior, o.anchor);
     } else {
         best.shape.reading = read_star(m.star(), best.shape.u3);
     }

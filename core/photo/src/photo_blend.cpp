@@ -13,6 +13,89 @@
 namespace apathy::photo_detail {
 namespace {
 
+// The field on a grid of step x step cells: a known cell holds the mean of its known pixels; an
+// unknown cell has wanted pixels and no known one (index: its unknown's number, else -1).
+struct CoarseGrid {
+    int step = 1, cw = 0, ch = 0;
+    std::vector<Eigen::Vector3d> value;
+    std::vector<int> known_count, index;
+    std::vector<size_t> unknown;
+    Eigen::Vector3d known_mean = Eigen::Vector3d::Zero();
+    bool has_value(int cx, int cy) const {
+        if (cx < 0 || cy < 0 || cx >= cw || cy >= ch) return false;
+        const size_t c = pixel_index(cx, cy, cw);
+        return known_count[c] > 0 || index[c] >= 0;
+    }
+};
+
+CoarseGrid coarse_grid(const std::vector<Eigen::Vector3f>& field, const std::vector<char>& known, const std::vector<char>& wanted, int W,
+                       int H, int step) {
+    CoarseGrid g;
+    g.step = step, g.cw = (W + step - 1) / step, g.ch = (H + step - 1) / step;
+    const size_t cells = static_cast<size_t>(g.cw) * static_cast<size_t>(g.ch);
+    std::vector<Eigen::Vector3d> sum(cells, Eigen::Vector3d::Zero());
+    g.known_count.assign(cells, 0);
+    std::vector<char> needed(cells, 0);
+    long everything_count = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const size_t i = pixel_index(x, y, W), cell = pixel_index(x / step, y / step, g.cw);
+            if (known[i]) {
+                sum[cell] += field[i].cast<double>(), ++g.known_count[cell];
+                g.known_mean += field[i].cast<double>(), ++everything_count;
+            } else if (wanted[i]) {
+                needed[cell] = 1;
+            }
+        }
+    if (everything_count > 0) g.known_mean /= static_cast<double>(everything_count);
+    g.index.assign(cells, -1);
+    for (size_t c = 0; c < cells; ++c)
+        if (needed[c] && g.known_count[c] == 0) g.index[c] = static_cast<int>(g.unknown.size()), g.unknown.push_back(c);
+    g.value.assign(cells, Eigen::Vector3d::Zero());
+    for (size_t c = 0; c < cells; ++c)
+        if (g.known_count[c] > 0) g.value[c] = sum[c] / g.known_count[c];
+    return g;
+}
+
+// The unknown cells' values: the discrete Laplace equation with the known cells as boundary.
+void solve_unknown_cells(CoarseGrid& g) {
+    if (g.unknown.empty()) return;
+    // A faint pull to the known mean keeps a patch with no known neighbour well-posed.
+    constexpr double kPull = 1e-6;
+    const auto N = static_cast<Eigen::Index>(g.unknown.size());
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(g.unknown.size() * 5);
+    Eigen::MatrixXd rhs(N, 3);
+    for (Eigen::Index k = 0; k < N; ++k) {
+        const size_t c = g.unknown[static_cast<size_t>(k)];
+        const int x = static_cast<int>(c % static_cast<size_t>(g.cw)), y = static_cast<int>(c / static_cast<size_t>(g.cw));
+        double diagonal = kPull;
+        Eigen::Vector3d right = kPull * g.known_mean;
+        const std::array<std::array<int, 2>, 4> steps = {{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
+        for (const auto& d : steps) {
+            const int nx = x + d[0], ny = y + d[1];
+            if (nx < 0 || ny < 0 || nx >= g.cw || ny >= g.ch) continue;
+            const size_t n = pixel_index(nx, ny, g.cw);
+            if (g.index[n] >= 0) {
+                entries.emplace_back(k, g.index[n], -1.0), diagonal += 1;
+            } else if (g.known_count[n] > 0) {
+                right += g.value[n], diagonal += 1;
+            }
+        }
+        entries.emplace_back(k, k, diagonal);
+        rhs.row(k) = right.transpose();
+    }
+    Eigen::SparseMatrix<double> A(N, N);
+    A.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+    // A failed factorisation leaves the unknown cells at the known mean: never NaN, which
+    // the byte conversion would turn into undefined behaviour.
+    const Eigen::MatrixXd solved =
+        solver.info() == Eigen::Success ? Eigen::MatrixXd(solver.solve(rhs)) : g.known_mean.transpose().replicate(N, 1);
+    for (Eigen::Index k = 0; k < N; ++k)
+        g.value[g.unknown[static_cast<size_t>(k)]] = solved.row(k).allFinite() ? Eigen::Vector3d(solved.row(k).transpose()) : g.known_mean;
+}
+
 // The membrane (Laplace) interpolation of `field` from the pixels `known` says into those `wanted`
 // says (and not known), solved on a grid coarsened until at most about 6,000 cells are unknown
 // and read back bilinearly: what it fills is smooth, so its coarse solution loses nothing a user
@@ -23,74 +106,8 @@ void membrane_fill_grid(std::vector<Eigen::Vector3f>& field, const std::vector<c
     for (size_t i = 0; i < field.size(); ++i) count += wanted[i] && !known[i];
     if (count == 0) return;
     const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count) / 6000.0))));
-    const int cw = (W + step - 1) / step, ch = (H + step - 1) / step;
-    const size_t cells = static_cast<size_t>(cw) * static_cast<size_t>(ch);
-    std::vector<Eigen::Vector3d> sum(cells, Eigen::Vector3d::Zero());
-    std::vector<int> known_count(cells, 0);
-    std::vector<char> needed(cells, 0);
-    Eigen::Vector3d everything = Eigen::Vector3d::Zero();
-    long everything_count = 0;
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            const size_t i = pixel_index(x, y, W), cell = pixel_index(x / step, y / step, cw);
-            if (known[i]) {
-                sum[cell] += field[i].cast<double>(), ++known_count[cell];
-                everything += field[i].cast<double>(), ++everything_count;
-            } else if (wanted[i]) {
-                needed[cell] = 1;
-            }
-        }
-    // Cells: known (a mean of known pixels), unknown (wanted pixels and no known one), or neither.
-    std::vector<int> index(cells, -1);
-    std::vector<size_t> unknown;
-    for (size_t c = 0; c < cells; ++c)
-        if (needed[c] && known_count[c] == 0) index[c] = static_cast<int>(unknown.size()), unknown.push_back(c);
-    std::vector<Eigen::Vector3d> value(cells, Eigen::Vector3d::Zero());
-    for (size_t c = 0; c < cells; ++c)
-        if (known_count[c] > 0) value[c] = sum[c] / known_count[c];
-    if (!unknown.empty()) {
-        // A faint pull to the known mean keeps a patch with no known neighbour well-posed.
-        const Eigen::Vector3d mean =
-            everything_count > 0 ? Eigen::Vector3d(everything / static_cast<double>(everything_count)) : Eigen::Vector3d::Zero();
-        constexpr double kPull = 1e-6;
-        const auto N = static_cast<Eigen::Index>(unknown.size());
-        std::vector<Eigen::Triplet<double>> entries;
-        entries.reserve(unknown.size() * 5);
-        Eigen::MatrixXd rhs(N, 3);
-        for (Eigen::Index k = 0; k < N; ++k) {
-            const size_t c = unknown[static_cast<size_t>(k)];
-            const int x = static_cast<int>(c % static_cast<size_t>(cw)), y = static_cast<int>(c / static_cast<size_t>(cw));
-            double diagonal = kPull;
-            Eigen::Vector3d right = kPull * mean;
-            const std::array<std::array<int, 2>, 4> steps = {{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
-            for (const auto& d : steps) {
-                const int nx = x + d[0], ny = y + d[1];
-                if (nx < 0 || ny < 0 || nx >= cw || ny >= ch) continue;
-                const size_t n = pixel_index(nx, ny, cw);
-                if (index[n] >= 0) {
-                    entries.emplace_back(k, index[n], -1.0), diagonal += 1;
-                } else if (known_count[n] > 0) {
-                    right += value[n], diagonal += 1;
-                }
-            }
-            entries.emplace_back(k, k, diagonal);
-            rhs.row(k) = right.transpose();
-        }
-        Eigen::SparseMatrix<double> A(N, N);
-        A.setFromTriplets(entries.begin(), entries.end());
-        const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-        // A failed factorisation leaves the unknown cells at the known mean: never NaN, which
-        // the byte conversion would turn into undefined behaviour.
-        const Eigen::MatrixXd solved =
-            solver.info() == Eigen::Success ? Eigen::MatrixXd(solver.solve(rhs)) : mean.transpose().replicate(N, 1);
-        for (Eigen::Index k = 0; k < N; ++k)
-            value[unknown[static_cast<size_t>(k)]] = solved.row(k).allFinite() ? Eigen::Vector3d(solved.row(k).transpose()) : mean;
-    }
-    auto has_value = [&](int cx, int cy) {
-        if (cx < 0 || cy < 0 || cx >= cw || cy >= ch) return false;
-        const size_t c = pixel_index(cx, cy, cw);
-        return known_count[c] > 0 || index[c] >= 0;
-    };
+    CoarseGrid g = coarse_grid(field, known, wanted, W, H, step);
+    solve_unknown_cells(g);
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             const size_t i = pixel_index(x, y, W);
@@ -101,12 +118,12 @@ void membrane_fill_grid(std::vector<Eigen::Vector3f>& field, const std::vector<c
             double weight = 0;
             for (int dy = 0; dy <= 1; ++dy)
                 for (int dx = 0; dx <= 1; ++dx) {
-                    if (!has_value(x0 + dx, y0 + dy)) continue;
+                    if (!g.has_value(x0 + dx, y0 + dy)) continue;
                     const double w = (dx ? fx - x0 : 1 - (fx - x0)) * (dy ? fy - y0 : 1 - (fy - y0)) + 1e-9;
-                    total += w * value[pixel_index(x0 + dx, y0 + dy, cw)], weight += w;
+                    total += w * g.value[pixel_index(x0 + dx, y0 + dy, g.cw)], weight += w;
                 }
             field[i] =
-                weight > 0 ? Eigen::Vector3f((total / weight).cast<float>()) : value[pixel_index(x / step, y / step, cw)].cast<float>();
+                weight > 0 ? Eigen::Vector3f((total / weight).cast<float>()) : g.value[pixel_index(x / step, y / step, g.cw)].cast<float>();
         }
 }
 

@@ -163,6 +163,40 @@ struct PhotoEditor::State {
     }
 };
 
+namespace {
+
+// Where the fitted face moved off: it covered the pixel and moved there, the edited one does not
+// (and no occluder stays on top there).
+std::vector<char> uncovered_pixels(const Raster& before, const Raster& target, const Eigen::Matrix3Xi& faces,
+                                   const std::vector<float>& moved, const std::vector<char>& occluder) {
+    std::vector<char> uncovered(before.triangle.size(), 0);
+    for (size_t i = 0; i < before.triangle.size(); ++i) {
+        const int t = before.triangle[i];
+        if (t < 0 || target.triangle[i] >= 0) continue;
+        const Eigen::Vector3f& w = before.weights[i];
+        const float m = w[0] * moved[static_cast<size_t>(faces(0, t))] + w[1] * moved[static_cast<size_t>(faces(1, t))] +
+                        w[2] * moved[static_cast<size_t>(faces(2, t))];
+        uncovered[i] = m > 0.02f && (occluder.empty() || !occluder[i]);
+    }
+    return uncovered;
+}
+
+// Everything the edit may change: both faces' cover, grown by `margin` pixels (what the blends
+// need); empty when neither face covers a pixel.
+PixelWindow edit_window(const Raster& before, const Raster& target, int W, int H, int margin) {
+    int x0 = W, y0 = H, x1 = 0, y1 = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const size_t i = pixel_index(x, y, W);
+            if (target.triangle[i] < 0 && before.triangle[i] < 0) continue;
+            x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x + 1), y1 = std::max(y1, y + 1);
+        }
+    if (x0 >= x1) return PixelWindow{};
+    return {std::max(0, x0 - margin), std::max(0, y0 - margin), std::min(W, x1 + margin), std::min(H, y1 + margin)};
+}
+
+}  // namespace
+
 PhotoEditor::PhotoEditor(const Model& model, Eigen::VectorXd fitted, const OrthoCamera& camera, Image photo,
                          const PhotoEditOptions& options)
     : state_(std::make_shared<const State>(model, std::move(fitted), camera, std::move(photo), options)) {}
@@ -237,26 +271,8 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
         [&](size_t i) { return target.triangle[i] >= 0 && out.moved[i] > 0.02f && !out.inside_mouth[i]; },
         // Occluders' pixels hold filled colours, not what the photo shows around a pixel.
         [&](size_t j) { return covered.rgba[4 * j + 3] != 0 && (s.occluders.empty() || !s.occluders[j]); });
-    // Where the fitted face moved off: it covered the pixel and moved there, the edited one does not.
-    out.uncovered.assign(out.moved.size(), 0);
-    for (size_t i = 0; i < s.before.triangle.size(); ++i) {
-        const int t = s.before.triangle[i];
-        if (t < 0 || target.triangle[i] >= 0) continue;
-        const Eigen::Vector3f& w = s.before.weights[i];
-        const float m = w[0] * moved[static_cast<size_t>(model.faces(0, t))] + w[1] * moved[static_cast<size_t>(model.faces(1, t))] +
-                        w[2] * moved[static_cast<size_t>(model.faces(2, t))];
-        out.uncovered[i] = m > 0.02f && (out.occluder.empty() || !out.occluder[i]);
-    }
-    // Everything the edit may change: both faces' cover, grown by a margin the blends need.
-    int x0 = W, y0 = H, x1 = 0, y1 = 0;
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            const size_t i = pixel_index(x, y, W);
-            if (target.triangle[i] < 0 && s.before.triangle[i] < 0) continue;
-            x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x + 1), y1 = std::max(y1, y + 1);
-        }
-    const int margin = 2 * std::max(0, s.options.feather_pixels) + 4;
-    if (x0 < x1) out.window = {std::max(0, x0 - margin), std::max(0, y0 - margin), std::min(W, x1 + margin), std::min(H, y1 + margin)};
+    out.uncovered = uncovered_pixels(s.before, target, model.faces, moved, out.occluder);
+    out.window = edit_window(s.before, target, W, H, 2 * std::max(0, s.options.feather_pixels) + 4);
     return out;
 }
 

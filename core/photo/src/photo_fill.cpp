@@ -175,35 +175,15 @@ Eigen::Vector3f FilledColours::at(Eigen::Index v, const Eigen::Vector3f& camera_
     return (colour.col(v).cwiseProduct(skin) * cavity[static_cast<size_t>(v)]).cwiseMin(1.0f);
 }
 
-FilledColours fill_colours(const Model& model, const PhotoView& view, const Image& photo, const std::vector<char>& seen,
-                           const Eigen::Matrix3Xf& normals) {
+namespace {
+
+// The rest of a group the photo showed some of: a smooth fill from its known vertices that
+// relaxes, away from them, to the group's typical colour (its known vertices' median), so a
+// hairline's or a collar's last seen pixels do not tint the whole scalp or neck. Gauss-Seidel
+// sweeps of the screened neighbour average: c = (1 - a) mean(neighbours) + a typical, a decay
+// of about seven edges. `known`: 1 seen, 2 mirrored, 0 not known.
+void fill_groups_from_known(const Model& model, const std::vector<char>& known, FilledColours& out) {
     const int n = model.vertex_count();
-    FilledColours out;
-    out.colour.resize(3, n);
-    out.source.assign(static_cast<size_t>(n), TextureSource::material);
-    out.cavity.assign(static_cast<size_t>(n), 1.0f);
-    out.light = fit_light(model, view, photo, seen, normals);
-    std::vector<char> known(static_cast<size_t>(n), 0);
-    for (Eigen::Index v = 0; v < n; ++v)
-        if (seen[static_cast<size_t>(v)]) {
-            out.colour.col(v) = sample(photo, view.projected(0, v), view.projected(1, v));
-            out.source[static_cast<size_t>(v)] = TextureSource::photo;
-            known[static_cast<size_t>(v)] = 1;
-        }
-    // The other side of the face, where that was seen (a turned head hides one cheek).
-    const std::vector<int> partner = cached_mirror_partners(model);
-    for (Eigen::Index v = 0; v < n; ++v) {
-        const int m = partner[static_cast<size_t>(v)];
-        if (known[static_cast<size_t>(v)] || m < 0 || !seen[static_cast<size_t>(m)]) continue;
-        out.colour.col(v) = out.colour.col(m);
-        out.source[static_cast<size_t>(v)] = TextureSource::mirror;
-        known[static_cast<size_t>(v)] = 2;
-    }
-    // The rest of a group the photo showed some of: a smooth fill from its known vertices that
-    // relaxes, away from them, to the group's typical colour (its known vertices' median), so a
-    // hairline's or a collar's last seen pixels do not tint the whole scalp or neck. Gauss-Seidel
-    // sweeps of the screened neighbour average: c = (1 - a) mean(neighbours) + a typical, a decay
-    // of about seven edges.
     const std::vector<int> group = fill_groups(model);
     const int groups = 1 + std::max(0, *std::max_element(group.begin(), group.end()));
     std::vector<std::array<std::vector<float>, 3>> group_known(static_cast<size_t>(groups));
@@ -248,7 +228,12 @@ FilledColours fill_colours(const Model& model, const PhotoView& view, const Imag
                 out.colour.col(v) =
                     (1 - kRelax) * sum / static_cast<float>(count) + kRelax * typical[static_cast<size_t>(group[static_cast<size_t>(v)])];
         }
-    // Parts the photo showed nothing of: their material's albedo relative to skin, lit when drawn.
+}
+
+// Parts the photo showed nothing of: their material's albedo relative to skin, lit when drawn;
+// inside the mouth, light falls off with the distance from the lips.
+void fill_materials(const Model& model, FilledColours& out) {
+    const int n = model.vertex_count();
     const Material skin_material = material_of_part("skin");
     const Eigen::Vector3f skin(skin_material.red, skin_material.green, skin_material.blue);
     // Every fourth lip vertex is near enough for a fall-off over centimetres, at a quarter the cost.
@@ -269,6 +254,36 @@ FilledColours fill_colours(const Model& model, const PhotoView& view, const Imag
             out.cavity[static_cast<size_t>(v)] = static_cast<float>(std::min(0.999, std::max(0.55, std::exp(-std::sqrt(nearest) / 30.0))));
         }
     }
+}
+
+}  // namespace
+
+FilledColours fill_colours(const Model& model, const PhotoView& view, const Image& photo, const std::vector<char>& seen,
+                           const Eigen::Matrix3Xf& normals) {
+    const int n = model.vertex_count();
+    FilledColours out;
+    out.colour.resize(3, n);
+    out.source.assign(static_cast<size_t>(n), TextureSource::material);
+    out.cavity.assign(static_cast<size_t>(n), 1.0f);
+    out.light = fit_light(model, view, photo, seen, normals);
+    std::vector<char> known(static_cast<size_t>(n), 0);
+    for (Eigen::Index v = 0; v < n; ++v)
+        if (seen[static_cast<size_t>(v)]) {
+            out.colour.col(v) = sample(photo, view.projected(0, v), view.projected(1, v));
+            out.source[static_cast<size_t>(v)] = TextureSource::photo;
+            known[static_cast<size_t>(v)] = 1;
+        }
+    // The other side of the face, where that was seen (a turned head hides one cheek).
+    const std::vector<int> partner = cached_mirror_partners(model);
+    for (Eigen::Index v = 0; v < n; ++v) {
+        const int m = partner[static_cast<size_t>(v)];
+        if (known[static_cast<size_t>(v)] || m < 0 || !seen[static_cast<size_t>(m)]) continue;
+        out.colour.col(v) = out.colour.col(m);
+        out.source[static_cast<size_t>(v)] = TextureSource::mirror;
+        known[static_cast<size_t>(v)] = 2;
+    }
+    fill_groups_from_known(model, known, out);
+    fill_materials(model, out);
     return out;
 }
 

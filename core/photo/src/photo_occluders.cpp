@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 
 namespace apathy {
 using namespace photo_detail;
@@ -109,92 +110,79 @@ std::vector<char> find_occluders(const Model& model, const Eigen::VectorXd& fitt
                              dark_share);
 }
 
-std::vector<char> photo_detail::find_occluders_in(const Model& model, const PhotoView& view, const Image& photo, double spread,
-                                                  double dark_share) {
+namespace {
+
+bool vertex_in_part(const Model& model, int v, const char* part) {
+    return !model.parts.empty() && model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])] == part;
+}
+// Without parts every vertex is skin.
+bool skin_vertex(const Model& model, int v) { return model.parts.empty() || vertex_in_part(model, v, "skin"); }
+
+// The skin's colour: the robust centre and spread of the seen, camera-facing skin's colours.
+struct SkinModel {
+    float warmth = 0, green = 0, luminance = 0;  ///< centres
+    float warmth_limit = 0, green_limit = 0;     ///< how far off a chromatic axis skin goes
+};
+
+std::optional<SkinModel> skin_model(const Model& model, const PhotoView& view, const Image& photo, const std::vector<char>& zones,
+                                    double spread) {
     const int W = photo.width, H = photo.height;
-    const Raster& raster = view.raster;
-    const std::vector<char> zones = feature_zones(model, view.projected, W, H);
-    auto is_skin = [&](int v) {
-        return model.parts.empty() || model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])] == "skin";
-    };
-    // Over the scalp and the neck a photo shows hair and clothes as often as skin: tested too.
-    auto is_head = [&](int v) {
-        return !model.parts.empty() && model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])] == "head";
-    };
-    auto pixel_of = [&](Eigen::Index v) -> long {
-        const int x = static_cast<int>(std::lround(view.projected(0, v))), y = static_cast<int>(std::lround(view.projected(1, v)));
-        return x >= 0 && y >= 0 && x < W && y < H ? static_cast<long>(pixel_index(x, y, W)) : -1;
-    };
-    // The skin model: robust centre and spread of the seen, camera-facing skin's colours.
     std::vector<float> warmth, green, luminance;
     for (Eigen::Index v = 0; v < model.vertex_count(); ++v) {
-        const long p = pixel_of(v);
-        if (p < 0 || !is_skin(static_cast<int>(v)) || zones[static_cast<size_t>(p)] || view.facing[static_cast<size_t>(v)] < 0.5f ||
+        const int x = static_cast<int>(std::lround(view.projected(0, v))), y = static_cast<int>(std::lround(view.projected(1, v)));
+        if (x < 0 || y < 0 || x >= W || y >= H) continue;
+        if (!skin_vertex(model, static_cast<int>(v)) || zones[pixel_index(x, y, W)] || view.facing[static_cast<size_t>(v)] < 0.5f ||
             !view.vertex_seen(v))
             continue;
         const SkinColour s = skin_colour(sample(photo, view.projected(0, v), view.projected(1, v)));
         warmth.push_back(s.warmth), green.push_back(s.green), luminance.push_back(s.luminance);
     }
-    if (warmth.size() < 100) return {};
-    const float warmth_centre = median(warmth), green_centre = median(green), luminance_centre = median(luminance);
+    if (warmth.size() < 100) return std::nullopt;
+    SkinModel skin;
+    skin.warmth = median(warmth), skin.green = median(green), skin.luminance = median(luminance);
     // A chromatic axis's limit: `spread` robust deviations of the skin, but never so tight that
     // JPEG's chroma noise trips it (0.06, 0.05) nor so loose that a pale shirt passes (0.12, 0.1).
     auto limit = [spread](std::vector<float> v, float centre, float lowest, float highest) {
         for (float& x : v) x = std::abs(x - centre);
         return std::clamp(static_cast<float>(spread) * 1.4826f * median(v), lowest, highest);
     };
-    const float warmth_limit = limit(warmth, warmth_centre, 0.06f, 0.12f), green_limit = limit(green, green_centre, 0.05f, 0.1f);
-    // The side of the line through the eyes away from the mouth (every pixel, without landmarks).
-    std::function<bool(int, int)> above_eyes = [](int, int) { return true; };
-    if (const auto it = model.landmarks.find("ibug68"); it != model.landmarks.end() && it->second.size() == 68) {
-        auto point = [&](int k) -> Eigen::Vector2f { return view.projected.col(it->second[static_cast<size_t>(k)]).head<2>(); };
-        Eigen::Vector2f left = Eigen::Vector2f::Zero(), right = Eigen::Vector2f::Zero();
-        for (int k = 0; k < 6; ++k) left += point(36 + k) / 6, right += point(42 + k) / 6;
-        const Eigen::Vector2f along = right - left, mouth = (point(48) + point(54)) / 2 - left;
-        Eigen::Vector2f down(-along.y(), along.x());
-        if (down.dot(mouth) < 0) down = -down;
-        above_eyes = [left, down](int x, int y) {
-            return (Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)) - left).dot(down) < 0;
-        };
-    }
-    std::vector<char> candidate(static_cast<size_t>(W) * static_cast<size_t>(H), 0), unmistakable(candidate.size(), 0);
-    for (size_t i = 0; i < candidate.size(); ++i) {
-        const int t = raster.triangle[i];
-        if (t < 0 || zones[i] == kFeature || !(is_skin(model.faces(0, t)) || is_head(model.faces(0, t)))) continue;
-        const SkinColour s = skin_colour(Eigen::Vector3f(photo.rgba[4 * i], photo.rgba[4 * i + 1], photo.rgba[4 * i + 2]) / 255.0f);
-        // Twice the limits: no skin is that colour, however it is lit (a drawn ring, a blue shirt).
-        unmistakable[i] = (std::abs(s.warmth - warmth_centre) > 2 * warmth_limit || std::abs(s.green - green_centre) > 2 * green_limit) &&
-                          !(zones[i] == kBrow && s.luminance < 0.5f * luminance_centre);
-        // Over the scalp and neck (hair, a collar) and the skin above the eyes (hair, a hat's
-        // brim) any colour off the skin's is an occluder; on the skin below the eyes and in the
-        // brows only an unmistakable one, for a smile's folds, a highlight, the shadow or
-        // stubble under the jaw are the face's own and move with it.
-        const bool upper = !is_skin(model.faces(0, t)) ||
-                           above_eyes(static_cast<int>(i % static_cast<size_t>(W)), static_cast<int>(i / static_cast<size_t>(W)));
-        const bool not_skin = zones[i] == kBrow || !upper
-                                  ? unmistakable[i]
-                                  : std::abs(s.warmth - warmth_centre) > warmth_limit || std::abs(s.green - green_centre) > green_limit ||
-                                        s.luminance < static_cast<float>(dark_share) * luminance_centre;
-        candidate[i] = not_skin ? (is_skin(model.faces(0, t)) ? kInFrontOfFace : kInFrontOfHead) : 0;
-    }
-    // A pixel most of whose neighbours are occluders is one (a crack between two of the mesh's
-    // triangles, a pixel of skin-like colour in hair).
-    {
-        const std::vector<char> before = candidate;
-        for (int y = 1; y + 1 < H; ++y)
-            for (int x = 1; x + 1 < W; ++x) {
-                if (before[pixel_index(x, y, W)]) continue;
-                int neighbours = 0;
-                char value = 0;
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx) {
-                        const char c = before[pixel_index(x + dx, y + dy, W)];
-                        neighbours += c != 0, value = std::max(value, c);
-                    }
-                if (neighbours >= 5) candidate[pixel_index(x, y, W)] = value;
-            }
-    }
-    // Lone pixels are the skin's own texture; what remains is grown by one pixel.
+    skin.warmth_limit = limit(warmth, skin.warmth, 0.06f, 0.12f), skin.green_limit = limit(green, skin.green, 0.05f, 0.1f);
+    return skin;
+}
+
+// The side of the line through the eyes away from the mouth (every pixel, without landmarks).
+std::function<bool(int, int)> above_the_eyes(const Model& model, const PhotoView& view) {
+    const auto it = model.landmarks.find("ibug68");
+    if (it == model.landmarks.end() || it->second.size() != 68) return [](int, int) { return true; };
+    auto point = [&](int k) -> Eigen::Vector2f { return view.projected.col(it->second[static_cast<size_t>(k)]).head<2>(); };
+    Eigen::Vector2f left = Eigen::Vector2f::Zero(), right = Eigen::Vector2f::Zero();
+    for (int k = 0; k < 6; ++k) left += point(36 + k) / 6, right += point(42 + k) / 6;
+    const Eigen::Vector2f along = right - left, mouth = (point(48) + point(54)) / 2 - left;
+    Eigen::Vector2f down(-along.y(), along.x());
+    if (down.dot(mouth) < 0) down = -down;
+    return [left, down](int x, int y) { return (Eigen::Vector2f(static_cast<float>(x), static_cast<float>(y)) - left).dot(down) < 0; };
+}
+
+// A pixel most of whose neighbours are occluders is one (a crack between two of the mesh's
+// triangles, a pixel of skin-like colour in hair).
+void close_cracks(std::vector<char>& candidate, int W, int H) {
+    const std::vector<char> before = candidate;
+    for (int y = 1; y + 1 < H; ++y)
+        for (int x = 1; x + 1 < W; ++x) {
+            if (before[pixel_index(x, y, W)]) continue;
+            int neighbours = 0;
+            char value = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const char c = before[pixel_index(x + dx, y + dy, W)];
+                    neighbours += c != 0, value = std::max(value, c);
+                }
+            if (neighbours >= 5) candidate[pixel_index(x, y, W)] = value;
+        }
+}
+
+// Lone pixels are the skin's own texture: the candidates with at least three candidate neighbours.
+std::vector<char> without_lone_pixels(const std::vector<char>& candidate, int W, int H) {
     std::vector<char> kept(candidate.size(), 0);
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
@@ -207,17 +195,59 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
                 }
             kept[pixel_index(x, y, W)] = neighbours >= 3 ? candidate[pixel_index(x, y, W)] : 0;
         }
+    return kept;
+}
+
+}  // namespace
+
+std::vector<char> photo_detail::find_occluders_in(const Model& model, const PhotoView& view, const Image& photo, double spread,
+                                                  double dark_share) {
+    const int W = photo.width, H = photo.height;
+    const Raster& raster = view.raster;
+    const std::vector<char> zones = feature_zones(model, view.projected, W, H);
+    const std::optional<SkinModel> skin_or_none = skin_model(model, view, photo, zones, spread);
+    if (!skin_or_none) return {};
+    const SkinModel& skin = *skin_or_none;
+    const std::function<bool(int, int)> above_eyes = above_the_eyes(model, view);
+    std::vector<char> candidate(static_cast<size_t>(W) * static_cast<size_t>(H), 0), unmistakable(candidate.size(), 0);
+    for (size_t i = 0; i < candidate.size(); ++i) {
+        const int t = raster.triangle[i];
+        // Over the scalp and the neck a photo shows hair and clothes as often as skin: tested too.
+        const bool on_skin = t >= 0 && skin_vertex(model, model.faces(0, t));
+        if (t < 0 || zones[i] == kFeature || !(on_skin || vertex_in_part(model, model.faces(0, t), "head"))) continue;
+        const SkinColour s = skin_colour(Eigen::Vector3f(photo.rgba[4 * i], photo.rgba[4 * i + 1], photo.rgba[4 * i + 2]) / 255.0f);
+        const bool off_warmth = std::abs(s.warmth - skin.warmth) > skin.warmth_limit,
+                   off_green = std::abs(s.green - skin.green) > skin.green_limit;
+        // Twice the limits: no skin is that colour, however it is lit (a drawn ring, a blue shirt).
+        unmistakable[i] =
+            (std::abs(s.warmth - skin.warmth) > 2 * skin.warmth_limit || std::abs(s.green - skin.green) > 2 * skin.green_limit) &&
+            !(zones[i] == kBrow && s.luminance < 0.5f * skin.luminance);
+        // Over the scalp and neck (hair, a collar) and the skin above the eyes (hair, a hat's
+        // brim) any colour off the skin's is an occluder; on the skin below the eyes and in the
+        // brows only an unmistakable one, for a smile's folds, a highlight, the shadow or
+        // stubble under the jaw are the face's own and move with it.
+        const bool upper =
+            !on_skin || above_eyes(static_cast<int>(i % static_cast<size_t>(W)), static_cast<int>(i / static_cast<size_t>(W)));
+        const bool not_skin = zones[i] == kBrow || !upper
+                                  ? unmistakable[i]
+                                  : off_warmth || off_green || s.luminance < static_cast<float>(dark_share) * skin.luminance;
+        candidate[i] = not_skin ? (on_skin ? kInFrontOfFace : kInFrontOfHead) : 0;
+    }
+    close_cracks(candidate, W, H);
+    std::vector<char> kept = without_lone_pixels(candidate, W, H);
     // So are small patches inside the face (a fold's shadow, a mole) unless some pixel of theirs
     // is unmistakably not skin (a thin drawn stroke): an occluder worth keeping otherwise covers a
     // share of the skin (hair, a hat, a hand).
     long skin_pixels = 0;
-    for (size_t i = 0; i < candidate.size(); ++i) skin_pixels += raster.triangle[i] >= 0 && is_skin(model.faces(0, raster.triangle[i]));
+    for (size_t i = 0; i < candidate.size(); ++i)
+        skin_pixels += raster.triangle[i] >= 0 && skin_vertex(model, model.faces(0, raster.triangle[i]));
     drop_small_components(kept, unmistakable, W, H, std::max(30L, skin_pixels / 500));
     std::vector<char> out = grow_mask(kept, W, H, 1);
     // In front of what: the face's skin, or the scalp and neck (a pixel the fitted face does not
     // cover at all is in front of the head: what lies around it).
     for (size_t i = 0; i < out.size(); ++i)
-        if (out[i]) out[i] = raster.triangle[i] >= 0 && is_skin(model.faces(0, raster.triangle[i])) ? kInFrontOfFace : kInFrontOfHead;
+        if (out[i])
+            out[i] = raster.triangle[i] >= 0 && skin_vertex(model, model.faces(0, raster.triangle[i])) ? kInFrontOfFace : kInFrontOfHead;
     return out;
 }
 
