@@ -31,6 +31,46 @@ Eigen::Vector3d base_point(double u, double v, double& x_front, double& y_front)
     return {x_front, y_front, z};
 }
 
+// Two triangles per cell, counter-clockwise seen from the front; the cells just below the
+// mouth row use the lower-lip copies (`lower_of`, by column), which is what opens the slit.
+Eigen::Matrix3Xi grid_triangles(int mouth_row, const std::vector<int>& lower_of) {
+    std::vector<Eigen::Vector3i> triangles;
+    for (int j = 0; j + 1 < kRows; ++j)
+        for (int i = 0; i + 1 < kColumns; ++i) {
+            int v00 = j * kColumns + i, v10 = v00 + 1, v01 = v00 + kColumns, v11 = v01 + 1;
+            if (j + 1 == mouth_row) {
+                if (lower_of[static_cast<size_t>(i)] >= 0) v01 = lower_of[static_cast<size_t>(i)];
+                if (lower_of[static_cast<size_t>(i + 1)] >= 0) v11 = lower_of[static_cast<size_t>(i + 1)];
+            }
+            triangles.emplace_back(v00, v10, v11);
+            triangles.emplace_back(v00, v11, v01);
+        }
+    Eigen::Matrix3Xi faces(3, static_cast<Eigen::Index>(triangles.size()));
+    for (size_t f = 0; f < triangles.size(); ++f) faces.col(static_cast<Eigen::Index>(f)) = triangles[f];
+    return faces;
+}
+
+// Lower-jaw membership (the AU26 rotation's weight): 1 on the lower lip and below, less
+// towards the mouth corners (a lens-shaped opening); above the mouth line zero on the upper
+// lip, fading out over the cheeks beside the corners (the skin that stretches). It never
+// grows from one row to the row above, so the rotation stretches rows and never folds them.
+Eigen::VectorXd jaw_weights(const FaceTemplate& t) {
+    const int n = static_cast<int>(t.front.cols());
+    const int mouth_row = t.mouth_row;
+    Eigen::VectorXd jaw(n);
+    for (int v = 0; v < n; ++v) {
+        const double x = t.front(0, v), y = t.front(1, v), ax = std::abs(x);
+        const bool below = v < kRows * kColumns && v / kColumns < mouth_row;
+        const double lens = 1 - 0.85 * gauss(ax - kMouthHalfWidth, y - t.mouth_y, 9, 8);
+        if (t.lower_lip_copy[static_cast<size_t>(v)] || below)
+            jaw[v] = lens;
+        else
+            jaw[v] = smoothstep(kMouthHalfWidth - 1, kMouthHalfWidth + 14, ax) * (1 - 0.85 * gauss(ax - kMouthHalfWidth, 0, 9, 8)) *
+                     (1 - smoothstep(0, 28, y - t.mouth_y));
+    }
+    return jaw;
+}
+
 FaceTemplate build_template() {
     FaceTemplate t;
     t.columns = kColumns;
@@ -81,37 +121,9 @@ FaceTemplate build_template() {
         t.base.col(v) = base[static_cast<size_t>(v)];
     }
 
-    // Two triangles per cell, counter-clockwise seen from the front; the cells just below the
-    // mouth row use the lower-lip copies, which is what opens the slit.
-    std::vector<Eigen::Vector3i> triangles;
-    for (int j = 0; j + 1 < kRows; ++j)
-        for (int i = 0; i + 1 < kColumns; ++i) {
-            int v00 = j * kColumns + i, v10 = v00 + 1, v01 = v00 + kColumns, v11 = v01 + 1;
-            if (j + 1 == mouth_row) {
-                if (lower_of[static_cast<size_t>(i)] >= 0) v01 = lower_of[static_cast<size_t>(i)];
-                if (lower_of[static_cast<size_t>(i + 1)] >= 0) v11 = lower_of[static_cast<size_t>(i + 1)];
-            }
-            triangles.emplace_back(v00, v10, v11);
-            triangles.emplace_back(v00, v11, v01);
-        }
-    t.faces.resize(3, static_cast<Eigen::Index>(triangles.size()));
-    for (size_t f = 0; f < triangles.size(); ++f) t.faces.col(static_cast<Eigen::Index>(f)) = triangles[f];
+    t.faces = grid_triangles(mouth_row, lower_of);
 
-    // Lower-jaw membership (the AU26 rotation's weight): 1 on the lower lip and below, less
-    // towards the mouth corners (a lens-shaped opening); above the mouth line zero on the upper
-    // lip, fading out over the cheeks beside the corners (the skin that stretches). It never
-    // grows from one row to the row above, so the rotation stretches rows and never folds them.
-    t.jaw.resize(n);
-    for (int v = 0; v < n; ++v) {
-        const double x = t.front(0, v), y = t.front(1, v), ax = std::abs(x);
-        const bool below = v < kRows * kColumns && v / kColumns < mouth_row;
-        const double lens = 1 - 0.85 * gauss(ax - kMouthHalfWidth, y - t.mouth_y, 9, 8);
-        if (t.lower_lip_copy[static_cast<size_t>(v)] || below)
-            t.jaw[v] = lens;
-        else
-            t.jaw[v] = smoothstep(kMouthHalfWidth - 1, kMouthHalfWidth + 14, ax) * (1 - 0.85 * gauss(ax - kMouthHalfWidth, 0, 9, 8)) *
-                       (1 - smoothstep(0, 28, y - t.mouth_y));
-    }
+    t.jaw = jaw_weights(t);
     return t;
 }
 

@@ -49,11 +49,11 @@ Point contour(double t /* 0..1 */) {
     return {-66 * std::cos(angle), 25 - 103 * std::pow(std::sin(angle), 1.3)};
 }
 
-}  // namespace
-
-LandmarkSets face_landmarks(const FaceTemplate& face) {
+// The iBUG 68 points on the template: jaw contour, brows, nose, eyes, lips (outer, then inner).
+std::vector<int> ibug68_vertices(const FaceTemplate& face) {
     const double m = face.mouth_y;
     auto at = [&](double x, double y) { return nearest_vertex(face, {x, y}); };
+    const double right = -kEyeX, left = kEyeX;
     std::vector<int> ibug;
     for (int k = 0; k <= 16; ++k) {  // 0-16 jaw contour
         const Point p = contour(k / 16.0);
@@ -63,7 +63,6 @@ LandmarkSets face_landmarks(const FaceTemplate& face) {
     for (double x : {14.0, 23.0, 32.0, 41.0, 50.0}) ibug.push_back(at(x, brow_y(x)));          // 22-26
     for (double y : {31.0, 21.0, 10.0, -5.0}) ibug.push_back(at(0, y));                        // 27-30 nose bridge
     for (double x : {-11.0, -6.0, 0.0, 6.0, 11.0}) ibug.push_back(at(x, x == 0 ? -14 : -13));  // 31-35 nose base
-    const double right = -kEyeX, left = kEyeX;
     for (Point p : std::initializer_list<Point>{{right - 15, kEyeY},
                                                 {right - 5, upper_lid(right - 5)},
                                                 {right + 5, upper_lid(right + 5)},
@@ -96,7 +95,14 @@ LandmarkSets face_landmarks(const FaceTemplate& face) {
     ibug.push_back(at(kMouthHalfWidth - 3, m));                                         // 64 inner corner
     for (double x : {8.0, 0.0, -8.0}) ibug.push_back(nearest_on_slit(face, x, true));   // 65-67 lower inner lip
 
-    // BU-3DFE's 83: eyes (8 each), brows (10 each), nose (12), mouth (20), face contour (15).
+    return ibug;
+}
+
+// BU-3DFE's 83: eyes (8 each), brows (10 each), nose (12), mouth (20), face contour (15).
+std::vector<int> bu3dfe83_vertices(const FaceTemplate& face) {
+    const double m = face.mouth_y;
+    auto at = [&](double x, double y) { return nearest_vertex(face, {x, y}); };
+    const double right = -kEyeX, left = kEyeX;
     std::vector<int> bu;
     for (double cx : {left, right}) {
         bu.push_back(at(cx - 15, kEyeY));
@@ -130,7 +136,11 @@ LandmarkSets face_landmarks(const FaceTemplate& face) {
         const Point p = contour(k / 14.0);
         bu.push_back(at(p.x, p.y));
     }
-    return {{"ibug68", ibug}, {"bu3dfe83", bu}};
+    return bu;
 }
+
+}  // namespace
+
+LandmarkSets face_landmarks(const FaceTemplate& face) { return {{"ibug68", ibug68_vertices(face)}, {"bu3dfe83", bu3dfe83_vertices(face)}}; }
 
 }  // namespace apathy::cohort

@@ -154,15 +154,11 @@ InputError missing_shapes_error(const std::string& source, const std::vector<std
                                   " (complete them, or pass --impute)");
 }
 
-Dataset read_dataset(const std::string& folder, const DatasetReadOptions& options, DatasetReadInfo* info) {
-    DatasetReadInfo local_info;
-    DatasetReadInfo& report = info ? *info : local_info;
-    report = {};
-    if (!fs::is_directory(folder)) throw InputError(folder, "dataset folder not found");
-    const std::string manifest_path = (fs::path(folder) / "manifest.csv").string();
-    std::vector<ManifestRow> rows = read_manifest(manifest_path);
+namespace {
 
-    // Labels and the uniqueness of (person, emotion, level).
+// The dataset's labels from its manifest: persons sorted, expressions in the canonical order; a
+// (person, emotion, level) listed twice is an error naming its line.
+Dataset labelled_dataset(const std::vector<ManifestRow>& rows, const std::string& manifest_path) {
     std::set<std::string> person_set;
     std::vector<ExpressionLabel> labels;
     std::set<std::pair<std::string, std::string>> seen;
@@ -176,16 +172,71 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
     Dataset data;
     data.persons.assign(person_set.begin(), person_set.end());
     data.expressions = labels;
-    const int P = data.person_count(), E = data.expression_count();
-    std::vector<char> missing(static_cast<size_t>(P) * E, 0);
+    return data;
+}
+
+// Which columns the manifest lists no file for (1), with their names.
+std::vector<char> missing_columns(const Dataset& data, const std::vector<ManifestRow>& rows, std::vector<std::string>& names) {
+    std::set<std::pair<std::string, std::string>> listed;
+    for (const auto& row : rows) listed.insert({row.person, row.expression.name()});
+    std::vector<char> missing(static_cast<size_t>(data.person_count()) * data.expression_count(), 0);
+    for (int e = 0; e < data.expression_count(); ++e)
+        for (int p = 0; p < data.person_count(); ++p) {
+            const std::string& person = data.persons[static_cast<size_t>(p)];
+            const std::string expression = data.expressions[static_cast<size_t>(e)].name();
+            if (listed.count({person, expression})) continue;
+            missing[static_cast<size_t>(data.column(p, e))] = 1;
+            names.push_back(person + " " + expression);
+        }
+    return missing;
+}
+
+// The shapes and faces from the rows' OBJ files. The first row fixes topology and vertex count;
+// the rest, positions only, load in parallel with their face lines' hash checked against the
+// first's (the first bad one is the error).
+void read_shapes(const std::string& folder, const std::vector<ManifestRow>& rows, Dataset& data) {
+    auto column_of = [&](const ManifestRow& row) {
+        const int p = static_cast<int>(std::lower_bound(data.persons.begin(), data.persons.end(), row.person) - data.persons.begin());
+        const int e =
+            static_cast<int>(std::find(data.expressions.begin(), data.expressions.end(), row.expression) - data.expressions.begin());
+        return data.column(p, e);
+    };
+    const std::string first_path = (fs::path(folder) / rows[0].file).string();
+    Mesh first = read_obj(first_path);
+    const uint64_t topology = first.face_hash;
+    data.faces = first.faces;
+    const Eigen::Index rows3n = first.positions.size();
+    data.shapes.resize(rows3n, static_cast<Eigen::Index>(data.person_count()) * data.expression_count());
+    advise_huge_pages(data.shapes.data(), static_cast<size_t>(data.shapes.size()) * sizeof(double));
+    data.shapes.setZero();
+    data.shapes.col(column_of(rows[0])) = first.positions;
+    parallel_for(static_cast<long>(rows.size()) - 1, 8, [&](long i) {
+        const auto& row = rows[static_cast<size_t>(i + 1)];
+        const std::string path = (fs::path(folder) / row.file).string();
+        if (!fs::exists(path)) throw InputError(path, "file not found (listed in manifest.csv line " + std::to_string(row.line) + ")");
+        ObjPositions mesh = read_obj_positions(path);
+        if (mesh.positions.size() != rows3n)
+            throw InputError(path, std::to_string(mesh.positions.size() / 3) + " vertices, expected " + std::to_string(rows3n / 3) +
+                                       " as in " + rows[0].file);
+        if (mesh.face_hash != topology) throw InputError(path, "faces differ from those of " + rows[0].file + " (another topology)");
+        data.shapes.col(column_of(row)) = mesh.positions;
+    });
+}
+
+}  // namespace
+
+Dataset read_dataset(const std::string& folder, const DatasetReadOptions& options, DatasetReadInfo* info) {
+    DatasetReadInfo local_info;
+    DatasetReadInfo& report = info ? *info : local_info;
+    report = {};
+    if (!fs::is_directory(folder)) throw InputError(folder, "dataset folder not found");
+    const std::string manifest_path = (fs::path(folder) / "manifest.csv").string();
+    std::vector<ManifestRow> rows = read_manifest(manifest_path);
+    Dataset data = labelled_dataset(rows, manifest_path);
     std::vector<std::string> missing_names;
-    for (int e = 0; e < E; ++e)
-        for (int p = 0; p < P; ++p)
-            if (!seen.count({data.persons[static_cast<size_t>(p)], labels[static_cast<size_t>(e)].name()})) {
-                missing[static_cast<size_t>(data.column(p, e))] = 1;
-                missing_names.push_back(data.persons[static_cast<size_t>(p)] + " " + labels[static_cast<size_t>(e)].name());
-            }
-    if (!missing_names.empty() && !options.impute) throw missing_shapes_error(manifest_path, missing_names, P * E);
+    const std::vector<char> missing = missing_columns(data, rows, missing_names);
+    if (!missing_names.empty() && !options.impute)
+        throw missing_shapes_error(manifest_path, missing_names, static_cast<int>(missing.size()));
 
     // The cache, when every source is as it was.
     std::vector<std::string> sources = {"manifest.csv", "landmarks.json", "parts.json"};
@@ -198,48 +249,15 @@ Dataset read_dataset(const std::string& folder, const DatasetReadOptions& option
             return std::move(*cached);
         }
     }
-
-    auto index_of_person = [&](const std::string& id) {
-        return static_cast<int>(std::lower_bound(data.persons.begin(), data.persons.end(), id) - data.persons.begin());
-    };
-    auto index_of_expression = [&](const ExpressionLabel& l) {
-        return static_cast<int>(std::find(labels.begin(), labels.end(), l) - labels.begin());
-    };
-
-    // The first row fixes topology and vertex count; the rest, positions only, load in parallel
-    // with their face lines' hash checked against the first's.
-    const std::string first_path = (fs::path(folder) / rows[0].file).string();
-    Mesh first = read_obj(first_path);
-    const uint64_t topology = first.face_hash;
-    data.faces = first.faces;
-    const Eigen::Index rows3n = first.positions.size();
-    data.shapes.resize(rows3n, static_cast<Eigen::Index>(P) * E);
-    advise_huge_pages(data.shapes.data(), static_cast<size_t>(data.shapes.size()) * sizeof(double));
-    data.shapes.setZero();
-    data.shapes.col(data.column(index_of_person(rows[0].person), index_of_expression(rows[0].expression))) = first.positions;
-
-    // The first row is read already; the others in parallel (the first bad one is the error).
-    parallel_for(static_cast<long>(rows.size()) - 1, 8, [&](long i) {
-        const long r = i + 1;
-        const auto& row = rows[static_cast<size_t>(r)];
-        const std::string path = (fs::path(folder) / row.file).string();
-        if (!fs::exists(path)) throw InputError(path, "file not found (listed in manifest.csv line " + std::to_string(row.line) + ")");
-        ObjPositions mesh = read_obj_positions(path);
-        if (mesh.positions.size() != rows3n)
-            throw InputError(path, std::to_string(mesh.positions.size() / 3) + " vertices, expected " + std::to_string(rows3n / 3) +
-                                       " as in " + rows[0].file);
-        if (mesh.face_hash != topology) throw InputError(path, "faces differ from those of " + rows[0].file + " (another topology)");
-        data.shapes.col(data.column(index_of_person(row.person), index_of_expression(row.expression))) = mesh.positions;
-    });
-
+    read_shapes(folder, rows, data);
     const std::string landmarks_path = (fs::path(folder) / "landmarks.json").string();
     if (fs::exists(landmarks_path)) data.landmarks = read_landmarks_json(landmarks_path, data.vertex_count());
     const std::string parts_path = (fs::path(folder) / "parts.json").string();
     if (fs::exists(parts_path)) data.parts = parts_from_json(read_file(parts_path), data.vertex_count(), parts_path);
     if (!missing_names.empty()) {
         impute_missing(data, missing);
-        for (int e = 0; e < E; ++e)
-            for (int p = 0; p < P; ++p)
+        for (int e = 0; e < data.expression_count(); ++e)
+            for (int p = 0; p < data.person_count(); ++p)
                 if (missing[static_cast<size_t>(data.column(p, e))]) report.imputed.push_back({p, e});
     }
     validate_dataset(data, folder);

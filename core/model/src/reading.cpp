@@ -269,6 +269,56 @@ Eigen::MatrixXd plane_of(const StarStructure& star, int first, int second) {
     return plane;
 }
 
+// How far off the star an energy lies: over the face's distance from apathy, both in the target's
+// metric, from the best expression of any kind (0 on the line, about 1 at right angles).
+struct OffStar {
+    double free_energy = 0, from_apathy = 1;
+    double operator()(double energy) const { return std::sqrt(std::max(0.0, energy - free_energy) / from_apathy); }
+};
+
+// The face's distance from apathy in levels: along its line, the strength; across it, the
+// distance from the line over the shape distance that level 1 lies from apathy at this person,
+// averaged over the lines (a face near apathy has no nearest line to speak of).
+double levels_from_apathy(const StarStructure& star, const ExpressionQuadratic& q, const LineFit& best, double free_energy) {
+    double level_one = 0;
+    for (size_t k = 0; k < star.lines.size(); ++k) {
+        const Eigen::VectorXd& dk = star.lines[k].direction;
+        level_one += std::abs(star.position_at(static_cast<int>(k), 1.0)) * std::sqrt(std::max(dk.dot(q.A * dk), 1e-300));
+    }
+    level_one /= static_cast<double>(star.lines.size());
+    const double across = std::sqrt(std::max(0.0, best.energy - free_energy)) / level_one;
+    return std::hypot(star.strength_at(best.line, best.t), across);
+}
+
+// Off every line: is the face in the plane of some two of them? Then it reads as between the
+// nearest pair (both named, the nearer first), else as no clear emotion.
+void read_between(StarReading& reading, const std::vector<LineFit>& fits, const StarStructure& star, const ExpressionQuadratic& q,
+                  const OffStar& off) {
+    double best_pair = std::numeric_limits<double>::infinity();
+    int a = -1, b = -1;
+    for (size_t i = 0; i < fits.size(); ++i)
+        for (size_t j = i + 1; j < fits.size(); ++j) {
+            const double e = q.least_over(plane_of(star, fits[i].line, fits[j].line));
+            if (e < best_pair) best_pair = e, a = static_cast<int>(i), b = static_cast<int>(j);
+        }
+    reading.pair_off_star = off(best_pair);
+    if (reading.pair_off_star > kClearOffStar) {
+        reading.clarity = Clarity::unclear;
+        return;
+    }
+    reading.clarity = Clarity::between;
+    const LineFit& first = fits[static_cast<size_t>(a)];
+    const LineFit& other = fits[static_cast<size_t>(b)];  // fits are sorted: `first` is the nearer line
+    reading.line = first.line;
+    reading.emotion = star.lines[static_cast<size_t>(first.line)].emotion;
+    reading.strength = star.strength_at(first.line, first.t);
+    reading.off_star = off(first.energy);
+    reading.second_line = other.line;
+    reading.second_emotion = star.lines[static_cast<size_t>(other.line)].emotion;
+    reading.second_strength = star.strength_at(other.line, other.t);
+    reading.second_off_star = off(other.energy);
+}
+
 }  // namespace
 
 StarReading read_expression(const Model& model, const ReducedTarget& target, const Eigen::VectorXd& u2_fitted, const PersonPrior* prior,
@@ -293,8 +343,7 @@ StarReading read_expression(const Model& model, const ReducedTarget& target, con
     Eigen::VectorXd free_u3;
     const double free_energy = std::min(q.least_over(Eigen::MatrixXd::Identity(L3, L3), &free_u3), fits.front().energy);
     const double apathy_energy = q.least_over(star.apathy);
-    const double from_apathy = std::max(apathy_energy - free_energy, 1e-300);
-    auto off = [&](double energy) { return std::sqrt(std::max(0.0, energy - free_energy) / from_apathy); };
+    const OffStar off{free_energy, std::max(apathy_energy - free_energy, 1e-300)};
 
     const LineFit& best = fits.front();
     reading.line = best.line;
@@ -315,17 +364,7 @@ StarReading read_expression(const Model& model, const ReducedTarget& target, con
         reading.pair_off_star = off(q.least_over(plane_of(star, best.line, second.line)));
     }
     reading.distance = (free_u3 - point).norm();
-    // The face's distance from apathy in levels: along its line, the strength; across it, the
-    // distance from the line over the shape distance that level 1 lies from apathy at this person,
-    // averaged over the lines (a face near apathy has no nearest line to speak of).
-    double level_one = 0;
-    for (size_t k = 0; k < star.lines.size(); ++k) {
-        const Eigen::VectorXd& dk = star.lines[k].direction;
-        level_one += std::abs(star.position_at(static_cast<int>(k), 1.0)) * std::sqrt(std::max(dk.dot(q.A * dk), 1e-300));
-    }
-    level_one /= static_cast<double>(star.lines.size());
-    const double across = std::sqrt(std::max(0.0, best.energy - free_energy)) / level_one;
-    reading.levels_from_apathy = std::hypot(star.strength_at(best.line, best.t), across);
+    reading.levels_from_apathy = levels_from_apathy(star, q, best, free_energy);
 
     // Neutral: near apathy, or nearer the person's (scaled) neutral face than any line. A cohort's
     // neutral need not lie near apathy (the built-in's neutrals carry small activations of their
@@ -337,30 +376,7 @@ StarReading read_expression(const Model& model, const ReducedTarget& target, con
     } else if (reading.off_star <= kClearOffStar) {
         reading.clarity = Clarity::clear;
     } else if (fits.size() >= 2) {
-        // Off every line: is it in the plane of some two of them? The nearest pair names both.
-        double best_pair = std::numeric_limits<double>::infinity();
-        int a = -1, b = -1;
-        for (size_t i = 0; i < fits.size(); ++i)
-            for (size_t j = i + 1; j < fits.size(); ++j) {
-                const double e = q.least_over(plane_of(star, fits[i].line, fits[j].line));
-                if (e < best_pair) best_pair = e, a = static_cast<int>(i), b = static_cast<int>(j);
-            }
-        reading.pair_off_star = off(best_pair);
-        if (reading.pair_off_star <= kClearOffStar) {
-            reading.clarity = Clarity::between;
-            const LineFit& first = fits[static_cast<size_t>(a)];
-            const LineFit& other = fits[static_cast<size_t>(b)];  // fits are sorted: `first` is the nearer line
-            reading.line = first.line;
-            reading.emotion = star.lines[static_cast<size_t>(first.line)].emotion;
-            reading.strength = star.strength_at(first.line, first.t);
-            reading.off_star = off(first.energy);
-            reading.second_line = other.line;
-            reading.second_emotion = star.lines[static_cast<size_t>(other.line)].emotion;
-            reading.second_strength = star.strength_at(other.line, other.t);
-            reading.second_off_star = off(other.energy);
-        } else {
-            reading.clarity = Clarity::unclear;
-        }
+        read_between(reading, fits, star, q, off);
     } else {
         reading.clarity = Clarity::unclear;
     }
