@@ -60,58 +60,25 @@ ScanDifficulty scaled(double t) {
     return d;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-    std::string save;
-    bool noise = false;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (std::string(argv[i]) == "--save") save = argv[i + 1];
-        if (std::string(argv[i]) == "--noise") noise = std::string(argv[i + 1]) == "yes";
-    }
-    if (noise) {  // scanner noise alone, at the recorded ranks (each cohort formed densely: minutes)
-        std::printf(
-            "| knobs | ranks | baseline | prop1 | prop2 | star rule | (c) baseline median | (c) prop1 median |\n"
-            "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
-        for (double mm : {0.05, 0.1, 0.3, 0.6}) {
-            ScanDifficulty d;
-            d.noise_mm = mm;
-            const Outcome o = evaluate_at(d, 38, 9);
-            std::printf("| noise alone (%s) | 38 x 9 | %.3f | %.3f | %.3f | %.3f | %.4f | %.4f |\n", describe_scan_difficulty(d).c_str(),
-                        o.baseline, o.prop1, o.prop2, o.star, o.baseline_transfer, o.prop1_transfer);
-            std::fflush(stdout);
-        }
-        return 0;
-    }
-    const std::vector<std::pair<int, int>> ranks = {{38, 9}, {65, 10}};
-    std::vector<Setting> path, alone;
-    for (double t : {0.0, 0.25, 0.5, 1.0, 1.5, 2.0}) path.push_back({"all four x " + std::to_string(t).substr(0, 4), t, scaled(t)});
-    const ScanDifficulty strong = parse_scan_difficulty("strong");
-    for (const char* knob : {"style", "asymmetry", "levels", "drift"}) {
-        ScanDifficulty d;
-        if (std::string(knob) == "style") d.style = strong.style;
-        if (std::string(knob) == "asymmetry") d.asymmetry = strong.asymmetry;
-        if (std::string(knob) == "levels") d.levels = strong.levels;
-        if (std::string(knob) == "drift") d.drift_mm = strong.drift_mm;
-        alone.push_back({std::string(knob) + " alone (strong)", 1.0, d});
-    }
+// Scanner noise alone, at the recorded ranks (each cohort formed densely: minutes).
+int noise_sweep() {
     std::printf(
         "| knobs | ranks | baseline | prop1 | prop2 | star rule | (c) baseline median | (c) prop1 median |\n"
         "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
-    std::vector<std::vector<Outcome>> along(ranks.size());
-    for (size_t r = 0; r < ranks.size(); ++r) {
-        for (const std::vector<Setting>* settings : {&path, &alone})
-            for (const Setting& s : *settings) {
-                const Outcome o = evaluate_at(s.difficulty, ranks[r].first, ranks[r].second);
-                if (settings == &path) along[r].push_back(o);
-                std::printf("| %s (%s) | %d x %d | %.3f | %.3f | %.3f | %.3f | %.4f | %.4f |\n", s.name.c_str(),
-                            describe_scan_difficulty(s.difficulty).c_str(), ranks[r].first, ranks[r].second, o.baseline, o.prop1, o.prop2,
-                            o.star, o.baseline_transfer, o.prop1_transfer);
-                std::fflush(stdout);
-            }
+    for (double mm : {0.05, 0.1, 0.3, 0.6}) {
+        ScanDifficulty d;
+        d.noise_mm = mm;
+        const Outcome o = evaluate_at(d, 38, 9);
+        std::printf("| noise alone (%s) | 38 x 9 | %.3f | %.3f | %.3f | %.3f | %.4f | %.4f |\n", describe_scan_difficulty(d).c_str(),
+                    o.baseline, o.prop1, o.prop2, o.star, o.baseline_transfer, o.prop1_transfer);
+        std::fflush(stdout);
     }
-    if (save.empty()) return 0;
-    // Accuracy against the knobs' scale, one panel per rank pair.
+    return 0;
+}
+
+// Accuracy against the knobs' scale, one panel per rank pair, to SAVE/difficulty_sweep.svg and .png.
+void sweep_figure(const std::vector<Setting>& path, const std::vector<std::vector<Outcome>>& along,
+                  const std::vector<std::pair<int, int>>& ranks, const std::string& save) {
     Figure f(1100, 430);
     for (size_t r = 0; r < ranks.size(); ++r) {
         Axes axes{70.0 + 540.0 * static_cast<double>(r), 50, 440, 300, -0.05, 2.05, 0, 1.02};
@@ -140,6 +107,47 @@ int main(int argc, char** argv) {
         f.text(axes.left + axes.width - 4, axes.py(1.0 / 7) - 4, "chance 1/7", {120, 120, 120, 255}, 8, Anchor::end);
     }
     f.write(save + "/difficulty_sweep", Existing::replace);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string save;
+    bool noise = false;
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (std::string(argv[i]) == "--save") save = argv[i + 1];
+        if (std::string(argv[i]) == "--noise") noise = std::string(argv[i + 1]) == "yes";
+    }
+    if (noise) return noise_sweep();
+    const std::vector<std::pair<int, int>> ranks = {{38, 9}, {65, 10}};
+    std::vector<Setting> path, alone;
+    for (double t : {0.0, 0.25, 0.5, 1.0, 1.5, 2.0}) path.push_back({"all four x " + std::to_string(t).substr(0, 4), t, scaled(t)});
+    const ScanDifficulty strong = parse_scan_difficulty("strong");
+    for (const char* knob : {"style", "asymmetry", "levels", "drift"}) {
+        ScanDifficulty d;
+        if (std::string(knob) == "style") d.style = strong.style;
+        if (std::string(knob) == "asymmetry") d.asymmetry = strong.asymmetry;
+        if (std::string(knob) == "levels") d.levels = strong.levels;
+        if (std::string(knob) == "drift") d.drift_mm = strong.drift_mm;
+        alone.push_back({std::string(knob) + " alone (strong)", 1.0, d});
+    }
+    std::printf(
+        "| knobs | ranks | baseline | prop1 | prop2 | star rule | (c) baseline median | (c) prop1 median |\n"
+        "| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+    std::vector<std::vector<Outcome>> along(ranks.size());
+    for (size_t r = 0; r < ranks.size(); ++r) {
+        for (const std::vector<Setting>* settings : {&path, &alone})
+            for (const Setting& s : *settings) {
+                const Outcome o = evaluate_at(s.difficulty, ranks[r].first, ranks[r].second);
+                if (settings == &path) along[r].push_back(o);
+                std::printf("| %s (%s) | %d x %d | %.3f | %.3f | %.3f | %.3f | %.4f | %.4f |\n", s.name.c_str(),
+                            describe_scan_difficulty(s.difficulty).c_str(), ranks[r].first, ranks[r].second, o.baseline, o.prop1, o.prop2,
+                            o.star, o.baseline_transfer, o.prop1_transfer);
+                std::fflush(stdout);
+            }
+    }
+    if (save.empty()) return 0;
+    sweep_figure(path, along, ranks, save);
     std::printf("wrote %s/difficulty_sweep.svg and .png\n", save.c_str());
     return 0;
 }

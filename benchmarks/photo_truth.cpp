@@ -413,21 +413,9 @@ void print_real_photos(const Model& model, const std::vector<LabelledPoints>& fa
                 neutrals);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-    const Options options = parse(argc, argv);
-    if (!face_detection_available()) {
-        std::fprintf(stderr, "apathy_photo_truth: this build has no dlib\n");
-        return 2;
-    }
-    Model model = load_source("builtin");
-    std::vector<int> face_vertices = model.parts.vertices_of("skin");
-    const std::vector<int> lips = model.parts.vertices_of("lips");
-    face_vertices.insert(face_vertices.end(), lips.begin(), lips.end());
-
-    // Skin from real photos: each photo's face fitted, its seen colours kept. The fit's options
-    // are spelled out, so that the images stay the same when the defaults under test change.
+// Skin from real photos: each photo's face fitted, its seen colours kept. The fit's options are
+// spelled out, so that the images stay the same when the defaults under test change.
+std::vector<Eigen::Matrix3Xf> photo_skins(const Model& model) {
     std::vector<Eigen::Matrix3Xf> skins;
     LandmarkFitOptions skin_fit;
     skin_fit.method = FitMethod::prop1;
@@ -442,28 +430,83 @@ int main(int argc, char** argv) {
         const LandmarkFit fit = fit_landmarks(model, face.landmarks, skin_fit);
         skins.push_back(extract_texture(model, model.synthesize(fit.shape.u2, fit.shape.u3), fit.camera, photo, 0).vertex_colours);
     }
+    return skins;
+}
+
+// The labelled real photos (tests/photos/expressions.csv): the defaults, then the methods and weights asked for.
+int real_photo_table(const Model& model, const Options& options) {
+    const std::vector<LabelledPoints> faces = labelled_photo_points();
+    std::printf(
+        "\nlabelled real photos (tests/photos/expressions.csv), %zu faces:\n\n| fit | method | prior weights: person / "
+        "expression | smiles read as happiness | their mean strength | neutral faces at strength <= 1.5 |\n| --- | --- | --- | --- "
+        "| --- | --- |\n",
+        faces.size());
+    print_real_photos(model, faces, LandmarkFitOptions{}, "the defaults");
+    for (const char* method : {"prop1", "prop2"})
+        for (double person_weight : options.person_weights.empty() ? std::vector<double>{3000} : options.person_weights)
+            for (double expression_weight : options.expression_weights.empty() ? std::vector<double>{30} : options.expression_weights) {
+                LandmarkFitOptions o;
+                o.method = parse_fit_method(method);
+                o.person_prior_weight = person_weight, o.expression_prior_weight = expression_weight;
+                print_real_photos(model, faces, o, "group spreads, fixed jaw, coordinates");
+            }
+    return 0;
+}
+
+// Both landmark sets on the mean face, front view: the model's green, the learned red.
+void save_landmark_sets(const Model& model, const LearnedLandmarks& learned, const std::vector<Eigen::Matrix3Xf>& skins,
+                        const std::string& save) {
+    const Eigen::VectorXd face = model.synthesize(person_spread(model).mean, model.expression_coefficients(model.neutral_index()));
+    OrthoCamera front = OrthoCamera::from_angles(0, 0, 0, 2.6, Eigen::Vector2d::Zero());
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int v : learned.vertices) centre += face.segment<3>(3 * v) / 68.0;
+    front.translation = Eigen::Vector2d(300, 300) - front.project(centre);
+    Image image = render_photo_like(model, face, skins[0], front, kLights[0], 600, 1);
+    auto mark = [&](int vertex, uint8_t r, uint8_t g) {
+        const Eigen::Vector2d q = front.project(face.segment<3>(3 * vertex));
+        for (int dy = -2; dy <= 2; ++dy)
+            for (int dx = -2; dx <= 2; ++dx) {
+                const long x = std::lround(q.x()) + dx, y = std::lround(q.y()) + dy;
+                if (x < 0 || y < 0 || x >= 600 || y >= 600) continue;
+                uint8_t* c = &image.rgba[(static_cast<size_t>(y) * 600 + static_cast<size_t>(x)) * 4];
+                c[0] = r, c[1] = g, c[2] = 0;
+            }
+    };
+    for (int l = 0; l < 68; ++l)
+        mark(model.landmarks.at("ibug68")[static_cast<size_t>(l)], 0, 255), mark(learned.vertices[static_cast<size_t>(l)], 255, 0);
+    write_png(image, save + "/landmark_sets.png", Existing::replace);
+}
+
+// What knowing nothing gives: the mean training person's neutral face against each true neutral.
+void print_mean_neutral_error(const Model& model, const PhotoSet& test, const std::vector<int>& face_vertices) {
+    const Eigen::VectorXd mean_neutral = model.synthesize(person_spread(model).mean, model.expression_coefficients(model.neutral_index()));
+    std::vector<double> errors;
+    for (const Sample& s : test.samples)
+        if (s.found && test.cohort.data.labels.expressions[static_cast<size_t>(s.expression)].is_neutral())
+            errors.push_back(aligned_error_mm(mean_neutral, test.cohort.data.shape(s.person, s.expression), face_vertices));
+    std::printf("the mean training person's neutral face: %.2f mm median neutral 3D error over the %zu neutral images found\n",
+                median(errors), errors.size());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Options options = parse(argc, argv);
+    if (!face_detection_available()) {
+        std::fprintf(stderr, "apathy_photo_truth: this build has no dlib\n");
+        return 2;
+    }
+    Model model = load_source("builtin");
+    std::vector<int> face_vertices = model.parts.vertices_of("skin");
+    const std::vector<int> lips = model.parts.vertices_of("lips");
+    face_vertices.insert(face_vertices.end(), lips.begin(), lips.end());
+
+    const std::vector<Eigen::Matrix3Xf> skins = photo_skins(model);
     const PersonSpread spread = person_spread(model);
     std::printf("training persons: farthest at %.2f x their RMS distance from the mean person (%.2f mm per vertex)\n", spread.farthest,
                 spread.rms_mm / std::sqrt(static_cast<double>(model.vertex_count())));
 
-    if (options.real_photos) {
-        const std::vector<LabelledPoints> faces = labelled_photo_points();
-        std::printf(
-            "\nlabelled real photos (tests/photos/expressions.csv), %zu faces:\n\n| fit | method | prior weights: person / "
-            "expression | smiles read as happiness | their mean strength | neutral faces at strength <= 1.5 |\n| --- | --- | --- | --- "
-            "| --- | --- |\n",
-            faces.size());
-        print_real_photos(model, faces, LandmarkFitOptions{}, "the defaults");
-        for (const char* method : {"prop1", "prop2"})
-            for (double person_weight : options.person_weights.empty() ? std::vector<double>{3000} : options.person_weights)
-                for (double expression_weight : options.expression_weights.empty() ? std::vector<double>{30} : options.expression_weights) {
-                    LandmarkFitOptions o;
-                    o.method = parse_fit_method(method);
-                    o.person_prior_weight = person_weight, o.expression_prior_weight = expression_weight;
-                    print_real_photos(model, faces, o, "group spreads, fixed jaw, coordinates");
-                }
-        return 0;
-    }
+    if (options.real_photos) return real_photo_table(model, options);
     const PhotoSet test = make_photo_set(model, skins, options, 2027, options.save);
     std::printf("test: %zu images of %d unseen persons (seed 2027), dlib found %d faces\n", test.samples.size(),
                 test.cohort.data.person_count(), test.found);
@@ -473,37 +516,9 @@ int main(int argc, char** argv) {
         // Learned on another draw than the one scored.
         const PhotoSet learning = make_photo_set(model, skins, options, 4049, "");
         learned = learn_landmarks(model, learning, face_vertices);
-        if (!options.save.empty()) {  // both sets on the mean face, front view: the model's green, the learned red
-            const Eigen::VectorXd face = model.synthesize(person_spread(model).mean, model.expression_coefficients(model.neutral_index()));
-            OrthoCamera front = OrthoCamera::from_angles(0, 0, 0, 2.6, Eigen::Vector2d::Zero());
-            Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-            for (int v : learned.vertices) centre += face.segment<3>(3 * v) / 68.0;
-            front.translation = Eigen::Vector2d(300, 300) - front.project(centre);
-            Image image = render_photo_like(model, face, skins[0], front, kLights[0], 600, 1);
-            auto mark = [&](int vertex, uint8_t r, uint8_t g) {
-                const Eigen::Vector2d q = front.project(face.segment<3>(3 * vertex));
-                for (int dy = -2; dy <= 2; ++dy)
-                    for (int dx = -2; dx <= 2; ++dx) {
-                        const long x = std::lround(q.x()) + dx, y = std::lround(q.y()) + dy;
-                        if (x < 0 || y < 0 || x >= 600 || y >= 600) continue;
-                        uint8_t* c = &image.rgba[(static_cast<size_t>(y) * 600 + static_cast<size_t>(x)) * 4];
-                        c[0] = r, c[1] = g, c[2] = 0;
-                    }
-            };
-            for (int l = 0; l < 68; ++l)
-                mark(model.landmarks.at("ibug68")[static_cast<size_t>(l)], 0, 255), mark(learned.vertices[static_cast<size_t>(l)], 255, 0);
-            write_png(image, options.save + "/landmark_sets.png", Existing::replace);
-        }
+        if (!options.save.empty()) save_landmark_sets(model, learned, skins, options.save);
     }
-    {  // What knowing nothing gives: the mean training person's neutral face against each true neutral.
-        const Eigen::VectorXd mean_neutral = model.synthesize(spread.mean, model.expression_coefficients(model.neutral_index()));
-        std::vector<double> errors;
-        for (const Sample& s : test.samples)
-            if (s.found && test.cohort.data.labels.expressions[static_cast<size_t>(s.expression)].is_neutral())
-                errors.push_back(aligned_error_mm(mean_neutral, test.cohort.data.shape(s.person, s.expression), face_vertices));
-        std::printf("the mean training person's neutral face: %.2f mm median neutral 3D error over the %zu neutral images found\n",
-                    median(errors), errors.size());
-    }
+    print_mean_neutral_error(model, test, face_vertices);
     print_score_header();
     enum class Spread { alike, groups, learned };
     struct Variant {

@@ -107,6 +107,40 @@ std::vector<FaceToFit> faces_to_fit(const Options& o, const Model& model, const 
     return out;
 }
 
+// Where a face's points came from (a detection: its box and rank), and the photo's name and size.
+LandmarkFitRecord record_of(const FaceToFit& face, const std::string& image, const Image& photo) {
+    LandmarkFitRecord record;
+    record.landmarks_from = face.points_from;
+    if (face.detected) {
+        record.detected = true;
+        record.box = face.face.box;
+        record.face_index = face.face.index;
+        record.faces_found = face.face.faces_found;
+    }
+    if (!image.empty()) record.image = image, record.image_width = photo.width, record.image_height = photo.height;
+    return record;
+}
+
+// The fit's summary on standard output: the face found, the camera, the errors, the reading.
+void print_fit(const Model& model, const FaceToFit& face, const LandmarkFit& fit) {
+    const Eigen::Vector3d angles = fit.camera.yaw_pitch_roll();
+    if (face.detected)
+        std::printf("face %d of %d: box %d,%d %dx%d, confidence %.3f\n", face.face.index, face.face.faces_found, face.face.box.left,
+                    face.face.box.top, face.face.box.width, face.face.box.height, face.face.box.confidence);
+    std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit\n", angles[0], angles[1], angles[2],
+                fit.camera.scale);
+    std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
+                static_cast<int>(face.points.cols()), fit.iterations);
+    std::printf("head: %.2f x the training persons' RMS distance from the mean person (the farthest training person: %.2f)\n",
+                fit.head_distance, fit.farthest_training_person);
+    // The landmark fit reads the nearest half-line to its fitted expression coordinates,
+    // which says nothing of how far off the star the face is (docs/MODEL.md, "Reading a
+    // landmark fit"), so no such figure is printed.
+    if (model.star().available && fit.shape.reading.line >= 0)
+        std::printf("reads as %s (the nearest emotion line to the fitted expression coordinates, at strength %.3f)\n",
+                    describe_reading(fit.shape.reading).c_str(), fit.shape.reading.strength);
+}
+
 int fit_photo(const Options& o) {
     const Existing existing = existing_policy(o.force);
     if (o.out.empty()) throw InputError("fit-landmarks needs --out RESULT.json (or --list-faces)");
@@ -151,15 +185,7 @@ int fit_photo(const Options& o) {
         const FaceToFit& face = faces[static_cast<size_t>(k)];
         const LandmarkFit fit = fit_landmarks(model, face.points, options);
         const Eigen::VectorXd shape = model.synthesize(fit.shape.u2, fit.shape.u3);
-        LandmarkFitRecord record;
-        record.landmarks_from = face.points_from;
-        if (face.detected) {
-            record.detected = true;
-            record.box = face.face.box;
-            record.face_index = face.face.index;
-            record.faces_found = face.face.faces_found;
-        }
-        if (!o.image.empty()) record.image = o.image, record.image_width = photo.width, record.image_height = photo.height;
+        LandmarkFitRecord record = record_of(face, o.image, photo);
         if (!o.mesh.empty()) write_obj(for_face(o.mesh, k, several), shape, model.faces, existing);
         if (!o.textured_mesh.empty()) {
             const FaceTexture texture = extract_texture(model, shape, fit.camera, photo);
@@ -178,22 +204,7 @@ int fit_photo(const Options& o) {
                 record.morph.back().second.push_back(frame.file);
             }
         }
-        const Eigen::Vector3d angles = fit.camera.yaw_pitch_roll();
-        if (face.detected)
-            std::printf("face %d of %d: box %d,%d %dx%d, confidence %.3f\n", face.face.index, face.face.faces_found, face.face.box.left,
-                        face.face.box.top, face.face.box.width, face.face.box.height, face.face.box.confidence);
-        std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit\n", angles[0], angles[1], angles[2],
-                    fit.camera.scale);
-        std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
-                    static_cast<int>(face.points.cols()), fit.iterations);
-        std::printf("head: %.2f x the training persons' RMS distance from the mean person (the farthest training person: %.2f)\n",
-                    fit.head_distance, fit.farthest_training_person);
-        // The landmark fit reads the nearest half-line to its fitted expression coordinates,
-        // which says nothing of how far off the star the face is (docs/MODEL.md, "Reading a
-        // landmark fit"), so no such figure is printed.
-        if (model.star().available && fit.shape.reading.line >= 0)
-            std::printf("reads as %s (the nearest emotion line to the fitted expression coordinates, at strength %.3f)\n",
-                        describe_reading(fit.shape.reading).c_str(), fit.shape.reading.strength);
+        print_fit(model, face, fit);
         results.push_back({fit, record});
     }
     if (!o.overlay.empty()) write_png(overlay, o.overlay, existing);

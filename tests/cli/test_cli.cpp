@@ -111,6 +111,50 @@ TEST_CASE("bad input: one line naming the file, exit code 2") {
     expect_bad(run("synth --model " + model + " --out x.obj"), "--person");
 }
 
+// The ranks, cross-validated by default: the chosen pair is one of those scored, and no pair
+// scored lower by more than the parsimony's 2%.
+void check_cross_validated_ranks(const nlohmann::json& report) {
+    CHECK(report["ranks"]["rule"] == "cv");
+    REQUIRE(!report["ranks"]["scores"].empty());
+    double best = 1e300, chosen = -1;
+    for (const auto& score : report["ranks"]["scores"]) {
+        best = std::min(best, score["score"].get<double>());
+        if (score["person_rank"] == report["ranks"]["person_rank"] && score["expression_rank"] == report["ranks"]["expression_rank"])
+            chosen = score["score"].get<double>();
+    }
+    CHECK(chosen >= 0);
+    CHECK(chosen <= best * 1.02 + 1e-15);
+}
+
+// Every figure, as SVG and as a PNG that decodes.
+void check_figures(const Workspace& w, const std::vector<std::string>& figures) {
+    for (const std::string& stem : figures) {
+        std::ifstream svg(w.at("report/" + stem + ".svg"));
+        const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+        CHECK_MESSAGE(text.rfind("<svg ", 0) == 0, stem);
+        CHECK(text.find("</svg>") != std::string::npos);
+        const Image png = read_image(w.at("report/" + stem + ".png"));
+        CHECK(png.width >= 600);
+    }
+}
+
+// The reproduction table on the planted star: exact lines meeting off the neutral, levels evenly
+// along them (so level 4 follows from levels 1-3), and no 68 landmarks to fit.
+void check_reproduction_table(const nlohmann::json& report, const std::string& markdown_path) {
+    const auto& claims = report["reproduction"];
+    REQUIRE(claims.size() == 8);
+    CHECK(claims[0]["claim"].get<std::string>().rfind("Fig. 1", 0) == 0);
+    CHECK(claims[0]["holds"].get<std::string>().rfind("yes", 0) == 0);
+    CHECK(claims[1]["holds"].get<std::string>().rfind("yes", 0) == 0);
+    CHECK(claims[1]["ours"].get<std::string>().find("off by 0.000") != std::string::npos);
+    CHECK(claims[6]["claim"].get<std::string>().rfind("Sec. VII", 0) == 0);
+    CHECK(claims[6]["ours"].get<std::string>().find("baseline") != std::string::npos);
+    CHECK(claims[7]["holds"] == "not measured");
+    std::ifstream md_in(markdown_path);
+    const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
+    CHECK(md.find("## Reproduction: the paper's claims on this data") != std::string::npos);
+}
+
 TEST_CASE("evaluate writes report.json with every figure and report.md") {
     Workspace w;
     const Run r = run("evaluate --data " + w.at("data") + " --out " + w.at("report"));
@@ -127,50 +171,18 @@ TEST_CASE("evaluate writes report.json with every figure and report.md") {
     CHECK(report["transfer"]["prop1"]["expression_transfer"]["mean"].get<double>() <
           report["transfer"]["baseline"]["expression_transfer"]["mean"].get<double>());
     CHECK(fs::exists(w.at("report/report.md")));
-    // Every figure, as SVG and as a PNG that decodes.
     const std::vector<std::string> figures = {"fig1_expression_space", "fig_mode_spectra", "fig5_errors",
                                               "fig_confusion",         "fig_lambda",       "fig_ranks"};
     CHECK(report["figures"].get<std::vector<std::string>>() == figures);
-    // The ranks, cross-validated by default: the chosen pair is one of those scored, and no pair
-    // scored lower by more than the parsimony's 2%.
-    CHECK(report["ranks"]["rule"] == "cv");
-    REQUIRE(!report["ranks"]["scores"].empty());
-    double best = 1e300, chosen = -1;
-    for (const auto& score : report["ranks"]["scores"]) {
-        best = std::min(best, score["score"].get<double>());
-        if (score["person_rank"] == report["ranks"]["person_rank"] && score["expression_rank"] == report["ranks"]["expression_rank"])
-            chosen = score["score"].get<double>();
-    }
-    CHECK(chosen >= 0);
-    CHECK(chosen <= best * 1.02 + 1e-15);
+    check_cross_validated_ranks(report);
     CHECK(report["space"]["expression_rank"] == report["ranks"]["expression_rank"]);
-    for (const std::string& stem : figures) {
-        std::ifstream svg(w.at("report/" + stem + ".svg"));
-        const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
-        CHECK_MESSAGE(text.rfind("<svg ", 0) == 0, stem);
-        CHECK(text.find("</svg>") != std::string::npos);
-        const Image png = read_image(w.at("report/" + stem + ".png"));
-        CHECK(png.width >= 600);
-    }
+    check_figures(w, figures);
     // The space: the full model's star, as `apathy info` would show it.
     CHECK(report["space"]["apathy"].size() == report["space"]["expression_rank"].get<size_t>());
     CHECK(report["space"]["lines"].size() == 6);
     CHECK(report["space"]["expressions"].size() == 25);
     CHECK(report["space"]["neutral_distance_to_apathy"].get<double>() > 0);  // neutral is not apathy
-    // The reproduction table on the planted star: exact lines meeting off the neutral, levels
-    // evenly along them (so level 4 follows from levels 1-3), and no 68 landmarks to fit.
-    const auto& claims = report["reproduction"];
-    REQUIRE(claims.size() == 8);
-    CHECK(claims[0]["claim"].get<std::string>().rfind("Fig. 1", 0) == 0);
-    CHECK(claims[0]["holds"].get<std::string>().rfind("yes", 0) == 0);
-    CHECK(claims[1]["holds"].get<std::string>().rfind("yes", 0) == 0);
-    CHECK(claims[1]["ours"].get<std::string>().find("off by 0.000") != std::string::npos);
-    CHECK(claims[6]["claim"].get<std::string>().rfind("Sec. VII", 0) == 0);
-    CHECK(claims[6]["ours"].get<std::string>().find("baseline") != std::string::npos);
-    CHECK(claims[7]["holds"] == "not measured");
-    std::ifstream md_in(w.at("report/report.md"));
-    const std::string md((std::istreambuf_iterator<char>(md_in)), std::istreambuf_iterator<char>());
-    CHECK(md.find("## Reproduction: the paper's claims on this data") != std::string::npos);
+    check_reproduction_table(report, w.at("report/report.md"));
     // Scan difficulty is the built-in cohort's; a folder's scans are what they are.
     auto expect_bad = [](const Run& bad, const std::string& fragment) {
         CAPTURE(bad.err);

@@ -48,6 +48,84 @@ std::shared_ptr<const Model> planted_model(int persons, uint64_t seed) {
     return std::make_shared<const Model>(train_model(make_planted_dataset(spec).data));
 }
 
+// One of the panels' actions, chosen at random, with arguments that are sometimes out of range.
+void random_action(AppState& s, History& history, Random& random, long actions, const std::filesystem::path& dir,
+                   const std::vector<std::shared_ptr<const Model>>& models) {
+    auto uniform_int = [&](int n) { return static_cast<int>(random.uniform(0, n - 1e-9)); };
+    const Model& m = *s.model;
+    switch (uniform_int(18)) {
+        case 0:
+            select_person(s, uniform_int(m.person_count() + 2) - 1);
+            break;  // sometimes out of range
+        case 1:
+            set_person_weight(s, uniform_int(m.person_count()), random.uniform(-0.2, 1.2));
+            break;
+        case 2:
+            morph_persons(s, uniform_int(m.person_count()), uniform_int(m.person_count()), static_cast<float>(random.uniform(-0.5, 1.5)));
+            break;
+        case 3:
+            random_person(s, static_cast<uint64_t>(actions));
+            break;
+        case 4:
+            set_axis(s, uniform_int(axis_count(s) + 1), random.uniform(-5, 5));
+            break;
+        case 5:
+            set_emotion_strength(s, uniform_int(static_cast<int>(m.star().lines.size()) + 1), static_cast<float>(random.uniform(-6, 10)));
+            break;
+        case 6:
+            set_apathy(s);
+            break;
+        case 7:
+            set_training_expression(s, uniform_int(m.expression_count() + 1));
+            break;
+        case 8:
+            set_neutral(s);
+            break;
+        case 9:
+            set_plot_point(s, uniform_int(m.expression_rank()), uniform_int(m.expression_rank()), random.uniform(-1, 1),
+                           random.uniform(-1, 1));
+            break;
+        case 10:
+            reset_view(s);
+            break;
+        case 11:
+            s.camera.orbit(static_cast<float>(random.uniform(-500, 500)), static_cast<float>(random.uniform(-500, 500)));
+            s.camera.pan(static_cast<float>(random.uniform(-300, 300)), static_cast<float>(random.uniform(-300, 300)), 720);
+            s.camera.zoom(static_cast<float>(random.uniform(-5, 5)));
+            break;
+        case 12:
+            history.undo(s);
+            break;
+        case 13:
+            history.redo(s);
+            break;
+        case 14: {  // a scene saved and applied again gives the same face
+            const std::string path = (dir / "scene.json").string();
+            save_scene(s, path, Existing::replace);
+            AppState copy = s;
+            apply_scene(copy, load_scene(path));
+            if ((copy.expression - s.expression).norm() > 1e-9 * (1 + s.expression.norm()))
+                throw Error("scene round trip changed the expression");
+            break;
+        }
+        case 15:
+            if (actions % 50 == 0) export_gltf(s, (dir / "face.glb").string(), uniform_int(2) == 1, Existing::replace);
+            break;
+        case 16: {  // another model, as the Export panel's "open" does
+            const int which = uniform_int(2);
+            s = make_state(models[static_cast<size_t>(which)], which ? "planted-b" : "planted-a");
+            break;
+        }
+        case 17: {
+            const Eigen::VectorXd shape = current_shape(s);
+            if (!shape.allFinite()) throw Error("a non-finite shape");
+            (void)current_reading(s);
+            (void)shows_morph(s);
+            break;
+        }
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -58,7 +136,6 @@ int main(int argc, char** argv) {
     AppState s = make_state(models[0], "planted-a");
     History history;
     Random random(12345);
-    auto uniform_int = [&](int n) { return static_cast<int>(random.uniform(0, n - 1e-9)); };
     long actions = 0, input_errors = 0;
     std::vector<long> rss;
     const auto start = std::chrono::steady_clock::now();
@@ -66,81 +143,8 @@ int main(int argc, char** argv) {
     double next_sample = 0;
     try {
         while (elapsed() < seconds) {
-            const Model& m = *s.model;
             try {
-                switch (uniform_int(18)) {
-                    case 0:
-                        select_person(s, uniform_int(m.person_count() + 2) - 1);
-                        break;  // sometimes out of range
-                    case 1:
-                        set_person_weight(s, uniform_int(m.person_count()), random.uniform(-0.2, 1.2));
-                        break;
-                    case 2:
-                        morph_persons(s, uniform_int(m.person_count()), uniform_int(m.person_count()),
-                                      static_cast<float>(random.uniform(-0.5, 1.5)));
-                        break;
-                    case 3:
-                        random_person(s, static_cast<uint64_t>(actions));
-                        break;
-                    case 4:
-                        set_axis(s, uniform_int(axis_count(s) + 1), random.uniform(-5, 5));
-                        break;
-                    case 5:
-                        set_emotion_strength(s, uniform_int(static_cast<int>(m.star().lines.size()) + 1),
-                                             static_cast<float>(random.uniform(-6, 10)));
-                        break;
-                    case 6:
-                        set_apathy(s);
-                        break;
-                    case 7:
-                        set_training_expression(s, uniform_int(m.expression_count() + 1));
-                        break;
-                    case 8:
-                        set_neutral(s);
-                        break;
-                    case 9:
-                        set_plot_point(s, uniform_int(m.expression_rank()), uniform_int(m.expression_rank()), random.uniform(-1, 1),
-                                       random.uniform(-1, 1));
-                        break;
-                    case 10:
-                        reset_view(s);
-                        break;
-                    case 11:
-                        s.camera.orbit(static_cast<float>(random.uniform(-500, 500)), static_cast<float>(random.uniform(-500, 500)));
-                        s.camera.pan(static_cast<float>(random.uniform(-300, 300)), static_cast<float>(random.uniform(-300, 300)), 720);
-                        s.camera.zoom(static_cast<float>(random.uniform(-5, 5)));
-                        break;
-                    case 12:
-                        history.undo(s);
-                        break;
-                    case 13:
-                        history.redo(s);
-                        break;
-                    case 14: {  // a scene saved and applied again gives the same face
-                        const std::string path = (dir / "scene.json").string();
-                        save_scene(s, path, Existing::replace);
-                        AppState copy = s;
-                        apply_scene(copy, load_scene(path));
-                        if ((copy.expression - s.expression).norm() > 1e-9 * (1 + s.expression.norm()))
-                            throw Error("scene round trip changed the expression");
-                        break;
-                    }
-                    case 15:
-                        if (actions % 50 == 0) export_gltf(s, (dir / "face.glb").string(), uniform_int(2) == 1, Existing::replace);
-                        break;
-                    case 16: {  // another model, as the Export panel's "open" does
-                        const int which = uniform_int(2);
-                        s = make_state(models[static_cast<size_t>(which)], which ? "planted-b" : "planted-a");
-                        break;
-                    }
-                    case 17: {
-                        const Eigen::VectorXd shape = current_shape(s);
-                        if (!shape.allFinite()) throw Error("a non-finite shape");
-                        (void)current_reading(s);
-                        (void)shows_morph(s);
-                        break;
-                    }
-                }
+                random_action(s, history, random, actions, dir, models);
             } catch (const InputError&) {
                 ++input_errors;  // what a bad argument is meant to give; the state stays usable
             }

@@ -236,16 +236,21 @@ struct LinearisedPoints {
     }
 };
 
+// The model's vertices the points are of (the options' landmark set), checked against the points.
+const std::vector<int>& landmarks_of_points(const Model& m, const Eigen::Matrix2Xd& points, const LandmarkFitOptions& o) {
+    const auto set = m.landmarks.find(o.landmark_set);
+    if (set == m.landmarks.end()) throw InputError("the model has no '" + o.landmark_set + "' landmarks to fit to");
+    if (points.cols() != static_cast<Eigen::Index>(set->second.size()))
+        throw InputError(std::to_string(points.cols()) + " points given, the model's " + o.landmark_set + " set has " +
+                         std::to_string(set->second.size()));
+    if (!points.allFinite()) throw InputError("a landmark has a non-finite coordinate");
+    return set->second;
+}
+
 }  // namespace
 
 LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const LandmarkFitOptions& o) {
-    const auto set = m.landmarks.find(o.landmark_set);
-    if (set == m.landmarks.end()) throw InputError("the model has no '" + o.landmark_set + "' landmarks to fit to");
-    const std::vector<int>& landmarks = set->second;
-    if (points.cols() != static_cast<Eigen::Index>(landmarks.size()))
-        throw InputError(std::to_string(points.cols()) + " points given, the model's " + o.landmark_set + " set has " +
-                         std::to_string(landmarks.size()));
-    if (!points.allFinite()) throw InputError("a landmark has a non-finite coordinate");
+    const std::vector<int>& landmarks = landmarks_of_points(m, points, o);
     const std::vector<double> spread = point_spreads(o, landmarks.size());
     const std::vector<std::vector<int>> candidates = o.slide_contour ? contour_candidates(m, landmarks) : std::vector<std::vector<int>>{};
     const VertexRows rows(m, active_vertices(landmarks, candidates));
