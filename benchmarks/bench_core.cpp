@@ -1,6 +1,6 @@
 // Speed targets of the core (issue "Core") and the built-in cohort: train a 100 x 25 x 9,409-vertex tensor in memory
 // <= 0.5 s with peak memory <= 2x the tensor; prop1 fit of one shape <= 2 ms; synth <= 1 ms.
-// Run: build/benchmarks/apathy_bench   (one program for every target; results in docs/BENCHMARKS.md)
+// Run: build/benchmarks/apathy_bench   (one program for every target; scripts/benchmarks.sh makes docs/BENCHMARKS.md from one run)
 #include "bench_memory.hpp"
 
 #include "apathy/cohort.hpp"

@@ -4,7 +4,7 @@
 //   a slider change to updated positions and normals <= 1 ms;
 //   a frame at 1280x720 <= 33 ms; a headless 1024x768 snapshot, PNG written, <= 150 ms.
 #include "headless.hpp"
-#include "image.hpp"
+#include "framebuffer.hpp"
 #include "imgui_headless.hpp"
 #include "mesh_view.hpp"
 #include "offscreen.hpp"

@@ -66,8 +66,8 @@ endif()
 
 if(APATHY_BUILD_VIEWER AND TARGET apathy)
   # The panels' actions and the scene file, without a window.
-  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_materials.cpp viewer/test_requests.cpp viewer/test_viewer_files.cpp)
-  target_link_libraries(test_viewer PRIVATE apathy_viewer_logic apathy_testing apathy_app doctest::doctest)
+  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_vertex_materials.cpp viewer/test_requests.cpp viewer/test_viewer_files.cpp)
+  target_link_libraries(test_viewer PRIVATE apathy_viewer_state apathy_testing apathy_app doctest::doctest)
   doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
 
   # Snapshot tests through OSMesa (label render).
@@ -87,7 +87,7 @@ if(APATHY_BUILD_VIEWER AND TARGET apathy)
 
   # Random panel actions on the GL-free state for a given time (scripts/soak.sh; not in ctest).
   add_executable(soak_viewer_state soak/soak_state.cpp)
-  target_link_libraries(soak_viewer_state PRIVATE apathy_viewer_logic apathy_testing)
+  target_link_libraries(soak_viewer_state PRIVATE apathy_viewer_state apathy_testing)
 
   # The real window driven with xdotool under Xvfb, as a person would (label gui).
   add_executable(png_region_diff gui/png_region_diff.cpp)

@@ -1,7 +1,7 @@
 // The photo fit as a user runs it: apathy-render makes a photo of a cohort face with a known
 // view, apathy fit-landmarks finds the face (dlib) and fits it, apathy-render draws the fit over
 // the photo and morphs from it, and the viewer opens it in its Fit photo panel.
-#include "image.hpp"
+#include "framebuffer.hpp"
 #include "run_command.hpp"
 
 #include "apathy/face_detection.hpp"

@@ -5,7 +5,7 @@
 // themselves have a baseline too, drawn headless as the window draws them.
 #include "app_state.hpp"
 #include "headless.hpp"
-#include "image.hpp"
+#include "framebuffer.hpp"
 #include "imgui_headless.hpp"
 #include "mesh_view.hpp"
 #include "offscreen.hpp"

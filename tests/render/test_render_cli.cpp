@@ -1,5 +1,5 @@
 // apathy-render and apathy-viewer --screenshot as a user runs them.
-#include "image.hpp"
+#include "framebuffer.hpp"
 #include "run_command.hpp"
 
 #include <doctest/doctest.h>

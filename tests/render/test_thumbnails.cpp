@@ -1,8 +1,8 @@
 // The Person panel's thumbnails are drawn from a coarse copy of the mesh: each must look like the
 // same person drawn from the full mesh (the ground truth here), and unlike other persons.
 #include "app_state.hpp"
-#include "image.hpp"
-#include "materials.hpp"
+#include "framebuffer.hpp"
+#include "vertex_materials.hpp"
 #include "offscreen.hpp"
 #include "renderer.hpp"
 #include "thumbnails.hpp"

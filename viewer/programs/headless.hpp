@@ -2,7 +2,7 @@
 // Headless rendering shared by apathy-render and the snapshot tests: one state to one image,
 // and the paper's figure grids.
 #include "app_state.hpp"
-#include "image.hpp"
+#include "framebuffer.hpp"
 
 #include <string>
 

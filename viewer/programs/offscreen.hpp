@@ -1,6 +1,6 @@
 #pragma once
 // A headless OpenGL 3.3 core context on OSMesa (llvmpipe): no display needed.
-#include "image.hpp"
+#include "framebuffer.hpp"
 
 #include <memory>
 

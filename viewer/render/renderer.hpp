@@ -3,8 +3,8 @@
 // current, a GLFW window or an OSMesa buffer. It never calls GLFW or OSMesa itself.
 #include "app_state.hpp"
 #include "camera.hpp"
-#include "image.hpp"
-#include "materials.hpp"
+#include "framebuffer.hpp"
+#include "vertex_materials.hpp"
 
 #include <Eigen/Core>
 #include <string>

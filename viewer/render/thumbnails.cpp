@@ -2,7 +2,7 @@
 
 #include "app_state.hpp"
 
-#include "materials.hpp"
+#include "vertex_materials.hpp"
 
 #include "apathy/hosvd.hpp"
 #include "apathy/morph.hpp"

@@ -9,9 +9,9 @@ namespace apathy {
 /// page faults on 4 kB pages. Harmless when unsupported.
 void advise_huge_pages(void* data, size_t bytes);
 
-/// Resizes a matrix and, when that allocates, asks for huge pages before anything touches it: on
-/// the 2-core virtual machine a 4 kB page costs some 14 us at first touch, so a fresh 50 MB
-/// matrix costs 0.18 s before any arithmetic (a third of that on huge pages).
+/// Resizes a matrix and, when that allocates, asks for huge pages before anything touches it: on a
+/// virtual machine a 4 kB page's first touch is slow, so a fresh matrix of tens of megabytes costs
+/// a noticeable time before any arithmetic (about a third of it on huge pages).
 template <typename Matrix>
 void resize_on_huge_pages(Matrix& m, Eigen::Index rows, Eigen::Index cols) {
     if (m.rows() == rows && m.cols() == cols) return;

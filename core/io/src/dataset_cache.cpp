@@ -37,8 +37,8 @@ uint32_t le(const unsigned char* p, int bytes) {
 
 // A stored (uncompressed) ZIP read in place with pread: the 500 MB shapes entry goes straight
 // into the matrix that keeps it, in one read and one CRC pass. (Reading the file into a string
-// and copying entries out cost three fresh 500 MB buffers, and on this machine page faults
-// cost more than the copies: eight seconds, slower than parsing the OBJ files.)
+// and copying entries out cost three fresh 500 MB buffers, whose page faults cost more than the
+// copies: slower than parsing the OBJ files.)
 // Closes its descriptor however the owner's constructor ends: a StoredZip whose constructor
 // throws never runs its destructor (a corrupt cache leaked one descriptor a read until the
 // process ran out; found by fuzzing).

@@ -57,8 +57,7 @@ ShapeGram shape_gram(const FactoredDataset& data);
 
 /// Scratch matrices reused from fold to fold, one set per OpenMP thread: a fold's products with G
 /// are megabytes (50 at the rank search's largest ranks), and faulting in fresh pages for them
-/// cost more than the products (on the 2-core machine, 1.4 s of the rank search's 37 folds, 0.6 s
-/// with the pages reused).
+/// costs more than the products (docs/BENCHMARKS_HISTORY.md has the figures).
 class FoldWorkspaces {
 public:
     struct Space {

@@ -1,7 +1,7 @@
 // The streamed fold engine: a batch of folds in two passes over the shapes, for when there are
 // too few folds to pay for the Gram matrix (lambda cross-validation's ten folds: the Gram costs
 // 3N (P*E)^2 / 2 multiply-adds, some eight trainings of a 100 x 25 cohort; the two passes for ten
-// folds take about a third of that, docs/BENCHMARKS.md).
+// folds take about a third of that, docs/BENCHMARKS_HISTORY.md).
 //
 // Pass 1 keeps only the parts of the Gram matrix a fold's mode Grams read (see gram_fold): the
 // P x P block of each expression, the E x E block of each person, the diagonal, and each shape's

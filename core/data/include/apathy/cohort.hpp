@@ -1,5 +1,6 @@
 #pragma once
-// The built-in demo cohort: a procedural human face (about 7,300 vertices, millimetres) with
+// The procedural cohort (`--data procedural`; the built-in one is the real face of face_kit.hpp):
+// a procedural human face (about 7,300 vertices, millimetres) with
 // persons from stated anatomical distributions and the 25 BU-3DFE expressions made from FACS
 // action units combined in the EMFACS way. Ground truth (each person's apathy shape, the
 // anatomical parameters, every sample's activations) comes along. See docs/COHORT.md.

@@ -41,9 +41,11 @@ struct FitResult {
     StarReading reading;        ///< the emotion and strength read off the star (reading.hpp)
 };
 
-/// Fits a shape (3N absolute coordinates in the model's vertex order). The energy of every
-/// method is evaluated exactly after each half-step; each half-step is the exact minimiser of
-/// a convex quadratic in one block, so the energy never increases.
+/// Fits a shape (3N absolute coordinates in the model's vertex order): alternating least squares
+/// first (each half-step the exact minimiser of a convex quadratic in u2 or in u3), then damped
+/// Gauss-Newton (Levenberg-Marquardt) steps on both blocks jointly until the energy stops falling.
+/// Every step is accepted only when it lowers the energy, which is evaluated exactly, so the
+/// energy never increases.
 FitResult fit_shape(const Model& model, const Eigen::VectorXd& shape, FitMethod method, const FitOptions& options = {});
 
 /// The same fit from the precomputed projection g = M^T (shape - W0) and |shape - W0|^2,

@@ -76,7 +76,7 @@ struct RankSelection {
 /// serves many folds (an evaluation's P + E). `streamed`: all the folds together in two passes
 /// over the shapes, from the parts of the Gram matrix the folds' mode Grams read; each fold adds
 /// products with the whole tensor, so it serves few folds (lambda cross-validation's ten: a
-/// third of the Gram's time, docs/BENCHMARKS.md). `direct`: by training on a copy of each fold's shapes. The three agree
+/// third of the Gram's time, docs/BENCHMARKS_HISTORY.md). `direct`: by training on a copy of each fold's shapes. The three agree
 /// to rounding (tests/core/report/test_experiments.cpp); `direct` is the reference.
 enum class FoldEngine { gram, streamed, direct };
 

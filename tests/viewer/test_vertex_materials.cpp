@@ -1,6 +1,6 @@
 // Per-part materials, without a window: every part of the built-in face gets its own material,
 // and the heat map (and so the landmarks, which sit on the skin) stays on the skin and lips.
-#include "materials.hpp"
+#include "vertex_materials.hpp"
 
 #include "apathy/face_kit.hpp"
 

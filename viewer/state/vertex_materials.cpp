@@ -1,4 +1,4 @@
-#include "materials.hpp"
+#include "vertex_materials.hpp"
 
 #include <vector>
 

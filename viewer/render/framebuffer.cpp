@@ -1,4 +1,4 @@
-#include "image.hpp"
+#include "framebuffer.hpp"
 
 #include <GL/gl.h>
 #include <algorithm>
