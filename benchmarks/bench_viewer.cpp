@@ -3,8 +3,8 @@
 // llvmpipe through OSMesa:
 //   a slider change to updated positions and normals <= 1 ms;
 //   a frame at 1280x720 <= 33 ms; a headless 1024x768 snapshot, PNG written, <= 150 ms.
-#include "headless.hpp"
 #include "framebuffer.hpp"
+#include "headless.hpp"
 #include "imgui_headless.hpp"
 #include "mesh_view.hpp"
 #include "offscreen.hpp"

@@ -4,8 +4,8 @@
 // with a look (and the source tree changes only when a person copies the image in). The panels
 // themselves have a baseline too, drawn headless as the window draws them.
 #include "app_state.hpp"
-#include "headless.hpp"
 #include "framebuffer.hpp"
+#include "headless.hpp"
 #include "imgui_headless.hpp"
 #include "mesh_view.hpp"
 #include "offscreen.hpp"

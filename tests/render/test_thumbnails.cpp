@@ -2,10 +2,10 @@
 // same person drawn from the full mesh (the ground truth here), and unlike other persons.
 #include "app_state.hpp"
 #include "framebuffer.hpp"
-#include "vertex_materials.hpp"
 #include "offscreen.hpp"
 #include "renderer.hpp"
 #include "thumbnails.hpp"
+#include "vertex_materials.hpp"
 
 #include "apathy/morph.hpp"
 #include "apathy/planted.hpp"

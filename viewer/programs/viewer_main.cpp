@@ -1,7 +1,7 @@
 // apathy-viewer: the interactive face-morphing viewer (GLFW window, OpenGL 3.3 core, Dear ImGui).
 #include "files.hpp"
-#include "history.hpp"
 #include "framebuffer.hpp"
+#include "history.hpp"
 #include "layout_check.hpp"
 #include "mesh_view.hpp"
 #include "requests.hpp"

@@ -193,9 +193,9 @@ namespace {
 
 // Each point's expected error in pixels (the options', the detector's, or one each), checked.
 std::vector<double> point_spreads(const LandmarkFitOptions& o, size_t landmark_count) {
-    const std::vector<double> spread = !o.point_spread.empty()                    ? o.point_spread
-                                       : landmark_count == 68 && !o.equal_spreads ? ibug68_detector_spread()
-                                                                                  : std::vector<double>(landmark_count, 1.0);
+    std::vector<double> spread = !o.point_spread.empty()                    ? o.point_spread
+                                 : landmark_count == 68 && !o.equal_spreads ? ibug68_detector_spread()
+                                                                            : std::vector<double>(landmark_count, 1.0);
     if (spread.size() != landmark_count)
         throw InputError(std::to_string(spread.size()) + " point spreads given for " + std::to_string(landmark_count) + " landmarks");
     if (std::any_of(spread.begin(), spread.end(), [](double d) { return !(d > 0) || !std::isfinite(d); }))
