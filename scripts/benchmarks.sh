@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # docs/BENCHMARKS.md from one run of apathy_bench (and bench_python.py for the Python module's
 # overhead): the table of targets (benchmarks/targets.tsv) with today's figures, the machine
-# named, the run's output below it as printed. Takes about 15 minutes on 2 cores; run it on a
+# named, the run's output below it as printed. Takes about 6 minutes on 2 cores; run it on a
 # quiet machine. Arguments go to apathy_bench (e.g. --benchmark_filter=BM_frame to try one).
 set -euo pipefail
 cd "$(dirname "$0")/.."

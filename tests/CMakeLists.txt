@@ -11,7 +11,7 @@ add_executable(test_core
   core/model/test_pursuit.cpp core/model/test_reading.cpp core/model/test_star.cpp
   core/io/test_atomic_file.cpp core/io/test_dataset_io.cpp core/io/test_gltf_export.cpp
   core/io/test_image.cpp core/io/test_layouts.cpp core/io/test_mesh_io.cpp core/io/test_model_file.cpp
-  core/io/test_npz.cpp core/io/test_pts.cpp
+  core/io/test_npz.cpp core/io/test_plot.cpp core/io/test_pts.cpp
   core/data/test_cohort.cpp core/data/test_face_asset.cpp core/data/test_ict_import.cpp
   core/data/test_scan_difficulty.cpp
   core/photo/test_landmark_fit.cpp core/photo/test_photo_edit.cpp core/photo/test_photo_expressions.cpp
