@@ -14,6 +14,9 @@ packages=(
   libeigen3-dev libtinyobjloader-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   libglfw3-dev libimgui-dev libglm-dev libosmesa6-dev libgl-dev libopengl-dev libegl-dev libstb-dev
   libdlib-dev libdlib-data
+  # dlib's CMake config links these by their .so names, which libdlib-dev does not pull in
+  # (a fresh Debian 12 failed the viewer's link on libjpeg.so without them).
+  libjpeg-dev libblas-dev liblapack-dev
   xvfb xauth
 )
 if [ "$mode" != "--viewer" ]; then
