@@ -75,6 +75,10 @@ Eigen::VectorXd expression_of(const Model& model, const py::object& expression, 
     throw InputError("needs expression=LABEL, emotion=NAME with strength=S, apathy=True, axes or expression_coefficients");
 }
 
+// How far off the star a face is, or None when the reading did not measure it (read_star's).
+py::object off_star_or_none(const StarReading& r) { return r.off_star_measured ? py::object(py::float_(r.off_star)) : py::none(); }
+std::string clarity_text(const StarReading& r) { return r.off_star_measured ? clarity_name(r.clarity) : "not measured"; }
+
 void bind_fit(py::module_& m) {
     py::class_<Fit>(m, "Fit", "The result of Model.fit: coefficients, weights, error and the nearest emotion.")
         .def_property_readonly(
@@ -105,10 +109,10 @@ void bind_fit(py::module_& m) {
             "line_distance", [](const Fit& f) { return f.result.reading.distance; },
             "Distance of the expression from that line, in expression coordinates.")
         .def_property_readonly(
-            "off_star", [](const Fit& f) { return f.result.reading.off_star; },
+            "off_star", [](const Fit& f) { return off_star_or_none(f.result.reading); },
             "How far the face lies off its nearest line, over its distance from apathy (0 on the line, about 1 at right angles).")
         .def_property_readonly(
-            "clarity", [](const Fit& f) { return std::string(clarity_name(f.result.reading.clarity)); },
+            "clarity", [](const Fit& f) { return clarity_text(f.result.reading); },
             "'clear' (one emotion), 'neutral', 'between' (two lines) or 'unclear' (no clear emotion).")
         .def_property_readonly(
             "reading", [](const Fit& f) { return describe_reading(f.result.reading); },
@@ -181,11 +185,11 @@ void bind_landmark_fit(py::module_& m) {
         .def_property_readonly(
             "strength", [](const PhotoFit& f) { return f.result.shape.reading.strength; }, "Strength along it.")
         .def_property_readonly(
-            "off_star", [](const PhotoFit& f) { return f.result.shape.reading.off_star; },
+            "off_star", [](const PhotoFit& f) { return off_star_or_none(f.result.shape.reading); },
             "How far the face lies off its nearest line, over its distance from apathy.")
         .def_property_readonly(
-            "clarity", [](const PhotoFit& f) { return std::string(clarity_name(f.result.shape.reading.clarity)); },
-            "'clear', 'neutral', 'between' or 'unclear'.")
+            "clarity", [](const PhotoFit& f) { return clarity_text(f.result.shape.reading); },
+            "'clear', 'neutral', 'between' or 'unclear'; 'not measured' for the default reading in coordinates (star_reading off).")
         .def_property_readonly(
             "reading", [](const PhotoFit& f) { return describe_reading(f.result.shape.reading); }, "What the face reads as.")
         .def_property_readonly(

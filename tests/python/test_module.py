@@ -186,6 +186,9 @@ class PlantedModel(unittest.TestCase):
         np.testing.assert_allclose(fit.camera.project(face[:68]), points, atol=0.5)
         self.assertEqual(fit.emotion, "happiness")
         self.assertEqual(len(fit.vertices), 68)
+        # Read as the nearest line in coordinates: how far off the star is not measured, and says so.
+        self.assertIsNone(fit.off_star)
+        self.assertEqual(fit.clarity, "not measured")
 
     def test_same_shapes_and_messages_as_the_cli(self):
         obj = os.path.join(WORK, "synth.obj")

@@ -9,7 +9,8 @@
 namespace apathy {
 
 /// Adds "emotion", "strength" (null without a star), "reading" (describe_reading), "clarity",
-/// "off_star", "levels_from_apathy" and "nearest_lines" to `j`.
+/// "off_star", "levels_from_apathy" and "nearest_lines" to `j`; a reading that did not measure how
+/// far off the star the face is (read_star's) has clarity "not measured" and off_star null.
 inline void add_reading_json(nlohmann::json& j, const StarReading& r) {
     if (r.line < 0) {
         j["emotion"] = nullptr;
@@ -19,6 +20,12 @@ inline void add_reading_json(nlohmann::json& j, const StarReading& r) {
     j["emotion"] = r.emotion;
     j["strength"] = r.strength;
     j["reading"] = describe_reading(r);
+    if (!r.off_star_measured) {  // the nearest half-line in coordinates: how far off the star was not measured
+        j["clarity"] = "not measured";
+        j["off_star"] = nullptr;
+        j["nearest_lines"] = nlohmann::json::array({{{"emotion", r.emotion}, {"strength", r.strength}, {"off_star", nullptr}}});
+        return;
+    }
     j["clarity"] = clarity_name(r.clarity);
     j["off_star"] = r.off_star;
     j["levels_from_apathy"] = r.levels_from_apathy;

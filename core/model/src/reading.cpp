@@ -352,6 +352,7 @@ StarReading read_expression(const Model& model, const ReducedTarget& target, con
     if (anchor == PersonAnchor::training_persons)
         reading.strength = training_person_position(target, star, best.line, model.hosvd().person_basis, reading.strength);
     reading.off_star = off(best.energy);
+    reading.off_star_measured = true;
     const Eigen::VectorXd& d = star.lines[static_cast<size_t>(best.line)].direction;
     const Eigen::VectorXd point = star.apathy + best.t * d;
     reading.apathy_distance = (star.apathy - point).norm();

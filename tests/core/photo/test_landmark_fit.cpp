@@ -8,6 +8,7 @@
 #include <doctest/doctest.h>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 
@@ -161,6 +162,21 @@ TEST_CASE("fit-landmarks results round-trip through RESULT.json") {
     CHECK((file.camera.rotation - fit.camera.rotation).norm() < 1e-12);
     CHECK(file.camera.scale == fit.camera.scale);
     CHECK(file.reprojection_error_px == fit.reprojection_error_px);
+    // The default reading is the nearest half-line in expression coordinates: it says which line
+    // and how strong, and that it did not measure how far off the star the face is. Read in the
+    // shape's metric (star_reading), it did.
+    const nlohmann::json coordinates = nlohmann::json::parse(landmark_fit_json(m, fit));
+    CHECK(coordinates["emotion"] == fit.shape.reading.emotion);
+    CHECK(coordinates["clarity"] == "not measured");
+    CHECK(coordinates["off_star"].is_null());
+    CHECK(coordinates["nearest_lines"].size() == 1);
+    LandmarkFitOptions on_star;
+    on_star.star_reading = true;
+    const LandmarkFit star_fit = fit_landmarks(m, observe(m, s.cohort.data.shape(3, 0), camera, 0.5, 3), on_star);
+    const nlohmann::json star = nlohmann::json::parse(landmark_fit_json(m, star_fit));
+    CHECK(star["off_star"].is_number());
+    CHECK(star["clarity"] != "not measured");
+    CHECK(star["nearest_lines"].size() == 2);
     CHECK_THROWS_WITH_AS(parse_landmark_fit("{\"camera\": 1}", "bad.json"), doctest::Contains("bad.json: not a fit-landmarks result"),
                          InputError);
 }

@@ -81,6 +81,10 @@ struct StarReading {
     double second_strength = 0, second_off_star = 0;
     double pair_off_star = 0;  ///< off the plane of the two nearest lines (same scale as off_star)
     Clarity clarity = Clarity::clear;
+    /// Whether off_star, clarity and the second line were measured (read_expression, in the
+    /// shape's metric). read_star finds the nearest half-line in expression coordinates only: its
+    /// off_star and clarity are placeholders, and the JSON and Python say "not measured".
+    bool off_star_measured = false;
 };
 
 /// The emotion whose half-line from apathy is nearest to x in expression coordinates, and x's
