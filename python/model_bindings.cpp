@@ -122,11 +122,11 @@ void bind_fit(py::module_& m) {
             [](const Fit& f) {
                 const StarReading& r = f.result.reading;
                 py::list lines;
-                if (r.line >= 0) lines.append(py::make_tuple(r.emotion, r.strength, r.off_star));
+                if (r.line >= 0) lines.append(py::make_tuple(r.emotion, r.strength, off_star_or_none(r)));
                 if (r.second_line >= 0) lines.append(py::make_tuple(r.second_emotion, r.second_strength, r.second_off_star));
                 return lines;
             },
-            "The two nearest emotion lines as (emotion, strength, off_star).")
+            "The two nearest emotion lines as (emotion, strength, off_star); off_star None where not measured.")
         .def_property_readonly(
             "iterations", [](const Fit& f) { return f.result.iterations; }, "Alternating least-squares steps.")
         .def("__repr__", [](const Fit& f) {

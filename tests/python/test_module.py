@@ -189,6 +189,7 @@ class PlantedModel(unittest.TestCase):
         # Read as the nearest line in coordinates: how far off the star is not measured, and says so.
         self.assertIsNone(fit.off_star)
         self.assertEqual(fit.clarity, "not measured")
+        self.assertEqual(fit.shape.nearest_lines, [("happiness", fit.strength, None)])
 
     def test_same_shapes_and_messages_as_the_cli(self):
         obj = os.path.join(WORK, "synth.obj")
