@@ -98,10 +98,6 @@ std::vector<int> cached_mirror_partners(const Model& model) {
     return *partners;
 }
 
-bool is_part(const Model& model, Eigen::Index v, const char* name) {
-    return !model.parts.empty() && model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])] == name;
-}
-
 constexpr int kNoFill = -1;
 
 // The fill's groups: the scalp and neck fill from the face's skin (one surface in a photo); every

@@ -112,11 +112,8 @@ std::vector<char> find_occluders(const Model& model, const Eigen::VectorXd& fitt
 
 namespace {
 
-bool vertex_in_part(const Model& model, int v, const char* part) {
-    return !model.parts.empty() && model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])] == part;
-}
 // Without parts every vertex is skin.
-bool skin_vertex(const Model& model, int v) { return model.parts.empty() || vertex_in_part(model, v, "skin"); }
+bool skin_vertex(const Model& model, int v) { return model.parts.empty() || is_part(model, v, "skin"); }
 
 // The skin's colour: the robust centre and spread of the seen, camera-facing skin's colours.
 struct SkinModel {
@@ -214,7 +211,7 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
         const int t = raster.triangle[i];
         // Over the scalp and the neck a photo shows hair and clothes as often as skin: tested too.
         const bool on_skin = t >= 0 && skin_vertex(model, model.faces(0, t));
-        if (t < 0 || zones[i] == kFeature || !(on_skin || vertex_in_part(model, model.faces(0, t), "head"))) continue;
+        if (t < 0 || zones[i] == kFeature || !(on_skin || is_part(model, model.faces(0, t), "head"))) continue;
         const SkinColour s = skin_colour(Eigen::Vector3f(photo.rgba[4 * i], photo.rgba[4 * i + 1], photo.rgba[4 * i + 2]) / 255.0f);
         const bool off_warmth = std::abs(s.warmth - skin.warmth) > skin.warmth_limit,
                    off_green = std::abs(s.green - skin.green) > skin.green_limit;

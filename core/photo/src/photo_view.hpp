@@ -16,6 +16,11 @@
 
 namespace apathy::photo_detail {
 
+/// Whether vertex v belongs to the named part (false for a model without parts).
+inline bool is_part(const Model& model, Eigen::Index v, const char* name) {
+    return !model.parts.empty() && model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(v)])] == name;
+}
+
 // A row-major image's pixel (x, y).
 inline size_t pixel_index(int x, int y, int width) { return static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x); }
 
