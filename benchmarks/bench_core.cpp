@@ -222,7 +222,7 @@ void BM_fit_landmarks(benchmark::State& state) {
     static const apathy::Cohort cohort = apathy::make_cohort();
     static const apathy::Model model = apathy::train_model(cohort.data);
     const Eigen::VectorXd shape = cohort.data.shape(7, model.expression_index("surprise_3"));
-    const apathy::OrthoCamera camera = apathy::OrthoCamera::from_angles(30, 5, 0, 2.0, {320, 240});
+    const apathy::PhotoCamera camera = apathy::PhotoCamera::from_angles(30, 5, 0, 2.0, {320, 240});
     const auto& landmarks = model.landmarks.at("ibug68");
     const auto seen = apathy::visible_landmark_vertices(shape, landmarks, apathy::contour_candidates(model, landmarks), camera);
     Eigen::Matrix2Xd points(2, 68);

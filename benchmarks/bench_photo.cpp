@@ -79,7 +79,7 @@ void BM_photo_edit_step(benchmark::State& state) {
         for (int x = 0; x < photo.width; ++x)
             std::copy_n(&f.photo.rgba[(static_cast<size_t>(y / factor) * 512 + static_cast<size_t>(x / factor)) * 4], 4,
                         &photo.rgba[(static_cast<size_t>(y) * photo.width + static_cast<size_t>(x)) * 4]);
-    OrthoCamera camera = f.fit.camera;
+    PhotoCamera camera = f.fit.camera;
     camera.scale *= factor;
     camera.translation = factor * (camera.translation + Eigen::Vector2d(0.5, 0.5)) - Eigen::Vector2d(0.5, 0.5);
     const PhotoEditor editor(f.model, f.shape, camera, photo);

@@ -11,6 +11,8 @@
 //
 // Run: build/benchmarks/apathy_photo_truth [--persons N] [--views V] [--person-weights 300,1000] [--expression-weights 3,30]
 //      [--method prop1|prop2] [--real-photos yes]   (the latter: the labelled real photos over the weights, then stop)
+//      [--close-up-mm 400] [--pinhole-gains 0.02,0.05]   (the cameras' table on pinhole renders with the camera
+//      that close, auto at each gain, then stop)
 //      [--save DIR]
 #include "apathy/face_detection.hpp"
 #include "apathy/ict_import.hpp"
@@ -61,10 +63,10 @@ std::vector<View> all_views() {
 
 // The head painted with `colours`, lit by `light` (camera coordinates), over a soft background:
 // rendered at twice `size` and box-filtered down.
-Image render_photo_like(const Model& model, const Eigen::VectorXd& shape, const Eigen::Matrix3Xf& colours, const OrthoCamera& camera,
+Image render_photo_like(const Model& model, const Eigen::VectorXd& shape, const Eigen::Matrix3Xf& colours, const PhotoCamera& camera,
                         const Eigen::Vector3f& light, int size, uint64_t seed) {
     const int big = 2 * size;
-    OrthoCamera doubled = camera;
+    PhotoCamera doubled = camera;
     doubled.scale *= 2;
     doubled.translation *= 2;
     const Raster raster = rasterize(shape, model.faces, doubled, big, big);
@@ -138,13 +140,15 @@ struct Sample {
     int person, expression;
     View view;
     Eigen::Matrix2Xd points;  // dlib's 68
-    OrthoCamera camera;       // the true one
+    PhotoCamera camera;       // the true one
     bool found = false;
 };
 
 struct Options {
     int persons = 6, views_per_face = 2;
     bool learn_landmarks = false, real_photos = false;
+    double close_up_mm = 0;             // > 0: the close-up table only, the camera this far from the face
+    std::vector<double> pinhole_gains;  // the close-up table's auto rows (empty: the default's)
     // Empty: the defaults' own (LandmarkFitOptions).
     std::vector<double> person_weights, expression_weights;
     std::string method;  // empty: the defaults' own
@@ -182,6 +186,10 @@ Options parse(int argc, char** argv) {
             o.method = value;
         else if (key == "--real-photos")
             o.real_photos = value == "yes";
+        else if (key == "--close-up-mm")
+            o.close_up_mm = std::stod(value);
+        else if (key == "--pinhole-gains")
+            o.pinhole_gains = numbers(value);
         else {
             std::fprintf(stderr, "unknown option %s\n", key.c_str());
             std::exit(2);
@@ -198,6 +206,19 @@ struct PhotoSet {
     int found = 0;
 };
 
+// The true camera of a sample: the landmarks' centre at the image's centre, the face about 200 px
+// wide there, orthographic or (close_up_mm > 0) a pinhole that far from the landmarks' centre.
+PhotoCamera sample_camera(const View& view, const Eigen::Vector3d& centre, double close_up_mm, int size) {
+    PhotoCamera camera = PhotoCamera::from_angles(view.yaw, view.pitch, 0, 1.45, Eigen::Vector2d::Zero());
+    if (close_up_mm > 0) {
+        const double centre_height = camera.rotation.row(2).dot(centre);  // towards the camera
+        camera.distance = close_up_mm + centre_height;
+        camera.scale = 1.45 * close_up_mm / camera.distance;
+    }
+    camera.translation = Eigen::Vector2d(size / 2.0, size / 2.0) - camera.project(centre);
+    return camera;
+}
+
 PhotoSet make_photo_set(const Model& model, const std::vector<Eigen::Matrix3Xf>& skins, const Options& options, uint64_t seed,
                         const std::string& save) {
     PhotoSet set{builtin_cohort(options.persons, seed), {}, 0};
@@ -212,12 +233,10 @@ PhotoSet make_photo_set(const Model& model, const std::vector<Eigen::Matrix3Xf>&
                 Sample s;
                 s.person = p, s.expression = e;
                 s.view = views[static_cast<size_t>((p * 7 + e * options.views_per_face + k) % static_cast<int>(views.size()))];
-                // The landmarks' centre at the image's centre, the face about 200 px wide.
                 Eigen::Vector3d centre = Eigen::Vector3d::Zero();
                 for (int v : landmark_vertices) centre += shape.segment<3>(3 * v);
                 centre /= static_cast<double>(landmark_vertices.size());
-                s.camera = OrthoCamera::from_angles(s.view.yaw, s.view.pitch, 0, 1.45, Eigen::Vector2d::Zero());
-                s.camera.translation = Eigen::Vector2d(kSize / 2.0, kSize / 2.0) - s.camera.project(centre);
+                s.camera = sample_camera(s.view, centre, options.close_up_mm, kSize);
                 const Image image =
                     render_photo_like(model, shape, skins[static_cast<size_t>(p) % skins.size()], s.camera,
                                       kLights[static_cast<size_t>(s.view.light)], kSize, seed * 100000 + set.samples.size());
@@ -400,17 +419,19 @@ std::vector<LabelledPoints> labelled_photo_points() {
 }
 
 void print_real_photos(const Model& model, const std::vector<LabelledPoints>& faces, const LandmarkFitOptions& options, const char* name) {
-    int smiles = 0, smiles_read = 0, neutrals = 0, neutrals_weak = 0;
+    int smiles = 0, smiles_read = 0, neutrals = 0, neutrals_weak = 0, pinholes = 0;
     double smile_strength = 0;
     for (const LabelledPoints& face : faces) {
-        const StarReading r = fit_landmarks(model, face.points, options).shape.reading;
+        const LandmarkFit fit = fit_landmarks(model, face.points, options);
+        const StarReading& r = fit.shape.reading;
+        pinholes += fit.camera.perspective();
         if (face.label == "smile")
             ++smiles, smiles_read += r.emotion == "happiness", smile_strength += r.emotion == "happiness" ? r.strength : 0;
         if (face.label == "neutral") ++neutrals, neutrals_weak += std::abs(r.strength) <= 1.5;
     }
-    std::printf("| %s | %s | %g / %g | %d of %d | %.2f | %d of %d |\n", name, fit_method_name(options.method), options.person_prior_weight,
-                options.expression_prior_weight, smiles_read, smiles, smiles_read ? smile_strength / smiles_read : 0.0, neutrals_weak,
-                neutrals);
+    std::printf("| %s | %s | %g / %g | %d of %d | %.2f | %d of %d | %d of %zu |\n", name, fit_method_name(options.method),
+                options.person_prior_weight, options.expression_prior_weight, smiles_read, smiles,
+                smiles_read ? smile_strength / smiles_read : 0.0, neutrals_weak, neutrals, pinholes, faces.size());
 }
 
 // Skin from real photos: each photo's face fitted, its seen colours kept. The fit's options are
@@ -438,10 +459,16 @@ int real_photo_table(const Model& model, const Options& options) {
     const std::vector<LabelledPoints> faces = labelled_photo_points();
     std::printf(
         "\nlabelled real photos (tests/photos/expressions.csv), %zu faces:\n\n| fit | method | prior weights: person / "
-        "expression | smiles read as happiness | their mean strength | neutral faces at strength <= 1.5 |\n| --- | --- | --- | --- "
-        "| --- | --- |\n",
+        "expression | smiles read as happiness | their mean strength | neutral faces at strength <= 1.5 | pinhole kept |\n| --- | --- "
+        "| --- | --- | --- | --- | --- |\n",
         faces.size());
     print_real_photos(model, faces, LandmarkFitOptions{}, "the defaults");
+    for (double gain : options.pinhole_gains) {
+        LandmarkFitOptions o;
+        o.pinhole_gain = gain;
+        const std::string name = "the defaults, pinhole kept at a " + std::to_string(static_cast<int>(std::lround(100 * gain))) + "% gain";
+        print_real_photos(model, faces, o, name.c_str());
+    }
     for (const char* method : {"prop1", "prop2"})
         for (double person_weight : options.person_weights.empty() ? std::vector<double>{3000} : options.person_weights)
             for (double expression_weight : options.expression_weights.empty() ? std::vector<double>{30} : options.expression_weights) {
@@ -457,7 +484,7 @@ int real_photo_table(const Model& model, const Options& options) {
 void save_landmark_sets(const Model& model, const LearnedLandmarks& learned, const std::vector<Eigen::Matrix3Xf>& skins,
                         const std::string& save) {
     const Eigen::VectorXd face = model.synthesize(person_spread(model).mean, model.expression_coefficients(model.neutral_index()));
-    OrthoCamera front = OrthoCamera::from_angles(0, 0, 0, 2.6, Eigen::Vector2d::Zero());
+    PhotoCamera front = PhotoCamera::from_angles(0, 0, 0, 2.6, Eigen::Vector2d::Zero());
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();
     for (int v : learned.vertices) centre += face.segment<3>(3 * v) / 68.0;
     front.translation = Eigen::Vector2d(300, 300) - front.project(centre);
@@ -488,6 +515,66 @@ void print_mean_neutral_error(const Model& model, const PhotoSet& test, const st
                 median(errors), errors.size());
 }
 
+// The close-up set through each camera: dlib's points, and the model's landmark vertices projected
+// through the true pinhole with 1 px noise (what the camera alone changes, without the
+// detector's conventions).
+void print_camera_table(const Model& model, const PhotoSet& set, const std::vector<int>& face_vertices, const Options& options) {
+    struct Camera {
+        std::string name;
+        CameraModel model;
+        bool true_focal;
+        double gain;
+    };
+    const double default_gain = LandmarkFitOptions{}.pinhole_gain;
+    std::vector<Camera> cameras = {{"orthographic", CameraModel::orthographic, false, 0},
+                                   {"pinhole, focal length estimated", CameraModel::pinhole, false, 0},
+                                   {"pinhole, the true focal length (--focal-px)", CameraModel::pinhole, true, 0}};
+    for (double gain : options.pinhole_gains.empty() ? std::vector<double>{default_gain} : options.pinhole_gains) {
+        char name[64];
+        std::snprintf(name, sizeof name, "auto, pinhole kept at a %.0f%% gain%s", 100 * gain, gain == default_gain ? " (the default)" : "");
+        cameras.push_back({name, CameraModel::automatic, false, gain});
+    }
+    const double close_up_mm = options.close_up_mm;
+    std::printf("\nclose-up renders, the camera %.0f mm from the face: %d of %zu faces found\n\n", close_up_mm, set.found,
+                set.samples.size());
+    std::printf("| points | camera | reprojection px, median | pinhole kept | levels 3-4 read right | neutral 3D error mm, median |\n");
+    std::printf("| --- | --- | --- | --- | --- | --- |\n");
+    std::mt19937_64 random(7);
+    std::normal_distribution<double> noise(0, 1);
+    const FactoredDataset& data = set.cohort.data;
+    for (bool ideal : {false, true})
+        for (const Camera& camera : cameras) {
+            std::vector<double> reprojection, neutral_errors;
+            int kept = 0, right = 0, strong = 0;
+            for (const Sample& s : set.samples) {
+                if (!s.found) continue;
+                Eigen::Matrix2Xd points = s.points;
+                if (ideal)
+                    for (int i = 0; i < 68; ++i)
+                        points.col(i) =
+                            s.camera.project(
+                                data.shape(s.person, s.expression).segment<3>(3 * model.landmarks.at("ibug68")[static_cast<size_t>(i)])) +
+                            Eigen::Vector2d(noise(random), noise(random));
+                LandmarkFitOptions o = ideal ? exact_point_options() : LandmarkFitOptions{};
+                o.camera = camera.model;
+                o.pinhole_gain = camera.gain;
+                if (camera.true_focal) o.focal_px = s.camera.focal_px();
+                const LandmarkFit fit = fit_landmarks(model, points, o);
+                reprojection.push_back(fit.reprojection_error_px);
+                kept += fit.camera.perspective();
+                const ExpressionLabel& label = data.labels.expressions[static_cast<size_t>(s.expression)];
+                const StarReading& r = fit.shape.reading;
+                if (label.level >= 3) ++strong, right += r.clarity != Clarity::neutral && r.emotion == label.emotion;
+                if (label.is_neutral())
+                    neutral_errors.push_back(
+                        aligned_error_mm(model.synthesize(fit.shape.u2, fit.shape.u3), data.shape(s.person, s.expression), face_vertices));
+            }
+            std::printf("| %s | %s | %.2f | %d of %zu | %.0f%% | %.2f |\n", ideal ? "model's vertices + 1 px noise" : "dlib's",
+                        camera.name.c_str(), median(reprojection), kept, reprojection.size(), 100.0 * right / std::max(1, strong),
+                        median(neutral_errors));
+        }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -507,6 +594,11 @@ int main(int argc, char** argv) {
                 spread.rms_mm / std::sqrt(static_cast<double>(model.vertex_count())));
 
     if (options.real_photos) return real_photo_table(model, options);
+    if (options.close_up_mm > 0) {
+        const PhotoSet close = make_photo_set(model, skins, options, 2027, options.save);
+        print_camera_table(model, close, face_vertices, options);
+        return 0;
+    }
     const PhotoSet test = make_photo_set(model, skins, options, 2027, options.save);
     std::printf("test: %zu images of %d unseen persons (seed 2027), dlib found %d faces\n", test.samples.size(),
                 test.cohort.data.person_count(), test.found);

@@ -28,6 +28,8 @@ namespace fs = std::filesystem;
 
 struct Options {
     std::string model, data, landmarks, image, method, out, mesh, textured_mesh, overlay, morph_to, frames_out, face = "0";
+    std::string camera = "auto";
+    double focal_px = 0;
     int frames = 10;
     bool fixed_contour = false, slide_contour = false, exact_points = false, force = false, list_faces = false, json = false;
 };
@@ -127,8 +129,15 @@ void print_fit(const Model& model, const FaceToFit& face, const LandmarkFit& fit
     if (face.detected)
         std::printf("face %d of %d: box %d,%d %dx%d, confidence %.3f\n", face.face.index, face.face.faces_found, face.face.box.left,
                     face.face.box.top, face.face.box.width, face.face.box.height, face.face.box.confidence);
-    std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit\n", angles[0], angles[1], angles[2],
+    std::printf("camera: yaw %.1f, pitch %.1f, roll %.1f degrees, scale %.4g px per unit", angles[0], angles[1], angles[2],
                 fit.camera.scale);
+    if (fit.camera.perspective())
+        std::printf(", pinhole at %.0f units (focal length %.0f px)", fit.camera.distance, fit.camera.focal_px());
+    else
+        std::printf(", orthographic");
+    if (fit.orthographic_error_px > 0 && fit.camera.perspective())
+        std::printf(" (the orthographic camera's error: %.3f px)", fit.orthographic_error_px);
+    std::printf("\n");
     std::printf("reprojection error %.3f px (RMS over %d landmarks, %d alternations)\n", fit.reprojection_error_px,
                 static_cast<int>(face.points.cols()), fit.iterations);
     std::printf("head: %.2f x the training persons' RMS distance from the mean person (the farthest training person: %.2f)\n",
@@ -174,6 +183,8 @@ int fit_photo(const Options& o) {
     LandmarkFitOptions options = o.exact_points ? exact_point_options() : LandmarkFitOptions{};
     if (!o.method.empty()) options.method = parse_fit_method(o.method);
     options.slide_contour = o.slide_contour;
+    options.camera = parse_camera_model(o.camera);
+    options.focal_px = o.focal_px;
     std::vector<std::pair<LandmarkFit, LandmarkFitRecord>> results;
     Image overlay = photo;
     if (!o.overlay.empty() && photo.width == 0) {  // no photo: a white canvas that holds the points
@@ -246,6 +257,12 @@ void register_fit_landmarks(CLI::App& app, Action& run) {
     cmd->add_flag("--exact-points", o->exact_points,
                   "The points are the model's own landmark vertices projected, within a pixel (synthetic data): light priors, every "
                   "point alike (a detector's or a hand's points need the defaults)");
+    cmd->add_option("--camera", o->camera,
+                    "auto (the default: a pinhole where it draws the points clearly closer than the orthographic camera, as for a "
+                    "face near the lens), orthographic (the paper's) or pinhole")
+        ->check(CLI::IsMember({"auto", "orthographic", "pinhole"}));
+    cmd->add_option("--focal-px", o->focal_px, "The photo's focal length in pixels, when known: the pinhole camera at that focal length")
+        ->check(CLI::PositiveNumber);
     cmd->add_flag("--fixed-contour", o->fixed_contour, "Keep the jaw points on their vertices (the default; kept for old scripts)");
     cmd->add_option("--mesh", o->mesh, "Write the fitted mesh as OBJ");
     cmd->add_option("--textured-mesh", o->textured_mesh,

@@ -227,7 +227,7 @@ Claim landmark_claim(const Model& m, const ShapeOf& shape_of) {
             Eigen::Matrix3Xd points3d(3, static_cast<Eigen::Index>(vertices.size()));
             for (size_t v = 0; v < vertices.size(); ++v) points3d.col(static_cast<Eigen::Index>(v)) = shape.segment<3>(3 * vertices[v]);
             const double width = points3d.row(0).maxCoeff() - points3d.row(0).minCoeff();
-            const OrthoCamera camera = OrthoCamera::from_angles(0, 0, 0, 200 / std::max(width, 1e-9), Eigen::Vector2d(320, 240));
+            const PhotoCamera camera = PhotoCamera::from_angles(0, 0, 0, 200 / std::max(width, 1e-9), Eigen::Vector2d(320, 240));
             Eigen::Matrix2Xd points(2, points3d.cols());
             for (Eigen::Index v = 0; v < points.cols(); ++v)
                 points.col(v) = camera.project(points3d.col(v)) + Eigen::Vector2d(noise.normal(), noise.normal());

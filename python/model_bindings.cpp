@@ -136,29 +136,37 @@ void bind_fit(py::module_& m) {
 }
 
 void bind_camera(py::module_& m) {
-    py::class_<OrthoCamera>(m, "Camera",
-                            "Scaled orthographic camera: image = scale * [1 0 0; 0 -1 0] * rotation * X + translation (pixels, y down).")
+    py::class_<PhotoCamera>(m, "Camera",
+                            "A photo's camera, q = rotation * X: scaled orthographic, image = scale * (q.x, -q.y) + translation, or "
+                            "(distance > 0) a pinhole, image = scale * distance / (distance - q.z) * (q.x, -q.y) + translation "
+                            "(pixels, y down).")
         .def_property_readonly(
             "rotation",
-            [](const OrthoCamera& c) {
+            [](const PhotoCamera& c) {
                 Eigen::Matrix<double, 3, 3, Eigen::RowMajor> r = c.rotation;
                 return owning_array(Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(r.data(), 9)), 3, 3);
             },
             "3 x 3 rotation matrix.")
         .def_property_readonly(
-            "scale", [](const OrthoCamera& c) { return c.scale; }, "Pixels per millimetre.")
+            "scale", [](const PhotoCamera& c) { return c.scale; }, "Pixels per millimetre (at the model origin's depth).")
         .def_property_readonly(
-            "translation", [](const OrthoCamera& c) { return owning_vector(Eigen::VectorXd(c.translation)); }, "Pixel offset (2 values).")
+            "distance", [](const PhotoCamera& c) { return c.distance; },
+            "The pinhole's distance from the model's origin in millimetres; 0 for the orthographic camera.")
+        .def_property_readonly(
+            "focal_px", [](const PhotoCamera& c) { return c.focal_px(); },
+            "The pinhole's focal length in pixels; 0 for the orthographic camera.")
+        .def_property_readonly(
+            "translation", [](const PhotoCamera& c) { return owning_vector(Eigen::VectorXd(c.translation)); }, "Pixel offset (2 values).")
         .def_property_readonly(
             "yaw_pitch_roll",
-            [](const OrthoCamera& c) {
+            [](const PhotoCamera& c) {
                 const Eigen::Vector3d a = c.yaw_pitch_roll();
                 return py::make_tuple(a[0], a[1], a[2]);
             },
             "Degrees; rotation = Rz(roll) Rx(pitch) Ry(yaw), yaw turns the face to the image's right.")
         .def(
             "project",
-            [](const OrthoCamera& c, const DoubleArray& points) {
+            [](const PhotoCamera& c, const DoubleArray& points) {
                 const auto values = matrix_values(points, -1, 3, "project: points");
                 Eigen::VectorXd out(values.size() / 3 * 2);
                 for (Eigen::Index i = 0; i < values.size() / 3; ++i) out.segment<2>(2 * i) = c.project(values.segment<3>(3 * i));
@@ -313,7 +321,7 @@ void bind_model_files(py::class_<Model, ModelPtr>& model_class) {
         .def(
             "fit_landmarks",
             [](const Model& model, const DoubleArray& points, const std::optional<std::string>& method, const std::string& landmark_set,
-               bool slide_contour, bool exact_points) {
+               bool slide_contour, bool exact_points, const std::string& camera, double focal_px) {
                 const auto it = model.landmarks.find(landmark_set);
                 if (it == model.landmarks.end()) throw InputError("this model has no landmark set '" + landmark_set + "'");
                 const auto values = matrix_values(points, static_cast<py::ssize_t>(it->second.size()), 2, "fit_landmarks: points");
@@ -322,19 +330,23 @@ void bind_model_files(py::class_<Model, ModelPtr>& model_class) {
                 if (method) options.method = parse_fit_method(*method);
                 options.landmark_set = landmark_set;
                 options.slide_contour = slide_contour;
+                options.camera = parse_camera_model(camera);
+                options.focal_px = focal_px;
                 py::gil_scoped_release unlocked;
                 PhotoFit fit{fit_landmarks(model, image_points, options), {}};
                 fit.shape = named_fit(FitResult(fit.result.shape));
                 return fit;
             },
             py::arg("points"), py::arg("method") = py::none(), py::kw_only(), py::arg("landmark_set") = "ibug68",
-            py::arg("slide_contour") = false, py::arg("exact_points") = false,
+            py::arg("slide_contour") = false, py::arg("exact_points") = false, py::arg("camera") = "auto", py::arg("focal_px") = 0.0,
             R"(Fits a camera and the face to 2D landmarks on a photo: (68, 2) pixels, y down, in iBUG order.
 
 method: "prop2" (the default: the expression's prior pulls towards apathy) or "prop1" (the default
 with exact_points). The priors suit a detector's points (dlib's, or a hand's in iBUG's convention); exact_points=True
 is for synthetic points that are the model's own landmark vertices projected: light priors, every
-point alike. Returns a LandmarkFit: camera (rotation, scale, translation, yaw_pitch_roll, project),
+point alike. camera: "auto" (the default: the pinhole where it draws the points clearly closer than the
+orthographic camera, as for a face near the lens), "orthographic" or "pinhole"; focal_px > 0 gives the
+pinhole's focal length. Returns a LandmarkFit: camera (rotation, scale, translation, distance, focal_px, yaw_pitch_roll, project),
 the face's person_weights, expression_coefficients, emotion, strength, reprojection_error_px and
 head_distance.)")
         .def(

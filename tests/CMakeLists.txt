@@ -14,7 +14,8 @@ add_executable(test_core
   core/io/test_npz.cpp core/io/test_plot.cpp core/io/test_pts.cpp
   core/data/test_cohort.cpp core/data/test_face_asset.cpp core/data/test_ict_import.cpp
   core/data/test_scan_difficulty.cpp
-  core/photo/test_landmark_fit.cpp core/photo/test_photo_edit.cpp core/photo/test_photo_expressions.cpp
+  core/photo/test_landmark_fit.cpp core/photo/test_photo_camera.cpp core/photo/test_photo_edit.cpp
+  core/photo/test_photo_expressions.cpp
   core/photo/test_photo_texture.cpp
   core/report/test_experiments.cpp core/report/test_figures.cpp core/report/test_folds.cpp
   core/report/test_rank_selection.cpp
@@ -66,7 +67,7 @@ endif()
 
 if(APATHY_BUILD_VIEWER AND TARGET apathy)
   # The panels' actions and the scene file, without a window.
-  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_vertex_materials.cpp viewer/test_requests.cpp viewer/test_viewer_files.cpp)
+  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_camera.cpp viewer/test_vertex_materials.cpp viewer/test_requests.cpp viewer/test_viewer_files.cpp)
   target_link_libraries(test_viewer PRIVATE apathy_viewer_state apathy_testing apathy_app doctest::doctest)
   doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
 

@@ -5,6 +5,7 @@ apathy_layer(photo
   src/face_detection.cpp
   src/landmark_fit.cpp
   src/landmark_overlay.cpp
+  src/photo_camera.cpp
   src/photo_texture.cpp
   src/photo_view.cpp
   src/photo_fill.cpp

@@ -239,7 +239,7 @@ TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and e
     const Cohort cohort = make_cohort();
     const Eigen::VectorXd truth = cohort.data.shape(11, 4 * 4);  // expression 16 is happiness_4 (neutral, then 4 levels each)
     REQUIRE(cohort.data.expressions[16].name() == "happiness_4");
-    const OrthoCamera camera = OrthoCamera::from_angles(-25, 5, 3, 1.8, {300, 250});
+    const PhotoCamera camera = PhotoCamera::from_angles(-25, 5, 3, 1.8, {300, 250});
     Eigen::Matrix2Xd points(2, 68);
     const auto& landmarks = cohort.data.landmarks.at("ibug68");
     // As a detector marks them: the jaw points where the silhouette is (core's contour rule, on
@@ -307,6 +307,46 @@ TEST_CASE("fit-landmarks: a procedural cohort face seen by a known camera, and e
     expect_bad(run("fit-landmarks --model " + model + " --image " + w.at("small.png") + " --landmarks " + w.at("face.pts") + " --out " +
                    w.at("x.json")),
                w.at("face.pts") + ": point 1 at (");
+    CHECK(!fs::exists(w.at("x.json")));
+}
+
+TEST_CASE("fit-landmarks: a face close to the lens gets a pinhole, at a given focal length with --focal-px") {
+    Workspace w;
+    const std::string model = w.at("cohort.npz");
+    REQUIRE(run("train --data procedural --ranks energy --out " + model).code == 0);
+    const Cohort cohort = make_cohort();
+    const Eigen::VectorXd truth = cohort.data.shape(11, 4 * 4);  // happiness_4
+    const auto& landmarks = cohort.data.landmarks.at("ibug68");
+    // The model's landmark vertices through a pinhole 400 units from the model's origin.
+    PhotoCamera close = PhotoCamera::from_angles(-25, 5, 3, 1.8, {300, 250});
+    close.distance = 400;
+    Eigen::Matrix2Xd points(2, 68);
+    for (int i = 0; i < 68; ++i)
+        points.col(i) = close.project(truth.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)])));
+    std::ofstream(w.at("close.pts")) << pts_text(points);
+    const Run pinhole =
+        run("fit-landmarks --model " + model + " --landmarks " + w.at("close.pts") + " --exact-points --out " + w.at("c.json"));
+    CAPTURE(pinhole.err);
+    REQUIRE(pinhole.code == 0);
+    CHECK(pinhole.out.find("pinhole at") != std::string::npos);
+    std::ifstream close_in(w.at("c.json"));
+    const auto c = nlohmann::json::parse(close_in);
+    MESSAGE("close-up: " << c["camera"]["distance"].get<double>() << " units (true 400), reprojection "
+                         << c["reprojection_error_px"].get<double>() << " px, orthographic "
+                         << c["camera"]["orthographic_error_px"].get<double>());
+    CHECK(c["camera"]["model"].get<std::string>().rfind("pinhole", 0) == 0);
+    CHECK(std::abs(c["camera"]["distance"].get<double>() / 400 - 1) < 0.2);
+    CHECK(c["reprojection_error_px"].get<double>() < 0.5 * c["camera"]["orthographic_error_px"].get<double>());
+    REQUIRE(run("fit-landmarks --model " + model + " --landmarks " + w.at("close.pts") + " --exact-points --focal-px 720 --out " +
+                w.at("g.json"))
+                .code == 0);
+    std::ifstream given_in(w.at("g.json"));
+    CHECK(nlohmann::json::parse(given_in)["camera"]["focal_px"].get<double>() == doctest::Approx(720));
+    const Run bad = run("fit-landmarks --model " + model + " --landmarks " + w.at("close.pts") +
+                        " --camera orthographic --focal-px 720 --out " + w.at("x.json"));
+    CHECK(bad.code == 2);
+    CHECK(line_count(bad.err) == 1);
+    CHECK(bad.err.find("a focal length is given for the orthographic camera") != std::string::npos);
     CHECK(!fs::exists(w.at("x.json")));
 }
 

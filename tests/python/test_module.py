@@ -191,6 +191,30 @@ class PlantedModel(unittest.TestCase):
         self.assertEqual(fit.clarity, "not measured")
         self.assertEqual(fit.shape.nearest_lines, [("happiness", fit.strength, None)])
 
+    def test_fit_landmarks_fits_a_pinhole_for_a_face_near_the_lens(self):
+        m, a, d = self.model, self.truth["apathy"], self.truth["directions"]
+        face = self.planted("q2", a + 2 * d[:, 3])[:68]
+        yaw, scale, shift = np.radians(-15.0), 2.5, np.array([320.0, 240.0])
+        rotation = np.array([[np.cos(yaw), 0, np.sin(yaw)], [0, 1, 0], [-np.sin(yaw), 0, np.cos(yaw)]])
+        q = face @ rotation.T
+        distance = 3 * np.abs(face - face.mean(axis=0)).max()  # the points' own size sets "near"
+        points = scale * (distance / (distance - q[:, 2]))[:, None] * q[:, :2] * [1, -1] + shift
+        fit = m.fit_landmarks(points, exact_points=True)
+        far = m.fit_landmarks(points, exact_points=True, camera="orthographic")
+        self.assertEqual(far.camera.distance, 0)
+        self.assertEqual(far.camera.focal_px, 0)
+        self.assertGreater(fit.camera.distance, 0)
+        self.assertAlmostEqual(fit.camera.distance / distance, 1, delta=0.2)
+        self.assertAlmostEqual(fit.camera.focal_px, fit.camera.scale * fit.camera.distance, places=6)
+        self.assertLess(fit.reprojection_error_px, 0.5 * far.reprojection_error_px)
+        np.testing.assert_allclose(fit.camera.project(face), points, atol=1.0)
+        given = m.fit_landmarks(points, exact_points=True, focal_px=scale * distance)
+        self.assertAlmostEqual(given.camera.focal_px, scale * distance, places=6)
+        with self.assertRaisesRegex(apathy.InputError, r"unknown camera 'fisheye' \(auto, orthographic or pinhole\)"):
+            m.fit_landmarks(points, camera="fisheye")
+        with self.assertRaisesRegex(apathy.InputError, "a focal length is given for the orthographic camera"):
+            m.fit_landmarks(points, camera="orthographic", focal_px=800)
+
     def test_same_shapes_and_messages_as_the_cli(self):
         obj = os.path.join(WORK, "synth.obj")
         subprocess.run([CLI, "synth", "--model", self.model_path, "--person", "q3", "--emotion", "disgust",

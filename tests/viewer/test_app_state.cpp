@@ -212,7 +212,7 @@ TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders 
     const fs::path dir = fs::temp_directory_path() / ("apathy_photo_panel_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     write_png(Image{320, 240, std::vector<uint8_t>(320 * 240 * 4, 128)}, (dir / "photo.png").string());
-    const OrthoCamera camera = OrthoCamera::from_angles(15, 0, 0, 1.2, {160, 130});
+    const PhotoCamera camera = PhotoCamera::from_angles(15, 0, 0, 1.2, {160, 130});
     const Eigen::VectorXd truth = cohort.data.shape(5, s.model->expression_index("surprise_4"));
     const auto& landmarks = s.model->landmarks.at("ibug68");
     const auto seen = visible_landmark_vertices(truth, landmarks, contour_candidates(*s.model, landmarks), camera);

@@ -41,7 +41,7 @@ struct PhotoFit {
     /// How the points are fitted: as a detector's by default (synthetic points that are the
     /// model's own vertices take exact_point_options()).
     LandmarkFitOptions fit_options;
-    OrthoCamera camera;
+    PhotoCamera camera;
     double reprojection_error_px = 0;
     Eigen::VectorXd fitted_shape;   ///< 3N: the source of the texture and of the edit
     Eigen::VectorXd fitted_person;  ///< the person coefficients the fit gave

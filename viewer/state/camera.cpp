@@ -61,21 +61,30 @@ void Camera::three_quarter() {
     pitch = glm::radians(8.0f);
 }
 
-void photo_view(const OrthoCamera& c, int photo_width, int photo_height, float scene_radius, glm::mat4& view, glm::mat4& projection) {
+void photo_view(const PhotoCamera& c, int photo_width, int photo_height, float scene_radius, glm::mat4& view, glm::mat4& projection) {
     const float distance = 10 * scene_radius, depth = 2 * scene_radius;
     view = glm::mat4(1.0f);
     for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 3; ++k) view[k][r] = static_cast<float>(c.rotation(r, k));  // glm is column-major
     view[3][2] = -distance;
-    // Pixels u = s x + tx, v = -s y + ty in camera coordinates, to NDC x = 2u/W - 1, y = 1 - 2v/H.
+    // Pixels u = s w x + tx, v = -s w y + ty in camera coordinates, w = 1 for the orthographic
+    // camera and d / (d - q.z) for the pinhole, q.z = z + distance: clip w = 1 / w, and NDC
+    // x = 2u/W - 1, y = 1 - 2v/H. Depth: NDC -1 at q.z = depth (near), +1 at q.z = -depth.
     const float W = static_cast<float>(photo_width), H = static_cast<float>(photo_height), s = static_cast<float>(c.scale);
-    projection = glm::mat4(1.0f);
+    const float kappa = c.perspective() ? static_cast<float>(1 / c.distance) : 0.0f;
+    const float range = c.perspective() ? std::min(depth, 0.9f * static_cast<float>(c.distance)) : depth;
+    const float x_offset = 2 * static_cast<float>(c.translation.x()) / W - 1, y_offset = 1 - 2 * static_cast<float>(c.translation.y()) / H;
+    projection = glm::mat4(0.0f);
+    projection[2][3] = -kappa;  // clip w = 1 - kappa q.z
+    projection[3][3] = 1 - kappa * distance;
     projection[0][0] = 2 * s / W;
-    projection[3][0] = 2 * static_cast<float>(c.translation.x()) / W - 1;
+    projection[2][0] = x_offset * projection[2][3];
+    projection[3][0] = x_offset * projection[3][3];
     projection[1][1] = 2 * s / H;
-    projection[3][1] = 1 - 2 * static_cast<float>(c.translation.y()) / H;
-    projection[2][2] = -1 / depth;
-    projection[3][2] = -distance / depth;
+    projection[2][1] = y_offset * projection[2][3];
+    projection[3][1] = y_offset * projection[3][3];
+    projection[2][2] = -1 / range;
+    projection[3][2] = -distance / range + kappa * range;
 }
 
 }  // namespace apathy::viewer

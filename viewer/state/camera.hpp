@@ -30,9 +30,9 @@ struct Camera {
     void three_quarter();
 };
 
-/// View and projection that show the model as a fitted scaled-orthographic camera saw it in a
-/// photo of photo_width x photo_height pixels (the viewport must have the photo's aspect).
+/// View and projection that show the model as a fitted photo camera (orthographic or pinhole) saw
+/// it in a photo of photo_width x photo_height pixels (the viewport must have the photo's aspect).
 /// The view puts the face far down -z so the shader's eye direction is the camera's.
-void photo_view(const OrthoCamera& camera, int photo_width, int photo_height, float scene_radius, glm::mat4& view, glm::mat4& projection);
+void photo_view(const PhotoCamera& camera, int photo_width, int photo_height, float scene_radius, glm::mat4& view, glm::mat4& projection);
 
 }  // namespace apathy::viewer

@@ -325,6 +325,10 @@ void photo_panel(AppState& s, UiContext& ui) {
     }
     const Eigen::Vector3d angles = s.photo.camera.yaw_pitch_roll();
     ImGui::TextWrapped("yaw %.1f  pitch %.1f  roll %.1f deg", angles[0], angles[1], angles[2]);
+    if (s.photo.camera.perspective())
+        ImGui::TextWrapped("pinhole camera: focal length %.0f px, %.0f mm away", s.photo.camera.focal_px(), s.photo.camera.distance);
+    else
+        ImGui::TextWrapped("orthographic camera (far from the lens)");
     ImGui::Text("reprojection error %.2f px", s.photo.reprojection_error_px);
     ImGui::TextWrapped("The sliders go on from the fitted face.");
 }

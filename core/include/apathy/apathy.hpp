@@ -37,6 +37,7 @@
 // apathy::photo: photos: face detection, landmark fits, the photo on the face
 #include "apathy/face_detection.hpp"
 #include "apathy/landmark_fit.hpp"
+#include "apathy/photo_camera.hpp"
 #include "apathy/photo_texture.hpp"
 
 // apathy::report: the paper's experiments, rank and lambda cross-validation, figures

@@ -16,7 +16,6 @@
 namespace apathy {
 namespace {
 
-constexpr double kDegrees = 180.0 / 3.141592653589793;
 constexpr int kContourPoints = 17;  // iBUG 0-16
 
 // W0 and M restricted to a list of vertices: 3 rows each, so any vertex's position for
@@ -45,17 +44,9 @@ struct VertexRows {
     }
 };
 
-// The 2 x 3 linear part of the camera.
-Eigen::Matrix<double, 2, 3> linear_part(const OrthoCamera& c) {
-    Eigen::Matrix<double, 2, 3> P;
-    P.row(0) = c.scale * c.rotation.row(0);
-    P.row(1) = -c.scale * c.rotation.row(1);
-    return P;
-}
-
 template <class Position>
 std::vector<int> choose_visible(Position&& position, const std::vector<int>& landmarks, const std::vector<std::vector<int>>& candidates,
-                                const OrthoCamera& camera) {
+                                const PhotoCamera& camera) {
     std::vector<int> chosen = landmarks;
     if (candidates.empty()) return chosen;
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
@@ -74,50 +65,6 @@ std::vector<int> choose_visible(Position&& position, const std::vector<int>& lan
 
 }  // namespace
 
-Eigen::Vector2d OrthoCamera::project(const Eigen::Vector3d& x) const { return linear_part(*this) * x + translation; }
-
-OrthoCamera OrthoCamera::from_angles(double yaw, double pitch, double roll, double scale, Eigen::Vector2d translation) {
-    OrthoCamera c;
-    c.rotation =
-        (Eigen::AngleAxisd(roll / kDegrees, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch / kDegrees, Eigen::Vector3d::UnitX()) *
-         Eigen::AngleAxisd(yaw / kDegrees, Eigen::Vector3d::UnitY()))
-            .toRotationMatrix();
-    c.scale = scale;
-    c.translation = std::move(translation);
-    return c;
-}
-
-Eigen::Vector3d OrthoCamera::yaw_pitch_roll() const {
-    const Eigen::Matrix3d& R = rotation;
-    // Row 2 of Rz Rx Ry is that of Rx Ry: (-cos p sin y, sin p, cos p cos y).
-    const double pitch = std::asin(std::clamp(R(2, 1), -1.0, 1.0));
-    const double yaw = std::atan2(-R(2, 0), R(2, 2));
-    const double roll = std::atan2(-R(0, 1), R(1, 1));
-    return Eigen::Vector3d(yaw, pitch, roll) * kDegrees;
-}
-
-OrthoCamera estimate_camera(const Eigen::Matrix3Xd& X, const Eigen::Matrix2Xd& x) {
-    const Eigen::Index n = X.cols();
-    if (n < 4 || x.cols() != n) throw Error("camera estimation needs 4 or more matching points");
-    // Affine camera x = A X + b by least squares, both image rows at once.
-    Eigen::MatrixXd design(n, 4);
-    design.leftCols(3) = X.transpose();
-    design.col(3).setOnes();
-    const Eigen::MatrixXd solution = design.colPivHouseholderQr().solve(x.transpose());  // 4 x 2
-    Eigen::Matrix<double, 2, 3> A = solution.topRows(3).transpose();
-    A.row(1) *= -1;  // undo the image's downward y: A = s R2
-    // Nearest scaled pair of orthonormal rows: A = U S V^T -> R2 = U V^T, s = mean of S.
-    Eigen::JacobiSVD<Eigen::Matrix<double, 2, 3>> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const Eigen::Matrix<double, 2, 3> R2 = svd.matrixU() * svd.matrixV().leftCols<2>().transpose();
-    OrthoCamera c;
-    c.rotation.row(0) = R2.row(0);
-    c.rotation.row(1) = R2.row(1);
-    c.rotation.row(2) = R2.row(0).cross(R2.row(1));
-    c.scale = svd.singularValues().mean();
-    c.translation = (x - linear_part(c) * X).rowwise().mean();
-    return c;
-}
-
 std::vector<std::vector<int>> contour_candidates(const Model& m, const std::vector<int>& landmarks) {
     if (landmarks.size() != 68) return {};
     const auto position = [&](int v) { return Eigen::Vector3d(m.hosvd().mean_shape.segment<3>(3 * static_cast<Eigen::Index>(v))); };
@@ -129,7 +76,7 @@ std::vector<std::vector<int>> contour_candidates(const Model& m, const std::vect
     }
     centre /= static_cast<double>(landmarks.size());
     const double height = std::max(high - low, 1e-12);
-    const double wedge = 3.0 / kDegrees;  // a quarter of the spacing of the 17 contour points
+    const double wedge = 3.0 * 3.141592653589793 / 180;  // a quarter of the spacing of the 17 contour points
     // Every vertex's angle and distance about the centre in front view, once for all 17 wedges.
     const Eigen::Index N = m.vertex_count();
     Eigen::ArrayXd angle(N), radius(N), depth(N);
@@ -164,7 +111,7 @@ std::vector<std::vector<int>> contour_candidates(const Model& m, const std::vect
 }
 
 std::vector<int> visible_landmark_vertices(const Eigen::VectorXd& shape, const std::vector<int>& landmarks,
-                                           const std::vector<std::vector<int>>& candidates, const OrthoCamera& camera) {
+                                           const std::vector<std::vector<int>>& candidates, const PhotoCamera& camera) {
     return choose_visible([&](int v) { return Eigen::Vector3d(shape.segment<3>(3 * static_cast<Eigen::Index>(v))); }, landmarks, candidates,
                           camera);
 }
@@ -212,21 +159,28 @@ std::vector<int> active_vertices(const std::vector<int>& landmarks, const std::v
     return active;
 }
 
-// With the camera fixed the projected landmarks are linear in the core coefficients k:
-// B k + (P W0 + t), so the data term is |B k - y|^2 with H = B^T B (each point's rows over its spread).
+// With the camera fixed the projected landmarks are linear in the core coefficients k for the
+// orthographic camera, and for the pinhole nearly so about the current shape (its Jacobian J at
+// each point): B k + offset, so the data term is |B k - y|^2 with H = B^T B (each point's rows
+// over its spread). Alternation re-linearises at every round.
 struct LinearisedPoints {
     Eigen::MatrixXd B, H;
     Eigen::VectorXd y;
-    void at(const OrthoCamera& camera, const std::vector<int>& vertices, const VertexRows& rows, const Eigen::Matrix2Xd& points,
-            const std::vector<double>& spread) {
+    void at(const PhotoCamera& camera, const std::vector<int>& vertices, const VertexRows& rows, const Eigen::VectorXd& current,
+            const Eigen::Matrix2Xd& points, const std::vector<double>& spread) {
         const Eigen::Index n = points.cols(), r = rows.basis.cols();
         B.resize(2 * n, r), H.resize(r, r), y.resize(2 * n);
-        Eigen::MatrixXd P(2, 3);  // dynamic, element by element: GCC 12 misreads a fixed 2x3's AVX-512 copy
-        for (int j = 0; j < 3; ++j) P(0, j) = camera.scale * camera.rotation(0, j), P(1, j) = -camera.scale * camera.rotation(1, j);
+        Eigen::MatrixXd J(2, 3);  // dynamic, element by element: GCC 12 misreads a fixed 2x3's AVX-512 copy
         for (Eigen::Index i = 0; i < n; ++i) {
-            const Eigen::Index s = 3 * rows.slot_of[static_cast<size_t>(vertices[static_cast<size_t>(i)])];
-            B.middleRows(2 * i, 2).noalias() = P * rows.basis.middleRows(s, 3);
-            y.segment<2>(2 * i) = points.col(i) - P * rows.mean.segment<3>(s) - camera.translation;
+            const int vertex = vertices[static_cast<size_t>(i)];
+            const Eigen::Index s = 3 * rows.slot_of[static_cast<size_t>(vertex)];
+            const Eigen::Vector3d x = rows.position(vertex, current);
+            const Eigen::Matrix<double, 2, 3> jacobian = camera.jacobian(x);
+            for (int a = 0; a < 2; ++a)
+                for (int b = 0; b < 3; ++b) J(a, b) = jacobian(a, b);
+            const Eigen::Vector2d offset = camera.project(x) - J * x;
+            B.middleRows(2 * i, 2).noalias() = J * rows.basis.middleRows(s, 3);
+            y.segment<2>(2 * i) = points.col(i) - J * rows.mean.segment<3>(s) - offset;
             B.middleRows(2 * i, 2) /= spread[static_cast<size_t>(i)];
             y.segment<2>(2 * i) /= spread[static_cast<size_t>(i)];
         }
@@ -247,83 +201,124 @@ const std::vector<int>& landmarks_of_points(const Model& m, const Eigen::Matrix2
     return set->second;
 }
 
-}  // namespace
+// One landmark fit's fixed parts: the points, their spreads and vertices, and the rows of the model
+// they read; `alternate` fits camera and shape in turn with one kind of camera.
+struct LandmarkProblem {
+    const Model& m;
+    const Eigen::Matrix2Xd& points;
+    const LandmarkFitOptions& o;
+    const std::vector<int>& landmarks;
+    std::vector<double> spread;
+    std::vector<std::vector<int>> candidates;
+    VertexRows rows;
+    double training_shapes;
 
-LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const LandmarkFitOptions& o) {
-    const std::vector<int>& landmarks = landmarks_of_points(m, points, o);
-    const std::vector<double> spread = point_spreads(o, landmarks.size());
-    const std::vector<std::vector<int>> candidates = o.slide_contour ? contour_candidates(m, landmarks) : std::vector<std::vector<int>>{};
-    const VertexRows rows(m, active_vertices(landmarks, candidates));
+    LandmarkProblem(const Model& model, const Eigen::Matrix2Xd& p, const LandmarkFitOptions& options)
+        : m(model),
+          points(p),
+          o(options),
+          landmarks(landmarks_of_points(model, p, options)),
+          spread(point_spreads(options, landmarks.size())),
+          candidates(options.slide_contour ? contour_candidates(model, landmarks) : std::vector<std::vector<int>>{}),
+          rows(model, active_vertices(landmarks, candidates)),
+          training_shapes(static_cast<double>(std::max(1, model.person_count() * model.expression_count()))) {}
 
-    const Eigen::Index n = points.cols(), r = m.hosvd().projected.cols();
-    const double training_shapes = static_cast<double>(std::max(1, m.person_count() * m.expression_count()));
-    LandmarkFit fit;
-    Eigen::VectorXd k = Eigen::VectorXd::Zero(r);  // the mean shape to begin with
-    Eigen::VectorXd current = rows.positions(k);
-    fit.vertices = landmarks;
-    auto landmark_positions = [&](const std::vector<int>& vertices) {
-        Eigen::Matrix3Xd X(3, n);
-        for (Eigen::Index i = 0; i < n; ++i) X.col(i) = rows.position(vertices[static_cast<size_t>(i)], current);
+    Eigen::Matrix3Xd positions(const std::vector<int>& vertices, const Eigen::VectorXd& current) const {
+        Eigen::Matrix3Xd X(3, points.cols());
+        for (Eigen::Index i = 0; i < points.cols(); ++i) X.col(i) = rows.position(vertices[static_cast<size_t>(i)], current);
         return X;
-    };
-    auto rms_error = [&]() {
-        const Eigen::Matrix3Xd X = landmark_positions(fit.vertices);
+    }
+    double rms_error(const LandmarkFit& fit, const Eigen::VectorXd& current) const {
+        const Eigen::Matrix3Xd X = positions(fit.vertices, current);
         double sum = 0;
-        for (Eigen::Index i = 0; i < n; ++i) sum += (fit.camera.project(X.col(i)) - points.col(i)).squaredNorm();
-        return std::sqrt(sum / static_cast<double>(n));
-    };
-    auto update_camera = [&]() {
-        fit.camera = estimate_camera(landmark_positions(fit.vertices), points);
+        for (Eigen::Index i = 0; i < points.cols(); ++i) sum += (fit.camera.project(X.col(i)) - points.col(i)).squaredNorm();
+        return std::sqrt(sum / static_cast<double>(points.cols()));
+    }
+    PhotoCamera camera_for(const Eigen::Matrix3Xd& X, bool pinhole) const {
+        return pinhole ? estimate_pinhole_camera(X, points, o.focal_px) : estimate_camera(X, points);
+    }
+    // This shape's best camera (and contour): it can only lower the error.
+    void update_camera(LandmarkFit& fit, const Eigen::VectorXd& current, bool pinhole) const {
+        fit.camera = camera_for(positions(fit.vertices, current), pinhole);
         if (candidates.empty()) return;
         fit.vertices = choose_visible([&](int v) { return rows.position(v, current); }, landmarks, candidates, fit.camera);
-        fit.camera = estimate_camera(landmark_positions(fit.vertices), points);
-    };
-
-    LinearisedPoints linear;
-    const Eigen::MatrixXd& H = linear.H;
-    auto linearise = [&](const OrthoCamera& camera, const std::vector<int>& vertices) {
-        linear.at(camera, vertices, rows, points, spread);
-    };
+        fit.camera = camera_for(positions(fit.vertices, current), pinhole);
+    }
     // A typical training shape's data term: the mean of |B k|^2 over the training rows,
     // trace(H) / (P E) since those k are orthonormal; the priors scale with it as in a dense
     // fit, times the options' weights for the detector's few, biased points.
-    auto prior_scale = [&](double weight) { return std::max(weight * H.trace() / training_shapes, 1e-300); };
-    // The contour points' switching between vertices makes the error not quite monotone: keep
-    // the best iterate. Alternation gains most in its first steps and then crawls along the
-    // camera-shape valley (0.2% an iteration on the cohort), so it stops below a 1% gain.
-    LandmarkFit best;
+    double prior_scale(const LinearisedPoints& linear, double weight) const {
+        return std::max(weight * linear.H.trace() / training_shapes, 1e-300);
+    }
+    LandmarkFit alternate(bool pinhole) const;
+    void read(LandmarkFit& fit) const;
+};
+
+// The contour points' switching between vertices makes the error not quite monotone: keep the
+// best iterate. Alternation gains most in its first steps and then crawls along the camera-shape
+// valley (0.2% an iteration on the cohort), so it stops below a 1% gain.
+LandmarkFit LandmarkProblem::alternate(bool pinhole) const {
+    LandmarkFit fit, best;
+    Eigen::VectorXd current = rows.positions(Eigen::VectorXd::Zero(m.hosvd().projected.cols()));  // the mean shape to begin with
+    fit.vertices = landmarks;
     best.reprojection_error_px = std::numeric_limits<double>::infinity();
-    update_camera();
+    Eigen::VectorXd best_current = current;
+    update_camera(fit, current, pinhole);
+    LinearisedPoints linear;
     for (fit.iterations = 1; fit.iterations <= o.max_iterations; ++fit.iterations) {
-        linearise(fit.camera, fit.vertices);
+        linear.at(fit.camera, fit.vertices, rows, current, points, spread);
         const Eigen::VectorXd g = linear.B.transpose() * linear.y;
         FitOptions unread;  // read once, at the best iterate
         unread.reading = FitReading::none;
-        fit.shape =
-            fit_reduced(m, {H, g, linear.y.squaredNorm(), prior_scale(o.person_prior_weight), prior_scale(o.expression_prior_weight)},
-                        o.method, unread);
-        k = core_kron(fit.shape.u2, fit.shape.u3);
-        current = rows.positions(k);
-        update_camera();  // this shape's best camera (and contour) can only lower the error
-        fit.reprojection_error_px = rms_error();
+        fit.shape = fit_reduced(m,
+                                {linear.H, g, linear.y.squaredNorm(), prior_scale(linear, o.person_prior_weight),
+                                 prior_scale(linear, o.expression_prior_weight)},
+                                o.method, unread);
+        current = rows.positions(core_kron(fit.shape.u2, fit.shape.u3));
+        update_camera(fit, current, pinhole);
+        fit.reprojection_error_px = rms_error(fit, current);
         const double gain = best.reprojection_error_px - fit.reprojection_error_px;
-        if (gain > 0) best = fit;
+        if (gain > 0) best = fit, best_current = current;
         if (gain < 1e-2 * fit.reprojection_error_px) break;
     }
     best.iterations = std::min(fit.iterations, o.max_iterations);
+    return best;
+}
+
+void LandmarkProblem::read(LandmarkFit& fit) const {
     if (o.star_reading && m.star().available) {
-        linearise(best.camera, best.vertices);
+        const Eigen::VectorXd current = rows.positions(core_kron(fit.shape.u2, fit.shape.u3));
+        LinearisedPoints linear;
+        linear.at(fit.camera, fit.vertices, rows, current, points, spread);
         const Eigen::VectorXd g = linear.B.transpose() * linear.y;
-        const PersonPrior prior = person_prior(m, prior_scale(o.person_prior_weight));
-        best.shape.reading =
-            read_expression(m, {H, g, linear.y.squaredNorm(), prior_scale(o.expression_prior_weight)}, best.shape.u2, &prior, o.anchor);
+        const PersonPrior prior = person_prior(m, prior_scale(linear, o.person_prior_weight));
+        fit.shape.reading = read_expression(m, {linear.H, g, linear.y.squaredNorm(), prior_scale(linear, o.expression_prior_weight)},
+                                            fit.shape.u2, &prior, o.anchor);
     } else {
-        best.shape.reading = read_star(m.star(), best.shape.u3);
+        fit.shape.reading = read_star(m.star(), fit.shape.u3);
     }
     const PersonSpread persons = person_spread(m);
-    best.head_distance = person_distance(persons, best.shape.u2);
-    best.farthest_training_person = persons.farthest;
-    return best;
+    fit.head_distance = person_distance(persons, fit.shape.u2);
+    fit.farthest_training_person = persons.farthest;
+}
+
+}  // namespace
+
+LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const LandmarkFitOptions& o) {
+    if (!(o.focal_px >= 0) || !std::isfinite(o.focal_px)) throw InputError("the focal length is not a positive number of pixels");
+    if (o.focal_px > 0 && o.camera == CameraModel::orthographic) throw InputError("a focal length is given for the orthographic camera");
+    const LandmarkProblem problem(m, points, o);
+    const bool pinhole = o.camera == CameraModel::pinhole || o.focal_px > 0;
+    LandmarkFit fit = problem.alternate(pinhole);
+    if (o.camera == CameraModel::automatic && !pinhole) {
+        // Both cameras: the pinhole kept only where it draws the points clearly closer.
+        LandmarkFit close = problem.alternate(true);
+        const double orthographic_error = fit.reprojection_error_px;
+        if (close.camera.perspective() && close.reprojection_error_px < (1 - o.pinhole_gain) * orthographic_error) fit = std::move(close);
+        fit.orthographic_error_px = orthographic_error;
+    }
+    problem.read(fit);
+    return fit;
 }
 
 namespace {
@@ -334,11 +329,16 @@ nlohmann::json landmark_fit_document(const Model& m, const LandmarkFit& fit, con
     for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) rotation[static_cast<size_t>(a)][static_cast<size_t>(b)] = fit.camera.rotation(a, b);
     const Eigen::Vector3d angles = fit.camera.yaw_pitch_roll();
-    j["camera"] = {{"model", "scaled orthographic: image = scale * [1 0 0; 0 -1 0] * rotation * X + translation"},
-                   {"rotation", rotation},
-                   {"yaw_pitch_roll_degrees", {angles[0], angles[1], angles[2]}},
-                   {"scale", fit.camera.scale},
-                   {"translation", {fit.camera.translation[0], fit.camera.translation[1]}}};
+    j["camera"] = {
+        {"model", fit.camera.perspective()
+                      ? "pinhole: image = scale * distance / (distance - q.z) * [1 0 0; 0 -1 0] * q + translation, q = rotation * X"
+                      : "scaled orthographic: image = scale * [1 0 0; 0 -1 0] * rotation * X + translation"},
+        {"rotation", rotation},
+        {"yaw_pitch_roll_degrees", {angles[0], angles[1], angles[2]}},
+        {"scale", fit.camera.scale},
+        {"translation", {fit.camera.translation[0], fit.camera.translation[1]}}};
+    if (fit.camera.perspective()) j["camera"]["distance"] = fit.camera.distance, j["camera"]["focal_px"] = fit.camera.focal_px();
+    if (fit.orthographic_error_px > 0) j["camera"]["orthographic_error_px"] = fit.orthographic_error_px;
     j["method"] = fit_method_name(fit.shape.method);
     j["person_coefficients"] = values_of(fit.shape.u2);
     j["expression_coefficients"] = values_of(fit.shape.u3);
@@ -402,6 +402,9 @@ LandmarkFitFile parse_landmark_fit(const std::string& text, const std::string& s
         const auto t = c.at("translation").get<std::vector<double>>();
         if (t.size() != 2) throw InputError(source, "camera.translation needs 2 numbers");
         out.camera.translation = {t[0], t[1]};
+        out.camera.distance = c.value("distance", 0.0);
+        if (!(out.camera.distance >= 0) || !std::isfinite(out.camera.distance))
+            throw InputError(source, "camera.distance is not a non-negative number");
         out.reprojection_error_px = j.value("reprojection_error_px", 0.0);
         out.emotion = j.value("emotion", std::string());
         out.strength = j.value("strength", 0.0);

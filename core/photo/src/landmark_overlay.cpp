@@ -18,7 +18,7 @@ Figure landmark_fit_overlay(const Model& m, const LandmarkFit& fit, const Eigen:
     std::vector<std::pair<int, int>> edges;
     for (Eigen::Index t = 0; t < m.faces.cols(); ++t) {
         const Eigen::Vector3d a = vertex(m.faces(0, t)), b = vertex(m.faces(1, t)), c = vertex(m.faces(2, t));
-        if ((fit.camera.rotation * (b - a).cross(c - a)).z() <= 0) continue;  // facing away from the camera
+        if (!fit.camera.faces_camera(a, (b - a).cross(c - a))) continue;
         for (int e = 0; e < 3; ++e) {
             const int i = m.faces(e, t), j = m.faces((e + 1) % 3, t);
             edges.push_back({std::min(i, j), std::max(i, j)});

@@ -108,7 +108,7 @@ void repair_specks(Image& image, const Image& photo, const PixelWindow& window, 
 
 }  // namespace
 
-std::vector<char> mouth_pixels(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, int width, int height) {
+std::vector<char> mouth_pixels(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, int width, int height) {
     const Raster raster = rasterize(shape, model.faces, camera, width, height);
     std::vector<char> out(raster.triangle.size(), 0);
     if (model.parts.empty()) return out;
@@ -127,7 +127,7 @@ std::vector<char> mouth_pixels(const Model& model, const Eigen::VectorXd& shape,
 struct PhotoEditor::State {
     const Model& model;
     Eigen::VectorXd fitted;
-    OrthoCamera camera;
+    PhotoCamera camera;
     Image photo;
     PhotoEditOptions options;
     PhotoView source;
@@ -136,7 +136,7 @@ struct PhotoEditor::State {
     const Raster& before = source.raster;  // the fitted face's
     int head_part = -1;
 
-    State(const Model& m, Eigen::VectorXd f, const OrthoCamera& c, Image p, const PhotoEditOptions& o)
+    State(const Model& m, Eigen::VectorXd f, const PhotoCamera& c, Image p, const PhotoEditOptions& o)
         : model(m),
           fitted((check_inputs(m, f, p, "photo edit"), std::move(f))),
           camera(c),
@@ -197,7 +197,7 @@ PixelWindow edit_window(const Raster& before, const Raster& target, int W, int H
 
 }  // namespace
 
-PhotoEditor::PhotoEditor(const Model& model, Eigen::VectorXd fitted, const OrthoCamera& camera, Image photo,
+PhotoEditor::PhotoEditor(const Model& model, Eigen::VectorXd fitted, const PhotoCamera& camera, Image photo,
                          const PhotoEditOptions& options)
     : state_(std::make_shared<const State>(model, std::move(fitted), camera, std::move(photo), options)) {}
 
@@ -294,12 +294,12 @@ Image PhotoEditor::edit(const Eigen::VectorXd& edited) const {
     return out;
 }
 
-PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const OrthoCamera& camera,
+PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const PhotoCamera& camera,
                               const Image& photo, const PhotoEditOptions& options) {
     return PhotoEditor(model, fitted, camera, photo, options).render(edited);
 }
 
-Image edit_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const OrthoCamera& camera,
+Image edit_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const PhotoCamera& camera,
                  const Image& photo, const PhotoEditOptions& options) {
     return PhotoEditor(model, fitted, camera, photo, options).edit(edited);
 }

@@ -150,7 +150,7 @@ Eigen::Vector3f PhotoLight::skin_at(const Eigen::Vector3f& n) const {
     return lit.cwiseMax(0.2f * ambient.cwiseMax(0.0f)).cwiseMin(1.0f);
 }
 
-Eigen::Matrix3Xf camera_normals(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const OrthoCamera& camera) {
+Eigen::Matrix3Xf camera_normals(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const PhotoCamera& camera) {
     Eigen::VectorXf normals;
     compute_vertex_normals(shape, faces, normals);
     const Eigen::Matrix3f rotation = camera.rotation.cast<float>();

@@ -21,7 +21,7 @@ struct PhotoLight {
 };
 
 /// Per-vertex unit normals of `shape` in the camera's frame (x right, y up, z towards the camera).
-Eigen::Matrix3Xf camera_normals(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const OrthoCamera& camera);
+Eigen::Matrix3Xf camera_normals(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const PhotoCamera& camera);
 
 struct FilledColours {
     Eigen::Matrix3Xf colour;            ///< 0..1 per vertex; for `material` vertices, the albedo ratio to skin (unlit)

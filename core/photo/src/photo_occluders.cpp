@@ -103,7 +103,7 @@ float median(std::vector<float> v) {
 
 }  // namespace
 
-std::vector<char> find_occluders(const Model& model, const Eigen::VectorXd& fitted, const OrthoCamera& camera, const Image& photo,
+std::vector<char> find_occluders(const Model& model, const Eigen::VectorXd& fitted, const PhotoCamera& camera, const Image& photo,
                                  double spread, double dark_share) {
     check_inputs(model, fitted, photo, "occluders");
     return find_occluders_in(model, PhotoView(model, fitted, camera, photo, PhotoVisibility{}, /*with_triangles=*/true), photo, spread,

@@ -130,13 +130,13 @@ void paint_atlas(const Model& model, const PhotoView& view, const Image& photo, 
 
 }  // namespace
 
-Raster rasterize(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const OrthoCamera& camera, int width, int height) {
+Raster rasterize(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const PhotoCamera& camera, int width, int height) {
     return rasterize_projected(project_vertices(shape, camera), faces, width, height);
 }
 
 int FaceTexture::seen_count() const { return static_cast<int>(std::count(seen.begin(), seen.end(), 1)); }
 
-FaceTexture extract_texture(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, const Image& photo,
+FaceTexture extract_texture(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, const Image& photo,
                             int tile_pixels, const PhotoVisibility& visibility) {
     check_inputs(model, shape, photo, "texture");
     const PhotoView view(model, shape, camera, photo, visibility, /*with_triangles=*/true);

@@ -7,24 +7,31 @@
 
 namespace apathy::photo_detail {
 
-Eigen::Matrix3Xf project_vertices(const Eigen::VectorXd& shape, const OrthoCamera& camera) {
+Eigen::Matrix3Xf project_vertices(const Eigen::VectorXd& shape, const PhotoCamera& camera) {
     const Eigen::Index n = shape.size() / 3;
     Eigen::Matrix3Xf out(3, n);
-    const Eigen::Matrix3d R = camera.scale * camera.rotation;
     for (Eigen::Index v = 0; v < n; ++v) {
-        const Eigen::Vector3d r = R * shape.segment<3>(3 * v);
-        out.col(v) << static_cast<float>(r.x() + camera.translation.x()), static_cast<float>(-r.y() + camera.translation.y()),
-            static_cast<float>(r.z());
+        const Eigen::Vector3d x = shape.segment<3>(3 * v);
+        const Eigen::Vector2d pixel = camera.project(x);
+        // Depth towards the camera in pixels at the origin's depth: the pinhole's rays are not
+        // parallel, but along each ray the order of the surfaces is that of q.z.
+        out.col(v) << static_cast<float>(pixel.x()), static_cast<float>(pixel.y()),
+            static_cast<float>(camera.scale * camera.rotation.row(2).dot(x));
     }
     return out;
 }
 
-std::vector<float> facing(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const OrthoCamera& camera) {
+std::vector<float> facing(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const PhotoCamera& camera) {
     Eigen::VectorXf normals;
     compute_vertex_normals(shape, faces, normals);
-    const Eigen::Vector3f axis = camera.rotation.row(2).transpose().cast<float>();
+    const Eigen::Vector3d axis = camera.rotation.row(2).transpose();
+    const Eigen::Vector3d eye = camera.rotation.transpose() * Eigen::Vector3d(0, 0, camera.distance);  // the pinhole's centre
     std::vector<float> out(static_cast<size_t>(normals.size() / 3));
-    for (size_t v = 0; v < out.size(); ++v) out[v] = std::abs(axis.dot(normals.segment<3>(3 * static_cast<Eigen::Index>(v))));
+    for (size_t v = 0; v < out.size(); ++v) {
+        const Eigen::Index i = 3 * static_cast<Eigen::Index>(v);
+        const Eigen::Vector3d towards = camera.perspective() ? Eigen::Vector3d((eye - shape.segment<3>(i)).normalized()) : axis;
+        out[v] = std::abs(static_cast<float>(towards.dot(normals.segment<3>(i).cast<double>())));
+    }
     return out;
 }
 
@@ -66,7 +73,7 @@ Eigen::Vector3f sample(const Image& photo, float x, float y) {
     return (1 - fy) * ((1 - fx) * pixel(x0, y0) + fx * pixel(x1, y0)) + fy * ((1 - fx) * pixel(x0, y1) + fx * pixel(x1, y1));
 }
 
-PhotoView::PhotoView(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, const Image& photo,
+PhotoView::PhotoView(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, const Image& photo,
                      const PhotoVisibility& v, bool with_triangles)
     : projected(project_vertices(shape, camera)),
       raster(rasterize_projected(projected, model.faces, photo.width, photo.height, /*depth_only=*/!with_triangles)),

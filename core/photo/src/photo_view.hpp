@@ -37,9 +37,9 @@ inline std::vector<char> grow_mask(const std::vector<char>& mask, int width, int
 }
 
 // Every vertex in the photo's pixels: x right, y down, depth towards the camera (all in pixels).
-Eigen::Matrix3Xf project_vertices(const Eigen::VectorXd& shape, const OrthoCamera& camera);
+Eigen::Matrix3Xf project_vertices(const Eigen::VectorXd& shape, const PhotoCamera& camera);
 // How steeply each vertex's surface faces the camera: |n . view axis|, 0 edge-on, 1 head-on.
-std::vector<float> facing(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const OrthoCamera& camera);
+std::vector<float> facing(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const PhotoCamera& camera);
 
 // Calls visit(x, y, weights) for every integer point (pixel centre) inside the 2D triangle, on
 // rows [row_begin, row_end) of a width x height grid. Threads that scan disjoint rows write
@@ -99,7 +99,7 @@ struct PhotoView {
 
     /// `with_triangles`: the raster keeps each pixel's triangle and weights too (for the occluders
     /// and the edit, which need them), not the depth alone.
-    PhotoView(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, const Image& photo, const PhotoVisibility& v,
+    PhotoView(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, const Image& photo, const PhotoVisibility& v,
               bool with_triangles = false);
 
     // A point at (x, y) with depth d is seen unless a surface lies in front of it at all four

@@ -16,7 +16,7 @@ uint8_t* pixel(Image& image, int x, int y) { return &image.rgba[(static_cast<siz
 
 }  // namespace
 
-Image planted_photo(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, int width, int height) {
+Image planted_photo(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, int width, int height) {
     Image photo{width, height, std::vector<uint8_t>(static_cast<size_t>(width) * height * 4, 255)};
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x) {
@@ -47,13 +47,13 @@ Image planted_photo(const Model& model, const Eigen::VectorXd& shape, const Orth
 
 namespace {
 
-Eigen::Vector2d landmark(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, int k) {
+Eigen::Vector2d landmark(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, int k) {
     return camera.project(shape.segment<3>(3 * model.landmarks.at("ibug68")[static_cast<size_t>(k)]));
 }
 
 }  // namespace
 
-std::vector<char> draw_marks(Image& photo, const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, bool brim) {
+std::vector<char> draw_marks(Image& photo, const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, bool brim) {
     std::vector<char> mark(static_cast<size_t>(photo.width) * photo.height, 0);
     auto paint = [&](int x, int y, const Eigen::Vector3i& c) {
         if (x < 0 || y < 0 || x >= photo.width || y >= photo.height) return;

@@ -163,7 +163,7 @@ TEST_CASE("reading a landmark fit: the built-in face's own expressions seen from
             for (const double strength : {2.0, 4.0})
                 for (const double yaw : {-30.0, 0.0, 30.0}) {
                     const Eigen::VectorXd shape = m.synthesize(person.u2, m.emotion_coefficients(line.emotion, strength));
-                    const OrthoCamera camera = OrthoCamera::from_angles(yaw, 8, -4, 2.0, {320, 260});
+                    const PhotoCamera camera = PhotoCamera::from_angles(yaw, 8, -4, 2.0, {320, 260});
                     const std::vector<int> seen = visible_landmark_vertices(shape, landmarks, candidates, camera);
                     Eigen::Matrix2Xd points(2, 68);
                     for (int i = 0; i < 68; ++i)

@@ -41,7 +41,7 @@ const Setup& setup() {
 
 // What a landmark detector reports for a shape under a camera: the landmarks' projections,
 // the jaw points at the silhouette, plus Gaussian pixel noise.
-Eigen::Matrix2Xd observe(const Model& m, const Eigen::VectorXd& shape, const OrthoCamera& camera, double noise_px, uint64_t seed) {
+Eigen::Matrix2Xd observe(const Model& m, const Eigen::VectorXd& shape, const PhotoCamera& camera, double noise_px, uint64_t seed) {
     const std::vector<int>& landmarks = m.landmarks.at("ibug68");
     const std::vector<int> seen = visible_landmark_vertices(shape, landmarks, contour_candidates(m, landmarks), camera);
     Random rng(seed);
@@ -70,14 +70,14 @@ double aligned_rms_mm(const Eigen::VectorXd& shape, const Eigen::VectorXd& truth
 
 TEST_CASE("scaled-orthographic camera from exact correspondences is recovered exactly") {
     const Model& m = setup().model;
-    const OrthoCamera truth = OrthoCamera::from_angles(25, -10, 5, 2.5, {320, 240});
+    const PhotoCamera truth = PhotoCamera::from_angles(25, -10, 5, 2.5, {320, 240});
     Eigen::Matrix3Xd X(3, 68);
     const auto& landmarks = m.landmarks.at("ibug68");
     for (int i = 0; i < 68; ++i)
         X.col(i) = m.hosvd().mean_shape.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)]));
     Eigen::Matrix2Xd x(2, 68);
     for (int i = 0; i < 68; ++i) x.col(i) = truth.project(X.col(i));
-    const OrthoCamera c = estimate_camera(X, x);
+    const PhotoCamera c = estimate_camera(X, x);
     CHECK(rotation_error_degrees(c.rotation, truth.rotation) < 1e-8);
     CHECK(c.scale == doctest::Approx(2.5).epsilon(1e-12));
     CHECK((c.translation - truth.translation).norm() < 1e-8);
@@ -107,7 +107,7 @@ TEST_CASE("a cohort face seen by a known camera (yaw -40..40 degrees) with 1 px 
         int read_as_happiness = 0;
         for (const double yaw : {-40.0, -20.0, 0.0, 20.0, 40.0}) {
             CAPTURE(yaw);
-            const OrthoCamera camera = OrthoCamera::from_angles(yaw, 8, -4, 2.0, {320, 260});
+            const PhotoCamera camera = PhotoCamera::from_angles(yaw, 8, -4, 2.0, {320, 260});
             const Eigen::Matrix2Xd points = observe(m, truth, camera, 1.0, 7);
             LandmarkFitOptions options = exact_point_options();  // the model's own vertices, 1 px noise,
             options.slide_contour = true;                        // the jaw's on the silhouette
@@ -154,7 +154,7 @@ TEST_CASE("landmark fit: wrong point counts, missing landmark sets and non-finit
 TEST_CASE("fit-landmarks results round-trip through RESULT.json") {
     const Setup& s = setup();
     const Model& m = s.model;
-    const OrthoCamera camera = OrthoCamera::from_angles(10, 0, 0, 2.0, {320, 260});
+    const PhotoCamera camera = PhotoCamera::from_angles(10, 0, 0, 2.0, {320, 260});
     const LandmarkFit fit = fit_landmarks(m, observe(m, s.cohort.data.shape(3, 0), camera, 0.5, 3));
     const LandmarkFitFile file = parse_landmark_fit(landmark_fit_json(m, fit), "r.json");
     CHECK((file.u2 - fit.shape.u2).norm() < 1e-12);

@@ -37,7 +37,7 @@ TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the fac
     const Model& model = real_face();
     const Eigen::VectorXd u2 = model.person_coefficients(7);
     const Eigen::VectorXd fitted = model.synthesize(u2, model.apathy_coefficients());
-    const OrthoCamera camera = OrthoCamera::from_angles(10, 0, 0, 2.2, {256, 300});
+    const PhotoCamera camera = PhotoCamera::from_angles(10, 0, 0, 2.2, {256, 300});
     Image photo = planted_photo(model, fitted, camera, 512, 600);
     const std::vector<char> mark = draw_marks(photo, model, fitted, camera);
     // The marks lying on the face's skin are what find_occluders must find.
@@ -90,7 +90,7 @@ TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the fac
 TEST_CASE("texture of a turned head: the hidden cheek from its mirror, the rest filled from the seen skin, never a dark default") {
     const Model& model = real_face();
     const Eigen::VectorXd shape = model.synthesize(model.person_coefficients(3), model.apathy_coefficients());
-    const OrthoCamera camera = OrthoCamera::from_angles(40, 0, 0, 2.0, {256, 280});
+    const PhotoCamera camera = PhotoCamera::from_angles(40, 0, 0, 2.0, {256, 280});
     const Image photo = planted_photo(model, shape, camera, 512, 560);
     const FaceTexture texture = extract_texture(model, shape, camera, photo, 0);
     REQUIRE(texture.source.size() == static_cast<size_t>(model.vertex_count()));

@@ -91,7 +91,7 @@ Image position_photo(int width, int height) {
 TEST_CASE("texture: the planted photo's colour where the face is seen, the part's material where it is not") {
     const Model& model = real_face();
     const Eigen::VectorXd shape = model.synthesize(model.person_coefficients(5), model.apathy_coefficients());  // lips closed
-    const OrthoCamera camera = OrthoCamera::from_angles(20, 5, 0, 1.6, {256, 256});
+    const PhotoCamera camera = PhotoCamera::from_angles(20, 5, 0, 1.6, {256, 256});
     const Image photo = position_photo(512, 512);
     const FaceTexture texture = extract_texture(model, shape, camera, photo);
     REQUIRE(texture.vertex_colours.cols() == model.vertex_count());
@@ -133,7 +133,7 @@ TEST_CASE("rasterize: the nearer of two overlapping triangles wins, pixel centre
         0, 0, 5, 10, 0, 5, 0, 10, 5;       // the same, nearer
     Eigen::Matrix3Xi faces(3, 2);
     faces << 0, 3, 1, 4, 2, 5;
-    const OrthoCamera camera = OrthoCamera::from_angles(0, 0, 0, 1, {0, 10});  // x right, y down from 10
+    const PhotoCamera camera = PhotoCamera::from_angles(0, 0, 0, 1, {0, 10});  // x right, y down from 10
     const Raster r = rasterize(shape, faces, camera, 12, 12);
     CHECK(r.at(1, 8) == 1);  // inside both: the nearer
     CHECK(r.at(11, 11) == -1);
@@ -245,7 +245,7 @@ TEST_CASE("textured OBJ: an atlas with vt where the model has UVs, per-vertex co
     const fs::path d = fs::temp_directory_path() / ("apathy_textured_" + std::to_string(::getpid()));
     fs::create_directories(d);
     const Image photo = position_photo(256, 256);
-    const OrthoCamera camera = OrthoCamera::from_angles(0, 0, 0, 0.8, {128, 128});
+    const PhotoCamera camera = PhotoCamera::from_angles(0, 0, 0, 0.8, {128, 128});
     const Model procedural = train_on_data("procedural");  // no UV layout
     const Eigen::VectorXd shape = procedural.synthesize(procedural.person_coefficients(0), procedural.apathy_coefficients());
     const FaceTexture plain = extract_texture(procedural, shape, camera, photo);

@@ -1,9 +1,11 @@
 #pragma once
-// Fitting to 2D landmarks on a photo (paper Sec. VI): a scaled-orthographic camera and the
-// person and expression coefficients, by alternating linear solves with the paper's priors.
+// Fitting to 2D landmarks on a photo (paper Sec. VI): a camera (scaled orthographic as the paper's,
+// or a pinhole for close-ups) and the person and expression coefficients, by alternating linear
+// solves with the paper's priors.
 #include "apathy/face_detection.hpp"
 #include "apathy/fit.hpp"
 #include "apathy/model.hpp"
+#include "apathy/photo_camera.hpp"
 #include "apathy/plot.hpp"
 #include "apathy/reading.hpp"
 
@@ -12,23 +14,6 @@
 #include <vector>
 
 namespace apathy {
-
-/// Image = s * [1 0 0; 0 -1 0] * R * X + t: model x right and y up, image y down; the face
-/// looks along +z towards the camera when R is the identity.
-struct OrthoCamera {
-    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-    double scale = 1;  ///< pixels per model unit
-    Eigen::Vector2d translation = Eigen::Vector2d::Zero();
-
-    Eigen::Vector2d project(const Eigen::Vector3d& x) const;
-    /// R = Rz(roll) Rx(pitch) Ry(yaw), degrees; yaw turns the face to the image's right.
-    static OrthoCamera from_angles(double yaw, double pitch, double roll, double scale, Eigen::Vector2d translation);
-    Eigen::Vector3d yaw_pitch_roll() const;  ///< degrees, the same convention
-};
-
-/// Least-squares scaled-orthographic camera for 3D points X (3 x n) seen at x (2 x n): the
-/// affine camera, then its nearest scaled rotation.
-OrthoCamera estimate_camera(const Eigen::Matrix3Xd& points3d, const Eigen::Matrix2Xd& points2d);
 
 struct LandmarkFitOptions {
     /// prop2 by default: its expression prior pulls towards apathy, where prop1's pulls towards
@@ -60,6 +45,15 @@ struct LandmarkFitOptions {
     std::vector<double> point_spread;
     bool equal_spreads = false;
     PersonAnchor anchor = PersonAnchor::prior;
+    CameraModel camera = CameraModel::automatic;
+    /// The pinhole's focal length in pixels when known (> 0: the pinhole, at this focal length).
+    double focal_px = 0;
+    /// `automatic` keeps the pinhole when its reprojection error is below (1 - pinhole_gain) times
+    /// the orthographic one's: a face far from the camera projects the same either way, and the
+    /// pinhole's one more unknown lowers the error a little on any points. Chosen on the photo
+    /// benchmark's close-ups and the labelled real photos (docs/PHOTO_BENCHMARK.md, "The camera"):
+    /// 5% keeps nearly all the close-ups' gain and the pinhole for 10 of the 68 real faces.
+    double pinhole_gain = 0.05;
 };
 
 /// Options for points that are the model's own landmark vertices projected with about a pixel of
@@ -75,10 +69,12 @@ LandmarkFitOptions exact_point_options();
 std::vector<double> ibug68_detector_spread();
 
 struct LandmarkFit {
-    OrthoCamera camera;
+    PhotoCamera camera;
     FitResult shape;                   ///< u2, u3, weights, nearest emotion and strength
     std::vector<int> vertices;         ///< the vertex matched to each landmark at the end
     double reprojection_error_px = 0;  ///< RMS over landmarks
+    /// `automatic`: the orthographic fit's error, whichever camera was kept (else 0).
+    double orthographic_error_px = 0;
     int iterations = 0;
     /// How typical the fitted head is (person_typicality.hpp): its apathy face's distance from
     /// the mean training person's, in the training persons' RMS distances; `farthest_training_person`
@@ -97,7 +93,7 @@ std::vector<std::vector<int>> contour_candidates(const Model& model, const std::
 /// The mesh vertex of each landmark as a detector sees it through `camera`: the fixed vertex,
 /// or for contour points the candidate that projects furthest outwards from the landmarks' centre.
 std::vector<int> visible_landmark_vertices(const Eigen::VectorXd& shape, const std::vector<int>& landmark_vertices,
-                                           const std::vector<std::vector<int>>& candidates, const OrthoCamera& camera);
+                                           const std::vector<std::vector<int>>& candidates, const PhotoCamera& camera);
 
 /// What RESULT.json of `apathy fit-landmarks` says about a fit beyond the fit itself: where the
 /// points came from, the detector's face, the photo, the textured mesh and the morph frames.
@@ -117,7 +113,7 @@ struct LandmarkFitRecord {
 std::string landmark_fit_json(const Model& model, const LandmarkFit& fit, const LandmarkFitRecord& record = {});
 std::string landmark_fits_json(const Model& model, const std::vector<std::pair<LandmarkFit, LandmarkFitRecord>>& fits);
 struct LandmarkFitFile {
-    OrthoCamera camera;
+    PhotoCamera camera;  ///< with its distance when the fit's camera was a pinhole
     Eigen::VectorXd u2, u3;
     double reprojection_error_px = 0;
     std::string emotion;

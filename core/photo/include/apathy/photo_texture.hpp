@@ -24,7 +24,7 @@ struct Raster {
     std::vector<float> depth;
     int at(int x, int y) const { return triangle[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)]; }
 };
-Raster rasterize(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const OrthoCamera& camera, int width, int height);
+Raster rasterize(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& faces, const PhotoCamera& camera, int width, int height);
 
 struct PhotoVisibility {
     /// A vertex is seen when no other surface is in front of it at its pixel (within
@@ -58,7 +58,7 @@ struct FaceTexture {
 /// kit's layout stacks on the face's tile; tile_pixels 0: no atlas). Occluders (find_occluders,
 /// strict) give no colour; what the photo never saw is filled (TextureSource): no dark default,
 /// no hair or background on the skin.
-FaceTexture extract_texture(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, const Image& photo,
+FaceTexture extract_texture(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, const Image& photo,
                             int tile_pixels = 512, const PhotoVisibility& visibility = {});
 
 /// Writes `path` (OBJ with vt where there is an atlas, per-vertex colours "v x y z r g b" where
@@ -96,7 +96,7 @@ constexpr char kInFrontOfFace = 1, kInFrontOfHead = 2;
 /// The edit's limits (the texture's are stricter): a dark hat's brim or hair is under 0.3 of the
 /// lit skin, a fold's shadow rarely.
 constexpr double kOccluderSpread = 6.0, kOccluderDarkShare = 0.25;
-std::vector<char> find_occluders(const Model& model, const Eigen::VectorXd& fitted, const OrthoCamera& camera, const Image& photo,
+std::vector<char> find_occluders(const Model& model, const Eigen::VectorXd& fitted, const PhotoCamera& camera, const Image& photo,
                                  double spread = kOccluderSpread, double dark_share = kOccluderDarkShare);
 
 /// A rectangle of pixels, [x0, x1) x [y0, y1).
@@ -122,7 +122,7 @@ struct PhotoRender {
 /// must outlive it; copies share their state.
 class PhotoEditor {
 public:
-    PhotoEditor(const Model& model, Eigen::VectorXd fitted, const OrthoCamera& camera, Image photo, const PhotoEditOptions& options = {});
+    PhotoEditor(const Model& model, Eigen::VectorXd fitted, const PhotoCamera& camera, Image photo, const PhotoEditOptions& options = {});
     /// The photo edited to `edited` (3N): see edit_photo.
     Image edit(const Eigen::VectorXd& edited) const;
     /// The re-render alone: see render_with_photo.
@@ -140,11 +140,11 @@ private:
 /// not (the mirror side, a smooth fill from the seen skin, or the part's material in the photo's
 /// light for an opened mouth), then blended into the photo (see PhotoEditOptions) wherever the
 /// face moves. Occluders keep their pixels exactly. `fitted == edited` returns the photo.
-Image edit_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const OrthoCamera& camera,
+Image edit_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const PhotoCamera& camera,
                  const Image& photo, const PhotoEditOptions& options = {});
 
 /// The edited face's re-render alone, before blending, and where it covers.
-PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const OrthoCamera& camera,
+PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const PhotoCamera& camera,
                               const Image& photo, const PhotoEditOptions& options = {});
 
 /// Holes and specks in an edit: the share of the changed pixels whose luminance lies far (more
@@ -155,6 +155,6 @@ PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted,
 double speckle_fraction(const Image& photo, const Image& edited, const std::vector<char>& ignored = {});
 /// Pixels where the shape seen through the camera shows the inside of its mouth, teeth or gums,
 /// and the two pixels beside them (the lips' inner edge).
-std::vector<char> mouth_pixels(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, int width, int height);
+std::vector<char> mouth_pixels(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, int width, int height);
 
 }  // namespace apathy

@@ -14,12 +14,12 @@ namespace apathy {
 /// The shape seen through the camera: each part in a plain colour of its own (skin, lips, eyes,
 /// mouth), shaded by how it faces the camera, with a faint fixed grain as real skin has, over a
 /// grey-green background.
-Image planted_photo(const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, int width, int height);
+Image planted_photo(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, int width, int height);
 
 /// Draws marks over the face (in place) and returns them as a per-pixel mask: a red ring round the
 /// left eye, a dark brown hat's brim over the top of the forehead (`brim`), a blue stroke across
 /// the right cheek. Needs the model's ibug68 landmarks.
-std::vector<char> draw_marks(Image& photo, const Model& model, const Eigen::VectorXd& shape, const OrthoCamera& camera, bool brim = true);
+std::vector<char> draw_marks(Image& photo, const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, bool brim = true);
 
 /// The share of the marks' pixels whose colour in `edited` is still the photo's.
 double mark_iou(const Image& photo, const Image& edited, const std::vector<char>& mark);
