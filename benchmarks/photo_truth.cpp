@@ -443,6 +443,7 @@ std::vector<Eigen::Matrix3Xf> photo_skins(const Model& model) {
     skin_fit.slide_contour = false;
     skin_fit.person_prior_weight = 3000;
     skin_fit.expression_prior_weight = 300;
+    skin_fit.camera = CameraModel::orthographic;
     for (const auto& [count, spread] : std::vector<std::pair<int, double>>{{17, 9}, {10, 5}, {9, 3}, {12, 3.5}, {20, 3}})
         skin_fit.point_spread.insert(skin_fit.point_spread.end(), static_cast<size_t>(count), spread);
     for (const std::string& name : kSkinPhotos) {
@@ -516,7 +517,7 @@ void print_mean_neutral_error(const Model& model, const PhotoSet& test, const st
 }
 
 // The close-up set through each camera: dlib's points, and the model's landmark vertices projected
-// through the true pinhole with 1 px noise (what the camera alone changes, without the
+// through the true pinhole, exact and with 1 px noise (what the camera alone changes, without the
 // detector's conventions).
 void print_camera_table(const Model& model, const PhotoSet& set, const std::vector<int>& face_vertices, const Options& options) {
     struct Camera {
@@ -542,8 +543,10 @@ void print_camera_table(const Model& model, const PhotoSet& set, const std::vect
     std::mt19937_64 random(7);
     std::normal_distribution<double> noise(0, 1);
     const FactoredDataset& data = set.cohort.data;
-    for (bool ideal : {false, true})
+    // Noise < 0: dlib's points; else the model's vertices with that much noise.
+    for (double ideal_noise_px : {-1.0, 0.0, 1.0})
         for (const Camera& camera : cameras) {
+            const bool ideal = ideal_noise_px >= 0;
             std::vector<double> reprojection, neutral_errors;
             int kept = 0, right = 0, strong = 0;
             for (const Sample& s : set.samples) {
@@ -554,7 +557,7 @@ void print_camera_table(const Model& model, const PhotoSet& set, const std::vect
                         points.col(i) =
                             s.camera.project(
                                 data.shape(s.person, s.expression).segment<3>(3 * model.landmarks.at("ibug68")[static_cast<size_t>(i)])) +
-                            Eigen::Vector2d(noise(random), noise(random));
+                            ideal_noise_px * Eigen::Vector2d(noise(random), noise(random));
                 LandmarkFitOptions o = ideal ? exact_point_options() : LandmarkFitOptions{};
                 o.camera = camera.model;
                 o.pinhole_gain = camera.gain;
@@ -569,9 +572,12 @@ void print_camera_table(const Model& model, const PhotoSet& set, const std::vect
                     neutral_errors.push_back(
                         aligned_error_mm(model.synthesize(fit.shape.u2, fit.shape.u3), data.shape(s.person, s.expression), face_vertices));
             }
-            std::printf("| %s | %s | %.2f | %d of %zu | %.0f%% | %.2f |\n", ideal ? "model's vertices + 1 px noise" : "dlib's",
-                        camera.name.c_str(), median(reprojection), kept, reprojection.size(), 100.0 * right / std::max(1, strong),
-                        median(neutral_errors));
+            const std::string points_name = !ideal ? std::string("dlib's")
+                                            : ideal_noise_px == 0
+                                                ? std::string("model's vertices, exact")
+                                                : "model's vertices + " + std::to_string(static_cast<int>(ideal_noise_px)) + " px noise";
+            std::printf("| %s | %s | %.2f | %d of %zu | %.0f%% | %.2f |\n", points_name.c_str(), camera.name.c_str(), median(reprojection),
+                        kept, reprojection.size(), 100.0 * right / std::max(1, strong), median(neutral_errors));
         }
 }
 

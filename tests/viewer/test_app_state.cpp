@@ -257,6 +257,25 @@ TEST_CASE("Fit photo panel: a photo with known landmarks is fitted, the sliders 
     CHECK(s.error.find("far.pts: point 1 at (") != std::string::npos);
     CHECK(s.photo.generation == generation);
     CHECK(s.photo.fitted);
+    // The same face near the lens: auto fits a pinhole, and choosing the orthographic camera fits
+    // the photo again with it.
+    PhotoCamera close = camera;
+    close.distance = 400;
+    for (int i = 0; i < 68; ++i)
+        points.col(i) = close.project(truth.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)])));
+    std::ofstream(dir / "close.pts") << pts_text(points);
+    s.error.clear();
+    open_photo(s, (dir / "photo.png").string(), (dir / "close.pts").string());
+    s.photo.fit_options.slide_contour = false;
+    fit_photo(s);
+    REQUIRE(s.error.empty());
+    CHECK(s.photo.camera.perspective());
+    const double pinhole_error = s.photo.reprojection_error_px;
+    const uint64_t before_refit = s.person_version;
+    set_photo_camera(s, CameraModel::orthographic);
+    CHECK(s.person_version > before_refit);
+    CHECK_FALSE(s.photo.camera.perspective());
+    CHECK(s.photo.reprojection_error_px > pinhole_error);
     fs::remove_all(dir);
 }
 

@@ -307,6 +307,12 @@ void fit_photo(AppState& s) {
     }
 }
 
+void set_photo_camera(AppState& s, CameraModel camera) {
+    if (s.photo.fit_options.camera == camera) return;
+    s.photo.fit_options.camera = camera;
+    if (s.photo.fitted) fit_photo(s);
+}
+
 void hide_photo(AppState& s) { s.photo.shown = false; }
 
 void choose_photo_face(AppState& s, int face) {

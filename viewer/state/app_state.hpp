@@ -146,9 +146,12 @@ std::string reading_text(const StarReading& r);
 // Photo actions: errors go to s.error and leave the state as it was.
 /// Loads a photo and its landmarks: from `pts_path` when given, else found with dlib.
 void open_photo(AppState& s, const std::string& image_path, const std::string& pts_path = "");
-/// Fits camera, person and expression to the photo's landmarks (prop1), shows the mesh over the
-/// photo, and sets the person and expression so the sliders go on from the fitted face.
+/// Fits camera, person and expression to the photo's landmarks (the fit options' method, prop2 by
+/// default), shows the mesh over the photo, and sets the person and expression so the sliders go
+/// on from the fitted face.
 void fit_photo(AppState& s);
+/// The photo fit's camera (auto, orthographic or pinhole); a fitted photo is fitted again with it.
+void set_photo_camera(AppState& s, CameraModel camera);
 /// Back to the orbit camera (the fitted person and expression stay).
 void hide_photo(AppState& s);
 /// Picks another of the photo's detected faces (its landmarks; fit again to use it).

@@ -282,6 +282,15 @@ void export_panel(AppState& s, UiContext& ui) {
     browse_button(ui, FileBrowser::Purpose::open_model);
 }
 
+// Which camera the fit uses; auto fits both and keeps the pinhole where the face is near the lens.
+void camera_combo(AppState& s) {
+    const CameraModel current = s.photo.fit_options.camera;
+    if (!ImGui::BeginCombo("camera", camera_model_name(current))) return;
+    for (CameraModel m : {CameraModel::automatic, CameraModel::orthographic, CameraModel::pinhole})
+        if (ImGui::Selectable(camera_model_name(m), m == current)) set_photo_camera(s, m);
+    ImGui::EndCombo();
+}
+
 void photo_panel(AppState& s, UiContext& ui) {
     if (!ImGui::CollapsingHeader("Fit photo", s.photo.points.cols() ? ImGuiTreeNodeFlags_DefaultOpen : 0)) return;
     path_field("photo", ui.photo_path);
@@ -310,6 +319,7 @@ void photo_panel(AppState& s, UiContext& ui) {
         }
     }
     ImGui::TextWrapped("%d landmarks (%s)", static_cast<int>(s.photo.points.cols()), s.photo.points_from.c_str());
+    camera_combo(s);
     if (!s.photo.fitted) return;
     ImGui::Checkbox("show over the photo", &s.photo.shown);
     same_line_if_fits(checkbox_width("textured"));
