@@ -464,6 +464,12 @@ int real_photo_table(const Model& model, const Options& options) {
         "| --- | --- | --- | --- | --- |\n",
         faces.size());
     print_real_photos(model, faces, LandmarkFitOptions{}, "the defaults");
+    for (const LandmarkReading reading : {LandmarkReading::points, LandmarkReading::face}) {
+        LandmarkFitOptions o;
+        o.reading = reading;
+        print_real_photos(model, faces, o,
+                          reading == LandmarkReading::points ? "the defaults, star" : "the defaults, the fitted face's star");
+    }
     for (double gain : options.pinhole_gains) {
         LandmarkFitOptions o;
         o.pinhole_gain = gain;
@@ -623,19 +629,23 @@ int main(int argc, char** argv) {
         const char* name;
         bool learned;
         Spread spread;
-        bool slide, star;
+        bool slide;
+        LandmarkReading reading;
         double ideal_noise_px = -1;
     };
-    const std::vector<Variant> variants = {{"ideal points, 2 px noise, coordinates", false, Spread::alike, false, false, 2},
-                                           {"ideal points, 2 px noise, star", false, Spread::alike, false, true, 2},
-                                           {"model's points, sliding jaw, coordinates", false, Spread::alike, true, false},
-                                           {"model's points, coordinates", false, Spread::alike, false, false},
-                                           {"model's points, group spreads, coordinates", false, Spread::groups, false, false},
-                                           {"model's points, group spreads, star", false, Spread::groups, false, true},
-                                           {"learned points, group spreads, coordinates", true, Spread::groups, false, false},
-                                           {"learned points, group spreads, star", true, Spread::groups, false, true},
-                                           {"learned points and spreads, coordinates", true, Spread::learned, false, false},
-                                           {"learned points and spreads, star", true, Spread::learned, false, true}};
+    using R = LandmarkReading;
+    const std::vector<Variant> variants = {{"ideal points, 2 px noise, coordinates", false, Spread::alike, false, R::coordinates, 2},
+                                           {"ideal points, 2 px noise, star", false, Spread::alike, false, R::points, 2},
+                                           {"ideal points, 2 px noise, the fitted face's star", false, Spread::alike, false, R::face, 2},
+                                           {"model's points, sliding jaw, coordinates", false, Spread::alike, true, R::coordinates},
+                                           {"model's points, coordinates", false, Spread::alike, false, R::coordinates},
+                                           {"model's points, group spreads, coordinates", false, Spread::groups, false, R::coordinates},
+                                           {"model's points, group spreads, star", false, Spread::groups, false, R::points},
+                                           {"model's points, group spreads, the fitted face's star", false, Spread::groups, false, R::face},
+                                           {"learned points, group spreads, coordinates", true, Spread::groups, false, R::coordinates},
+                                           {"learned points, group spreads, star", true, Spread::groups, false, R::points},
+                                           {"learned points and spreads, coordinates", true, Spread::learned, false, R::coordinates},
+                                           {"learned points and spreads, star", true, Spread::learned, false, R::points}};
     const std::vector<int> original = model.landmarks.at("ibug68");
     const LandmarkFitOptions defaults;
     const std::vector<double> person_weights =
@@ -653,7 +663,7 @@ int main(int argc, char** argv) {
                 fit_options.person_prior_weight = person_weight;
                 fit_options.expression_prior_weight = expression_weight;
                 fit_options.slide_contour = v.slide;
-                fit_options.star_reading = v.star;
+                fit_options.reading = v.reading;
                 if (v.spread == Spread::alike) fit_options.point_spread.assign(68, 1.0);
                 if (v.spread == Spread::learned) fit_options.point_spread = learned.spread;
                 print_score(model, test, face_vertices, fit_options, v.name, v.ideal_noise_px);

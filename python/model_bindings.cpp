@@ -197,7 +197,7 @@ void bind_landmark_fit(py::module_& m) {
             "How far the face lies off its nearest line, over its distance from apathy.")
         .def_property_readonly(
             "clarity", [](const PhotoFit& f) { return clarity_text(f.result.shape.reading); },
-            "'clear', 'neutral', 'between' or 'unclear'; 'not measured' for the default reading in coordinates (star_reading off).")
+            "'clear', 'neutral', 'between' or 'unclear'; 'not measured' for a reading in coordinates.")
         .def_property_readonly(
             "reading", [](const PhotoFit& f) { return describe_reading(f.result.shape.reading); }, "What the face reads as.")
         .def_property_readonly(

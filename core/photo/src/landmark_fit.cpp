@@ -286,7 +286,9 @@ LandmarkFit LandmarkProblem::alternate(bool pinhole) const {
 }
 
 void LandmarkProblem::read(LandmarkFit& fit) const {
-    if (o.star_reading && m.star().available) {
+    if (o.reading == LandmarkReading::face && m.star().available) {
+        fit.shape.reading = read_face(m, fit.shape.u2, fit.shape.u3);
+    } else if (o.reading == LandmarkReading::points && m.star().available) {
         const Eigen::VectorXd current = rows.positions(core_kron(fit.shape.u2, fit.shape.u3));
         LinearisedPoints linear;
         linear.at(fit.camera, fit.vertices, rows, current, points, spread);

@@ -164,19 +164,28 @@ TEST_CASE("fit-landmarks results round-trip through RESULT.json") {
     CHECK(file.reprojection_error_px == fit.reprojection_error_px);
     // The default reading is the nearest half-line in expression coordinates: it says which line
     // and how strong, and that it did not measure how far off the star the face is. Read in the
-    // shape's metric (star_reading), it did.
+    // points' metric or from the fitted face, it did.
     const nlohmann::json coordinates = nlohmann::json::parse(landmark_fit_json(m, fit));
     CHECK(coordinates["emotion"] == fit.shape.reading.emotion);
     CHECK(coordinates["clarity"] == "not measured");
     CHECK(coordinates["off_star"].is_null());
     CHECK(coordinates["nearest_lines"].size() == 1);
     LandmarkFitOptions on_star;
-    on_star.star_reading = true;
+    on_star.reading = LandmarkReading::points;
     const LandmarkFit star_fit = fit_landmarks(m, observe(m, s.cohort.data.shape(3, 0), camera, 0.5, 3), on_star);
     const nlohmann::json star = nlohmann::json::parse(landmark_fit_json(m, star_fit));
     CHECK(star["off_star"].is_number());
     CHECK(star["clarity"] != "not measured");
     CHECK(star["nearest_lines"].size() == 2);
+    // Read from the fitted face: the viewer's reading of that face, off_star measured.
+    LandmarkFitOptions from_face;
+    from_face.reading = LandmarkReading::face;
+    const LandmarkFit face_fit = fit_landmarks(m, observe(m, s.cohort.data.shape(3, 0), camera, 0.5, 3), from_face);
+    const StarReading viewer_reading = read_face(m, face_fit.shape.u2, face_fit.shape.u3);
+    CHECK(face_fit.shape.reading.line == viewer_reading.line);
+    CHECK(face_fit.shape.reading.strength == doctest::Approx(viewer_reading.strength));
+    CHECK(face_fit.shape.reading.off_star_measured);
+    CHECK(nlohmann::json::parse(landmark_fit_json(m, face_fit))["off_star"].is_number());
     CHECK_THROWS_WITH_AS(parse_landmark_fit("{\"camera\": 1}", "bad.json"), doctest::Contains("bad.json: not a fit-landmarks result"),
                          InputError);
 }

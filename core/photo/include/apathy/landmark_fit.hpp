@@ -15,6 +15,13 @@
 
 namespace apathy {
 
+/// How a landmark fit's expression is read. `coordinates`: the nearest half-line to the fitted
+/// expression coordinates (nothing measured off the star). `points`: off the star in the points'
+/// own metric, with the person as LandmarkFitOptions::anchor says. `face`: off the star from the
+/// fitted face itself (read_face: each line's best position at the fitted person, in the dense
+/// shape's metric), so that how far it lies off the star is measured.
+enum class LandmarkReading { coordinates, points, face };
+
 struct LandmarkFitOptions {
     /// prop2 by default: its expression prior pulls towards apathy, where prop1's pulls towards
     /// the mean training expression; on the labelled real photos prop1 (3000 / 300) read 15 of 17
@@ -34,10 +41,8 @@ struct LandmarkFitOptions {
     /// labelled real photos.
     double person_prior_weight = 3000;
     double expression_prior_weight = 30;
-    /// How the expression is read (reading.hpp): off the star in the points' own metric, with the
-    /// person as `anchor` says, or (`star_reading` false) from the fitted expression coordinates
-    /// by the nearest half-line.
-    bool star_reading = false;
+    /// How the expression is read (reading.hpp).
+    LandmarkReading reading = LandmarkReading::coordinates;
     /// Each point's expected error relative to the others': a detector places the eye corners
     /// more surely than the jaw line, so each point's residual is divided by its own. Empty: a
     /// 68-point set takes ibug68_detector_spread() unless `equal_spreads`; any other set weighs
