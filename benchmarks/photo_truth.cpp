@@ -587,42 +587,10 @@ void print_camera_table(const Model& model, const PhotoSet& set, const std::vect
         }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-    const Options options = parse(argc, argv);
-    if (!face_detection_available()) {
-        std::fprintf(stderr, "apathy_photo_truth: this build has no dlib\n");
-        return 2;
-    }
-    Model model = load_source("builtin");
-    std::vector<int> face_vertices = model.parts.vertices_of("skin");
-    const std::vector<int> lips = model.parts.vertices_of("lips");
-    face_vertices.insert(face_vertices.end(), lips.begin(), lips.end());
-
-    const std::vector<Eigen::Matrix3Xf> skins = photo_skins(model);
-    const PersonSpread spread = person_spread(model);
-    std::printf("training persons: farthest at %.2f x their RMS distance from the mean person (%.2f mm per vertex)\n", spread.farthest,
-                spread.rms_mm / std::sqrt(static_cast<double>(model.vertex_count())));
-
-    if (options.real_photos) return real_photo_table(model, options);
-    if (options.close_up_mm > 0) {
-        const PhotoSet close = make_photo_set(model, skins, options, 2027, options.save);
-        print_camera_table(model, close, face_vertices, options);
-        return 0;
-    }
-    const PhotoSet test = make_photo_set(model, skins, options, 2027, options.save);
-    std::printf("test: %zu images of %d unseen persons (seed 2027), dlib found %d faces\n", test.samples.size(),
-                test.cohort.data.person_count(), test.found);
-    print_correspondence(model, test);
-    LearnedLandmarks learned;
-    if (options.learn_landmarks) {
-        // Learned on another draw than the one scored.
-        const PhotoSet learning = make_photo_set(model, skins, options, 4049, "");
-        learned = learn_landmarks(model, learning, face_vertices);
-        if (!options.save.empty()) save_landmark_sets(model, learned, skins, options.save);
-    }
-    print_mean_neutral_error(model, test, face_vertices);
+// The scores of the defaults and of every variant of points, spreads, jaw and reading, at the
+// weights asked for.
+void print_variants(Model& model, const PhotoSet& test, const std::vector<int>& face_vertices, const LearnedLandmarks& learned,
+                    const Options& options) {
     print_score_header();
     enum class Spread { alike, groups, learned };
     struct Variant {
@@ -669,6 +637,45 @@ int main(int argc, char** argv) {
                 print_score(model, test, face_vertices, fit_options, v.name, v.ideal_noise_px);
             }
     }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Options options = parse(argc, argv);
+    if (!face_detection_available()) {
+        std::fprintf(stderr, "apathy_photo_truth: this build has no dlib\n");
+        return 2;
+    }
+    Model model = load_source("builtin");
+    std::vector<int> face_vertices = model.parts.vertices_of("skin");
+    const std::vector<int> lips = model.parts.vertices_of("lips");
+    face_vertices.insert(face_vertices.end(), lips.begin(), lips.end());
+
+    const std::vector<Eigen::Matrix3Xf> skins = photo_skins(model);
+    const PersonSpread spread = person_spread(model);
+    std::printf("training persons: farthest at %.2f x their RMS distance from the mean person (%.2f mm per vertex)\n", spread.farthest,
+                spread.rms_mm / std::sqrt(static_cast<double>(model.vertex_count())));
+
+    if (options.real_photos) return real_photo_table(model, options);
+    if (options.close_up_mm > 0) {
+        const PhotoSet close = make_photo_set(model, skins, options, 2027, options.save);
+        print_camera_table(model, close, face_vertices, options);
+        return 0;
+    }
+    const PhotoSet test = make_photo_set(model, skins, options, 2027, options.save);
+    std::printf("test: %zu images of %d unseen persons (seed 2027), dlib found %d faces\n", test.samples.size(),
+                test.cohort.data.person_count(), test.found);
+    print_correspondence(model, test);
+    LearnedLandmarks learned;
+    if (options.learn_landmarks) {
+        // Learned on another draw than the one scored.
+        const PhotoSet learning = make_photo_set(model, skins, options, 4049, "");
+        learned = learn_landmarks(model, learning, face_vertices);
+        if (!options.save.empty()) save_landmark_sets(model, learned, skins, options.save);
+    }
+    print_mean_neutral_error(model, test, face_vertices);
+    print_variants(model, test, face_vertices, learned, options);
     std::printf("\nmisread at levels 3-4 (truth -> read: count), per variant and weight:\n");
     for (const std::string& line : g_confusions) std::printf("%s\n", line.c_str());
     return 0;

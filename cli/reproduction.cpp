@@ -231,7 +231,9 @@ Claim landmark_claim(const Model& m, const ShapeOf& shape_of) {
             Eigen::Matrix2Xd points(2, points3d.cols());
             for (Eigen::Index v = 0; v < points.cols(); ++v)
                 points.col(v) = camera.project(points3d.col(v)) + Eigen::Vector2d(noise.normal(), noise.normal());
-            const LandmarkFit fit = fit_landmarks(m, points, exact_point_options());
+            LandmarkFitOptions options = exact_point_options();
+            options.camera = CameraModel::orthographic;  // the paper's camera, which drew these points
+            const LandmarkFit fit = fit_landmarks(m, points, options);
             fit_error[static_cast<size_t>(i)].push_back(aligned_error(m.synthesize(fit.shape.u2, fit.shape.u3), shape));
             if (label.is_neutral()) {
                 // The morph from the neutral's fit to each emotion's level 4 against the person's own.
