@@ -48,6 +48,9 @@ struct View {
     double yaw, pitch;
     int light;
 };
+constexpr int kSize = 480;  // the renders' width and height
+// What the command line sets for a photo of the renders' size: the focal length's least estimate.
+const double kLeastFocalPx = least_focal_px(kSize, kSize);
 // Yaw -40..40 and pitch -20..20 degrees, three lights: front, a key light from the upper left, and
 // one from above (as a ceiling lamp).
 const std::array<Eigen::Vector3f, 3> kLights = {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(-0.55f, 0.35f, 0.76f).normalized(),
@@ -225,7 +228,6 @@ PhotoSet make_photo_set(const Model& model, const std::vector<Eigen::Matrix3Xf>&
     const FactoredDataset& data = set.cohort.data;
     const std::vector<int>& landmark_vertices = model.landmarks.at("ibug68");
     const std::vector<View> views = all_views();
-    constexpr int kSize = 480;
     for (int p = 0; p < data.person_count(); ++p)
         for (int e = 0; e < data.expression_count(); ++e) {
             const Eigen::VectorXd shape = data.shape(p, e);
@@ -364,7 +366,9 @@ void print_score(const Model& model, const PhotoSet& set, const std::vector<int>
                     s.camera.project(
                         data.shape(s.person, s.expression).segment<3>(3 * model.landmarks.at("ibug68")[static_cast<size_t>(i)])) +
                     Eigen::Vector2d(noise(random), noise(random));
-        const LandmarkFit fit = fit_landmarks(model, points, fit_options);
+        LandmarkFitOptions with_size = fit_options;
+        with_size.least_focal_px = kLeastFocalPx;
+        const LandmarkFit fit = fit_landmarks(model, points, with_size);
         const StarReading& r = fit.shape.reading;
         const bool read_neutral = r.clarity == Clarity::neutral;
         const bool right = label.is_neutral() ? read_neutral : (!read_neutral && r.emotion == label.emotion);
@@ -401,6 +405,7 @@ void print_score(const Model& model, const PhotoSet& set, const std::vector<int>
 struct LabelledPoints {
     std::string label;
     Eigen::Matrix2Xd points;
+    int width, height;  // the photo's
 };
 std::vector<LabelledPoints> labelled_photo_points() {
     std::ifstream in(std::string(APATHY_SOURCE_DIR) + "/tests/photos/expressions.csv");
@@ -413,7 +418,7 @@ std::vector<LabelledPoints> labelled_photo_points() {
         for (std::string field; std::getline(fields, field, ',');) f.push_back(field);
         auto& [photo, boxes] = photos[f[0]];
         if (photo.width == 0) photo = read_image(kPhotoFolder + f[0]), boxes = detect_faces(photo, f[0]);
-        out.push_back({f[6], face_landmarks(photo, boxes, std::stoi(f[1]), f[0]).landmarks});
+        out.push_back({f[6], face_landmarks(photo, boxes, std::stoi(f[1]), f[0]).landmarks, photo.width, photo.height});
     }
     return out;
 }
@@ -422,7 +427,9 @@ void print_real_photos(const Model& model, const std::vector<LabelledPoints>& fa
     int smiles = 0, smiles_read = 0, neutrals = 0, neutrals_weak = 0, pinholes = 0;
     double smile_strength = 0;
     for (const LabelledPoints& face : faces) {
-        const LandmarkFit fit = fit_landmarks(model, face.points, options);
+        LandmarkFitOptions with_size = options;
+        with_size.least_focal_px = least_focal_px(face.width, face.height);
+        const LandmarkFit fit = fit_landmarks(model, face.points, with_size);
         const StarReading& r = fit.shape.reading;
         pinholes += fit.camera.perspective();
         if (face.label == "smile")
@@ -567,6 +574,7 @@ void print_camera_table(const Model& model, const PhotoSet& set, const std::vect
                 LandmarkFitOptions o = ideal ? exact_point_options() : LandmarkFitOptions{};
                 o.camera = camera.model;
                 o.pinhole_gain = camera.gain;
+                o.least_focal_px = kLeastFocalPx;
                 if (camera.true_focal) o.focal_px = s.camera.focal_px();
                 const LandmarkFit fit = fit_landmarks(model, points, o);
                 reprojection.push_back(fit.reprojection_error_px);

@@ -185,6 +185,7 @@ int fit_photo(const Options& o) {
     options.slide_contour = o.slide_contour;
     options.camera = parse_camera_model(o.camera);
     options.focal_px = o.focal_px;
+    if (photo.width > 0) options.least_focal_px = least_focal_px(photo.width, photo.height);
     std::vector<std::pair<LandmarkFit, LandmarkFitRecord>> results;
     Image overlay = photo;
     if (!o.overlay.empty() && photo.width == 0) {  // no photo: a white canvas that holds the points

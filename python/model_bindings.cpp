@@ -321,7 +321,8 @@ void bind_model_files(py::class_<Model, ModelPtr>& model_class) {
         .def(
             "fit_landmarks",
             [](const Model& model, const DoubleArray& points, const std::optional<std::string>& method, const std::string& landmark_set,
-               bool slide_contour, bool exact_points, const std::string& camera, double focal_px) {
+               bool slide_contour, bool exact_points, const std::string& camera, double focal_px,
+               const std::optional<std::pair<int, int>>& image_size) {
                 const auto it = model.landmarks.find(landmark_set);
                 if (it == model.landmarks.end()) throw InputError("this model has no landmark set '" + landmark_set + "'");
                 const auto values = matrix_values(points, static_cast<py::ssize_t>(it->second.size()), 2, "fit_landmarks: points");
@@ -332,6 +333,7 @@ void bind_model_files(py::class_<Model, ModelPtr>& model_class) {
                 options.slide_contour = slide_contour;
                 options.camera = parse_camera_model(camera);
                 options.focal_px = focal_px;
+                if (image_size) options.least_focal_px = least_focal_px(image_size->first, image_size->second);
                 py::gil_scoped_release unlocked;
                 PhotoFit fit{fit_landmarks(model, image_points, options), {}};
                 fit.shape = named_fit(FitResult(fit.result.shape));
@@ -339,6 +341,7 @@ void bind_model_files(py::class_<Model, ModelPtr>& model_class) {
             },
             py::arg("points"), py::arg("method") = py::none(), py::kw_only(), py::arg("landmark_set") = "ibug68",
             py::arg("slide_contour") = false, py::arg("exact_points") = false, py::arg("camera") = "auto", py::arg("focal_px") = 0.0,
+            py::arg("image_size") = py::none(),
             R"(Fits a camera and the face to 2D landmarks on a photo: (68, 2) pixels, y down, in iBUG order.
 
 method: "prop2" (the default: the expression's prior pulls towards apathy) or "prop1" (the default
@@ -346,7 +349,8 @@ with exact_points). The priors suit a detector's points (dlib's, or a hand's in 
 is for synthetic points that are the model's own landmark vertices projected: light priors, every
 point alike. camera: "auto" (the default: the pinhole where it draws the points clearly closer than the
 orthographic camera, as for a face near the lens), "orthographic" or "pinhole"; focal_px > 0 gives the
-pinhole's focal length. Returns a LandmarkFit: camera (rotation, scale, translation, distance, focal_px, yaw_pitch_roll, project),
+pinhole's focal length; image_size (width, height) keeps an estimated focal length to a field of view of
+at most 90 degrees across the photo's longer side. Returns a LandmarkFit: camera (rotation, scale, translation, distance, focal_px, yaw_pitch_roll, project),
 the face's person_weights, expression_coefficients, emotion, strength, reprojection_error_px and
 head_distance.)")
         .def(

@@ -210,6 +210,10 @@ class PlantedModel(unittest.TestCase):
         np.testing.assert_allclose(fit.camera.project(face), points, atol=1.0)
         given = m.fit_landmarks(points, exact_points=True, focal_px=scale * distance)
         self.assertAlmostEqual(given.camera.focal_px, scale * distance, places=6)
+        # A photo this size keeps the estimate at a 90-degree view or narrower: half its longer side.
+        least = 2 * scale * distance
+        kept = m.fit_landmarks(points, exact_points=True, camera="pinhole", image_size=(int(2 * least), 100))
+        self.assertAlmostEqual(kept.camera.focal_px, int(2 * least) / 2, delta=1e-6 * least)
         with self.assertRaisesRegex(apathy.InputError, r"unknown camera 'fisheye' \(auto, orthographic or pinhole\)"):
             m.fit_landmarks(points, camera="fisheye")
         with self.assertRaisesRegex(apathy.InputError, "a focal length is given for the orthographic camera"):

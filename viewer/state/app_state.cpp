@@ -284,7 +284,9 @@ void fit_photo(AppState& s) {
         return;
     }
     try {
-        const LandmarkFit fit = fit_landmarks(*s.model, s.photo.points, s.photo.fit_options);
+        LandmarkFitOptions options = s.photo.fit_options;
+        options.least_focal_px = least_focal_px(s.photo.image.width, s.photo.image.height);
+        const LandmarkFit fit = fit_landmarks(*s.model, s.photo.points, options);
         s.photo.camera = fit.camera;
         s.photo.reprojection_error_px = fit.reprojection_error_px;
         s.photo.fitted = s.photo.shown = true;

@@ -235,7 +235,7 @@ struct LandmarkProblem {
         return std::sqrt(sum / static_cast<double>(points.cols()));
     }
     PhotoCamera camera_for(const Eigen::Matrix3Xd& X, bool pinhole) const {
-        return pinhole ? estimate_pinhole_camera(X, points, o.focal_px) : estimate_camera(X, points);
+        return pinhole ? estimate_pinhole_camera(X, points, o.focal_px, o.least_focal_px) : estimate_camera(X, points);
     }
     // This shape's best camera (and contour): it can only lower the error.
     void update_camera(LandmarkFit& fit, const Eigen::VectorXd& current, bool pinhole) const {

@@ -94,6 +94,7 @@ struct PinholeProblem {
     PhotoCamera start;
     double focal_px;  // > 0: given, and the distance follows from the scale
     double depth_extent;
+    double least_focal_px;  // an estimated focal length stays at or above it
 
     int unknowns() const { return focal_px > 0 ? 6 : 7; }
     PhotoCamera camera(const Eigen::VectorXd& p) const {
@@ -102,7 +103,7 @@ struct PinholeProblem {
         if (w.norm() > 0) c.rotation = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * start.rotation;
         c.scale = start.scale * std::exp(p[3]);
         c.translation = start.translation + p.segment<2>(4);
-        const double kappa = focal_px > 0 ? c.scale / focal_px : p[6];
+        const double kappa = focal_px > 0 ? c.scale / focal_px : least_focal_px > 0 ? std::min(p[6], c.scale / least_focal_px) : p[6];
         c.distance = kappa > 0 ? 1 / kappa : 0;
         return c;
     }
@@ -155,12 +156,13 @@ PhotoCamera minimise(const PinholeProblem& problem, Eigen::VectorXd p) {
 
 }  // namespace
 
-PhotoCamera estimate_pinhole_camera(const Eigen::Matrix3Xd& X, const Eigen::Matrix2Xd& x, double focal_px) {
+PhotoCamera estimate_pinhole_camera(const Eigen::Matrix3Xd& X, const Eigen::Matrix2Xd& x, double focal_px, double least_focal_px) {
     if (!(focal_px >= 0) || !std::isfinite(focal_px)) throw InputError("the focal length is not a positive number of pixels");
+    if (!(least_focal_px >= 0) || !std::isfinite(least_focal_px)) throw InputError("the least focal length is not a number of pixels");
     const PhotoCamera orthographic = estimate_camera(X, x);
     const Eigen::Vector3d centre = X.rowwise().mean();
     const double depth_extent = std::max((X.colwise() - centre).colwise().norm().maxCoeff(), 1e-9);
-    PinholeProblem problem{X, x, orthographic, focal_px, depth_extent};
+    PinholeProblem problem{X, x, orthographic, focal_px, depth_extent, least_focal_px};
     Eigen::VectorXd start = Eigen::VectorXd::Zero(problem.unknowns());
     PhotoCamera best = minimise(problem, start);
     if (focal_px == 0) {
@@ -176,6 +178,8 @@ PhotoCamera estimate_pinhole_camera(const Eigen::Matrix3Xd& X, const Eigen::Matr
     }
     return best;
 }
+
+double least_focal_px(int width, int height) { return 0.5 * std::max(std::max(width, height), 0); }
 
 const char* camera_model_name(CameraModel model) {
     switch (model) {

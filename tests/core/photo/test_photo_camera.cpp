@@ -99,6 +99,22 @@ TEST_CASE("a pinhole is recovered from exact points: pose, distance and focal le
     }
 }
 
+TEST_CASE("an estimated focal length stays within a 90-degree view of the photo when its size is known") {
+    CHECK(least_focal_px(500, 375) == 250);
+    CHECK(least_focal_px(300, 640) == 320);
+    const Model& m = builtin();
+    const Eigen::Matrix3Xd X = landmark_points(m, m.hosvd().mean_shape);
+    // A fish-eye's view: the face 120 mm from the lens, focal length about 170 px.
+    const PhotoCamera wide = close_camera(X, 10, 0, 120);
+    REQUIRE(wide.focal_px() < 250);
+    const Eigen::Matrix2Xd x = seen(wide, X, 0, 1);
+    CHECK(estimate_pinhole_camera(X, x).focal_px() == doctest::Approx(wide.focal_px()).epsilon(1e-3));
+    const PhotoCamera kept = estimate_pinhole_camera(X, x, 0, 250);
+    CHECK(kept.focal_px() >= 250 * (1 - 1e-9));
+    CHECK(kept.focal_px() == doctest::Approx(250).epsilon(1e-6));
+    CHECK_THROWS_AS(estimate_pinhole_camera(X, x, 0, -1), InputError);
+}
+
 TEST_CASE("points an orthographic camera saw give the orthographic camera back") {
     const Model& m = builtin();
     const Eigen::Matrix3Xd X = landmark_points(m, m.hosvd().mean_shape);

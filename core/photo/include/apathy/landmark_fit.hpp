@@ -53,6 +53,9 @@ struct LandmarkFitOptions {
     CameraModel camera = CameraModel::automatic;
     /// The pinhole's focal length in pixels when known (> 0: the pinhole, at this focal length).
     double focal_px = 0;
+    /// The shortest focal length an estimate may take (0: any); least_focal_px(photo size) for a
+    /// photo, as the command line, the viewer and Python's image_size set it.
+    double least_focal_px = 0;
     /// `automatic` keeps the pinhole when its reprojection error is below (1 - pinhole_gain) times
     /// the orthographic one's: a face far from the camera projects the same either way, and the
     /// pinhole's one more unknown lowers the error a little on any points. Chosen on the photo

@@ -37,10 +37,17 @@ struct PhotoCamera {
 PhotoCamera estimate_camera(const Eigen::Matrix3Xd& points3d, const Eigen::Matrix2Xd& points2d);
 
 /// Least-squares pinhole camera for the same points, by Levenberg-Marquardt from the
-/// orthographic one: the focal length `focal_px` when it is > 0, else estimated with the pose.
-/// Where the points cannot tell a finite distance from an infinite one the result keeps the
-/// orthographic camera (distance 0).
-PhotoCamera estimate_pinhole_camera(const Eigen::Matrix3Xd& points3d, const Eigen::Matrix2Xd& points2d, double focal_px = 0);
+/// orthographic one: the focal length `focal_px` when it is > 0, else estimated with the pose, no
+/// shorter than `least_focal_px`. Where the points cannot tell a finite distance from an infinite
+/// one the result keeps the orthographic camera (distance 0).
+PhotoCamera estimate_pinhole_camera(const Eigen::Matrix3Xd& points3d, const Eigen::Matrix2Xd& points2d, double focal_px = 0,
+                                    double least_focal_px = 0);
+
+/// The shortest focal length a photo of `width` x `height` pixels is taken to have: a 90-degree
+/// field of view across its longer side (half that side), wider than a phone's main camera and
+/// most lenses. Without it a few detector points can buy a little reprojection error with a
+/// fish-eye's focal length and a face drawn too narrow.
+double least_focal_px(int width, int height);
 
 /// Which camera a landmark fit uses. `automatic` fits both and keeps the pinhole only where its
 /// reprojection error is clearly lower (LandmarkFitOptions::pinhole_gain); a given focal length
