@@ -334,6 +334,16 @@ void print_correspondence(const Model& model, const PhotoSet& set) {
     }
 }
 
+// The model's 68 landmark vertices of `shape` seen through `camera`, each moved by noise() (a
+// 2-vector): the points a detector of the model's own convention would give.
+template <class Noise>
+Eigen::Matrix2Xd model_points(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, Noise&& noise) {
+    const std::vector<int>& vertices = model.landmarks.at("ibug68");
+    Eigen::Matrix2Xd points(2, 68);
+    for (int i = 0; i < 68; ++i) points.col(i) = camera.project(shape.segment<3>(3 * vertices[static_cast<size_t>(i)])) + noise();
+    return points;
+}
+
 void print_score_header() {
     std::printf(
         "\n| landmarks | prior weights: person / expression | neutral read neutral | neutral at strength <= 1.5 | level 1 | level 2 | "
@@ -359,13 +369,9 @@ void print_score(const Model& model, const PhotoSet& set, const std::vector<int>
     for (const Sample& s : set.samples) {
         if (!s.found) continue;
         const ExpressionLabel& label = data.labels.expressions[static_cast<size_t>(s.expression)];
-        Eigen::Matrix2Xd points = s.points;
-        if (ideal_noise_px >= 0)
-            for (int i = 0; i < 68; ++i)
-                points.col(i) =
-                    s.camera.project(
-                        data.shape(s.person, s.expression).segment<3>(3 * model.landmarks.at("ibug68")[static_cast<size_t>(i)])) +
-                    Eigen::Vector2d(noise(random), noise(random));
+        const Eigen::Matrix2Xd points = ideal_noise_px < 0 ? s.points
+                                                           : model_points(model, data.shape(s.person, s.expression), s.camera,
+                                                                          [&] { return Eigen::Vector2d(noise(random), noise(random)); });
         LandmarkFitOptions with_size = fit_options;
         with_size.least_focal_px = kLeastFocalPx;
         const LandmarkFit fit = fit_landmarks(model, points, with_size);
@@ -564,13 +570,9 @@ void print_camera_table(const Model& model, const PhotoSet& set, const std::vect
             int kept = 0, right = 0, strong = 0;
             for (const Sample& s : set.samples) {
                 if (!s.found) continue;
-                Eigen::Matrix2Xd points = s.points;
-                if (ideal)
-                    for (int i = 0; i < 68; ++i)
-                        points.col(i) =
-                            s.camera.project(
-                                data.shape(s.person, s.expression).segment<3>(3 * model.landmarks.at("ibug68")[static_cast<size_t>(i)])) +
-                            ideal_noise_px * Eigen::Vector2d(noise(random), noise(random));
+                const Eigen::Matrix2Xd points = !ideal ? s.points : model_points(model, data.shape(s.person, s.expression), s.camera, [&] {
+                    return Eigen::Vector2d(ideal_noise_px * Eigen::Vector2d(noise(random), noise(random)));
+                });
                 LandmarkFitOptions o = ideal ? exact_point_options() : LandmarkFitOptions{};
                 o.camera = camera.model;
                 o.pinhole_gain = camera.gain;

@@ -262,7 +262,6 @@ LandmarkFit LandmarkProblem::alternate(bool pinhole) const {
     Eigen::VectorXd current = rows.positions(Eigen::VectorXd::Zero(m.hosvd().projected.cols()));  // the mean shape to begin with
     fit.vertices = landmarks;
     best.reprojection_error_px = std::numeric_limits<double>::infinity();
-    Eigen::VectorXd best_current = current;
     update_camera(fit, current, pinhole);
     LinearisedPoints linear;
     for (fit.iterations = 1; fit.iterations <= o.max_iterations; ++fit.iterations) {
@@ -278,7 +277,7 @@ LandmarkFit LandmarkProblem::alternate(bool pinhole) const {
         update_camera(fit, current, pinhole);
         fit.reprojection_error_px = rms_error(fit, current);
         const double gain = best.reprojection_error_px - fit.reprojection_error_px;
-        if (gain > 0) best = fit, best_current = current;
+        if (gain > 0) best = fit;
         if (gain < 1e-2 * fit.reprojection_error_px) break;
     }
     best.iterations = std::min(fit.iterations, o.max_iterations);
