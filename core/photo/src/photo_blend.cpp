@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
 
 namespace apathy::photo_detail {
 namespace {
@@ -17,10 +18,19 @@ namespace {
 // unknown cell has wanted pixels and no known one (index: its unknown's number, else -1).
 struct CoarseGrid {
     int step = 1, cw = 0, ch = 0;
-    std::vector<Eigen::Vector3d> value;
-    std::vector<int> known_count, index;
+    Scratch<Eigen::Vector3d> value;
+    Scratch<int> known_count, index;
     std::vector<size_t> unknown;
     Eigen::Vector3d known_mean = Eigen::Vector3d::Zero();
+
+    CoarseGrid(ScratchPool& pool, int W, int H, int cell_step)
+        : step(cell_step),
+          cw((W + cell_step - 1) / cell_step),
+          ch((H + cell_step - 1) / cell_step),
+          value(&pool, cells(), Eigen::Vector3d::Zero()),
+          known_count(&pool, cells(), 0),
+          index(&pool, cells(), -1) {}
+    size_t cells() const { return static_cast<size_t>(cw) * static_cast<size_t>(ch); }
     bool has_value(int cx, int cy) const {
         if (cx < 0 || cy < 0 || cx >= cw || cy >= ch) return false;
         const size_t c = pixel_index(cx, cy, cw);
@@ -28,58 +38,65 @@ struct CoarseGrid {
     }
 };
 
-CoarseGrid coarse_grid(const std::vector<Eigen::Vector3f>& field, const std::vector<char>& known, const std::vector<char>& wanted, int W,
-                       int H, int step) {
-    CoarseGrid g;
-    g.step = step, g.cw = (W + step - 1) / step, g.ch = (H + step - 1) / step;
-    const size_t cells = static_cast<size_t>(g.cw) * static_cast<size_t>(g.ch);
-    std::vector<Eigen::Vector3d> sum(cells, Eigen::Vector3d::Zero());
-    g.known_count.assign(cells, 0);
-    std::vector<char> needed(cells, 0);
-    long everything_count = 0;
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            const size_t i = pixel_index(x, y, W), cell = pixel_index(x / step, y / step, g.cw);
-            if (known[i]) {
-                sum[cell] += field[i].cast<double>(), ++g.known_count[cell];
-                g.known_mean += field[i].cast<double>(), ++everything_count;
-            } else if (wanted[i]) {
-                needed[cell] = 1;
+// The cells' known means (rows of cells in parallel; the mean of them all summed row by row, in
+// order, so that any number of threads gives the same sums) over `box` of a W-wide field.
+void gather(CoarseGrid& g, const std::vector<Eigen::Vector3f>& field, const std::vector<char>& known, const std::vector<char>& wanted,
+            int W, const PixelWindow& box) {
+    constexpr int kNeeded = -2;  // a wanted pixel lies in the cell (an unknown, unless a known one does too)
+    std::vector<Eigen::Vector3d> row_sum(static_cast<size_t>(g.ch), Eigen::Vector3d::Zero());
+    std::vector<long> row_count(static_cast<size_t>(g.ch), 0);
+#pragma omp parallel for schedule(static)
+    for (int cy = 0; cy < g.ch; ++cy)
+        for (int y = cy * g.step; y < std::min(box.height(), (cy + 1) * g.step); ++y)
+            for (int x = 0; x < box.width(); ++x) {
+                const size_t i = pixel_index(box.x0 + x, box.y0 + y, W), cell = pixel_index(x / g.step, cy, g.cw);
+                if (known[i]) {
+                    g.value[cell] += field[i].cast<double>(), ++g.known_count[cell];
+                    row_sum[static_cast<size_t>(cy)] += field[i].cast<double>(), ++row_count[static_cast<size_t>(cy)];
+                } else if (wanted[i]) {
+                    g.index[cell] = kNeeded;
+                }
             }
-        }
+    long everything_count = 0;
+    for (int cy = 0; cy < g.ch; ++cy)
+        g.known_mean += row_sum[static_cast<size_t>(cy)], everything_count += row_count[static_cast<size_t>(cy)];
     if (everything_count > 0) g.known_mean /= static_cast<double>(everything_count);
-    g.index.assign(cells, -1);
-    for (size_t c = 0; c < cells; ++c)
-        if (needed[c] && g.known_count[c] == 0) g.index[c] = static_cast<int>(g.unknown.size()), g.unknown.push_back(c);
-    g.value.assign(cells, Eigen::Vector3d::Zero());
-    for (size_t c = 0; c < cells; ++c)
-        if (g.known_count[c] > 0) g.value[c] = sum[c] / g.known_count[c];
-    return g;
+    for (size_t c = 0; c < g.cells(); ++c) {
+        if (g.known_count[c] > 0) g.value[c] /= g.known_count[c];
+        if (g.index[c] != kNeeded) continue;
+        g.index[c] = g.known_count[c] == 0 ? static_cast<int>(g.unknown.size()) : -1;
+        if (g.known_count[c] == 0) g.unknown.push_back(c);
+    }
 }
 
-// The unknown cells' values: the discrete Laplace equation with the known cells as boundary.
-void solve_unknown_cells(CoarseGrid& g) {
-    if (g.unknown.empty()) return;
-    // A faint pull to the known mean keeps a patch with no known neighbour well-posed.
+// The discrete Laplace equation on a cw x ch grid, the known cells its boundary: `unknown` lists
+// the unknown cells (row-major indices), `neighbour(c)` says what cell c is (its unknown's number,
+// or kKnown with its value, or kNothing: neither, and left out). A faint pull to `known_mean`
+// keeps a patch with no known neighbour well-posed. The solution, one row per unknown.
+constexpr int kKnown = -1, kNothing = -3;
+template <class Neighbour>
+Eigen::MatrixXd solve_laplace(const std::vector<size_t>& unknown, int cw, int ch, const Eigen::Vector3d& known_mean,
+                              Neighbour&& neighbour) {
     constexpr double kPull = 1e-6;
-    const auto N = static_cast<Eigen::Index>(g.unknown.size());
+    const auto N = static_cast<Eigen::Index>(unknown.size());
     std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(g.unknown.size() * 5);
+    entries.reserve(unknown.size() * 5);
     Eigen::MatrixXd rhs(N, 3);
     for (Eigen::Index k = 0; k < N; ++k) {
-        const size_t c = g.unknown[static_cast<size_t>(k)];
-        const int x = static_cast<int>(c % static_cast<size_t>(g.cw)), y = static_cast<int>(c / static_cast<size_t>(g.cw));
+        const size_t c = unknown[static_cast<size_t>(k)];
+        const int x = static_cast<int>(c % static_cast<size_t>(cw)), y = static_cast<int>(c / static_cast<size_t>(cw));
         double diagonal = kPull;
-        Eigen::Vector3d right = kPull * g.known_mean;
+        Eigen::Vector3d right = kPull * known_mean;
         const std::array<std::array<int, 2>, 4> steps = {{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
         for (const auto& d : steps) {
             const int nx = x + d[0], ny = y + d[1];
-            if (nx < 0 || ny < 0 || nx >= g.cw || ny >= g.ch) continue;
-            const size_t n = pixel_index(nx, ny, g.cw);
-            if (g.index[n] >= 0) {
-                entries.emplace_back(k, g.index[n], -1.0), diagonal += 1;
-            } else if (g.known_count[n] > 0) {
-                right += g.value[n], diagonal += 1;
+            if (nx < 0 || ny < 0 || nx >= cw || ny >= ch) continue;
+            Eigen::Vector3d value;
+            const int index = neighbour(pixel_index(nx, ny, cw), value);
+            if (index >= 0) {
+                entries.emplace_back(k, index, -1.0), diagonal += 1;
+            } else if (index == kKnown) {
+                right += value, diagonal += 1;
             }
         }
         entries.emplace_back(k, k, diagonal);
@@ -88,50 +105,117 @@ void solve_unknown_cells(CoarseGrid& g) {
     Eigen::SparseMatrix<double> A(N, N);
     A.setFromTriplets(entries.begin(), entries.end());
     const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-    // A failed factorisation leaves the unknown cells at the known mean: never NaN, which
-    // the byte conversion would turn into undefined behaviour.
-    const Eigen::MatrixXd solved =
-        solver.info() == Eigen::Success ? Eigen::MatrixXd(solver.solve(rhs)) : g.known_mean.transpose().replicate(N, 1);
+    // A failed factorisation leaves the unknowns at the known mean: never NaN, which the byte
+    // conversion would turn into undefined behaviour.
+    Eigen::MatrixXd solved = solver.info() == Eigen::Success ? Eigen::MatrixXd(solver.solve(rhs)) : known_mean.transpose().replicate(N, 1);
     for (Eigen::Index k = 0; k < N; ++k)
-        g.value[g.unknown[static_cast<size_t>(k)]] = solved.row(k).allFinite() ? Eigen::Vector3d(solved.row(k).transpose()) : g.known_mean;
+        if (!solved.row(k).allFinite()) solved.row(k) = known_mean.transpose();
+    return solved;
 }
 
-// The membrane (Laplace) interpolation of `field` from the pixels `known` says into those `wanted`
-// says (and not known), solved on a grid coarsened until at most about 6,000 cells are unknown
-// and read back bilinearly: what it fills is smooth, so its coarse solution loses nothing a user
-// sees, and one sparse factorisation of that size takes milliseconds.
+// The unknown cells' values.
+void solve_unknown_cells(CoarseGrid& g) {
+    if (g.unknown.empty()) return;
+    const Eigen::MatrixXd solved = solve_laplace(g.unknown, g.cw, g.ch, g.known_mean, [&](size_t c, Eigen::Vector3d& value) {
+        if (g.index[c] >= 0) return g.index[c];
+        if (g.known_count[c] == 0) return kNothing;
+        value = g.value[c];
+        return kKnown;
+    });
+    for (Eigen::Index k = 0; k < solved.rows(); ++k) g.value[g.unknown[static_cast<size_t>(k)]] = solved.row(k).transpose();
+}
+
+// The membrane at the pixels themselves (a grid of step 1, where only the unknowns and their
+// neighbours matter): the few pixels a face uncovers along its jaw need no grid over their box.
+void membrane_fill_pixels(std::vector<Eigen::Vector3f>& field, const std::vector<char>& known, const std::vector<char>& wanted, int W,
+                          const PixelWindow& box) {
+    const int w = box.width(), h = box.height();
+    std::vector<std::vector<size_t>> row_unknown(static_cast<size_t>(h));
+    std::vector<Eigen::Vector3d> row_sum(static_cast<size_t>(h), Eigen::Vector3d::Zero());
+    std::vector<long> row_count(static_cast<size_t>(h), 0);
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const size_t i = pixel_index(box.x0 + x, box.y0 + y, W);
+            if (known[i]) {
+                row_sum[static_cast<size_t>(y)] += field[i].cast<double>(), ++row_count[static_cast<size_t>(y)];
+            } else if (wanted[i]) {
+                row_unknown[static_cast<size_t>(y)].push_back(pixel_index(x, y, w));
+            }
+        }
+    std::vector<size_t> unknown;  // box indices, row-major: their numbers by binary search
+    Eigen::Vector3d known_mean = Eigen::Vector3d::Zero();
+    long known_count = 0;
+    for (int y = 0; y < h; ++y) {
+        unknown.insert(unknown.end(), row_unknown[static_cast<size_t>(y)].begin(), row_unknown[static_cast<size_t>(y)].end());
+        known_mean += row_sum[static_cast<size_t>(y)], known_count += row_count[static_cast<size_t>(y)];
+    }
+    if (unknown.empty()) return;
+    if (known_count > 0) known_mean /= static_cast<double>(known_count);
+    auto global = [&](size_t c) {
+        return pixel_index(box.x0 + static_cast<int>(c % static_cast<size_t>(w)), box.y0 + static_cast<int>(c / static_cast<size_t>(w)), W);
+    };
+    const Eigen::MatrixXd solved = solve_laplace(unknown, w, h, known_mean, [&](size_t c, Eigen::Vector3d& value) {
+        const size_t i = global(c);
+        if (known[i]) {
+            value = field[i].cast<double>();
+            return kKnown;
+        }
+        if (!wanted[i]) return kNothing;
+        return static_cast<int>(std::lower_bound(unknown.begin(), unknown.end(), c) - unknown.begin());
+    });
+    for (size_t k = 0; k < unknown.size(); ++k)
+        field[global(unknown[k])] = solved.row(static_cast<Eigen::Index>(k)).transpose().cast<float>();
+}
+
+// The membrane (Laplace) interpolation of `field` (W wide) from the pixels `known` says into those
+// `wanted` says (and not known), inside `box`: solved on a grid coarsened until at most about 6,000
+// cells are unknown and read back bilinearly. What it fills is smooth, so its coarse solution
+// loses nothing a user sees, and one sparse factorisation of that size takes milliseconds.
 void membrane_fill_grid(std::vector<Eigen::Vector3f>& field, const std::vector<char>& known, const std::vector<char>& wanted, int W,
-                        int H) {
-    size_t count = 0;
-    for (size_t i = 0; i < field.size(); ++i) count += wanted[i] && !known[i];
-    if (count == 0) return;
+                        const PixelWindow& box, size_t count, ScratchPool& pool) {
     const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count) / 6000.0))));
-    CoarseGrid g = coarse_grid(field, known, wanted, W, H, step);
+    if (step == 1) return membrane_fill_pixels(field, known, wanted, W, box);
+    CoarseGrid g(pool, box.width(), box.height(), step);
+    gather(g, field, known, wanted, W, box);
     solve_unknown_cells(g);
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-            const size_t i = pixel_index(x, y, W);
+    // Read back bilinearly from the cells whose centres surround each pixel (a column's cells and
+    // their shares are the same on every row, so they are found once).
+    auto cell_and_share = [step](int pixel) {
+        const double f = (pixel + 0.5) / step - 0.5;
+        const int cell = static_cast<int>(std::floor(f));
+        return std::pair{cell, f - cell};
+    };
+    std::vector<std::pair<int, double>> columns(static_cast<size_t>(box.width()));
+    for (int x = 0; x < box.width(); ++x) columns[static_cast<size_t>(x)] = cell_and_share(x);
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < box.height(); ++y) {
+        const auto [y0, ty] = cell_and_share(y);
+        for (int x = 0; x < box.width(); ++x) {
+            const size_t i = pixel_index(box.x0 + x, box.y0 + y, W);
             if (known[i] || !wanted[i]) continue;
-            const double fx = (x + 0.5) / step - 0.5, fy = (y + 0.5) / step - 0.5;
-            const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+            const auto [x0, tx] = columns[static_cast<size_t>(x)];
             Eigen::Vector3d total = Eigen::Vector3d::Zero();
             double weight = 0;
             for (int dy = 0; dy <= 1; ++dy)
                 for (int dx = 0; dx <= 1; ++dx) {
                     if (!g.has_value(x0 + dx, y0 + dy)) continue;
-                    const double w = (dx ? fx - x0 : 1 - (fx - x0)) * (dy ? fy - y0 : 1 - (fy - y0)) + 1e-9;
+                    const double w = (dx ? tx : 1 - tx) * (dy ? ty : 1 - ty) + 1e-9;
                     total += w * g.value[pixel_index(x0 + dx, y0 + dy, g.cw)], weight += w;
                 }
             field[i] =
                 weight > 0 ? Eigen::Vector3f((total / weight).cast<float>()) : g.value[pixel_index(x / step, y / step, g.cw)].cast<float>();
         }
+    }
 }
 
 // membrane_fill_grid on the bounding box of the pixels to fill, grown by a ring the coarse grid
 // reads its known neighbours from (the few pixels a face uncovers need not a pass over them all).
-void membrane_fill(std::vector<Eigen::Vector3f>& field, const std::vector<char>& known, const std::vector<char>& wanted, int W, int H) {
+void membrane_fill(std::vector<Eigen::Vector3f>& field, const std::vector<char>& known, const std::vector<char>& wanted, int W, int H,
+                   ScratchPool& pool) {
     int x0 = W, y0 = H, x1 = 0, y1 = 0;
     size_t count = 0;
+#pragma omp parallel for schedule(static) reduction(min : x0, y0) reduction(max : x1, y1) reduction(+ : count)
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             const size_t i = pixel_index(x, y, W);
@@ -140,22 +224,8 @@ void membrane_fill(std::vector<Eigen::Vector3f>& field, const std::vector<char>&
         }
     if (count == 0) return;
     const int ring = 2 * static_cast<int>(std::ceil(std::sqrt(static_cast<double>(count) / 6000.0))) + 2;
-    x0 = std::max(0, x0 - ring), y0 = std::max(0, y0 - ring), x1 = std::min(W, x1 + ring), y1 = std::min(H, y1 + ring);
-    const int w = x1 - x0, h = y1 - y0;
-    if (w == W && h == H) return membrane_fill_grid(field, known, wanted, W, H);
-    std::vector<Eigen::Vector3f> part(static_cast<size_t>(w) * static_cast<size_t>(h));
-    std::vector<char> part_known(part.size()), part_wanted(part.size());
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const size_t i = pixel_index(x0 + x, y0 + y, W), k = pixel_index(x, y, w);
-            part[k] = field[i], part_known[k] = known[i], part_wanted[k] = wanted[i];
-        }
-    membrane_fill_grid(part, part_known, part_wanted, w, h);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const size_t i = pixel_index(x0 + x, y0 + y, W);
-            if (wanted[i] && !known[i]) field[i] = part[pixel_index(x, y, w)];
-        }
+    const PixelWindow box{std::max(0, x0 - ring), std::max(0, y0 - ring), std::min(W, x1 + ring), std::min(H, y1 + ring)};
+    membrane_fill_grid(field, known, wanted, W, box, count, pool);
 }
 
 constexpr float kMostExposureDifference = 24;  // levels of 255
@@ -198,7 +268,7 @@ Image alpha_blend(const PhotoRender& render, const Image& photo, int feather) {
 // Pixels the face uncovered take the membrane of the re-render around them first (no gradients
 // of their own), so they fill smoothly. Occluders hold the re-render (the face behind them) with
 // no correction, and go back on top afterwards exactly as they were.
-Image gradient_blend(const PhotoRender& render, const Image& photo) {
+Image gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool& pool) {
     // All of it inside the render's window (local coordinates): nothing outside it changes.
     const PixelWindow& box = render.window;
     const int W = photo.width, w = box.width(), h = box.height();
@@ -206,7 +276,8 @@ Image gradient_blend(const PhotoRender& render, const Image& photo) {
     if (w <= 0 || h <= 0) return out;
     const size_t pixels = static_cast<size_t>(w) * static_cast<size_t>(h);
     auto global = [&](int x, int y) { return pixel_index(box.x0 + x, box.y0 + y, W); };
-    std::vector<char> core(pixels, 0);
+    Scratch<char> core(&pool, pixels, 0);
+#pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const size_t i = global(x, y);
@@ -214,12 +285,14 @@ Image gradient_blend(const PhotoRender& render, const Image& photo) {
         }
     // Grown by two pixels (a row pass, then a column pass), so that the region's border lies where
     // the re-render is the photo.
-    std::vector<char> rows(pixels, 0), region(pixels, 0);
+    Scratch<char> rows(&pool, pixels, 0), region(&pool, pixels, 0);
+#pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
             for (int d = -2; d <= 2 && !rows[pixel_index(x, y, w)]; ++d)
                 rows[pixel_index(x, y, w)] = x + d >= 0 && x + d < w && core[pixel_index(x + d, y, w)];
     bool any = false;
+#pragma omp parallel for schedule(static) reduction(|| : any)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             bool near = false;
@@ -231,15 +304,17 @@ Image gradient_blend(const PhotoRender& render, const Image& photo) {
     auto rgb = [](const Image& image, size_t i) {
         return Eigen::Vector3f(image.rgba[4 * i], image.rgba[4 * i + 1], image.rgba[4 * i + 2]);
     };
-    std::vector<Eigen::Vector3f> guide(pixels), correction(pixels);
-    std::vector<char> not_uncovered(pixels), uncovered(pixels), outside(pixels);
+    Scratch<Eigen::Vector3f> guide(&pool, pixels), correction(&pool, pixels);  // both written in full below
+    Scratch<char> not_uncovered(&pool, pixels, 0), uncovered(&pool, pixels, 0), outside(&pool, pixels, 0);
+#pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const size_t i = global(x, y), k = pixel_index(x, y, w);
             guide[k] = render.image.rgba[4 * i + 3] ? rgb(render.image, i) : rgb(photo, i);
             uncovered[k] = render.uncovered[i], not_uncovered[k] = !render.uncovered[i];
         }
-    membrane_fill(guide, not_uncovered, uncovered, w, h);
+    membrane_fill(*guide, *not_uncovered, *uncovered, w, h, pool);
+#pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const size_t k = pixel_index(x, y, w);
@@ -256,7 +331,8 @@ Image gradient_blend(const PhotoRender& render, const Image& photo) {
                                 ? difference
                                 : Eigen::Vector3f::Zero();
         }
-    membrane_fill(correction, outside, region, w, h);
+    membrane_fill(*correction, *outside, *region, w, h, pool);
+#pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const size_t k = pixel_index(x, y, w);

@@ -7,6 +7,7 @@
 #include "photo_fill.hpp"
 #include "photo_view.hpp"
 
+#include <omp.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -39,71 +40,111 @@ std::pair<float, float> against_neighbourhood(const Image& image, int x, int y, 
     return {own, around[count / 2]};
 }
 
+// Whether the median of the pixel's `usable` 5 x 5 neighbours lies more than `far` from its own
+// luminance, without a sort: the median is below own - far exactly when more than half of them
+// are (and above own + far when at least the other half are).
+template <class Usable>
+bool far_from_median(const Image& image, int x, int y, Usable&& usable, float far) {
+    const float own = luminance_at(image, pixel_index(x, y, image.width));
+    int count = 0, below = 0, above = 0;
+    for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+            const size_t j = pixel_index(std::clamp(x + dx, 0, image.width - 1), std::clamp(y + dy, 0, image.height - 1), image.width);
+            if (!usable(j)) continue;
+            const float l = luminance_at(image, j);
+            ++count, below += own - l > far, above += l - own > far;
+        }
+    return count > 0 && (below >= count / 2 + 1 || above >= count - count / 2);
+}
+
 // A speck: a pixel far (0.16) from its neighbourhood's median, by more (0.1) than the photo's
 // own pixel there is from its own (edges the photo has are not specks).
 constexpr float kSpeck = 0.16f, kSpeckOverPhoto = 0.1f;
 
+// The 5 x 5 luminance range around every pixel of a w x h grid, as the range over five rows of
+// each row's range over five pixels: taps beyond the grid are left out (a neighbourhood clamped
+// to the photo repeats its border pixel, which changes neither end of a range). In place:
+// low/high hold the luminances (+-infinity where a pixel does not count) and get the ranges.
+void luminance_ranges(std::vector<float>& low, std::vector<float>& high, std::vector<float>& row_low, std::vector<float>& row_high, int w,
+                      int h) {
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < h; ++y) {
+        const float *lo = &low[pixel_index(0, y, w)], *hi = &high[pixel_index(0, y, w)];
+        float *lo_out = &row_low[pixel_index(0, y, w)], *hi_out = &row_high[pixel_index(0, y, w)];
+        for (int x = 0; x < w; ++x) {
+            const int from = std::max(0, x - 2), to = std::min(w - 1, x + 2);
+            float l = lo[from], u = hi[from];
+            for (int k = from + 1; k <= to; ++k) l = std::min(l, lo[k]), u = std::max(u, hi[k]);
+            lo_out[x] = l, hi_out[x] = u;
+        }
+    }
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < h; ++y) {
+        float *lo_out = &low[pixel_index(0, y, w)], *hi_out = &high[pixel_index(0, y, w)];
+        const int from = std::max(0, y - 2), to = std::min(h - 1, y + 2);
+        std::copy_n(&row_low[pixel_index(0, from, w)], w, lo_out), std::copy_n(&row_high[pixel_index(0, from, w)], w, hi_out);
+        for (int r = from + 1; r <= to; ++r) {
+            const float *lo = &row_low[pixel_index(0, r, w)], *hi = &row_high[pixel_index(0, r, w)];
+            for (int x = 0; x < w; ++x) lo_out[x] = std::min(lo_out[x], lo[x]), hi_out[x] = std::max(hi_out[x], hi[x]);
+        }
+    }
+}
+
 // Specks (a sliver of a hidden surface, a dark line of the photo sampled at a few points of a
 // stretched face, a blend's overshoot beside an occluder) take their neighbourhood's median
 // colour: every pixel `candidate(i)` says may be one, against the neighbours `usable(j)` says
-// count.
+// count. The repairs are made after all are found, so the image is read as it was throughout
+// (and the callers' tests may read it).
 template <class Candidate, class Usable>
-void repair_specks(Image& image, const Image& photo, const PixelWindow& window, Candidate&& candidate, Usable&& usable) {
+void repair_specks(Image& image, const Image& photo, const PixelWindow& window, ScratchPool& pool, Candidate&& candidate, Usable&& usable) {
     const int W = photo.width, H = photo.height;
     if (window.width() <= 0 || window.height() <= 0) return;
-    const Image before = image;
     // A pixel within 0.16 of every usable neighbour cannot be one, which rules out nearly all of
-    // them without a sort: the 5 x 5 luminance range, by a row pass and a column pass over the
-    // window and a two-pixel ring (coordinates clamped to the photo, as the neighbourhoods are).
+    // them without a sort: the 5 x 5 luminance range over the window and a two-pixel ring.
     const int x0 = std::max(0, window.x0 - 2), y0 = std::max(0, window.y0 - 2);
     const int x1 = std::min(W, window.x1 + 2), y1 = std::min(H, window.y1 + 2), w = x1 - x0, h = y1 - y0;
     constexpr float kNone = std::numeric_limits<float>::infinity();
-    std::vector<float> low(static_cast<size_t>(w) * static_cast<size_t>(h)), high(low.size()), row_low(low.size()), row_high(low.size());
+    const size_t cells = static_cast<size_t>(w) * static_cast<size_t>(h);
+    Scratch<float> low(&pool, cells, 0), high(&pool, cells, 0), row_low(&pool, cells, 0), row_high(&pool, cells, 0);
+#pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const size_t j = pixel_index(x0 + x, y0 + y, W);
+            const size_t j = pixel_index(x0 + x, y0 + y, W), k = pixel_index(x, y, w);
             const bool use = usable(j);
-            const float l = use ? luminance_at(before, j) : 0.0f;
-            low[pixel_index(x, y, w)] = use ? l : kNone, high[pixel_index(x, y, w)] = use ? l : -kNone;
+            const float l = use ? luminance_at(image, j) : 0.0f;
+            low[k] = use ? l : kNone, high[k] = use ? l : -kNone;
         }
-    auto range_pass = [&](const std::vector<float>& lo_in, const std::vector<float>& hi_in, std::vector<float>& lo_out,
-                          std::vector<float>& hi_out, bool along_rows) {
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                float lo = kNone, hi = -kNone;
-                for (int d = -2; d <= 2; ++d) {
-                    const int nx = along_rows ? std::clamp(x0 + x + d, 0, W - 1) - x0 : x;
-                    const int ny = along_rows ? y : std::clamp(y0 + y + d, 0, H - 1) - y0;
-                    if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-                    lo = std::min(lo, lo_in[pixel_index(nx, ny, w)]), hi = std::max(hi, hi_in[pixel_index(nx, ny, w)]);
-                }
-                lo_out[pixel_index(x, y, w)] = lo, hi_out[pixel_index(x, y, w)] = hi;
-            }
+    luminance_ranges(*low, *high, *row_low, *row_high, w, h);
+    struct Repair {
+        size_t pixel;
+        std::array<uint8_t, 3> colour;
     };
-    range_pass(low, high, row_low, row_high, true);
-    range_pass(row_low, row_high, low, high, false);
+    std::vector<std::vector<Repair>> repairs(static_cast<size_t>(omp_get_max_threads()));
 #pragma omp parallel for schedule(static)
     for (int y = window.y0; y < window.y1; ++y)
         for (int x = window.x0; x < window.x1; ++x) {
             const size_t i = pixel_index(x, y, W), k = pixel_index(x - x0, y - y0, w);
-            if (!(high[k] - low[k] > kSpeck) || !candidate(i)) continue;
-            const auto [own, middle] = against_neighbourhood(before, x, y, usable);
-            if (std::abs(own - middle) <= kSpeck) continue;
+            if (!(high[k] - low[k] > kSpeck) || !candidate(i) || !far_from_median(image, x, y, usable, kSpeck)) continue;
+            const auto [own, middle] = against_neighbourhood(image, x, y, usable);
             const auto [photo_own, photo_middle] = against_neighbourhood(photo, x, y, [](size_t) { return true; });
             if (std::abs(own - middle) <= std::abs(photo_own - photo_middle) + kSpeckOverPhoto) continue;
+            Repair repair{i, {}};
             for (int c = 0; c < 3; ++c) {
                 std::array<uint8_t, 25> values{};
                 size_t count = 0;
                 for (int dy = -2; dy <= 2; ++dy)
                     for (int dx = -2; dx <= 2; ++dx) {
                         const size_t j = pixel_index(std::clamp(x + dx, 0, W - 1), std::clamp(y + dy, 0, H - 1), W);
-                        if (usable(j)) values[count++] = before.rgba[4 * j + static_cast<size_t>(c)];
+                        if (usable(j)) values[count++] = image.rgba[4 * j + static_cast<size_t>(c)];
                     }
                 std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(count / 2),
                                  values.begin() + static_cast<std::ptrdiff_t>(count));
-                image.rgba[4 * i + static_cast<size_t>(c)] = values[count / 2];
+                repair.colour[static_cast<size_t>(c)] = values[count / 2];
             }
+            repairs[static_cast<size_t>(omp_get_thread_num())].push_back(repair);
         }
+    for (const std::vector<Repair>& found : repairs)
+        for (const Repair& repair : found) std::copy_n(repair.colour.begin(), 3, &image.rgba[4 * repair.pixel]);
 }
 
 }  // namespace
@@ -135,6 +176,8 @@ struct PhotoEditor::State {
     FilledColours filled;
     const Raster& before = source.raster;  // the fitted face's
     int head_part = -1;
+    std::vector<char> inside_mouth;  // per triangle: the mouth's inside, teeth or gums
+    mutable ScratchPool pool;        // each edit's per-pixel buffers, reused by the next
 
     State(const Model& m, Eigen::VectorXd f, const PhotoCamera& c, Image p, const PhotoEditOptions& o)
         : model(m),
@@ -150,17 +193,19 @@ struct PhotoEditor::State {
         for (Eigen::Index v = 0; v < n; ++v)
             seen[static_cast<size_t>(v)] = source.vertex_seen(v) && !occluded(source.projected(0, v), source.projected(1, v));
         filled = fill_colours(model, source, photo, seen, camera_normals(fitted, model.faces, camera));
-        if (!model.parts.empty())
-            head_part = static_cast<int>(std::find(model.parts.names.begin(), model.parts.names.end(), "head") - model.parts.names.begin());
+        if (model.parts.empty()) return;
+        head_part = static_cast<int>(std::find(model.parts.names.begin(), model.parts.names.end(), "head") - model.parts.names.begin());
+        // Per triangle, once: the edit asks at every pixel it covers.
+        inside_mouth.resize(static_cast<size_t>(model.faces.cols()));
+        for (Eigen::Index t = 0; t < model.faces.cols(); ++t) {
+            const std::string& part = model.parts.names[static_cast<size_t>(part_of_triangle(static_cast<int>(t)))];
+            inside_mouth[static_cast<size_t>(t)] = part == "mouth" || part == "teeth" || part == "gums";
+        }
     }
     // Occluders' colours are never the face's.
     bool occluded(float x, float y) const { return occluded_at(occluders, photo, x, y); }
     int part_of_triangle(int t) const { return model.parts.empty() ? -1 : model.parts.of_vertex[static_cast<size_t>(model.faces(0, t))]; }
-    bool is_inside_mouth(int t) const {
-        if (model.parts.empty()) return false;
-        const std::string& part = model.parts.names[static_cast<size_t>(part_of_triangle(t))];
-        return part == "mouth" || part == "teeth" || part == "gums";
-    }
+    bool is_inside_mouth(int t) const { return !inside_mouth.empty() && inside_mouth[static_cast<size_t>(t)]; }
 };
 
 namespace {
@@ -168,8 +213,8 @@ namespace {
 // Where the fitted face moved off: it covered the pixel and moved there, the edited one does not
 // (and no occluder stays on top there).
 std::vector<char> uncovered_pixels(const Raster& before, const Raster& target, const Eigen::Matrix3Xi& faces,
-                                   const std::vector<float>& moved, const std::vector<char>& occluder) {
-    std::vector<char> uncovered(before.triangle.size(), 0);
+                                   const std::vector<float>& moved, const std::vector<char>& occluder, ScratchPool& pool) {
+    std::vector<char> uncovered = pool.take<char>(before.triangle.size(), 0);
     for (size_t i = 0; i < before.triangle.size(); ++i) {
         const int t = before.triangle[i];
         if (t < 0 || target.triangle[i] >= 0) continue;
@@ -218,13 +263,15 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
             std::min(1.0, (edited.segment<3>(3 * v) - s.fitted.segment<3>(3 * v)).norm() / std::max(s.options.moved_mm, 1e-9)));
         fallback.col(v) = s.filled.at(v, edited_normals.col(v));
     }
-    const Raster target = rasterize(edited, model.faces, s.camera, W, H);
+    const Eigen::Matrix3Xf projected = project_vertices(edited, s.camera);
+    Raster target = rasterize_projected(projected, model.faces, W, H, RasterKeeps::triangles, &s.pool);
     PhotoRender out;
     // What stays on top: whatever was in front of the face's skin, and what was in front of the
     // scalp or neck (a collar, hair) unless the edited face itself now lies there (a dropped chin
     // is in front of the collar).
     if (!s.occluders.empty()) {
-        out.occluder.assign(s.occluders.size(), 0);
+        out.occluder = s.pool.take<char>(s.occluders.size(), 0);
+#pragma omp parallel for schedule(static)
         for (size_t i = 0; i < s.occluders.size(); ++i) {
             const int t = target.triangle[i];
             const bool face_there = t >= 0 && s.part_of_triangle(t) != s.head_part;
@@ -237,9 +284,9 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
         return s.head_part >= 0 && s.part_of_triangle(t) == s.head_part &&
                (s.before.triangle[i] < 0 || (!s.occluders.empty() && s.occluders[i]));
     };
-    out.image = s.photo;
-    out.moved.assign(static_cast<size_t>(W) * static_cast<size_t>(H), 0.0f);
-    out.inside_mouth.assign(out.moved.size(), 0);
+    out.image = Image{W, H, s.pool.copy(s.photo.rgba)};
+    out.moved = s.pool.take<float>(static_cast<size_t>(W) * static_cast<size_t>(H), 0.0f);
+    out.inside_mouth = s.pool.take<char>(out.moved.size(), 0);
 #pragma omp parallel for schedule(static)
     for (size_t i = 0; i < target.triangle.size(); ++i) {
         const int t = target.triangle[i];
@@ -248,8 +295,9 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
             continue;
         }
         out.inside_mouth[i] = s.is_inside_mouth(t);
-        const Eigen::Vector3f& w = target.weights[i];
         const Eigen::Vector3i f = model.faces.col(t);
+        const int x = static_cast<int>(i % static_cast<size_t>(W)), y = static_cast<int>(i / static_cast<size_t>(W));
+        const Eigen::Vector3f w = barycentric(projected.col(f[0]), projected.col(f[1]), projected.col(f[2]), x, y);
         // The same surface point at the fitted pose: where the photo showed it (the projective
         // texture coordinate), and whether it was in front there, tested at that very point.
         const Eigen::Vector3f from =
@@ -264,33 +312,34 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
         out.moved[i] =
             w[0] * moved[static_cast<size_t>(f[0])] + w[1] * moved[static_cast<size_t>(f[1])] + w[2] * moved[static_cast<size_t>(f[2])];
     }
+    out.window = edit_window(s.before, target, W, H, 2 * std::max(0, s.options.feather_pixels) + 4);
     // The inside of the mouth keeps its own (small teeth in a dark mouth are not specks).
-    const Image covered = out.image;
     repair_specks(
-        out.image, s.photo, PixelWindow{0, 0, W, H},
+        out.image, s.photo, out.window, s.pool,
         [&](size_t i) { return target.triangle[i] >= 0 && out.moved[i] > 0.02f && !out.inside_mouth[i]; },
         // Occluders' pixels hold filled colours, not what the photo shows around a pixel.
-        [&](size_t j) { return covered.rgba[4 * j + 3] != 0 && (s.occluders.empty() || !s.occluders[j]); });
-    out.uncovered = uncovered_pixels(s.before, target, model.faces, moved, out.occluder);
-    out.window = edit_window(s.before, target, W, H, 2 * std::max(0, s.options.feather_pixels) + 4);
+        [&](size_t j) { return out.image.rgba[4 * j + 3] != 0 && (s.occluders.empty() || !s.occluders[j]); });
+    out.uncovered = uncovered_pixels(s.before, target, model.faces, moved, out.occluder, s.pool);
+    give_back(s.pool, target);
     return out;
 }
 
 Image PhotoEditor::edit(const Eigen::VectorXd& edited) const {
     const State& s = *state_;
     const Image& photo = s.photo;
-    const PhotoRender render = this->render(edited);
-    Image out = s.options.gradient_blend ? gradient_blend(render, photo) : alpha_blend(render, photo, s.options.feather_pixels);
-    const Image blended = out;
+    PhotoRender render = this->render(edited);
+    Image out = s.options.gradient_blend ? gradient_blend(render, photo, s.pool) : alpha_blend(render, photo, s.options.feather_pixels);
     repair_specks(
-        out, photo, render.window,
+        out, photo, render.window, s.pool,
         [&](size_t i) {
             return !render.inside_mouth[i] && (render.occluder.empty() || !render.occluder[i]) &&
-                   !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &blended.rgba[4 * i]);
+                   !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &out.rgba[4 * i]);
         },
         [](size_t) { return true; });
     for (size_t i = 0; i < render.occluder.size(); ++i)  // on top, as they were
         if (render.occluder[i]) std::copy_n(&photo.rgba[4 * i], 4, &out.rgba[4 * i]);
+    s.pool.give(std::move(render.image.rgba)), s.pool.give(std::move(render.moved)), s.pool.give(std::move(render.occluder));
+    s.pool.give(std::move(render.uncovered)), s.pool.give(std::move(render.inside_mouth));
     return out;
 }
 

@@ -35,27 +35,61 @@ std::vector<float> facing(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& 
     return out;
 }
 
-Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& faces, int width, int height, bool depth_only) {
+Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& faces, int width, int height, RasterKeeps keeps,
+                           ScratchPool* pool) {
+    const bool triangles = keeps != RasterKeeps::depth, weights = keeps == RasterKeeps::triangles_and_weights;
     Raster r;
     r.width = width, r.height = height;
     const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
-    if (!depth_only) {
-        r.triangle.assign(pixels, -1);
-        r.weights.assign(pixels, Eigen::Vector3f::Zero());
+    // A pooled buffer is cleared by each band, its own rows (in parallel, and just before it scans
+    // them), and its weights not at all: they are read only where a triangle is.
+    auto buffer = [&](auto value) {
+        return pool ? pool->take_for_overwrite<decltype(value)>(pixels) : std::vector<decltype(value)>(pixels, value);
+    };
+    if (triangles) r.triangle = buffer(-1);
+    if (weights) r.weights = buffer(Eigen::Vector3f(Eigen::Vector3f::Zero()));
+    r.depth = buffer(-std::numeric_limits<float>::infinity());
+    // Each band of rows scans only the triangles that reach it (one pass sorts them out), in the
+    // mesh's order, so that a tie in depth goes to the same triangle for any number of threads.
+    const int bands = std::max(1, std::min(4 * omp_get_max_threads(), height));
+    auto band_begin = [&](int band) { return height * band / bands; };
+    auto band_of = [&](int row) {  // the band whose rows hold `row`
+        int band = std::min(bands - 1, static_cast<int>(static_cast<long>(row) * bands / height));
+        while (band > 0 && band_begin(band) > row) --band;
+        while (band + 1 < bands && band_begin(band + 1) <= row) ++band;
+        return band;
+    };
+    std::vector<std::vector<Eigen::Index>> reaching(static_cast<size_t>(bands));
+    for (Eigen::Index t = 0; t < faces.cols(); ++t) {
+        const float ya = p(1, faces(0, t)), yb = p(1, faces(1, t)), yc = p(1, faces(2, t));
+        // The rows of pixel centres it spans (scan_triangle's), clamped as floats first.
+        const float top = std::ceil(std::clamp(std::min({ya, yb, yc}), -1.0f, static_cast<float>(height)));
+        const float bottom = std::floor(std::clamp(std::max({ya, yb, yc}), -1.0f, static_cast<float>(height)));
+        if (!(top <= bottom) || bottom < 0 || top > static_cast<float>(height - 1)) continue;  // none, NaN, or off the photo
+        for (int band = band_of(std::max(0, static_cast<int>(top))); band <= band_of(std::min(height - 1, static_cast<int>(bottom)));
+             ++band)
+            reaching[static_cast<size_t>(band)].push_back(t);
     }
-    r.depth.assign(pixels, -std::numeric_limits<float>::infinity());
-    for_row_bands(height, [&](int row_begin, int row_end) {
-        for (Eigen::Index t = 0; t < faces.cols(); ++t) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int band = 0; band < bands; ++band) {
+        const int row_begin = height * band / bands, row_end = height * (band + 1) / bands;
+        const size_t begin = pixel_index(0, row_begin, width), end = pixel_index(0, row_end, width);
+        std::fill(r.depth.begin() + static_cast<std::ptrdiff_t>(begin), r.depth.begin() + static_cast<std::ptrdiff_t>(end),
+                  -std::numeric_limits<float>::infinity());
+        if (triangles)
+            std::fill(r.triangle.begin() + static_cast<std::ptrdiff_t>(begin), r.triangle.begin() + static_cast<std::ptrdiff_t>(end), -1);
+        for (const Eigen::Index t : reaching[static_cast<size_t>(band)]) {
             const Eigen::Vector3f a = p.col(faces(0, t)), b = p.col(faces(1, t)), c = p.col(faces(2, t));
             scan_triangle(a.head<2>(), b.head<2>(), c.head<2>(), width, row_begin, row_end, [&](int x, int y, const Eigen::Vector3f& w) {
                 const size_t i = static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
                 const float depth = w[0] * a.z() + w[1] * b.z() + w[2] * c.z();
                 if (depth <= r.depth[i]) return;
                 r.depth[i] = depth;
-                if (!depth_only) r.triangle[i] = static_cast<int>(t), r.weights[i] = w;
+                if (triangles) r.triangle[i] = static_cast<int>(t);
+                if (weights) r.weights[i] = w;
             });
         }
-    });
+    }
     return r;
 }
 
@@ -76,7 +110,8 @@ Eigen::Vector3f sample(const Image& photo, float x, float y) {
 PhotoView::PhotoView(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, const Image& photo,
                      const PhotoVisibility& v, bool with_triangles)
     : projected(project_vertices(shape, camera)),
-      raster(rasterize_projected(projected, model.faces, photo.width, photo.height, /*depth_only=*/!with_triangles)),
+      raster(rasterize_projected(projected, model.faces, photo.width, photo.height,
+                                 with_triangles ? RasterKeeps::triangles_and_weights : RasterKeeps::depth)),
       facing(photo_detail::facing(shape, model.faces, camera)),
       takes_photo(static_cast<size_t>(model.vertex_count()), 1),
       tolerance(static_cast<float>(v.depth_tolerance_mm * camera.scale)),

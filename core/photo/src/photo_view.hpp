@@ -6,12 +6,14 @@
 #include "apathy/landmark_fit.hpp"
 #include "apathy/model.hpp"
 #include "apathy/photo_texture.hpp"
+#include "scratch_pool.hpp"
 
 #include <omp.h>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace apathy::photo_detail {
@@ -59,32 +61,61 @@ void scan_triangle(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eig
     const int x1 = std::min(width - 1, static_cast<int>(std::floor(clamp_to(right, width))));
     const int y0 = std::max(row_begin, static_cast<int>(std::ceil(clamp_to(top, row_end))));
     const int y1 = std::min(row_end - 1, static_cast<int>(std::floor(clamp_to(bottom, row_end))));
-    // The weights are affine in x: one step per pixel along a row.
+    // The weights are affine in x, w(x0 + k) = w(x0) + k dw along a row; each row visits only the
+    // span where all three may be >= 0 (found from those lines, a pixel wider on each side), which
+    // spares the bounding box's empty corners the test a pixel inside it fails.
     const float inverse = 1 / area;
-    const float dwa = -(c.y() - b.y()) * inverse, dwb = -(a.y() - c.y()) * inverse;
+    const float dwa = -(c.y() - b.y()) * inverse, dwb = -(a.y() - c.y()) * inverse, dwc = -dwa - dwb;
+    constexpr float kInside = -1e-6f;
     for (int y = y0; y <= y1; ++y) {
         const float px = static_cast<float>(x0), py = static_cast<float>(y);
-        float wa = ((b.x() - px) * (c.y() - py) - (b.y() - py) * (c.x() - px)) * inverse;
-        float wb = ((c.x() - px) * (a.y() - py) - (c.y() - py) * (a.x() - px)) * inverse;
-        for (int x = x0; x <= x1; ++x, wa += dwa, wb += dwb) {
-            const float wc = 1 - wa - wb;
-            if (wa < -1e-6f || wb < -1e-6f || wc < -1e-6f) continue;
-            visit(x, y, Eigen::Vector3f(wa, wb, wc));
+        const float wa0 = ((b.x() - px) * (c.y() - py) - (b.y() - py) * (c.x() - px)) * inverse;
+        const float wb0 = ((c.x() - px) * (a.y() - py) - (c.y() - py) * (a.x() - px)) * inverse;
+        float first = 0, last = static_cast<float>(x1 - x0);
+        for (const auto& [w0, dw] : {std::pair{wa0, dwa}, std::pair{wb0, dwb}, std::pair{1 - wa0 - wb0, dwc}}) {
+            if (dw > 0)
+                first = std::max(first, (kInside - w0) / dw - 1);
+            else if (dw < 0)
+                last = std::min(last, (kInside - w0) / dw + 1);
+            else if (w0 < kInside)
+                last = -1;
+        }
+        if (!(first <= last)) continue;
+        for (int k = static_cast<int>(std::floor(first)), end = static_cast<int>(std::ceil(last)); k <= end; ++k) {
+            const float wa = wa0 + static_cast<float>(k) * dwa, wb = wb0 + static_cast<float>(k) * dwb, wc = 1 - wa - wb;
+            if (wa < kInside || wb < kInside || wc < kInside) continue;
+            visit(x0 + k, y, Eigen::Vector3f(wa, wb, wc));
         }
     }
 }
 
-// Runs work(row_begin, row_end) on bands of rows, one per thread.
+// Runs work(row_begin, row_end) on bands of rows, four per thread, taken as threads come free
+// (a face is rarely spread evenly over its rows).
 template <class Work>
 void for_row_bands(int height, Work&& work) {
-    const int bands = std::max(1, std::min(omp_get_max_threads(), height));
-#pragma omp parallel for schedule(static)
+    const int bands = std::max(1, std::min(4 * omp_get_max_threads(), height));
+#pragma omp parallel for schedule(dynamic, 1)
     for (int band = 0; band < bands; ++band) work(height * band / bands, height * (band + 1) / bands);
 }
 
-// `depth_only`: the visibility tests need the front depth alone, and the triangle and weight
-// buffers (4 of every 5 bytes) would cost more in fresh pages than the scan.
-Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& faces, int width, int height, bool depth_only = false);
+// What a raster keeps per pixel beyond the front depth: the visibility tests need the depth
+// alone, and the triangle and weight buffers (4 of every 5 bytes) would cost more in fresh pages
+// than the scan; the edit's re-render needs the triangle and finds its weights where it reads it.
+enum class RasterKeeps { depth, triangles, triangles_and_weights };
+// Its buffers come from `pool` when there is one (give_back returns them).
+Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& faces, int width, int height,
+                           RasterKeeps keeps = RasterKeeps::triangles_and_weights, ScratchPool* pool = nullptr);
+// The barycentric weights of pixel centre (x, y) in triangle abc (the first two coordinates).
+inline Eigen::Vector3f barycentric(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, int x, int y) {
+    const float px = static_cast<float>(x), py = static_cast<float>(y);
+    const float inverse = 1 / ((b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x()));
+    const float wa = ((b.x() - px) * (c.y() - py) - (b.y() - py) * (c.x() - px)) * inverse;
+    const float wb = ((c.x() - px) * (a.y() - py) - (c.y() - py) * (a.x() - px)) * inverse;
+    return {wa, wb, 1 - wa - wb};
+}
+inline void give_back(ScratchPool& pool, Raster& raster) {
+    pool.give(std::move(raster.triangle)), pool.give(std::move(raster.weights)), pool.give(std::move(raster.depth));
+}
 
 // Bilinear, pixel centres at integers; 0..1.
 Eigen::Vector3f sample(const Image& photo, float x, float y);

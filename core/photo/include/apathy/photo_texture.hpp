@@ -20,7 +20,7 @@ namespace apathy {
 struct Raster {
     int width = 0, height = 0;
     std::vector<int> triangle;  ///< per pixel, row-major; -1 where no triangle is
-    std::vector<Eigen::Vector3f> weights;
+    std::vector<Eigen::Vector3f> weights;  ///< per pixel, where a triangle is (undefined elsewhere)
     std::vector<float> depth;
     int at(int x, int y) const { return triangle[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)]; }
 };
