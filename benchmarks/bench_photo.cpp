@@ -84,9 +84,14 @@ void BM_photo_edit_step(benchmark::State& state) {
     camera.translation = factor * (camera.translation + Eigen::Vector2d(0.5, 0.5)) - Eigen::Vector2d(0.5, 0.5);
     const PhotoEditor editor(f.model, f.shape, camera, photo);
     const Eigen::VectorXd surprised = f.model.synthesize(f.fit.shape.u2, f.model.emotion_coefficients("surprise", 4));
-    // A slider's first step fills the editor's buffers; the steps after it (what a drag is) reuse them.
-    benchmark::DoNotOptimize(editor.edit(surprised).rgba.data());
-    for (auto _ : state) benchmark::DoNotOptimize(editor.edit(surprised).rgba.data());
+    // A slider's first step fills the editor's buffers and the edited image; the steps after it
+    // (what a drag is) reuse them, as the viewer does.
+    Image edited;
+    editor.edit(surprised, edited);
+    for (auto _ : state) {
+        editor.edit(surprised, edited);
+        benchmark::DoNotOptimize(edited.rgba.data());
+    }
 }
 BENCHMARK(BM_photo_edit_step)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 

@@ -339,7 +339,7 @@ void update_photo_edit(AppState& s) {
             s.photo.editor = std::make_shared<const PhotoEditor>(*s.model, s.photo.fitted_shape, s.photo.camera, s.photo.image);
             s.photo.editor_model = s.model;
         }
-        s.photo.edited = s.photo.editor->edit(current_shape(s));
+        s.photo.editor->edit(current_shape(s), s.photo.edited);  // the last edit's pixels reused
         s.photo.edited_stale = false;
         s.photo.edited_person_version = s.person_version;
         s.photo.edited_expression_version = s.expression_version;

@@ -268,15 +268,19 @@ Image alpha_blend(const PhotoRender& render, const Image& photo, int feather) {
 // Pixels the face uncovered take the membrane of the re-render around them first (no gradients
 // of their own), so they fill smoothly. Occluders hold the re-render (the face behind them) with
 // no correction, and go back on top afterwards exactly as they were.
-Image gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool& pool) {
+void gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool& pool, Image& out) {
     // All of it inside the render's window (local coordinates): nothing outside it changes.
     const PixelWindow& box = render.window;
     const int W = photo.width, w = box.width(), h = box.height();
-    Image out = photo;
-    if (w <= 0 || h <= 0) return out;
+    out.width = photo.width, out.height = photo.height;
+    out.rgba.resize(photo.rgba.size());  // in its own buffer, when that is large enough
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < photo.height; ++y)
+        std::copy_n(&photo.rgba[4 * pixel_index(0, y, W)], 4 * static_cast<size_t>(W), &out.rgba[4 * pixel_index(0, y, W)]);
+    if (w <= 0 || h <= 0) return;
     const size_t pixels = static_cast<size_t>(w) * static_cast<size_t>(h);
     auto global = [&](int x, int y) { return pixel_index(box.x0 + x, box.y0 + y, W); };
-    Scratch<char> core(&pool, pixels, 0);
+    Scratch<char> core(&pool, pixels);  // written in full
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -300,12 +304,12 @@ Image gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool&
             region[pixel_index(x, y, w)] = near;
             any = any || near;
         }
-    if (!any) return out;
+    if (!any) return;
     auto rgb = [](const Image& image, size_t i) {
         return Eigen::Vector3f(image.rgba[4 * i], image.rgba[4 * i + 1], image.rgba[4 * i + 2]);
     };
-    Scratch<Eigen::Vector3f> guide(&pool, pixels), correction(&pool, pixels);  // both written in full below
-    Scratch<char> not_uncovered(&pool, pixels, 0), uncovered(&pool, pixels, 0), outside(&pool, pixels, 0);
+    Scratch<Eigen::Vector3f> guide(&pool, pixels), correction(&pool, pixels);                      // both written in full below
+    Scratch<char> not_uncovered(&pool, pixels), uncovered(&pool, pixels), outside(&pool, pixels);  // written in full
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -340,7 +344,6 @@ Image gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool&
             const Eigen::Vector3f f = (guide[k] + correction[k]) / 255.0f;
             for (int c = 0; c < 3; ++c) out.rgba[4 * global(x, y) + static_cast<size_t>(c)] = to_byte(f[c]);
         }
-    return out;
 }
 
 }  // namespace apathy::photo_detail

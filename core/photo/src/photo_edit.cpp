@@ -105,7 +105,7 @@ void repair_specks(Image& image, const Image& photo, const PixelWindow& window, 
     const int x1 = std::min(W, window.x1 + 2), y1 = std::min(H, window.y1 + 2), w = x1 - x0, h = y1 - y0;
     constexpr float kNone = std::numeric_limits<float>::infinity();
     const size_t cells = static_cast<size_t>(w) * static_cast<size_t>(h);
-    Scratch<float> low(&pool, cells, 0), high(&pool, cells, 0), row_low(&pool, cells, 0), row_high(&pool, cells, 0);
+    Scratch<float> low(&pool, cells), high(&pool, cells), row_low(&pool, cells), row_high(&pool, cells);  // written in full
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -120,7 +120,7 @@ void repair_specks(Image& image, const Image& photo, const PixelWindow& window, 
         std::array<uint8_t, 3> colour;
     };
     std::vector<std::vector<Repair>> repairs(static_cast<size_t>(omp_get_max_threads()));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 8)
     for (int y = window.y0; y < window.y1; ++y)
         for (int x = window.x0; x < window.x1; ++x) {
             const size_t i = pixel_index(x, y, W), k = pixel_index(x - x0, y - y0, w);
@@ -204,6 +204,20 @@ struct PhotoEditor::State {
     }
     // Occluders' colours are never the face's.
     bool occluded(float x, float y) const { return occluded_at(occluders, photo, x, y); }
+    // What stays on top of the edited face (`target`): whatever was in front of the face's skin,
+    // and what was in front of the scalp or neck (a collar, hair) unless the edited face itself
+    // now lies there (a dropped chin is in front of the collar). Empty when none are kept.
+    std::vector<char> kept_occluders(const Raster& target) const {
+        if (occluders.empty()) return {};
+        std::vector<char> kept = pool.take_for_overwrite<char>(occluders.size());
+#pragma omp parallel for schedule(static)
+        for (size_t i = 0; i < occluders.size(); ++i) {
+            const int t = target.triangle[i];
+            const bool face_there = t >= 0 && part_of_triangle(t) != head_part;
+            kept[i] = occluders[i] == kInFrontOfFace || (occluders[i] == kInFrontOfHead && !face_there);
+        }
+        return kept;
+    }
     int part_of_triangle(int t) const { return model.parts.empty() ? -1 : model.parts.of_vertex[static_cast<size_t>(model.faces(0, t))]; }
     bool is_inside_mouth(int t) const { return !inside_mouth.empty() && inside_mouth[static_cast<size_t>(t)]; }
 };
@@ -214,9 +228,11 @@ namespace {
 // (and no occluder stays on top there).
 std::vector<char> uncovered_pixels(const Raster& before, const Raster& target, const Eigen::Matrix3Xi& faces,
                                    const std::vector<float>& moved, const std::vector<char>& occluder, ScratchPool& pool) {
-    std::vector<char> uncovered = pool.take<char>(before.triangle.size(), 0);
+    std::vector<char> uncovered = pool.take_for_overwrite<char>(before.triangle.size());
+#pragma omp parallel for schedule(static)
     for (size_t i = 0; i < before.triangle.size(); ++i) {
         const int t = before.triangle[i];
+        uncovered[i] = 0;
         if (t < 0 || target.triangle[i] >= 0) continue;
         const Eigen::Vector3f& w = before.weights[i];
         const float m = w[0] * moved[static_cast<size_t>(faces(0, t))] + w[1] * moved[static_cast<size_t>(faces(1, t))] +
@@ -230,6 +246,7 @@ std::vector<char> uncovered_pixels(const Raster& before, const Raster& target, c
 // need); empty when neither face covers a pixel.
 PixelWindow edit_window(const Raster& before, const Raster& target, int W, int H, int margin) {
     int x0 = W, y0 = H, x1 = 0, y1 = 0;
+#pragma omp parallel for schedule(static) reduction(min : x0, y0) reduction(max : x1, y1)
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             const size_t i = pixel_index(x, y, W);
@@ -258,6 +275,7 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
     const Eigen::Matrix3Xf edited_normals = camera_normals(edited, model.faces, s.camera);
     std::vector<float> moved(static_cast<size_t>(n));
     Eigen::Matrix3Xf fallback(3, n);
+#pragma omp parallel for schedule(static)
     for (Eigen::Index v = 0; v < n; ++v) {
         moved[static_cast<size_t>(v)] = static_cast<float>(
             std::min(1.0, (edited.segment<3>(3 * v) - s.fitted.segment<3>(3 * v)).norm() / std::max(s.options.moved_mm, 1e-9)));
@@ -266,52 +284,46 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
     const Eigen::Matrix3Xf projected = project_vertices(edited, s.camera);
     Raster target = rasterize_projected(projected, model.faces, W, H, RasterKeeps::triangles, &s.pool);
     PhotoRender out;
-    // What stays on top: whatever was in front of the face's skin, and what was in front of the
-    // scalp or neck (a collar, hair) unless the edited face itself now lies there (a dropped chin
-    // is in front of the collar).
-    if (!s.occluders.empty()) {
-        out.occluder = s.pool.take<char>(s.occluders.size(), 0);
-#pragma omp parallel for schedule(static)
-        for (size_t i = 0; i < s.occluders.size(); ++i) {
-            const int t = target.triangle[i];
-            const bool face_there = t >= 0 && s.part_of_triangle(t) != s.head_part;
-            out.occluder[i] = s.occluders[i] == kInFrontOfFace || (s.occluders[i] == kInFrontOfHead && !face_there);
-        }
-    }
+    out.occluder = s.kept_occluders(target);
     // The scalp and neck never move over what lies around them (hair, a collar): where the edited
     // one reaches beyond the fitted face, or over an occluder, the photo stays.
     auto head_over_surroundings = [&](size_t i, int t) {
         return s.head_part >= 0 && s.part_of_triangle(t) == s.head_part &&
                (s.before.triangle[i] < 0 || (!s.occluders.empty() && s.occluders[i]));
     };
-    out.image = Image{W, H, s.pool.copy(s.photo.rgba)};
-    out.moved = s.pool.take<float>(static_cast<size_t>(W) * static_cast<size_t>(H), 0.0f);
-    out.inside_mouth = s.pool.take<char>(out.moved.size(), 0);
-#pragma omp parallel for schedule(static)
-    for (size_t i = 0; i < target.triangle.size(); ++i) {
-        const int t = target.triangle[i];
-        if (t < 0 || head_over_surroundings(i, t)) {
-            out.image.rgba[4 * i + 3] = 0;
-            continue;
+    // Every pixel of these is written below (in parallel, not cleared first).
+    const size_t pixels = static_cast<size_t>(W) * static_cast<size_t>(H);
+    out.image = Image{W, H, s.pool.take_for_overwrite<uint8_t>(4 * pixels)};
+    out.moved = s.pool.take_for_overwrite<float>(pixels);
+    out.inside_mouth = s.pool.take_for_overwrite<char>(pixels);
+    // Rows as threads come free: the face covers some rows more than others.
+#pragma omp parallel for schedule(dynamic, 8)
+    for (size_t i0 = 0; i0 < target.triangle.size(); i0 += static_cast<size_t>(W))
+        for (size_t i = i0; i < i0 + static_cast<size_t>(W); ++i) {
+            const int t = target.triangle[i];
+            if (t < 0 || head_over_surroundings(i, t)) {  // the photo's pixel, not covered
+                std::copy_n(&s.photo.rgba[4 * i], 3, &out.image.rgba[4 * i]);
+                out.image.rgba[4 * i + 3] = 0, out.moved[i] = 0, out.inside_mouth[i] = 0;
+                continue;
+            }
+            out.inside_mouth[i] = s.is_inside_mouth(t);
+            const Eigen::Vector3i f = model.faces.col(t);
+            const int x = static_cast<int>(i - i0), y = static_cast<int>(i0 / static_cast<size_t>(W));
+            const Eigen::Vector3f w = barycentric(projected.col(f[0]), projected.col(f[1]), projected.col(f[2]), x, y);
+            // The same surface point at the fitted pose: where the photo showed it (the projective
+            // texture coordinate), and whether it was in front there, tested at that very point.
+            const Eigen::Vector3f from =
+                w[0] * s.source.projected.col(f[0]) + w[1] * s.source.projected.col(f[1]) + w[2] * s.source.projected.col(f[2]);
+            const bool seen_here = s.source.takes_photo[static_cast<size_t>(f[0])] && s.source.unoccluded(from.x(), from.y(), from.z()) &&
+                                   !s.occluded(from.x(), from.y());
+            const Eigen::Vector3f colour =
+                seen_here ? sample(s.photo, from.x(), from.y())
+                          : Eigen::Vector3f(w[0] * fallback.col(f[0]) + w[1] * fallback.col(f[1]) + w[2] * fallback.col(f[2]));
+            for (int c = 0; c < 3; ++c) out.image.rgba[4 * i + static_cast<size_t>(c)] = to_byte(colour[c]);
+            out.image.rgba[4 * i + 3] = 255;
+            out.moved[i] =
+                w[0] * moved[static_cast<size_t>(f[0])] + w[1] * moved[static_cast<size_t>(f[1])] + w[2] * moved[static_cast<size_t>(f[2])];
         }
-        out.inside_mouth[i] = s.is_inside_mouth(t);
-        const Eigen::Vector3i f = model.faces.col(t);
-        const int x = static_cast<int>(i % static_cast<size_t>(W)), y = static_cast<int>(i / static_cast<size_t>(W));
-        const Eigen::Vector3f w = barycentric(projected.col(f[0]), projected.col(f[1]), projected.col(f[2]), x, y);
-        // The same surface point at the fitted pose: where the photo showed it (the projective
-        // texture coordinate), and whether it was in front there, tested at that very point.
-        const Eigen::Vector3f from =
-            w[0] * s.source.projected.col(f[0]) + w[1] * s.source.projected.col(f[1]) + w[2] * s.source.projected.col(f[2]);
-        const bool seen_here = s.source.takes_photo[static_cast<size_t>(f[0])] && s.source.unoccluded(from.x(), from.y(), from.z()) &&
-                               !s.occluded(from.x(), from.y());
-        const Eigen::Vector3f colour =
-            seen_here ? sample(s.photo, from.x(), from.y())
-                      : Eigen::Vector3f(w[0] * fallback.col(f[0]) + w[1] * fallback.col(f[1]) + w[2] * fallback.col(f[2]));
-        for (int c = 0; c < 3; ++c) out.image.rgba[4 * i + static_cast<size_t>(c)] = to_byte(colour[c]);
-        out.image.rgba[4 * i + 3] = 255;
-        out.moved[i] =
-            w[0] * moved[static_cast<size_t>(f[0])] + w[1] * moved[static_cast<size_t>(f[1])] + w[2] * moved[static_cast<size_t>(f[2])];
-    }
     out.window = edit_window(s.before, target, W, H, 2 * std::max(0, s.options.feather_pixels) + 4);
     // The inside of the mouth keeps its own (small teeth in a dark mouth are not specks).
     repair_specks(
@@ -325,10 +337,19 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
 }
 
 Image PhotoEditor::edit(const Eigen::VectorXd& edited) const {
+    Image out;
+    edit(edited, out);
+    return out;
+}
+
+void PhotoEditor::edit(const Eigen::VectorXd& edited, Image& out) const {
     const State& s = *state_;
     const Image& photo = s.photo;
     PhotoRender render = this->render(edited);
-    Image out = s.options.gradient_blend ? gradient_blend(render, photo, s.pool) : alpha_blend(render, photo, s.options.feather_pixels);
+    if (s.options.gradient_blend)
+        gradient_blend(render, photo, s.pool, out);
+    else
+        out = alpha_blend(render, photo, s.options.feather_pixels);
     repair_specks(
         out, photo, render.window, s.pool,
         [&](size_t i) {
@@ -336,11 +357,11 @@ Image PhotoEditor::edit(const Eigen::VectorXd& edited) const {
                    !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &out.rgba[4 * i]);
         },
         [](size_t) { return true; });
+#pragma omp parallel for schedule(static)
     for (size_t i = 0; i < render.occluder.size(); ++i)  // on top, as they were
         if (render.occluder[i]) std::copy_n(&photo.rgba[4 * i], 4, &out.rgba[4 * i]);
     s.pool.give(std::move(render.image.rgba)), s.pool.give(std::move(render.moved)), s.pool.give(std::move(render.occluder));
     s.pool.give(std::move(render.uncovered)), s.pool.give(std::move(render.inside_mouth));
-    return out;
 }
 
 PhotoRender render_with_photo(const Model& model, const Eigen::VectorXd& fitted, const Eigen::VectorXd& edited, const PhotoCamera& camera,

@@ -10,6 +10,7 @@ namespace apathy::photo_detail {
 Eigen::Matrix3Xf project_vertices(const Eigen::VectorXd& shape, const PhotoCamera& camera) {
     const Eigen::Index n = shape.size() / 3;
     Eigen::Matrix3Xf out(3, n);
+#pragma omp parallel for schedule(static)
     for (Eigen::Index v = 0; v < n; ++v) {
         const Eigen::Vector3d x = shape.segment<3>(3 * v);
         const Eigen::Vector2d pixel = camera.project(x);

@@ -154,8 +154,10 @@ std::vector<char> find_occluders_in(const Model& model, const PhotoView& view, c
 // Whether the photo's pixel nearest (x, y) is an occluder (find_occluders; empty: none is).
 inline bool occluded_at(const std::vector<char>& occluder, const Image& photo, float x, float y) {
     if (occluder.empty() || !std::isfinite(x) || !std::isfinite(y)) return false;
-    const int px = std::clamp(static_cast<int>(std::lround(x)), 0, photo.width - 1);
-    const int py = std::clamp(static_cast<int>(std::lround(y)), 0, photo.height - 1);
+    // Rounded to nearest after clamping (a float first: a point far off must not overflow the
+    // conversion), without lround's call into libm at every pixel of an edit.
+    auto nearest = [](float v, int size) { return static_cast<int>(std::floor(std::clamp(v, 0.0f, static_cast<float>(size - 1)) + 0.5f)); };
+    const int px = nearest(x, photo.width), py = nearest(y, photo.height);
     return occluder[static_cast<size_t>(py) * static_cast<size_t>(photo.width) + static_cast<size_t>(px)] != 0;
 }
 

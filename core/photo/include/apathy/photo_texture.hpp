@@ -19,7 +19,7 @@ namespace apathy {
 /// shape seen through a camera, with its barycentric weights and depth (larger is nearer).
 struct Raster {
     int width = 0, height = 0;
-    std::vector<int> triangle;  ///< per pixel, row-major; -1 where no triangle is
+    std::vector<int> triangle;             ///< per pixel, row-major; -1 where no triangle is
     std::vector<Eigen::Vector3f> weights;  ///< per pixel, where a triangle is (undefined elsewhere)
     std::vector<float> depth;
     int at(int x, int y) const { return triangle[static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x)]; }
@@ -125,6 +125,9 @@ public:
     PhotoEditor(const Model& model, Eigen::VectorXd fitted, const PhotoCamera& camera, Image photo, const PhotoEditOptions& options = {});
     /// The photo edited to `edited` (3N): see edit_photo.
     Image edit(const Eigen::VectorXd& edited) const;
+    /// The same into `out`, whose pixels are reused when it already has the photo's size (a live
+    /// edit's frames: no fresh memory per step). `out` is untouched when the shape is rejected.
+    void edit(const Eigen::VectorXd& edited, Image& out) const;
     /// The re-render alone: see render_with_photo.
     PhotoRender render(const Eigen::VectorXd& edited) const;
     const Image& photo() const;
