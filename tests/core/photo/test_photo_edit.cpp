@@ -13,6 +13,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace apathy;
 
@@ -85,6 +88,40 @@ TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the fac
     CHECK(mark_iou(photo, bent, mark) < 0.93);
     // The round trip is the photo, byte for byte.
     CHECK(editor.edit(fitted).rgba == photo.rgba);
+}
+
+TEST_CASE("photo edit into an image: a live edit's steps give a fresh edit's bytes in the image's own pixels") {
+    const Model& model = real_face();
+    const Eigen::VectorXd u2 = model.person_coefficients(4);
+    const Eigen::VectorXd fitted = model.synthesize(u2, model.apathy_coefficients());
+    const PhotoCamera camera = PhotoCamera::from_angles(-15, 5, 0, 2.0, {240, 280});
+    Image photo = planted_photo(model, fitted, camera, 480, 560);
+    draw_marks(photo, model, fitted, camera);
+    const PhotoEditor editor(model, fitted, camera, photo);
+    // A drag: surprise rising, then happiness, then back to the fitted face, into one image; each
+    // step is what an editor made afresh gives (its buffers were another edit's), and the image
+    // keeps its pixels' memory.
+    Image live;
+    const uint8_t* pixels = nullptr;
+    for (const auto& [emotion, strength] : std::vector<std::pair<std::string, double>>{
+             {"surprise", 1}, {"surprise", 2.5}, {"surprise", 4}, {"happiness", 4}, {"happiness", 2}}) {
+        CAPTURE(emotion);
+        CAPTURE(strength);
+        const Eigen::VectorXd edited = model.synthesize(u2, model.emotion_coefficients(emotion, strength));
+        editor.edit(edited, live);
+        CHECK(live.width == photo.width);
+        CHECK(live.height == photo.height);
+        CHECK(live.rgba == PhotoEditor(model, fitted, camera, photo).edit(edited).rgba);
+        CHECK(changed_pixels(photo, live) > 1000);
+        if (pixels) CHECK(live.rgba.data() == pixels);
+        pixels = live.rgba.data();
+    }
+    editor.edit(fitted, live);
+    CHECK(live.rgba == photo.rgba);
+    // A shape of another model is refused and leaves the image as it was.
+    const Image before = live;
+    CHECK_THROWS_AS(editor.edit(Eigen::VectorXd::Zero(30), live), Error);
+    CHECK(live.rgba == before.rgba);
 }
 
 TEST_CASE("texture of a turned head: the hidden cheek from its mirror, the rest filled from the seen skin, never a dark default") {
