@@ -103,8 +103,12 @@ TEST_CASE("photo edit into an image: a live edit's steps give a fresh edit's byt
     // keeps its pixels' memory.
     Image live;
     const uint8_t* pixels = nullptr;
-    for (const auto& [emotion, strength] : std::vector<std::pair<std::string, double>>{
-             {"surprise", 1}, {"surprise", 2.5}, {"surprise", 4}, {"happiness", 4}, {"happiness", 2}}) {
+    const std::vector<std::pair<std::string, double>> drag = {
+        {"surprise", 1}, {"surprise", 2.5}, {"surprise", 4}, {"happiness", 4}, {"happiness", 2}};
+    for (const auto& step : drag) {
+        // Named, not bound (clang's CAPTURE cannot take a structured binding).
+        const std::string& emotion = step.first;
+        const double strength = step.second;
         CAPTURE(emotion);
         CAPTURE(strength);
         const Eigen::VectorXd edited = model.synthesize(u2, model.emotion_coefficients(emotion, strength));
