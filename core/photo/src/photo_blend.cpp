@@ -27,9 +27,9 @@ struct CoarseGrid {
         : step(cell_step),
           cw((W + cell_step - 1) / cell_step),
           ch((H + cell_step - 1) / cell_step),
-          value(&pool, cells(), Eigen::Vector3d::Zero()),
-          known_count(&pool, cells(), 0),
-          index(&pool, cells(), -1) {}
+          value(pool, cells(), Eigen::Vector3d::Zero()),
+          known_count(pool, cells(), 0),
+          index(pool, cells(), -1) {}
     size_t cells() const { return static_cast<size_t>(cw) * static_cast<size_t>(ch); }
     bool has_value(int cx, int cy) const {
         if (cx < 0 || cy < 0 || cx >= cw || cy >= ch) return false;
@@ -280,7 +280,7 @@ void gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool& 
     if (w <= 0 || h <= 0) return;
     const size_t pixels = static_cast<size_t>(w) * static_cast<size_t>(h);
     auto global = [&](int x, int y) { return pixel_index(box.x0 + x, box.y0 + y, W); };
-    Scratch<char> core(&pool, pixels);  // written in full
+    Scratch<char> core(pool, pixels);  // written in full
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -289,7 +289,7 @@ void gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool& 
         }
     // Grown by two pixels (a row pass, then a column pass), so that the region's border lies where
     // the re-render is the photo.
-    Scratch<char> rows(&pool, pixels, 0), region(&pool, pixels, 0);
+    Scratch<char> rows(pool, pixels, 0), region(pool, pixels, 0);
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
@@ -308,8 +308,8 @@ void gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool& 
     auto rgb = [](const Image& image, size_t i) {
         return Eigen::Vector3f(image.rgba[4 * i], image.rgba[4 * i + 1], image.rgba[4 * i + 2]);
     };
-    Scratch<Eigen::Vector3f> guide(&pool, pixels), correction(&pool, pixels);                      // both written in full below
-    Scratch<char> not_uncovered(&pool, pixels), uncovered(&pool, pixels), outside(&pool, pixels);  // written in full
+    Scratch<Eigen::Vector3f> guide(pool, pixels), correction(pool, pixels);                     // both written in full below
+    Scratch<char> not_uncovered(pool, pixels), uncovered(pool, pixels), outside(pool, pixels);  // written in full
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {

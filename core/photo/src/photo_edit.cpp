@@ -105,7 +105,7 @@ void repair_specks(Image& image, const Image& photo, const PixelWindow& window, 
     const int x1 = std::min(W, window.x1 + 2), y1 = std::min(H, window.y1 + 2), w = x1 - x0, h = y1 - y0;
     constexpr float kNone = std::numeric_limits<float>::infinity();
     const size_t cells = static_cast<size_t>(w) * static_cast<size_t>(h);
-    Scratch<float> low(&pool, cells), high(&pool, cells), row_low(&pool, cells), row_high(&pool, cells);  // written in full
+    Scratch<float> low(pool, cells), high(pool, cells), row_low(pool, cells), row_high(pool, cells);  // written in full
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {

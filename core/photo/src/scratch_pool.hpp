@@ -30,13 +30,6 @@ public:
         out.resize(n);
         return out;
     }
-    /// A copy of `from` in a pooled buffer.
-    template <class T>
-    std::vector<T> copy(const std::vector<T>& from) {
-        std::vector<T> out = take_buffer<T>(from.size());
-        out.assign(from.begin(), from.end());
-        return out;
-    }
     /// Back to the pool (the largest few of each type are kept).
     template <class T>
     void give(std::vector<T>&& buffer) {
@@ -70,19 +63,14 @@ private:
     std::tuple<List<char>, List<uint8_t>, List<int>, List<float>, List<Eigen::Vector3f>, List<Eigen::Vector3d>> free_;
 };
 
-/// A buffer borrowed from a pool for one scope (a plain vector when there is no pool).
+/// A buffer borrowed from a pool for one scope.
 template <class T>
 class Scratch {
 public:
-    Scratch(ScratchPool* pool, size_t n, const T& value)
-        : pool_(pool), buffer_(pool ? pool->take<T>(n, value) : std::vector<T>(n, value)) {}
+    Scratch(ScratchPool& pool, size_t n, const T& value) : pool_(pool), buffer_(pool.take<T>(n, value)) {}
     /// n elements to be written in full before they are read (take_for_overwrite).
-    Scratch(ScratchPool* pool, size_t n) : pool_(pool), buffer_(pool ? pool->take_for_overwrite<T>(n) : std::vector<T>(n)) {}
-    /// A copy of `from`.
-    Scratch(ScratchPool* pool, const std::vector<T>& from) : pool_(pool), buffer_(pool ? pool->copy(from) : from) {}
-    ~Scratch() {
-        if (pool_) pool_->give(std::move(buffer_));
-    }
+    Scratch(ScratchPool& pool, size_t n) : pool_(pool), buffer_(pool.take_for_overwrite<T>(n)) {}
+    ~Scratch() { pool_.give(std::move(buffer_)); }
     Scratch(const Scratch&) = delete;
     Scratch& operator=(const Scratch&) = delete;
     std::vector<T>& operator*() { return buffer_; }
@@ -91,7 +79,7 @@ public:
     const T& operator[](size_t i) const { return buffer_[i]; }
 
 private:
-    ScratchPool* pool_;
+    ScratchPool& pool_;
     std::vector<T> buffer_;
 };
 
