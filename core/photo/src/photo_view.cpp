@@ -3,6 +3,7 @@
 #include "apathy/error.hpp"
 #include "apathy/morph.hpp"
 
+#include <cmath>
 #include <limits>
 
 namespace apathy::photo_detail {
@@ -36,6 +37,47 @@ std::vector<float> facing(const Eigen::VectorXd& shape, const Eigen::Matrix3Xi& 
     return out;
 }
 
+namespace {
+
+// The smallest front depth of each tile x tile block of a band's rows (-inf where a pixel is
+// uncovered): a triangle no nearer than that anywhere over its blocks draws nothing there.
+class BandDepthTiles {
+public:
+    static constexpr int kTile = 8;
+
+    BandDepthTiles(const std::vector<float>& depth, int width, int row_begin, int row_end)
+        : width_(width),
+          row_begin_(row_begin),
+          columns_((width + kTile - 1) / kTile),
+          rows_((row_end - row_begin + kTile - 1) / kTile),
+          least_(static_cast<size_t>(columns_) * static_cast<size_t>(rows_), std::numeric_limits<float>::infinity()) {
+        for (int y = row_begin; y < row_end; ++y) {
+            float* least = &least_[static_cast<size_t>((y - row_begin) / kTile) * static_cast<size_t>(columns_)];
+            const float* row = &depth[pixel_index(0, y, width)];
+            for (int x = 0; x < width; ++x) least[x / kTile] = std::min(least[x / kTile], row[x]);
+        }
+    }
+    // Whether depth `nearest` loses the depth test at every pixel of columns [x0, x1] and rows
+    // [y0, y1] (all inside the band).
+    bool hides(int x0, int x1, int y0, int y1, float nearest) const {
+        for (int ty = (y0 - row_begin_) / kTile; ty <= (y1 - row_begin_) / kTile; ++ty)
+            for (int tx = x0 / kTile; tx <= x1 / kTile; ++tx)
+                if (!(nearest <= least_[static_cast<size_t>(ty) * static_cast<size_t>(columns_) + static_cast<size_t>(tx)])) return false;
+        return true;
+    }
+
+private:
+    int width_, row_begin_, columns_, rows_;
+    std::vector<float> least_;
+};
+
+}  // namespace
+
+// Two passes per band of rows: first the triangles that face the camera (clockwise on the
+// screen, y down: a closed head's near side), then the rest, each skipped where the first pass's
+// depths already hide all of its pixels (the back of the head, most of the time). The skip is
+// exact, so the raster is that of one pass over every triangle but where two triangles tie in
+// depth at a pixel (the first pass's keeps it).
 Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& faces, int width, int height, RasterKeeps keeps,
                            ScratchPool* pool) {
     const bool triangles = keeps != RasterKeeps::depth, weights = keeps == RasterKeeps::triangles_and_weights;
@@ -60,16 +102,17 @@ Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& fa
         while (band + 1 < bands && band_begin(band + 1) <= row) ++band;
         return band;
     };
-    std::vector<std::vector<Eigen::Index>> reaching(static_cast<size_t>(bands));
+    std::vector<std::vector<Eigen::Index>> facing_in(static_cast<size_t>(bands)), others_in(static_cast<size_t>(bands));
     for (Eigen::Index t = 0; t < faces.cols(); ++t) {
-        const float ya = p(1, faces(0, t)), yb = p(1, faces(1, t)), yc = p(1, faces(2, t));
+        const Eigen::Vector3f a = p.col(faces(0, t)), b = p.col(faces(1, t)), c = p.col(faces(2, t));
         // The rows of pixel centres it spans (scan_triangle's), clamped as floats first.
-        const float top = std::ceil(std::clamp(std::min({ya, yb, yc}), -1.0f, static_cast<float>(height)));
-        const float bottom = std::floor(std::clamp(std::max({ya, yb, yc}), -1.0f, static_cast<float>(height)));
+        const float top = std::ceil(std::clamp(std::min({a.y(), b.y(), c.y()}), -1.0f, static_cast<float>(height)));
+        const float bottom = std::floor(std::clamp(std::max({a.y(), b.y(), c.y()}), -1.0f, static_cast<float>(height)));
         if (!(top <= bottom) || bottom < 0 || top > static_cast<float>(height - 1)) continue;  // none, NaN, or off the photo
+        const bool facing = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x()) < 0;
         for (int band = band_of(std::max(0, static_cast<int>(top))); band <= band_of(std::min(height - 1, static_cast<int>(bottom)));
              ++band)
-            reaching[static_cast<size_t>(band)].push_back(t);
+            (facing ? facing_in : others_in)[static_cast<size_t>(band)].push_back(t);
     }
 #pragma omp parallel for schedule(dynamic, 1)
     for (int band = 0; band < bands; ++band) {
@@ -79,8 +122,7 @@ Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& fa
                   -std::numeric_limits<float>::infinity());
         if (triangles)
             std::fill(r.triangle.begin() + static_cast<std::ptrdiff_t>(begin), r.triangle.begin() + static_cast<std::ptrdiff_t>(end), -1);
-        for (const Eigen::Index t : reaching[static_cast<size_t>(band)]) {
-            const Eigen::Vector3f a = p.col(faces(0, t)), b = p.col(faces(1, t)), c = p.col(faces(2, t));
+        auto draw = [&](Eigen::Index t, const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
             scan_triangle(a.head<2>(), b.head<2>(), c.head<2>(), width, row_begin, row_end, [&](int x, int y, const Eigen::Vector3f& w) {
                 const size_t i = static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
                 const float depth = w[0] * a.z() + w[1] * b.z() + w[2] * c.z();
@@ -89,6 +131,24 @@ Raster rasterize_projected(const Eigen::Matrix3Xf& p, const Eigen::Matrix3Xi& fa
                 if (triangles) r.triangle[i] = static_cast<int>(t);
                 if (weights) r.weights[i] = w;
             });
+        };
+        for (const Eigen::Index t : facing_in[static_cast<size_t>(band)])
+            draw(t, p.col(faces(0, t)), p.col(faces(1, t)), p.col(faces(2, t)));
+        const BandDepthTiles tiles(r.depth, width, row_begin, row_end);
+        for (const Eigen::Index t : others_in[static_cast<size_t>(band)]) {
+            const Eigen::Vector3f a = p.col(faces(0, t)), b = p.col(faces(1, t)), c = p.col(faces(2, t));
+            // Its pixel centres' box in the band (a point inside is no nearer than its nearest
+            // corner), clamped as floats first.
+            auto clamp_to = [](float v, int hi) { return std::clamp(v, 0.0f, static_cast<float>(hi)); };
+            const int x0 = static_cast<int>(std::ceil(clamp_to(std::min({a.x(), b.x(), c.x()}), width - 1)));
+            const int x1 = static_cast<int>(std::floor(clamp_to(std::max({a.x(), b.x(), c.x()}), width - 1)));
+            const int y0 = std::max(row_begin, static_cast<int>(std::ceil(clamp_to(std::min({a.y(), b.y(), c.y()}), height - 1))));
+            const int y1 = std::min(row_end - 1, static_cast<int>(std::floor(clamp_to(std::max({a.y(), b.y(), c.y()}), height - 1))));
+            // Its nearest depth at any pixel: the weights may be a little below 0 at an edge, and
+            // the depth is summed in floats, which the margin covers.
+            const float nearest = std::max({a.z(), b.z(), c.z()}) + 1e-5f * (std::abs(a.z()) + std::abs(b.z()) + std::abs(c.z()));
+            if (x0 <= x1 && y0 <= y1 && tiles.hides(x0, x1, y0, y1, nearest)) continue;
+            draw(t, a, b, c);
         }
     }
     return r;
@@ -120,18 +180,20 @@ PhotoView::PhotoView(const Model& model, const Eigen::VectorXd& shape, const Pho
     if (v.face_only && !model.parts.empty())
         for (size_t i = 0; i < takes_photo.size(); ++i)
             takes_photo[i] = model.parts.names[static_cast<size_t>(model.parts.of_vertex[i])] != "head";
+    const int W = raster.width, H = raster.height;
+    front_of_four.resize(raster.depth.size());
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < H; ++y) {
+        const float* row = &raster.depth[pixel_index(0, y, W)];
+        const float* below = &raster.depth[pixel_index(0, std::min(y + 1, H - 1), W)];
+        float* out = &front_of_four[pixel_index(0, y, W)];
+        for (int x = 0; x < W; ++x) {
+            const int right = std::min(x + 1, W - 1);
+            out[x] = std::min({row[x], row[right], below[x], below[right]});
+        }
+    }
 }
 
-bool PhotoView::unoccluded(float x, float y, float depth) const {
-    if (!(x >= -0.5f && y >= -0.5f && x <= raster.width - 0.5f && y <= raster.height - 0.5f)) return false;
-    const int x0 = std::clamp(static_cast<int>(x), 0, raster.width - 1), y0 = std::clamp(static_cast<int>(y), 0, raster.height - 1);
-    const int x1 = std::min(x0 + 1, raster.width - 1), y1 = std::min(y0 + 1, raster.height - 1);
-    float front = std::numeric_limits<float>::infinity();
-    for (int py : {y0, y1})
-        for (int px : {x0, x1})
-            front = std::min(front, raster.depth[static_cast<size_t>(py) * static_cast<size_t>(raster.width) + static_cast<size_t>(px)]);
-    return depth >= front - tolerance;
-}
 void check_inputs(const Model& model, const Eigen::VectorXd& shape, const Image& photo, const char* what) {
     if (shape.size() != 3 * static_cast<Eigen::Index>(model.vertex_count()))
         throw Error(std::string(what) + ": shape does not match the model");

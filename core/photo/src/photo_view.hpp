@@ -62,11 +62,12 @@ void scan_triangle(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eig
     const int y0 = std::max(row_begin, static_cast<int>(std::ceil(clamp_to(top, row_end))));
     const int y1 = std::min(row_end - 1, static_cast<int>(std::floor(clamp_to(bottom, row_end))));
     // The weights are affine in x, w(x0 + k) = w(x0) + k dw along a row; each row visits only the
-    // span where all three may be >= 0 (found from those lines, a pixel wider on each side), which
-    // spares the bounding box's empty corners the test a pixel inside it fails.
+    // span where all three may be >= 0, found from those lines with a margin in the weights ten
+    // times their rounding (so no pixel the test below takes is left out), which spares the
+    // bounding box's empty corners the test a pixel inside it fails.
     const float inverse = 1 / area;
     const float dwa = -(c.y() - b.y()) * inverse, dwb = -(a.y() - c.y()) * inverse, dwc = -dwa - dwb;
-    constexpr float kInside = -1e-6f;
+    constexpr float kInside = -1e-6f, kSpan = kInside - 1e-5f;
     for (int y = y0; y <= y1; ++y) {
         const float px = static_cast<float>(x0), py = static_cast<float>(y);
         const float wa0 = ((b.x() - px) * (c.y() - py) - (b.y() - py) * (c.x() - px)) * inverse;
@@ -74,14 +75,14 @@ void scan_triangle(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eig
         float first = 0, last = static_cast<float>(x1 - x0);
         for (const auto& [w0, dw] : {std::pair{wa0, dwa}, std::pair{wb0, dwb}, std::pair{1 - wa0 - wb0, dwc}}) {
             if (dw > 0)
-                first = std::max(first, (kInside - w0) / dw - 1);
+                first = std::max(first, (kSpan - w0) / dw);
             else if (dw < 0)
-                last = std::min(last, (kInside - w0) / dw + 1);
+                last = std::min(last, (kSpan - w0) / dw);
             else if (w0 < kInside)
                 last = -1;
         }
         if (!(first <= last)) continue;
-        for (int k = static_cast<int>(std::floor(first)), end = static_cast<int>(std::ceil(last)); k <= end; ++k) {
+        for (int k = static_cast<int>(std::ceil(first)), end = static_cast<int>(std::floor(last)); k <= end; ++k) {
             const float wa = wa0 + static_cast<float>(k) * dwa, wb = wb0 + static_cast<float>(k) * dwb, wc = 1 - wa - wb;
             if (wa < kInside || wb < kInside || wc < kInside) continue;
             visit(x0 + k, y, Eigen::Vector3f(wa, wb, wc));
@@ -127,6 +128,9 @@ struct PhotoView {
     std::vector<float> facing;
     std::vector<char> takes_photo;  // per vertex: may take the photo's colour (the face, or all)
     float tolerance = 0, min_facing = 0;
+    // Per pixel (x, y): the least front depth of it and the pixels right of and below it (the
+    // four centres round a point in that cell), found once for unoccluded's every call.
+    std::vector<float> front_of_four;
 
     /// `with_triangles`: the raster keeps each pixel's triangle and weights too (for the occluders
     /// and the edit, which need them), not the depth alone.
@@ -136,7 +140,11 @@ struct PhotoView {
     // A point at (x, y) with depth d is seen unless a surface lies in front of it at all four
     // pixel centres around it: one pixel's front alone would hide points on every silhouette,
     // where the neighbouring pixel already shows the nearer side.
-    bool unoccluded(float x, float y, float depth) const;
+    bool unoccluded(float x, float y, float depth) const {
+        if (!(x >= -0.5f && y >= -0.5f && x <= raster.width - 0.5f && y <= raster.height - 0.5f)) return false;
+        const int x0 = std::clamp(static_cast<int>(x), 0, raster.width - 1), y0 = std::clamp(static_cast<int>(y), 0, raster.height - 1);
+        return depth >= front_of_four[pixel_index(x0, y0, raster.width)] - tolerance;
+    }
     bool vertex_seen(Eigen::Index v) const {
         return takes_photo[static_cast<size_t>(v)] && facing[static_cast<size_t>(v)] >= min_facing &&
                unoccluded(projected(0, v), projected(1, v), projected(2, v));

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -139,6 +140,56 @@ TEST_CASE("rasterize: the nearer of two overlapping triangles wins, pixel centre
     CHECK(r.at(11, 11) == -1);
     CHECK(r.at(0, 10) == 1);  // the corner (0, 0) -> pixel (0, 10)
     CHECK(r.at(9, 1) == -1);  // outside the hypotenuse
+}
+
+// The raster against its definition: every triangle tried at every pixel centre of its box and
+// the nearest kept. The rasteriser skips triangles its first pass proves hidden; seen from behind
+// (the back of the head faces the camera) and from below (into the open neck) nothing may go.
+TEST_CASE("rasterize: the front surface of trying every triangle at every pixel, from every side") {
+    const Model& model = real_face();
+    const Eigen::VectorXd shape = model.synthesize(model.person_coefficients(5), model.emotion_coefficients("surprise", 4));
+    constexpr int kSize = 200;
+    for (const auto& [yaw, pitch] : std::vector<std::pair<double, double>>{{0, 0}, {40, -15}, {180, 0}, {0, -75}, {150, 60}}) {
+        const PhotoCamera camera = PhotoCamera::from_angles(yaw, pitch, 0, 0.6, {kSize / 2.0, kSize / 2.0});
+        const Raster fast = rasterize(shape, model.faces, camera, kSize, kSize);
+        std::vector<float> depth(kSize * kSize, -std::numeric_limits<float>::infinity());
+        std::vector<int> nearest(kSize * kSize, -1);
+        for (Eigen::Index t = 0; t < model.faces.cols(); ++t) {
+            Eigen::Vector2d p[3];
+            double z[3];
+            for (int k = 0; k < 3; ++k) {
+                const Eigen::Vector3d x = shape.segment<3>(3 * model.faces(k, t));
+                p[k] = camera.project(x), z[k] = camera.scale * camera.rotation.row(2).dot(x);
+            }
+            const double area = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
+            if (std::abs(area) < 1e-9) continue;
+            for (int y = std::max(0, static_cast<int>(std::ceil(std::min({p[0].y(), p[1].y(), p[2].y()}))));
+                 y <= std::min(kSize - 1, static_cast<int>(std::floor(std::max({p[0].y(), p[1].y(), p[2].y()})))); ++y)
+                for (int x = std::max(0, static_cast<int>(std::ceil(std::min({p[0].x(), p[1].x(), p[2].x()}))));
+                     x <= std::min(kSize - 1, static_cast<int>(std::floor(std::max({p[0].x(), p[1].x(), p[2].x()})))); ++x) {
+                    auto edge = [&](int i, int j) { return (p[j] - p[i]).x() * (y - p[i].y()) - (p[j] - p[i]).y() * (x - p[i].x()); };
+                    const double w0 = edge(1, 2) / area, w1 = edge(2, 0) / area, w2 = 1 - w0 - w1;
+                    const double d = w0 * z[0] + w1 * z[1] + w2 * z[2];
+                    const size_t i = static_cast<size_t>(y) * kSize + static_cast<size_t>(x);
+                    if (w0 < -1e-6 || w1 < -1e-6 || w2 < -1e-6 || d <= depth[i]) continue;
+                    depth[i] = static_cast<float>(d), nearest[i] = static_cast<int>(t);
+                }
+        }
+        // Pixel centres on an edge (to float rounding) may go to either triangle or to none.
+        long covered = 0, differ = 0, deeper = 0;
+        for (size_t i = 0; i < nearest.size(); ++i) {
+            covered += nearest[i] >= 0;
+            differ += nearest[i] != fast.triangle[i];
+            deeper += nearest[i] >= 0 && fast.triangle[i] >= 0 && std::abs(depth[i] - fast.depth[i]) > 0.01f;
+        }
+        CAPTURE(yaw);
+        CAPTURE(pitch);
+        MESSAGE("yaw " << yaw << ", pitch " << pitch << ": " << covered << " pixels covered, " << differ << " with another triangle, "
+                       << deeper << " at another depth");
+        CHECK(covered > 5000);
+        CHECK(differ <= covered / 1000);
+        CHECK(deeper <= covered / 1000);
+    }
 }
 
 TEST_CASE("real photos: faces ranked by confidence match the annotated ones, and every annotated face fits") {
