@@ -179,15 +179,23 @@ void membrane_fill_grid(std::vector<Eigen::Vector3f>& field, const std::vector<c
     CoarseGrid g(pool, box.width(), box.height(), step);
     gather(g, field, known, wanted, W, box);
     solve_unknown_cells(g);
-    // Read back bilinearly from the cells whose centres surround each pixel (a column's cells and
-    // their shares are the same on every row, so they are found once).
+    // Read back bilinearly from the cells whose centres surround each pixel, in floats, from the
+    // cells that have a value (a column's cells and their shares are the same on every row, so
+    // they are found once).
     auto cell_and_share = [step](int pixel) {
-        const double f = (pixel + 0.5) / step - 0.5;
+        const float f = (static_cast<float>(pixel) + 0.5f) / static_cast<float>(step) - 0.5f;
         const int cell = static_cast<int>(std::floor(f));
-        return std::pair{cell, f - cell};
+        return std::pair{cell, f - static_cast<float>(cell)};
     };
-    std::vector<std::pair<int, double>> columns(static_cast<size_t>(box.width()));
+    std::vector<std::pair<int, float>> columns(static_cast<size_t>(box.width()));
     for (int x = 0; x < box.width(); ++x) columns[static_cast<size_t>(x)] = cell_and_share(x);
+    // Each cell's value and whether it has one, with a ring of empty cells round the grid so that
+    // the four cells round a pixel need no bounds test.
+    const int rw = g.cw + 2;
+    std::vector<Eigen::Vector4f> cell(static_cast<size_t>(rw) * static_cast<size_t>(g.ch + 2), Eigen::Vector4f::Zero());
+    for (int cy = 0; cy < g.ch; ++cy)
+        for (int cx = 0; cx < g.cw; ++cx)
+            if (g.has_value(cx, cy)) cell[pixel_index(cx + 1, cy + 1, rw)] << g.value[pixel_index(cx, cy, g.cw)].cast<float>(), 1.0f;
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < box.height(); ++y) {
         const auto [y0, ty] = cell_and_share(y);
@@ -195,16 +203,14 @@ void membrane_fill_grid(std::vector<Eigen::Vector3f>& field, const std::vector<c
             const size_t i = pixel_index(box.x0 + x, box.y0 + y, W);
             if (known[i] || !wanted[i]) continue;
             const auto [x0, tx] = columns[static_cast<size_t>(x)];
-            Eigen::Vector3d total = Eigen::Vector3d::Zero();
-            double weight = 0;
+            // A weight (the 4th coordinate) of 1 for a cell with a value, 0 without; the 1e-9 of
+            // each share keeps a pixel on a cell's centre line from dividing by zero.
+            const float sx[2] = {1 - tx + 1e-9f, tx + 1e-9f}, sy[2] = {1 - ty + 1e-9f, ty + 1e-9f};
+            Eigen::Vector4f total = Eigen::Vector4f::Zero();
             for (int dy = 0; dy <= 1; ++dy)
-                for (int dx = 0; dx <= 1; ++dx) {
-                    if (!g.has_value(x0 + dx, y0 + dy)) continue;
-                    const double w = (dx ? tx : 1 - tx) * (dy ? ty : 1 - ty) + 1e-9;
-                    total += w * g.value[pixel_index(x0 + dx, y0 + dy, g.cw)], weight += w;
-                }
+                for (int dx = 0; dx <= 1; ++dx) total += sx[dx] * sy[dy] * cell[pixel_index(x0 + dx + 1, y0 + dy + 1, rw)];
             field[i] =
-                weight > 0 ? Eigen::Vector3f((total / weight).cast<float>()) : g.value[pixel_index(x / step, y / step, g.cw)].cast<float>();
+                total.w() > 0 ? Eigen::Vector3f(total.head<3>() / total.w()) : g.value[pixel_index(x / step, y / step, g.cw)].cast<float>();
         }
     }
 }
@@ -280,43 +286,46 @@ void gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool& 
     if (w <= 0 || h <= 0) return;
     const size_t pixels = static_cast<size_t>(w) * static_cast<size_t>(h);
     auto global = [&](int x, int y) { return pixel_index(box.x0 + x, box.y0 + y, W); };
-    Scratch<char> core(pool, pixels);  // written in full
-#pragma omp parallel for schedule(static)
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const size_t i = global(x, y);
-            core[pixel_index(x, y, w)] = (render.image.rgba[4 * i + 3] && render.moved[i] > 0.02f) || render.uncovered[i];
-        }
-    // Grown by two pixels (a row pass, then a column pass), so that the region's border lies where
-    // the re-render is the photo.
-    Scratch<char> rows(pool, pixels, 0), region(pool, pixels, 0);
-#pragma omp parallel for schedule(static)
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int d = -2; d <= 2 && !rows[pixel_index(x, y, w)]; ++d)
-                rows[pixel_index(x, y, w)] = x + d >= 0 && x + d < w && core[pixel_index(x + d, y, w)];
+    auto rgb = [](const Image& image, size_t i) {
+        return Eigen::Vector3f(image.rgba[4 * i], image.rgba[4 * i + 1], image.rgba[4 * i + 2]);
+    };
+    // What moved (the core), the re-render over the photo (the guide), and what the face uncovered.
+    Scratch<char> core(pool, pixels), not_uncovered(pool, pixels), uncovered(pool, pixels);  // all written in full
+    Scratch<Eigen::Vector3f> guide(pool, pixels), correction(pool, pixels);                  // both written in full below
     bool any = false;
 #pragma omp parallel for schedule(static) reduction(|| : any)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            bool near = false;
-            for (int d = -2; d <= 2 && !near; ++d) near = y + d >= 0 && y + d < h && rows[pixel_index(x, y + d, w)];
-            region[pixel_index(x, y, w)] = near;
-            any = any || near;
-        }
-    if (!any) return;
-    auto rgb = [](const Image& image, size_t i) {
-        return Eigen::Vector3f(image.rgba[4 * i], image.rgba[4 * i + 1], image.rgba[4 * i + 2]);
-    };
-    Scratch<Eigen::Vector3f> guide(pool, pixels), correction(pool, pixels);                     // both written in full below
-    Scratch<char> not_uncovered(pool, pixels), uncovered(pool, pixels), outside(pool, pixels);  // written in full
-#pragma omp parallel for schedule(static)
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
             const size_t i = global(x, y), k = pixel_index(x, y, w);
-            guide[k] = render.image.rgba[4 * i + 3] ? rgb(render.image, i) : rgb(photo, i);
+            const bool covered = render.image.rgba[4 * i + 3] != 0;
+            core[k] = (covered && render.moved[i] > 0.02f) || render.uncovered[i];
+            any = any || core[k];
+            guide[k] = covered ? rgb(render.image, i) : rgb(photo, i);
             uncovered[k] = render.uncovered[i], not_uncovered[k] = !render.uncovered[i];
         }
+    if (!any) return;
+    // The core grown by two pixels (a row pass, then a column pass, each an OR of shifted copies),
+    // so that the region's border lies where the re-render is the photo.
+    Scratch<char> rows(pool, pixels), region(pool, pixels), outside(pool, pixels);  // written in full
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < h; ++y) {
+        const char* from = &core[pixel_index(0, y, w)];
+        char* to = &rows[pixel_index(0, y, w)];
+        std::copy_n(from, w, to);
+        for (int d = 1; d <= 2; ++d) {
+            for (int x = d; x < w; ++x) to[x] |= from[x - d];
+            for (int x = 0; x + d < w; ++x) to[x] |= from[x + d];
+        }
+    }
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < h; ++y) {
+        char* to = &region[pixel_index(0, y, w)];
+        std::copy_n(&rows[pixel_index(0, y, w)], w, to);
+        for (int ny = std::max(0, y - 2); ny <= std::min(h - 1, y + 2); ++ny) {
+            const char* from = &rows[pixel_index(0, ny, w)];
+            for (int x = 0; x < w; ++x) to[x] |= from[x];
+        }
+    }
     membrane_fill(*guide, *not_uncovered, *uncovered, w, h, pool);
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)

@@ -71,12 +71,19 @@ void luminance_ranges(std::vector<float>& low, std::vector<float>& high, std::ve
     for (int y = 0; y < h; ++y) {
         const float *lo = &low[pixel_index(0, y, w)], *hi = &high[pixel_index(0, y, w)];
         float *lo_out = &row_low[pixel_index(0, y, w)], *hi_out = &row_high[pixel_index(0, y, w)];
-        for (int x = 0; x < w; ++x) {
+        auto clamped = [&](int x) {
             const int from = std::max(0, x - 2), to = std::min(w - 1, x + 2);
             float l = lo[from], u = hi[from];
             for (int k = from + 1; k <= to; ++k) l = std::min(l, lo[k]), u = std::max(u, hi[k]);
             lo_out[x] = l, hi_out[x] = u;
+        };
+        const int inner_end = std::max(2, w - 2);
+        for (int x = 0; x < std::min(2, w); ++x) clamped(x);
+        for (int x = 2; x < inner_end; ++x) {  // no clamps: the compiler vectorises it
+            lo_out[x] = std::min(std::min(std::min(lo[x - 2], lo[x - 1]), std::min(lo[x], lo[x + 1])), lo[x + 2]);
+            hi_out[x] = std::max(std::max(std::max(hi[x - 2], hi[x - 1]), std::max(hi[x], hi[x + 1])), hi[x + 2]);
         }
+        for (int x = std::max(std::min(2, w), inner_end); x < w; ++x) clamped(x);
     }
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y) {
@@ -224,6 +231,41 @@ struct PhotoEditor::State {
 
 namespace {
 
+// Per triangle of the edited face, the affine maps from a pixel centre it covers to the same
+// surface point's place at the fitted pose (photo x, y and depth) and to how far that point
+// moved, taken about the triangle's first vertex (so that pixel coordinates in the thousands do
+// not cancel in floats). The re-render reads them at every pixel, in place of three vertices'
+// weights and positions.
+struct TriangleMaps {
+    Eigen::Vector2f origin;
+    Eigen::Vector3f from, from_dx, from_dy;
+    float moved = 0, moved_dx = 0, moved_dy = 0;
+};
+
+std::vector<TriangleMaps> triangle_maps(const Eigen::Matrix3Xf& projected, const Eigen::Matrix3Xf& source, const std::vector<float>& moved,
+                                        const Eigen::Matrix3Xi& faces) {
+    std::vector<TriangleMaps> maps(static_cast<size_t>(faces.cols()));
+#pragma omp parallel for schedule(static)
+    for (Eigen::Index t = 0; t < faces.cols(); ++t) {
+        const Eigen::Vector3i f = faces.col(t);
+        const Eigen::Vector3f a = projected.col(f[0]), b = projected.col(f[1]), c = projected.col(f[2]);
+        const float area = (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+        TriangleMaps& m = maps[static_cast<size_t>(t)];
+        m.origin = a.head<2>(), m.from = source.col(f[0]), m.moved = moved[static_cast<size_t>(f[0])];
+        if (!(std::abs(area) > 1e-12f)) continue;  // covers no pixel (the rasteriser skips it)
+        // The weights' steps along x and y (barycentric()'s derivatives); the first vertex's
+        // weight is 1 at the origin.
+        const Eigen::Vector3f dx(-(c.y() - b.y()) / area, -(a.y() - c.y()) / area, -(b.y() - a.y()) / area);
+        const Eigen::Vector3f dy((c.x() - b.x()) / area, (a.x() - c.x()) / area, (b.x() - a.x()) / area);
+        Eigen::Matrix3f corners;
+        corners << source.col(f[0]), source.col(f[1]), source.col(f[2]);
+        const Eigen::Vector3f moves(moved[static_cast<size_t>(f[0])], moved[static_cast<size_t>(f[1])], moved[static_cast<size_t>(f[2])]);
+        m.from_dx = corners * dx, m.from_dy = corners * dy;
+        m.moved_dx = moves.dot(dx), m.moved_dy = moves.dot(dy);
+    }
+    return maps;
+}
+
 // Where the fitted face moved off: it covered the pixel and moved there, the edited one does not
 // (and no occluder stays on top there).
 std::vector<char> uncovered_pixels(const Raster& before, const Raster& target, const Eigen::Matrix3Xi& faces,
@@ -283,6 +325,7 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
     }
     const Eigen::Matrix3Xf projected = project_vertices(edited, s.camera);
     Raster target = rasterize_projected(projected, model.faces, W, H, RasterKeeps::triangles, &s.pool);
+    const std::vector<TriangleMaps> maps = triangle_maps(projected, s.source.projected, moved, model.faces);
     PhotoRender out;
     out.occluder = s.kept_occluders(target);
     // The scalp and neck never move over what lies around them (hair, a collar): where the edited
@@ -309,20 +352,23 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
             out.inside_mouth[i] = s.is_inside_mouth(t);
             const Eigen::Vector3i f = model.faces.col(t);
             const int x = static_cast<int>(i - i0), y = static_cast<int>(i0 / static_cast<size_t>(W));
-            const Eigen::Vector3f w = barycentric(projected.col(f[0]), projected.col(f[1]), projected.col(f[2]), x, y);
+            const TriangleMaps& m = maps[static_cast<size_t>(t)];
+            const float dx = static_cast<float>(x) - m.origin.x(), dy = static_cast<float>(y) - m.origin.y();
             // The same surface point at the fitted pose: where the photo showed it (the projective
             // texture coordinate), and whether it was in front there, tested at that very point.
-            const Eigen::Vector3f from =
-                w[0] * s.source.projected.col(f[0]) + w[1] * s.source.projected.col(f[1]) + w[2] * s.source.projected.col(f[2]);
+            const Eigen::Vector3f from = m.from + dx * m.from_dx + dy * m.from_dy;
             const bool seen_here = s.source.takes_photo[static_cast<size_t>(f[0])] && s.source.unoccluded(from.x(), from.y(), from.z()) &&
                                    !s.occluded(from.x(), from.y());
-            const Eigen::Vector3f colour =
-                seen_here ? sample(s.photo, from.x(), from.y())
-                          : Eigen::Vector3f(w[0] * fallback.col(f[0]) + w[1] * fallback.col(f[1]) + w[2] * fallback.col(f[2]));
+            Eigen::Vector3f colour;
+            if (seen_here) {
+                colour = sample(s.photo, from.x(), from.y());
+            } else {
+                const Eigen::Vector3f w = barycentric(projected.col(f[0]), projected.col(f[1]), projected.col(f[2]), x, y);
+                colour = w[0] * fallback.col(f[0]) + w[1] * fallback.col(f[1]) + w[2] * fallback.col(f[2]);
+            }
             for (int c = 0; c < 3; ++c) out.image.rgba[4 * i + static_cast<size_t>(c)] = to_byte(colour[c]);
             out.image.rgba[4 * i + 3] = 255;
-            out.moved[i] =
-                w[0] * moved[static_cast<size_t>(f[0])] + w[1] * moved[static_cast<size_t>(f[1])] + w[2] * moved[static_cast<size_t>(f[2])];
+            out.moved[i] = m.moved + dx * m.moved_dx + dy * m.moved_dy;
         }
     out.window = edit_window(s.before, target, W, H, 2 * std::max(0, s.options.feather_pixels) + 4);
     // The inside of the mouth keeps its own (small teeth in a dark mouth are not specks).
