@@ -64,16 +64,18 @@ constexpr float kSpeck = 0.16f, kSpeckOverPhoto = 0.1f;
 // The 5 x 5 luminance range around every pixel of a w x h grid, as the range over five rows of
 // each row's range over five pixels: taps beyond the grid are left out (a neighbourhood clamped
 // to the photo repeats its border pixel, which changes neither end of a range). In place:
-// low/high hold the luminances (+-infinity where a pixel does not count) and get the ranges.
-void luminance_ranges(std::vector<float>& low, std::vector<float>& high, std::vector<float>& row_low, std::vector<float>& row_high, int w,
-                      int h) {
+// low/high hold the luminances as sums r + g + b (0..765; 16 bits halve what the passes move
+// against floats; kNoLow / 0 where a pixel does not count) and get the ranges.
+constexpr uint16_t kNoLow = 0xFFFF;
+void luminance_ranges(std::vector<uint16_t>& low, std::vector<uint16_t>& high, std::vector<uint16_t>& row_low,
+                      std::vector<uint16_t>& row_high, int w, int h) {
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y) {
-        const float *lo = &low[pixel_index(0, y, w)], *hi = &high[pixel_index(0, y, w)];
-        float *lo_out = &row_low[pixel_index(0, y, w)], *hi_out = &row_high[pixel_index(0, y, w)];
+        const uint16_t *lo = &low[pixel_index(0, y, w)], *hi = &high[pixel_index(0, y, w)];
+        uint16_t *lo_out = &row_low[pixel_index(0, y, w)], *hi_out = &row_high[pixel_index(0, y, w)];
         auto clamped = [&](int x) {
             const int from = std::max(0, x - 2), to = std::min(w - 1, x + 2);
-            float l = lo[from], u = hi[from];
+            uint16_t l = lo[from], u = hi[from];
             for (int k = from + 1; k <= to; ++k) l = std::min(l, lo[k]), u = std::max(u, hi[k]);
             lo_out[x] = l, hi_out[x] = u;
         };
@@ -87,11 +89,11 @@ void luminance_ranges(std::vector<float>& low, std::vector<float>& high, std::ve
     }
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y) {
-        float *lo_out = &low[pixel_index(0, y, w)], *hi_out = &high[pixel_index(0, y, w)];
+        uint16_t *lo_out = &low[pixel_index(0, y, w)], *hi_out = &high[pixel_index(0, y, w)];
         const int from = std::max(0, y - 2), to = std::min(h - 1, y + 2);
         std::copy_n(&row_low[pixel_index(0, from, w)], w, lo_out), std::copy_n(&row_high[pixel_index(0, from, w)], w, hi_out);
         for (int r = from + 1; r <= to; ++r) {
-            const float *lo = &row_low[pixel_index(0, r, w)], *hi = &row_high[pixel_index(0, r, w)];
+            const uint16_t *lo = &row_low[pixel_index(0, r, w)], *hi = &row_high[pixel_index(0, r, w)];
             for (int x = 0; x < w; ++x) lo_out[x] = std::min(lo_out[x], lo[x]), hi_out[x] = std::max(hi_out[x], hi[x]);
         }
     }
@@ -110,16 +112,15 @@ void repair_specks(Image& image, const Image& photo, const PixelWindow& window, 
     // them without a sort: the 5 x 5 luminance range over the window and a two-pixel ring.
     const int x0 = std::max(0, window.x0 - 2), y0 = std::max(0, window.y0 - 2);
     const int x1 = std::min(W, window.x1 + 2), y1 = std::min(H, window.y1 + 2), w = x1 - x0, h = y1 - y0;
-    constexpr float kNone = std::numeric_limits<float>::infinity();
     const size_t cells = static_cast<size_t>(w) * static_cast<size_t>(h);
-    Scratch<float> low(pool, cells), high(pool, cells), row_low(pool, cells), row_high(pool, cells);  // written in full
+    Scratch<uint16_t> low(pool, cells), high(pool, cells), row_low(pool, cells), row_high(pool, cells);  // written in full
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const size_t j = pixel_index(x0 + x, y0 + y, W), k = pixel_index(x, y, w);
             const bool use = usable(j);
-            const float l = use ? luminance_at(image, j) : 0.0f;
-            low[k] = use ? l : kNone, high[k] = use ? l : -kNone;
+            const auto sum = static_cast<uint16_t>(image.rgba[4 * j] + image.rgba[4 * j + 1] + image.rgba[4 * j + 2]);
+            low[k] = use ? sum : kNoLow, high[k] = use ? sum : 0;
         }
     luminance_ranges(*low, *high, *row_low, *row_high, w, h);
     struct Repair {
@@ -131,7 +132,9 @@ void repair_specks(Image& image, const Image& photo, const PixelWindow& window, 
     for (int y = window.y0; y < window.y1; ++y)
         for (int x = window.x0; x < window.x1; ++x) {
             const size_t i = pixel_index(x, y, W), k = pixel_index(x - x0, y - y0, w);
-            if (!(high[k] - low[k] > kSpeck) || !candidate(i) || !far_from_median(image, x, y, usable, kSpeck)) continue;
+            // The range in luminance is (high - low) / 765 (negative where no pixel counts).
+            if (!(static_cast<float>(high[k] - low[k]) > kSpeck * 765) || !candidate(i) || !far_from_median(image, x, y, usable, kSpeck))
+                continue;
             const auto [own, middle] = against_neighbourhood(image, x, y, usable);
             const auto [photo_own, photo_middle] = against_neighbourhood(photo, x, y, [](size_t) { return true; });
             if (std::abs(own - middle) <= std::abs(photo_own - photo_middle) + kSpeckOverPhoto) continue;

@@ -60,7 +60,7 @@ private:
     }
     static constexpr size_t kMostPerType = 16;  // an edit holds a dozen masks at once
     std::mutex mutex_;
-    std::tuple<List<char>, List<uint8_t>, List<int>, List<float>, List<Eigen::Vector3f>, List<Eigen::Vector3d>> free_;
+    std::tuple<List<char>, List<uint8_t>, List<uint16_t>, List<int>, List<float>, List<Eigen::Vector3f>, List<Eigen::Vector3d>> free_;
 };
 
 /// A buffer borrowed from a pool for one scope.
