@@ -2,10 +2,14 @@ find_package(doctest CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(doctest)
 
+# doctest's main, compiled once for every test program below.
+add_library(apathy_test_main OBJECT test_main.cpp)
+target_link_libraries(apathy_test_main PRIVATE doctest::doctest)
+
 # One executable per layer keeps link times short; doctest_discover_tests registers each case.
 # The core's tests mirror its layers: tests/core/LAYER/test_FILE.cpp tests core/LAYER/src/FILE.cpp.
 add_executable(test_core
-  test_main.cpp
+  $<TARGET_OBJECTS:apathy_test_main>
   core/model/test_coarse_mesh.cpp core/model/test_fit.cpp core/model/test_hosvd.cpp
   core/model/test_model.cpp core/model/test_morph.cpp core/model/test_person_typicality.cpp
   core/model/test_pursuit.cpp core/model/test_reading.cpp core/model/test_star.cpp
@@ -31,7 +35,7 @@ target_compile_definitions(test_core PRIVATE APATHY_SOURCE_DIR="${PROJECT_SOURCE
 doctest_discover_tests(test_core PROPERTIES LABELS core)
 
 if(TARGET apathy)  # the command-line program's tests
-  add_executable(test_cli test_main.cpp cli/test_cli.cpp cli/test_no_data_loss.cpp)
+  add_executable(test_cli $<TARGET_OBJECTS:apathy_test_main> cli/test_cli.cpp cli/test_no_data_loss.cpp)
   target_link_libraries(test_cli PRIVATE apathy_core apathy_testing doctest::doctest)
   target_compile_definitions(test_cli PRIVATE APATHY_CLI="$<TARGET_FILE:apathy>")
   add_dependencies(test_cli apathy)
@@ -67,19 +71,19 @@ endif()
 
 if(APATHY_BUILD_VIEWER AND TARGET apathy)
   # The panels' actions and the scene file, without a window.
-  add_executable(test_viewer test_main.cpp viewer/test_app_state.cpp viewer/test_camera.cpp viewer/test_vertex_materials.cpp viewer/test_requests.cpp viewer/test_viewer_files.cpp)
+  add_executable(test_viewer $<TARGET_OBJECTS:apathy_test_main> viewer/test_app_state.cpp viewer/test_camera.cpp viewer/test_vertex_materials.cpp viewer/test_requests.cpp viewer/test_viewer_files.cpp)
   target_link_libraries(test_viewer PRIVATE apathy_viewer_state apathy_testing apathy_app doctest::doctest)
   doctest_discover_tests(test_viewer PROPERTIES LABELS viewer)
 
   # Snapshot tests through OSMesa (label render).
-  add_executable(test_render test_main.cpp render/test_render.cpp render/test_panel_layout.cpp render/test_thumbnails.cpp)
+  add_executable(test_render $<TARGET_OBJECTS:apathy_test_main> render/test_render.cpp render/test_panel_layout.cpp render/test_thumbnails.cpp)
   target_link_libraries(test_render PRIVATE apathy_headless apathy_testing apathy_app doctest::doctest)
   target_compile_definitions(test_render PRIVATE
     APATHY_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/render/baselines"
     APATHY_RENDER_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/render_output")
   doctest_discover_tests(test_render PROPERTIES LABELS render)
 
-  add_executable(test_render_cli test_main.cpp render/test_render_cli.cpp)
+  add_executable(test_render_cli $<TARGET_OBJECTS:apathy_test_main> render/test_render_cli.cpp)
   target_link_libraries(test_render_cli PRIVATE apathy_headless doctest::doctest)
   target_compile_definitions(test_render_cli PRIVATE APATHY_RENDER="$<TARGET_FILE:apathy-render>"
                                                      APATHY_VIEWER="$<TARGET_FILE:apathy-viewer>")
@@ -99,7 +103,7 @@ if(APATHY_BUILD_VIEWER AND TARGET apathy)
   set_tests_properties(gui_end_to_end PROPERTIES LABELS gui TIMEOUT 180)
 
   # The photo fit end to end: apathy-render's photo, apathy fit-landmarks (dlib), the viewer.
-  add_executable(test_photo_fit test_main.cpp render/test_photo_fit.cpp)
+  add_executable(test_photo_fit $<TARGET_OBJECTS:apathy_test_main> render/test_photo_fit.cpp)
   target_link_libraries(test_photo_fit PRIVATE apathy_headless doctest::doctest nlohmann_json::nlohmann_json)
   target_compile_definitions(test_photo_fit PRIVATE APATHY_RENDER="$<TARGET_FILE:apathy-render>"
                                                     APATHY_VIEWER="$<TARGET_FILE:apathy-viewer>" APATHY_CLI="$<TARGET_FILE:apathy>")
