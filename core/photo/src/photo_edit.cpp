@@ -228,6 +228,19 @@ struct PhotoEditor::State {
         }
         return kept;
     }
+    // Per vertex of the edited face: how far it moved (0..1, of options.moved_mm) and its filled
+    // colour lit for the edited pose.
+    void per_vertex(const Eigen::VectorXd& edited, std::vector<float>& moved, Eigen::Matrix3Xf& fallback) const {
+        const Eigen::Index n = model.vertex_count();
+        const Eigen::Matrix3Xf edited_normals = camera_normals(edited, model.faces, camera);
+        moved.resize(static_cast<size_t>(n)), fallback.resize(3, n);
+#pragma omp parallel for schedule(static)
+        for (Eigen::Index v = 0; v < n; ++v) {
+            moved[static_cast<size_t>(v)] = static_cast<float>(
+                std::min(1.0, (edited.segment<3>(3 * v) - fitted.segment<3>(3 * v)).norm() / std::max(options.moved_mm, 1e-9)));
+            fallback.col(v) = filled.at(v, edited_normals.col(v));
+        }
+    }
     int part_of_triangle(int t) const { return model.parts.empty() ? -1 : model.parts.of_vertex[static_cast<size_t>(model.faces(0, t))]; }
     bool is_inside_mouth(int t) const { return !inside_mouth.empty() && inside_mouth[static_cast<size_t>(t)]; }
 };
@@ -315,17 +328,9 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
     const Model& model = s.model;
     check_inputs(model, edited, s.photo, "photo edit");
     const int W = s.photo.width, H = s.photo.height;
-    const Eigen::Index n = model.vertex_count();
-    // Per vertex: its filled colour (lit for the edited pose), and how far it moved.
-    const Eigen::Matrix3Xf edited_normals = camera_normals(edited, model.faces, s.camera);
-    std::vector<float> moved(static_cast<size_t>(n));
-    Eigen::Matrix3Xf fallback(3, n);
-#pragma omp parallel for schedule(static)
-    for (Eigen::Index v = 0; v < n; ++v) {
-        moved[static_cast<size_t>(v)] = static_cast<float>(
-            std::min(1.0, (edited.segment<3>(3 * v) - s.fitted.segment<3>(3 * v)).norm() / std::max(s.options.moved_mm, 1e-9)));
-        fallback.col(v) = s.filled.at(v, edited_normals.col(v));
-    }
+    std::vector<float> moved;
+    Eigen::Matrix3Xf fallback;
+    s.per_vertex(edited, moved, fallback);
     const Eigen::Matrix3Xf projected = project_vertices(edited, s.camera);
     Raster target = rasterize_projected(projected, model.faces, W, H, RasterKeeps::triangles, &s.pool);
     const std::vector<TriangleMaps> maps = triangle_maps(projected, s.source.projected, moved, model.faces);
@@ -347,12 +352,14 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
     for (size_t i0 = 0; i0 < target.triangle.size(); i0 += static_cast<size_t>(W))
         for (size_t i = i0; i < i0 + static_cast<size_t>(W); ++i) {
             const int t = target.triangle[i];
-            if (t < 0 || head_over_surroundings(i, t)) {  // the photo's pixel, not covered
+            auto keep_photo = [&] {  // the photo's pixel, not covered
                 std::copy_n(&s.photo.rgba[4 * i], 3, &out.image.rgba[4 * i]);
                 out.image.rgba[4 * i + 3] = 0, out.moved[i] = 0, out.inside_mouth[i] = 0;
+            };
+            if (t < 0 || head_over_surroundings(i, t)) {
+                keep_photo();
                 continue;
             }
-            out.inside_mouth[i] = s.is_inside_mouth(t);
             const Eigen::Vector3i f = model.faces.col(t);
             const int x = static_cast<int>(i - i0), y = static_cast<int>(i0 / static_cast<size_t>(W));
             const TriangleMaps& m = maps[static_cast<size_t>(t)];
@@ -360,8 +367,19 @@ PhotoRender PhotoEditor::render(const Eigen::VectorXd& edited) const {
             // The same surface point at the fitted pose: where the photo showed it (the projective
             // texture coordinate), and whether it was in front there, tested at that very point.
             const Eigen::Vector3f from = m.from + dx * m.from_dx + dy * m.from_dy;
-            const bool seen_here = s.source.takes_photo[static_cast<size_t>(f[0])] && s.source.unoccluded(from.x(), from.y(), from.z()) &&
-                                   !s.occluded(from.x(), from.y());
+            const bool from_occluder = s.occluded(from.x(), from.y());
+            // A pixel the fitted face did not cover, or an occluder's, reached by a point the photo
+            // showed behind an occluder has no colour of the face to show: the photo stays. (Along
+            // a silhouette that moves out by a fraction of a pixel over a collar, a filled colour
+            // there drew a dashed line of skin on the shirt; a dropped chin's points were seen, and
+            // still move, and a face's points under a hand still take their filled colours.)
+            if (from_occluder && (s.before.triangle[i] < 0 || (!s.occluders.empty() && s.occluders[i]))) {
+                keep_photo();
+                continue;
+            }
+            out.inside_mouth[i] = s.is_inside_mouth(t);
+            const bool seen_here =
+                s.source.takes_photo[static_cast<size_t>(f[0])] && s.source.unoccluded(from.x(), from.y(), from.z()) && !from_occluder;
             Eigen::Vector3f colour;
             if (seen_here) {
                 colour = sample(s.photo, from.x(), from.y());

@@ -90,6 +90,54 @@ TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the fac
     CHECK(editor.edit(fitted).rgba == photo.rgba);
 }
 
+// A collar across the jaw's outline: the face moved by a fraction of a pixel reaches pixels of
+// the collar beyond its fitted outline, from points the photo showed behind the collar. They
+// keep the collar (a filled skin colour there drew a dashed line of skin along the outline).
+TEST_CASE("photo edit: an outline moved by a fraction of a pixel over a collar leaves the collar white") {
+    const Model& model = real_face();
+    const Eigen::VectorXd u2 = model.person_coefficients(2);
+    const Eigen::VectorXd fitted = model.synthesize(u2, model.apathy_coefficients());
+    const PhotoCamera camera = PhotoCamera::from_angles(0, 0, 0, 2.2, {256, 300});
+    Image photo = planted_photo(model, fitted, camera, 512, 600);
+    const Raster raster = rasterize(fitted, model.faces, camera, photo.width, photo.height);
+    auto covered = [&](int x, int y) { return x >= 0 && y >= 0 && x < photo.width && y < photo.height && raster.at(x, y) >= 0; };
+    // The band: within 3 pixels of the outline, on the rows of the jaw (the face's lowest third).
+    int top = photo.height, bottom = 0;
+    for (int y = 0; y < photo.height; ++y)
+        for (int x = 0; x < photo.width; ++x)
+            if (covered(x, y)) top = std::min(top, y), bottom = std::max(bottom, y);
+    std::vector<char> band(static_cast<size_t>(photo.width) * static_cast<size_t>(photo.height), 0);
+    for (int y = bottom - (bottom - top) / 3; y < bottom; ++y)
+        for (int x = 0; x < photo.width; ++x) {
+            bool edge = false;
+            for (int d = -3; d <= 3 && !edge; ++d) edge = covered(x + d, y) != covered(x, y);
+            if (!edge) continue;
+            band[static_cast<size_t>(y) * static_cast<size_t>(photo.width) + static_cast<size_t>(x)] = 1;
+            std::fill_n(pixel(photo, x, y), 3, 250);
+        }
+    const PhotoEditor editor(model, fitted, camera, photo);
+    for (const double shift_px : {0.3, -0.3, 0.6}) {
+        CAPTURE(shift_px);
+        // Every vertex a fraction of a pixel along the photo's x axis.
+        const Eigen::Vector3d step = camera.rotation.row(0).transpose() * (shift_px / camera.scale);
+        Eigen::VectorXd edited = fitted;
+        for (Eigen::Index v = 0; v < model.vertex_count(); ++v) edited.segment<3>(3 * v) += step;
+        const Image out = editor.edit(edited);
+        long outside = 0, darkened = 0;
+        for (int y = 0; y < photo.height; ++y)
+            for (int x = 0; x < photo.width; ++x) {
+                const size_t i = static_cast<size_t>(y) * static_cast<size_t>(photo.width) + static_cast<size_t>(x);
+                if (!band[i] || covered(x, y)) continue;
+                ++outside;
+                const uint8_t* p = &out.rgba[4 * i];
+                darkened += *std::min_element(p, p + 3) < 230;
+            }
+        MESSAGE("shift " << shift_px << " px: " << darkened << " of the collar's " << outside << " pixels beyond the outline darkened");
+        CHECK(outside > 100);
+        CHECK(darkened == 0);
+    }
+}
+
 TEST_CASE("photo edit into an image: a live edit's steps give a fresh edit's bytes in the image's own pixels") {
     const Model& model = real_face();
     const Eigen::VectorXd u2 = model.person_coefficients(4);
