@@ -34,14 +34,31 @@ long changed_pixels(const Image& a, const Image& b) {
     return n;
 }
 
+// A training person at apathy, planted in a photo through a camera of that yaw, pitch and scale.
+// (Not bound with auto [...]: clang's lambdas, CAPTURE's too, cannot take a structured binding.)
+struct PlantedFace {
+    Eigen::VectorXd u2, fitted;
+    PhotoCamera camera;
+    Image photo;
+};
+PlantedFace planted_face(const Model& model, int person, double yaw, double pitch, double scale, Eigen::Vector2d centre, int width,
+                         int height) {
+    PlantedFace p;
+    p.u2 = model.person_coefficients(person);
+    p.fitted = model.synthesize(p.u2, model.apathy_coefficients());
+    p.camera = PhotoCamera::from_angles(yaw, pitch, 0, scale, std::move(centre));
+    p.photo = planted_photo(model, p.fitted, p.camera, width, height);
+    return p;
+}
+
 }  // namespace
 
 TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the face moves, and the edit has no holes") {
     const Model& model = real_face();
-    const Eigen::VectorXd u2 = model.person_coefficients(7);
-    const Eigen::VectorXd fitted = model.synthesize(u2, model.apathy_coefficients());
-    const PhotoCamera camera = PhotoCamera::from_angles(10, 0, 0, 2.2, {256, 300});
-    Image photo = planted_photo(model, fitted, camera, 512, 600);
+    PlantedFace planted = planted_face(model, 7, 10, 0, 2.2, {256, 300}, 512, 600);
+    const Eigen::VectorXd &u2 = planted.u2, &fitted = planted.fitted;
+    const PhotoCamera& camera = planted.camera;
+    Image& photo = planted.photo;
     const std::vector<char> mark = draw_marks(photo, model, fitted, camera);
     // The marks lying on the face's skin are what find_occluders must find.
     const Raster raster = rasterize(fitted, model.faces, camera, photo.width, photo.height);
@@ -95,10 +112,10 @@ TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the fac
 // keep the collar (a filled skin colour there drew a dashed line of skin along the outline).
 TEST_CASE("photo edit: an outline moved by a fraction of a pixel over a collar leaves the collar white") {
     const Model& model = real_face();
-    const Eigen::VectorXd u2 = model.person_coefficients(2);
-    const Eigen::VectorXd fitted = model.synthesize(u2, model.apathy_coefficients());
-    const PhotoCamera camera = PhotoCamera::from_angles(0, 0, 0, 2.2, {256, 300});
-    Image photo = planted_photo(model, fitted, camera, 512, 600);
+    PlantedFace planted = planted_face(model, 2, 0, 0, 2.2, {256, 300}, 512, 600);
+    const Eigen::VectorXd& fitted = planted.fitted;
+    const PhotoCamera& camera = planted.camera;
+    Image& photo = planted.photo;
     const Raster raster = rasterize(fitted, model.faces, camera, photo.width, photo.height);
     auto covered = [&](int x, int y) { return x >= 0 && y >= 0 && x < photo.width && y < photo.height && raster.at(x, y) >= 0; };
     // The band: within 3 pixels of the outline, on the rows of the jaw (the face's lowest third).
@@ -140,10 +157,10 @@ TEST_CASE("photo edit: an outline moved by a fraction of a pixel over a collar l
 
 TEST_CASE("photo edit into an image: a live edit's steps give a fresh edit's bytes in the image's own pixels") {
     const Model& model = real_face();
-    const Eigen::VectorXd u2 = model.person_coefficients(4);
-    const Eigen::VectorXd fitted = model.synthesize(u2, model.apathy_coefficients());
-    const PhotoCamera camera = PhotoCamera::from_angles(-15, 5, 0, 2.0, {240, 280});
-    Image photo = planted_photo(model, fitted, camera, 480, 560);
+    PlantedFace planted = planted_face(model, 4, -15, 5, 2.0, {240, 280}, 480, 560);
+    const Eigen::VectorXd &u2 = planted.u2, &fitted = planted.fitted;
+    const PhotoCamera& camera = planted.camera;
+    Image& photo = planted.photo;
     draw_marks(photo, model, fitted, camera);
     const PhotoEditor editor(model, fitted, camera, photo);
     // A drag: surprise rising, then happiness, then back to the fitted face, into one image; each
