@@ -149,7 +149,8 @@ TEST_CASE("rasterize: the front surface of trying every triangle at every pixel,
     const Model& model = real_face();
     const Eigen::VectorXd shape = model.synthesize(model.person_coefficients(5), model.emotion_coefficients("surprise", 4));
     constexpr int kSize = 200;
-    for (const auto& [yaw, pitch] : std::vector<std::pair<double, double>>{{0, 0}, {40, -15}, {180, 0}, {0, -75}, {150, 60}}) {
+    for (const auto& view : std::vector<std::pair<double, double>>{{0, 0}, {40, -15}, {180, 0}, {0, -75}, {150, 60}}) {
+        const double yaw = view.first, pitch = view.second;  // named, not bound: clang's CAPTURE cannot take a binding
         const PhotoCamera camera = PhotoCamera::from_angles(yaw, pitch, 0, 0.6, {kSize / 2.0, kSize / 2.0});
         const Raster fast = rasterize(shape, model.faces, camera, kSize, kSize);
         std::vector<float> depth(kSize * kSize, -std::numeric_limits<float>::infinity());
