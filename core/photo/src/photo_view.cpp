@@ -46,11 +46,10 @@ public:
     static constexpr int kTile = 8;
 
     BandDepthTiles(const std::vector<float>& depth, int width, int row_begin, int row_end)
-        : width_(width),
-          row_begin_(row_begin),
+        : row_begin_(row_begin),
           columns_((width + kTile - 1) / kTile),
-          rows_((row_end - row_begin + kTile - 1) / kTile),
-          least_(static_cast<size_t>(columns_) * static_cast<size_t>(rows_), std::numeric_limits<float>::infinity()) {
+          least_(static_cast<size_t>(columns_) * static_cast<size_t>((row_end - row_begin + kTile - 1) / kTile),
+                 std::numeric_limits<float>::infinity()) {
         for (int y = row_begin; y < row_end; ++y) {
             float* least = &least_[static_cast<size_t>((y - row_begin) / kTile) * static_cast<size_t>(columns_)];
             const float* row = &depth[pixel_index(0, y, width)];
@@ -67,7 +66,7 @@ public:
     }
 
 private:
-    int width_, row_begin_, columns_, rows_;
+    int row_begin_, columns_;
     std::vector<float> least_;
 };
 
