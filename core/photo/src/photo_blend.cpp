@@ -304,28 +304,9 @@ void gradient_blend(const PhotoRender& render, const Image& photo, ScratchPool& 
             uncovered[k] = render.uncovered[i], not_uncovered[k] = !render.uncovered[i];
         }
     if (!any) return;
-    // The core grown by two pixels (a row pass, then a column pass, each an OR of shifted copies),
-    // so that the region's border lies where the re-render is the photo.
+    // The core grown by two pixels, so that the region's border lies where the re-render is the photo.
     Scratch<char> rows(pool, pixels), region(pool, pixels), outside(pool, pixels);  // written in full
-#pragma omp parallel for schedule(static)
-    for (int y = 0; y < h; ++y) {
-        const char* from = &core[pixel_index(0, y, w)];
-        char* to = &rows[pixel_index(0, y, w)];
-        std::copy_n(from, w, to);
-        for (int d = 1; d <= 2; ++d) {
-            for (int x = d; x < w; ++x) to[x] |= from[x - d];
-            for (int x = 0; x + d < w; ++x) to[x] |= from[x + d];
-        }
-    }
-#pragma omp parallel for schedule(static)
-    for (int y = 0; y < h; ++y) {
-        char* to = &region[pixel_index(0, y, w)];
-        std::copy_n(&rows[pixel_index(0, y, w)], w, to);
-        for (int ny = std::max(0, y - 2); ny <= std::min(h - 1, y + 2); ++ny) {
-            const char* from = &rows[pixel_index(0, ny, w)];
-            for (int x = 0; x < w; ++x) to[x] |= from[x];
-        }
-    }
+    grow_mask(*core, w, h, 2, *rows, *region);
     membrane_fill(*guide, *not_uncovered, *uncovered, w, h, pool);
 #pragma omp parallel for schedule(static)
     for (int y = 0; y < h; ++y)

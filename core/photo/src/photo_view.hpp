@@ -26,16 +26,35 @@ inline bool is_part(const Model& model, Eigen::Index v, const char* name) {
 // A row-major image's pixel (x, y).
 inline size_t pixel_index(int x, int y, int width) { return static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x); }
 
-// `mask` (row-major, width x height) grown by `radius` pixels in every direction (a square).
-inline std::vector<char> grow_mask(const std::vector<char>& mask, int width, int height, int radius) {
-    std::vector<char> grown = mask;
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            if (!mask[pixel_index(x, y, width)]) continue;
-            for (int ny = std::max(0, y - radius); ny <= std::min(height - 1, y + radius); ++ny)
-                for (int nx = std::max(0, x - radius); nx <= std::min(width - 1, x + radius); ++nx) grown[pixel_index(nx, ny, width)] = 1;
+// `mask` (row-major, width x height) grown by `radius` pixels in every direction (a square), into
+// `out`: nonzero wherever a nonzero pixel of `mask` lies within the square. An OR of shifted rows
+// into `rows` (scratch), then of shifted columns, in parallel by rows; both are resized.
+inline void grow_mask(const std::vector<char>& mask, int width, int height, int radius, std::vector<char>& rows, std::vector<char>& out) {
+    rows.resize(mask.size()), out.resize(mask.size());
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < height; ++y) {
+        const char* from = &mask[pixel_index(0, y, width)];
+        char* to = &rows[pixel_index(0, y, width)];
+        std::copy_n(from, width, to);
+        for (int d = 1; d <= radius; ++d) {
+            for (int x = d; x < width; ++x) to[x] |= from[x - d];
+            for (int x = 0; x + d < width; ++x) to[x] |= from[x + d];
         }
-    return grown;
+    }
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < height; ++y) {
+        char* to = &out[pixel_index(0, y, width)];
+        std::copy_n(&rows[pixel_index(0, y, width)], width, to);
+        for (int ny = std::max(0, y - radius); ny <= std::min(height - 1, y + radius); ++ny) {
+            const char* from = &rows[pixel_index(0, ny, width)];
+            for (int x = 0; x < width; ++x) to[x] |= from[x];
+        }
+    }
+}
+inline std::vector<char> grow_mask(const std::vector<char>& mask, int width, int height, int radius) {
+    std::vector<char> rows, out;
+    grow_mask(mask, width, height, radius, rows, out);
+    return out;
 }
 
 // Every vertex in the photo's pixels: x right, y down, depth towards the camera (all in pixels).
