@@ -21,7 +21,7 @@ std::vector<int> all_but(int count, int removed) {
 
 // Rows of the 3N dimension per Gram update: each rank update reads and writes G's lower half
 // (25 MB for a 100 x 25 cohort), so it takes thousands of rows to keep the update compute-bound.
-constexpr Eigen::Index kChunkRows = 4096;
+constexpr Eigen::Index kGramChunkRows = 4096;
 
 }  // namespace
 
@@ -41,7 +41,7 @@ ShapeGram shape_gram(const Dataset& data) {
     const Eigen::VectorXd mean = data.shapes.rowwise().mean();
     const int threads = omp_get_max_threads();
     std::vector<Eigen::MatrixXd> partial(static_cast<size_t>(threads));
-    const long chunks = static_cast<long>((rows + kChunkRows - 1) / kChunkRows);
+    const long chunks = static_cast<long>((rows + kGramChunkRows - 1) / kGramChunkRows);
 #pragma omp parallel
     {
         Eigen::MatrixXd& gram = partial[static_cast<size_t>(omp_get_thread_num())];
@@ -51,7 +51,7 @@ ShapeGram shape_gram(const Dataset& data) {
         // Static: the same chunks per thread on every run, so G is bit-identical between runs.
 #pragma omp for schedule(static)
         for (long c = 0; c < chunks; ++c) {
-            const Eigen::Index begin = c * kChunkRows, count = std::min(kChunkRows, rows - begin);
+            const Eigen::Index begin = c * kGramChunkRows, count = std::min(kGramChunkRows, rows - begin);
             resize_on_huge_pages(centred, count, n);
             centred = data.shapes.middleRows(begin, count);
             centred.colwise() -= mean.segment(begin, count);

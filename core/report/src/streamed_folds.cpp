@@ -24,7 +24,7 @@ namespace apathy::folds {
 namespace {
 
 // Rows of the 3N dimension per chunk: 256 x (P*E) doubles stay in cache (as in compute_hosvd).
-constexpr Eigen::Index kChunkRows = 256;
+constexpr Eigen::Index kStreamedChunkRows = 256;
 
 // What pass 1 sums, per thread.
 struct BlockSums {
@@ -64,7 +64,7 @@ std::vector<BlockSums> pass_block_sums(const Dataset& data, const std::vector<st
     const int P = data.person_count(), E = data.expression_count();
     const Eigen::Index rows = data.shapes.rows(), n = data.shapes.cols(), folds = static_cast<Eigen::Index>(outside_columns.size());
     std::vector<BlockSums> sums(static_cast<size_t>(omp_get_max_threads()));
-    const long chunks = static_cast<long>((rows + kChunkRows - 1) / kChunkRows);
+    const long chunks = static_cast<long>((rows + kStreamedChunkRows - 1) / kStreamedChunkRows);
 #pragma omp parallel
     {
         BlockSums& mine = sums[static_cast<size_t>(omp_get_thread_num())];
@@ -75,7 +75,7 @@ std::vector<BlockSums> pass_block_sums(const Dataset& data, const std::vector<st
         // Static: the same chunks per thread on every run, so the folds are bit-identical between runs.
 #pragma omp for schedule(static)
         for (long c = 0; c < chunks; ++c) {
-            const Eigen::Index begin = c * kChunkRows, count = std::min(kChunkRows, rows - begin);
+            const Eigen::Index begin = c * kStreamedChunkRows, count = std::min(kStreamedChunkRows, rows - begin);
             centred_rows(data, begin, count, centred);
             for (int e = 0; e < E; ++e)
                 mine.expression_blocks[static_cast<size_t>(e)].selfadjointView<Eigen::Lower>().rankUpdate(
@@ -143,7 +143,7 @@ std::vector<CoreSums> pass_core_sums(const Dataset& data, const std::vector<Fold
     const size_t folds = work.size();
     const int threads = omp_get_max_threads();
     std::vector<std::vector<CoreSums>> sums(static_cast<size_t>(threads));
-    const long chunks = static_cast<long>((rows + kChunkRows - 1) / kChunkRows);
+    const long chunks = static_cast<long>((rows + kStreamedChunkRows - 1) / kStreamedChunkRows);
 #pragma omp parallel
     {
         std::vector<CoreSums>& mine = sums[static_cast<size_t>(omp_get_thread_num())];
@@ -156,7 +156,7 @@ std::vector<CoreSums> pass_core_sums(const Dataset& data, const std::vector<Fold
         Eigen::MatrixXd centred, core_rows, held_columns, intermediate;
 #pragma omp for schedule(static)
         for (long c = 0; c < chunks; ++c) {
-            const Eigen::Index begin = c * kChunkRows, count = std::min(kChunkRows, rows - begin);
+            const Eigen::Index begin = c * kStreamedChunkRows, count = std::min(kStreamedChunkRows, rows - begin);
             centred_rows(data, begin, count, centred);
             for (size_t f = 0; f < folds; ++f) {
                 times_core_kron(centred, work[f].U2, work[f].U3, core_rows, intermediate);

@@ -6,6 +6,7 @@
 #include "apathy/ict_import.hpp"
 #include "apathy/model.hpp"
 #include "apathy/npz.hpp"
+#include "fixtures.hpp"
 #include "sources.hpp"
 
 #include <doctest/doctest.h>
@@ -15,13 +16,9 @@
 #include <set>
 
 using namespace apathy;
+using apathy::testing::ict_facekit_dir;
 
 namespace {
-
-const char* facekit() {
-    const char* dir = std::getenv("ICT_FACEKIT_DIR");
-    return dir && *dir ? dir : nullptr;
-}
 
 uint64_t fnv1a(const std::string& bytes) {
     uint64_t hash = 1469598103934665603ull;
@@ -30,7 +27,7 @@ uint64_t fnv1a(const std::string& bytes) {
 }
 
 // Largest difference of two matrices relative to the larger's largest entry.
-double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+double largest_relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
     REQUIRE(a.rows() == b.rows());
     REQUIRE(a.cols() == b.cols());
     return (a - b).cwiseAbs().maxCoeff() / std::max(a.cwiseAbs().maxCoeff(), 1e-300);
@@ -75,18 +72,18 @@ TEST_CASE("built-in face asset: the head's parts, the kit's shapes and landmarks
 }
 
 TEST_CASE("built-in face asset: equal to the kit it was built from, to its stated resolution, and rebuilt byte for byte") {
-    if (!facekit()) {
+    if (!ict_facekit_dir()) {
         MESSAGE("skipped: set ICT_FACEKIT_DIR to an ICT-FaceKit checkout to compare the asset with the kit");
         return;
     }
-    const FaceKit kit = read_facekit(facekit(), IctRegion::head);
+    const FaceKit kit = read_facekit(ict_facekit_dir(), IctRegion::head);
     const FaceKit& face = builtin_face();
     CHECK((kit.neutral - face.neutral).cwiseAbs().maxCoeff() <= kAssetNeutralMm / 2 + 1e-9);
     CHECK((kit.identity - face.identity).cwiseAbs().maxCoeff() <= kAssetDisplacementMm / 2 + 1e-9);
     CHECK((kit.shapes - face.shapes).cwiseAbs().maxCoeff() <= kAssetDisplacementMm / 2 + 1e-9);
     CHECK(kit.faces == face.faces);
     CHECK(kit.landmarks == face.landmarks);
-    CHECK(build_face_asset(facekit()) == builtin_face_asset_bytes());
+    CHECK(build_face_asset(ict_facekit_dir()) == builtin_face_asset_bytes());
 }
 
 TEST_CASE("factored training equals dense training on a small real-face cohort (1e-9)") {
@@ -97,14 +94,14 @@ TEST_CASE("factored training equals dense training on a small real-face cohort (
     const Model dense = train_model(cohort.data.dense(), options);
     REQUIRE(factored.person_rank() == dense.person_rank());
     REQUIRE(factored.expression_rank() == dense.expression_rank());
-    CHECK(relative_difference(factored.hosvd().mean_shape, dense.hosvd().mean_shape) < 1e-9);
-    CHECK(relative_difference(factored.hosvd().person_basis, dense.hosvd().person_basis) < 1e-9);
-    CHECK(relative_difference(factored.hosvd().expression_basis, dense.hosvd().expression_basis) < 1e-9);
-    CHECK(relative_difference(factored.hosvd().projected, dense.hosvd().projected) < 1e-9);
-    CHECK(relative_difference(factored.hosvd().expression_spectrum, dense.hosvd().expression_spectrum) < 1e-9);
+    CHECK(largest_relative_difference(factored.hosvd().mean_shape, dense.hosvd().mean_shape) < 1e-9);
+    CHECK(largest_relative_difference(factored.hosvd().person_basis, dense.hosvd().person_basis) < 1e-9);
+    CHECK(largest_relative_difference(factored.hosvd().expression_basis, dense.hosvd().expression_basis) < 1e-9);
+    CHECK(largest_relative_difference(factored.hosvd().projected, dense.hosvd().projected) < 1e-9);
+    CHECK(largest_relative_difference(factored.hosvd().expression_spectrum, dense.hosvd().expression_spectrum) < 1e-9);
     CHECK(std::abs(factored.hosvd().total_energy - dense.hosvd().total_energy) < 1e-9 * dense.hosvd().total_energy);
     REQUIRE(factored.star().available);
-    CHECK(relative_difference(factored.star().apathy, dense.star().apathy) < 1e-9);
+    CHECK(largest_relative_difference(factored.star().apathy, dense.star().apathy) < 1e-9);
     CHECK(factored.parts.of_vertex == builtin_face().parts.of_vertex);
 }
 

@@ -3,6 +3,7 @@
 #include "apathy/error.hpp"
 #include "apathy/ict_import.hpp"
 #include "apathy/model.hpp"
+#include "fixtures.hpp"
 
 #include <doctest/doctest.h>
 
@@ -10,22 +11,16 @@
 #include <set>
 
 using namespace apathy;
-
-namespace {
-const char* facekit() {
-    const char* dir = std::getenv("ICT_FACEKIT_DIR");
-    return dir && *dir ? dir : nullptr;
-}
-}  // namespace
+using apathy::testing::ict_facekit_dir;
 
 TEST_CASE("ICT-FaceKit import: 25 BU-3DFE expressions per person, the kit's 68 landmarks, the same seed the same files") {
-    if (!facekit()) {
+    if (!ict_facekit_dir()) {
         MESSAGE("skipped: set ICT_FACEKIT_DIR to an ICT-FaceKit checkout to test the importer");
         return;
     }
     IctImportOptions options;
     options.persons = 4;
-    const IctCohort a = import_ict(facekit(), options);
+    const IctCohort a = import_ict(ict_facekit_dir(), options);
     CHECK(a.data.person_count() == 4);
     CHECK(a.data.expression_count() == 25);
     CHECK(a.data.vertex_count() == 9409);
@@ -44,23 +39,23 @@ TEST_CASE("ICT-FaceKit import: 25 BU-3DFE expressions per person, the kit's 68 l
     // Millimetres: a face is some 10-25 cm tall, not 1-2.5.
     CHECK(y(19) - y(8) > 60);
     CHECK(y(19) - y(8) < 250);
-    const IctCohort b = import_ict(facekit(), options);
+    const IctCohort b = import_ict(ict_facekit_dir(), options);
     CHECK(a.data.coefficients == b.data.coefficients);
     CHECK(a.data.basis == b.data.basis);
     options.seed = 2;
-    CHECK(import_ict(facekit(), options).data.coefficients != a.data.coefficients);
+    CHECK(import_ict(ict_facekit_dir(), options).data.coefficients != a.data.coefficients);
     options.region = IctRegion::narrow;
-    CHECK(import_ict(facekit(), options).data.vertex_count() == 6706);
+    CHECK(import_ict(ict_facekit_dir(), options).data.vertex_count() == 6706);
 }
 
 TEST_CASE("ICT-FaceKit cohort: the star holds and the model recovers each person's apathy better than the neutral") {
-    if (!facekit()) {
+    if (!ict_facekit_dir()) {
         MESSAGE("skipped: set ICT_FACEKIT_DIR to an ICT-FaceKit checkout to test the importer");
         return;
     }
     IctImportOptions options;
     options.persons = 12;
-    const IctCohort cohort = import_ict(facekit(), options);
+    const IctCohort cohort = import_ict(ict_facekit_dir(), options);
     const Model model = train_model(cohort.data);
     REQUIRE(model.star().available);
     double ratio_sum = 0;
@@ -88,7 +83,7 @@ TEST_CASE("ICT-FaceKit import: a recipe naming a missing shape, a bad recipe and
                          "r.json: emotion anger uses unit AU9, which 'units' does not define", InputError);
     CHECK_THROWS_WITH_AS(parse_recipe("not json", "r.json"), doctest::Contains("r.json: not a valid recipe"), InputError);
     CHECK(default_recipe().emotions.size() == 6);
-    if (!facekit()) {
+    if (!ict_facekit_dir()) {
         MESSAGE("skipped the kit part: set ICT_FACEKIT_DIR");
         return;
     }
@@ -97,5 +92,6 @@ TEST_CASE("ICT-FaceKit import: a recipe naming a missing shape, a bad recipe and
     options.recipe = default_recipe();
     options.recipe.source = "mine.json";
     options.recipe.units["AU12"]["mouthGrin_L"] = 1;
-    CHECK_THROWS_WITH_AS(import_ict(facekit(), options), doctest::Contains("mine.json: names shape 'mouthGrin_L', which"), InputError);
+    CHECK_THROWS_WITH_AS(import_ict(ict_facekit_dir(), options), doctest::Contains("mine.json: names shape 'mouthGrin_L', which"),
+                         InputError);
 }

@@ -1,5 +1,6 @@
 // The figure writer (core/io/src/plot.cpp): its raster and SVG, ticks, and the emotion colours.
 #include "apathy/plot.hpp"
+#include "fixtures.hpp"
 
 #include <doctest/doctest.h>
 
@@ -7,12 +8,9 @@
 #include <tuple>
 
 using namespace apathy;
+using apathy::testing::colour_at;
 
 namespace {
-Colour pixel(const Image& image, int x, int y) {
-    const uint8_t* p = &image.rgba[(static_cast<size_t>(y) * image.width + x) * 4];
-    return {p[0], p[1], p[2]};
-}
 bool is_white(Colour c) { return c.r == 255 && c.g == 255 && c.b == 255; }
 
 // Bounding box of the non-white pixels.
@@ -23,7 +21,7 @@ Box ink_box(const Image& image) {
     Box b;
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x)
-            if (!is_white(pixel(image, x, y)))
+            if (!is_white(colour_at(image, x, y)))
                 b.x0 = std::min(b.x0, x), b.y0 = std::min(b.y0, y), b.x1 = std::max(b.x1, x), b.y1 = std::max(b.y1, y);
     return b;
 }
@@ -38,14 +36,14 @@ TEST_CASE("raster: discs, lines and rectangles cover the pixels they are drawn o
     const Image image = f.raster();
     REQUIRE(image.width == 100);
     REQUIRE(image.height == 80);
-    const Colour centre = pixel(image, 30, 30), line = pixel(image, 50, 70), square = pixel(image, 70, 20);
+    const Colour centre = colour_at(image, 30, 30), line = colour_at(image, 50, 70), square = colour_at(image, 70, 20);
     CHECK((centre.r == 255 && centre.g == 0 && centre.b == 0));
     CHECK((line.r == 0 && line.b == 255));
     CHECK((square.g == 255 && square.r == 0));
-    CHECK(is_white(pixel(image, 30, 45)));  // 15 px from the disc's centre
-    CHECK(is_white(pixel(image, 50, 65)));  // 5 px from a 3 px line
-    CHECK(is_white(pixel(image, 85, 20)));  // right of the square
-    CHECK(is_white(pixel(image, 5, 5)));
+    CHECK(is_white(colour_at(image, 30, 45)));  // 15 px from the disc's centre
+    CHECK(is_white(colour_at(image, 50, 65)));  // 5 px from a 3 px line
+    CHECK(is_white(colour_at(image, 85, 20)));  // right of the square
+    CHECK(is_white(colour_at(image, 5, 5)));
 }
 
 TEST_CASE("raster text: horizontal text is wide, vertical text is tall, anchors move it") {

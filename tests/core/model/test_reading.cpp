@@ -4,6 +4,7 @@
 #include "apathy/fit.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/reading.hpp"
+#include "fixtures.hpp"
 #include "sources.hpp"
 
 #include <doctest/doctest.h>
@@ -13,13 +14,9 @@
 #include <random>
 
 using namespace apathy;
+using apathy::testing::builtin_model;
 
 namespace {
-
-const Model& real_face() {
-    static const Model model = train_on_data("builtin");
-    return model;
-}
 
 struct Person {
     std::string name;
@@ -55,7 +52,7 @@ double worst_round_trip(const Model& m, FitMethod method, double noise_mm, uint6
 }  // namespace
 
 TEST_CASE("reading: every method reads back the emotion and strength the model made, noise-free (<= 0.05 levels)") {
-    const Model& m = real_face();
+    const Model& m = builtin_model();
     for (FitMethod method : {FitMethod::baseline, FitMethod::prop1, FitMethod::prop2}) {
         const double worst = worst_round_trip(m, method, 0, 1);
         MESSAGE(std::string(fit_method_name(method)), ": worst strength error ", worst);
@@ -64,7 +61,7 @@ TEST_CASE("reading: every method reads back the emotion and strength the model m
 }
 
 TEST_CASE("reading: with 0.5 mm Gaussian noise on the built-in face, within 0.3 levels") {
-    const Model& m = real_face();
+    const Model& m = builtin_model();
     for (FitMethod method : {FitMethod::baseline, FitMethod::prop1, FitMethod::prop2}) {
         const double worst = worst_round_trip(m, method, 0.5, 7);
         MESSAGE(std::string(fit_method_name(method)), " under 0.5 mm noise: worst strength error ", worst);
@@ -73,7 +70,7 @@ TEST_CASE("reading: with 0.5 mm Gaussian noise on the built-in face, within 0.3 
 }
 
 TEST_CASE("reading: the residual grows as a face leaves the star, and a face between two lines names both") {
-    const Model& m = real_face();
+    const Model& m = builtin_model();
     const Eigen::VectorXd u2 = m.person_coefficients(m.person_index("p020"));
     const int happy = m.star().line_of("happiness"), surprise = m.star().line_of("surprise");
     REQUIRE(happy >= 0);
@@ -127,7 +124,7 @@ TEST_CASE("reading: the residual grows as a face leaves the star, and a face bet
 }
 
 TEST_CASE("reading: apathy and faces near it read as neutral, the training levels do not") {
-    const Model& m = real_face();
+    const Model& m = builtin_model();
     const Eigen::VectorXd u2 = m.person_coefficients(m.person_index("p007"));
     CHECK(read_face(m, u2, m.star().apathy).clarity == Clarity::neutral);
     for (const EmotionLine& line : m.star().lines) {
@@ -141,7 +138,7 @@ TEST_CASE("reading: apathy and faces near it read as neutral, the training level
 }
 
 TEST_CASE("reading: a fit of a shape with another vertex count or a NaN is one clear error") {
-    const Model& m = real_face();
+    const Model& m = builtin_model();
     Eigen::VectorXd shape = m.synthesize(m.person_coefficients(0), m.star().apathy);
     CHECK_THROWS_WITH_AS(fit_shape(m, shape.head(shape.size() - 3), FitMethod::prop1), doctest::Contains("vertices"), InputError);
     shape[5] = std::nan("");
@@ -151,7 +148,7 @@ TEST_CASE("reading: a fit of a shape with another vertex count or a NaN is one c
 TEST_CASE("reading a landmark fit: the built-in face's own expressions seen from three sides read back their emotion") {
     // The truth is the synthesis request: training persons and a mix at every emotion, levels 2
     // and 4, seen at yaw -30, 0 and 30 degrees with 1 px Gaussian noise on the 68 points.
-    const Model& m = real_face();
+    const Model& m = builtin_model();
     const std::vector<int>& landmarks = m.landmarks.at("ibug68");
     const std::vector<std::vector<int>> candidates = contour_candidates(m, landmarks);
     std::mt19937_64 rng(3);

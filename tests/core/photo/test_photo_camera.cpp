@@ -4,6 +4,7 @@
 #include "apathy/landmark_fit.hpp"
 #include "apathy/photo_camera.hpp"
 #include "apathy/random.hpp"
+#include "fixtures.hpp"
 #include "sources.hpp"
 
 #include <doctest/doctest.h>
@@ -12,13 +13,9 @@
 #include <cmath>
 
 using namespace apathy;
+using apathy::testing::builtin_model;
 
 namespace {
-
-const Model& builtin() {
-    static const Model m = train_on_data("builtin");
-    return m;
-}
 
 Eigen::Matrix3Xd landmark_points(const Model& m, const Eigen::VectorXd& shape) {
     const std::vector<int>& landmarks = m.landmarks.at("ibug68");
@@ -78,7 +75,7 @@ TEST_CASE("the pinhole projects nearer points larger, and its Jacobian is the pr
 }
 
 TEST_CASE("a pinhole is recovered from exact points: pose, distance and focal length, estimated or given") {
-    const Model& m = builtin();
+    const Model& m = builtin_model();
     const Eigen::Matrix3Xd X = landmark_points(m, m.hosvd().mean_shape);
     for (const double yaw : {-30.0, 0.0, 25.0}) {
         CAPTURE(yaw);
@@ -102,7 +99,7 @@ TEST_CASE("a pinhole is recovered from exact points: pose, distance and focal le
 TEST_CASE("an estimated focal length stays within a 90-degree view of the photo when its size is known") {
     CHECK(least_focal_px(500, 375) == 250);
     CHECK(least_focal_px(300, 640) == 320);
-    const Model& m = builtin();
+    const Model& m = builtin_model();
     const Eigen::Matrix3Xd X = landmark_points(m, m.hosvd().mean_shape);
     // A fish-eye's view: the face 120 mm from the lens, focal length about 170 px.
     const PhotoCamera wide = close_camera(X, 10, 0, 120);
@@ -116,7 +113,7 @@ TEST_CASE("an estimated focal length stays within a 90-degree view of the photo 
 }
 
 TEST_CASE("points an orthographic camera saw give the orthographic camera back") {
-    const Model& m = builtin();
+    const Model& m = builtin_model();
     const Eigen::Matrix3Xd X = landmark_points(m, m.hosvd().mean_shape);
     const PhotoCamera truth = PhotoCamera::from_angles(15, 5, 0, 1.45, {240, 240});
     const PhotoCamera c = estimate_pinhole_camera(X, seen(truth, X, 0, 1));
@@ -128,7 +125,7 @@ TEST_CASE("points an orthographic camera saw give the orthographic camera back")
 // vertices through a pinhole 40 cm from the face: exact, and with 1 px noise (per axis, so about
 // 1.2 px RMS is the floor any camera leaves).
 TEST_CASE("a face 40 cm from the lens: auto fits the pinhole and at least halves the orthographic reprojection error") {
-    const Model& m = builtin();
+    const Model& m = builtin_model();
     const Eigen::VectorXd shape = m.synthesize(m.person_coefficients(3), m.expression_coefficients(m.expression_index("happiness_3")));
     const Eigen::Matrix3Xd X = landmark_points(m, shape);
     for (const double noise_px : {0.0, 1.0})
@@ -163,7 +160,7 @@ TEST_CASE("a face 40 cm from the lens: auto fits the pinhole and at least halves
 }
 
 TEST_CASE("a face far from the lens keeps the orthographic camera, and the camera options' bad values are input errors") {
-    const Model& m = builtin();
+    const Model& m = builtin_model();
     const Eigen::VectorXd shape = m.synthesize(m.person_coefficients(7), m.expression_coefficients(m.expression_index("sadness_2")));
     const Eigen::Matrix3Xd X = landmark_points(m, shape);
     const Eigen::Matrix2Xd x = seen(close_camera(X, 15, 0, 20000), X, 1.0, 5);  // 20 m: a telephoto's view
@@ -185,7 +182,7 @@ TEST_CASE("a face far from the lens keeps the orthographic camera, and the camer
 }
 
 TEST_CASE("a pinhole fit round-trips through RESULT.json with its distance") {
-    const Model& m = builtin();
+    const Model& m = builtin_model();
     const Eigen::VectorXd shape = m.synthesize(m.person_coefficients(2), m.expression_coefficients(m.neutral_index()));
     const Eigen::Matrix3Xd X = landmark_points(m, shape);
     LandmarkFitOptions options = exact_point_options();

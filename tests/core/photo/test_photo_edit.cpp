@@ -6,6 +6,7 @@
 #include "apathy/morph.hpp"
 #include "apathy/photo_texture.hpp"
 #include "apathy/planted_photo.hpp"
+#include "fixtures.hpp"
 #include "sources.hpp"
 
 #include <doctest/doctest.h>
@@ -18,13 +19,9 @@
 #include <vector>
 
 using namespace apathy;
+using apathy::testing::builtin_model;
 
 namespace {
-
-const Model& real_face() {
-    static const Model model = train_on_data("builtin");
-    return model;
-}
 
 uint8_t* pixel(Image& image, int x, int y) { return &image.rgba[(static_cast<size_t>(y) * image.width + static_cast<size_t>(x)) * 4]; }
 
@@ -54,7 +51,7 @@ PlantedFace planted_face(const Model& model, int person, double yaw, double pitc
 }  // namespace
 
 TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the face moves, and the edit has no holes") {
-    const Model& model = real_face();
+    const Model& model = builtin_model();
     PlantedFace planted = planted_face(model, 7, 10, 0, 2.2, {256, 300}, 512, 600);
     const Eigen::VectorXd &u2 = planted.u2, &fitted = planted.fitted;
     const PhotoCamera& camera = planted.camera;
@@ -111,7 +108,7 @@ TEST_CASE("photo edit: marks drawn over a planted face keep every pixel, the fac
 // the collar beyond its fitted outline, from points the photo showed behind the collar. They
 // keep the collar (a filled skin colour there drew a dashed line of skin along the outline).
 TEST_CASE("photo edit: an outline moved by a fraction of a pixel over a collar leaves the collar white") {
-    const Model& model = real_face();
+    const Model& model = builtin_model();
     PlantedFace planted = planted_face(model, 2, 0, 0, 2.2, {256, 300}, 512, 600);
     const Eigen::VectorXd& fitted = planted.fitted;
     const PhotoCamera& camera = planted.camera;
@@ -156,7 +153,7 @@ TEST_CASE("photo edit: an outline moved by a fraction of a pixel over a collar l
 }
 
 TEST_CASE("photo edit into an image: a live edit's steps give a fresh edit's bytes in the image's own pixels") {
-    const Model& model = real_face();
+    const Model& model = builtin_model();
     PlantedFace planted = planted_face(model, 4, -15, 5, 2.0, {240, 280}, 480, 560);
     const Eigen::VectorXd &u2 = planted.u2, &fitted = planted.fitted;
     const PhotoCamera& camera = planted.camera;
@@ -194,7 +191,7 @@ TEST_CASE("photo edit into an image: a live edit's steps give a fresh edit's byt
 }
 
 TEST_CASE("texture of a turned head: the hidden cheek from its mirror, the rest filled from the seen skin, never a dark default") {
-    const Model& model = real_face();
+    const Model& model = builtin_model();
     const Eigen::VectorXd shape = model.synthesize(model.person_coefficients(3), model.apathy_coefficients());
     const PhotoCamera camera = PhotoCamera::from_angles(40, 0, 0, 2.0, {256, 280});
     const Image photo = planted_photo(model, shape, camera, 512, 560);

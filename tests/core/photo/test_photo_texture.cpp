@@ -6,6 +6,7 @@
 #include "apathy/image.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/photo_texture.hpp"
+#include "fixtures.hpp"
 #include "sources.hpp"
 
 #include <doctest/doctest.h>
@@ -20,16 +21,12 @@
 #include <sstream>
 
 using namespace apathy;
+using apathy::testing::builtin_model;
 namespace fs = std::filesystem;
 
 namespace {
 
 const fs::path kFaces = "/usr/share/doc/libdlib19.1/examples/faces";
-
-const Model& real_face() {
-    static const Model model = train_on_data("builtin");
-    return model;
-}
 
 struct AnnotatedFace {
     std::string image;
@@ -69,7 +66,8 @@ double overlap(const FaceBox& a, const FaceBox& b) {  // intersection over union
     return inter / (a.width * static_cast<double>(a.height) + b.width * static_cast<double>(b.height) - inter);
 }
 
-double quantile(std::vector<double> v, double q) {
+// The order statistic at or below the q-quantile (no interpolation).
+double lower_quantile(std::vector<double> v, double q) {
     std::sort(v.begin(), v.end());
     return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
 }
@@ -90,7 +88,7 @@ Image position_photo(int width, int height) {
 }  // namespace
 
 TEST_CASE("texture: the planted photo's colour where the face is seen, the part's material where it is not") {
-    const Model& model = real_face();
+    const Model& model = builtin_model();
     const Eigen::VectorXd shape = model.synthesize(model.person_coefficients(5), model.apathy_coefficients());  // lips closed
     const PhotoCamera camera = PhotoCamera::from_angles(20, 5, 0, 1.6, {256, 256});
     const Image photo = position_photo(512, 512);
@@ -146,7 +144,7 @@ TEST_CASE("rasterize: the nearer of two overlapping triangles wins, pixel centre
 // the nearest kept. The rasteriser skips triangles its first pass proves hidden; seen from behind
 // (the back of the head faces the camera) and from below (into the open neck) nothing may go.
 TEST_CASE("rasterize: the front surface of trying every triangle at every pixel, from every side") {
-    const Model& model = real_face();
+    const Model& model = builtin_model();
     const Eigen::VectorXd shape = model.synthesize(model.person_coefficients(5), model.emotion_coefficients("surprise", 4));
     constexpr int kSize = 200;
     for (const auto& view : std::vector<std::pair<double, double>>{{0, 0}, {40, -15}, {180, 0}, {0, -75}, {150, 60}}) {
@@ -200,19 +198,19 @@ TEST_CASE("real photos: faces ranked by confidence match the annotated ones, and
     }
     const std::vector<AnnotatedFace> faces = annotated_faces();
     REQUIRE(faces.size() == 43);
-    const Model& model = real_face();
+    const Model& model = builtin_model();
     std::vector<double> errors, relative;
     for (const AnnotatedFace& face : faces) {
         const LandmarkFit fit = fit_landmarks(model, face.points);
         errors.push_back(fit.reprojection_error_px);
         relative.push_back(fit.reprojection_error_px / face.box.width);
     }
-    MESSAGE("43 annotated faces (boxes " << 37 << "-" << 180 << " px): reprojection error median " << quantile(errors, 0.5) << " px, p90 "
-                                         << quantile(errors, 0.9) << ", max " << quantile(errors, 1.0)
-                                         << "; relative to the box width median " << quantile(relative, 0.5) << ", max "
-                                         << quantile(relative, 1.0));
-    CHECK(quantile(relative, 0.5) < 0.04);
-    CHECK(quantile(relative, 1.0) < 0.12);
+    MESSAGE("43 annotated faces (boxes " << 37 << "-" << 180 << " px): reprojection error median " << lower_quantile(errors, 0.5)
+                                         << " px, p90 " << lower_quantile(errors, 0.9) << ", max " << lower_quantile(errors, 1.0)
+                                         << "; relative to the box width median " << lower_quantile(relative, 0.5) << ", max "
+                                         << lower_quantile(relative, 1.0));
+    CHECK(lower_quantile(relative, 0.5) < 0.04);
+    CHECK(lower_quantile(relative, 1.0) < 0.12);
     if (!face_detection_available()) {
         MESSAGE("skipped the detector's part: this build has no dlib");
         return;
@@ -236,7 +234,7 @@ TEST_CASE("photo edit on real photos: a round trip returns the photo, and the ba
         MESSAGE("skipped: Debian's libdlib19.1 examples are not installed");
         return;
     }
-    const Model& model = real_face();
+    const Model& model = builtin_model();
     const std::vector<AnnotatedFace> faces = annotated_faces();
     for (const AnnotatedFace& face : faces) {
         if (face.image != "2008_001322.jpg" && face.image != "2009_004587.jpg") continue;

@@ -1,19 +1,17 @@
 #include "apathy/figures.hpp"
 #include "apathy/planted.hpp"
+#include "fixtures.hpp"
 
 #include <doctest/doctest.h>
 
 using namespace apathy;
+using apathy::testing::colour_at;
 
 namespace {
-Colour pixel(const Image& image, int x, int y) {
-    const uint8_t* p = &image.rgba[(static_cast<size_t>(y) * image.width + x) * 4];
-    return {p[0], p[1], p[2]};
-}
 bool has_colour(const Image& image, Colour c) {
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x) {
-            const Colour p = pixel(image, x, y);
+            const Colour p = colour_at(image, x, y);
             if (p.r == c.r && p.g == c.g && p.b == c.b) return true;
         }
     return false;

@@ -12,7 +12,7 @@ using namespace apathy;
 
 namespace {
 
-double relative_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+double relative_frobenius_difference(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
     REQUIRE(a.rows() == b.rows());
     REQUIRE(a.cols() == b.cols());
     return (a - b).norm() / std::max(b.norm(), 1e-300);
@@ -27,19 +27,19 @@ void check_same_fold(const folds::Fold& gram, const folds::Fold& direct, double 
     REQUIRE(g.person_rank() == d.person_rank());
     REQUIRE(g.expression_rank() == d.expression_rank());
     CHECK(g.persons == d.persons);
-    CHECK(relative_difference(g.hosvd().person_spectrum, d.hosvd().person_spectrum) < tolerance);
-    CHECK(relative_difference(g.hosvd().expression_spectrum, d.hosvd().expression_spectrum) < tolerance);
+    CHECK(relative_frobenius_difference(g.hosvd().person_spectrum, d.hosvd().person_spectrum) < tolerance);
+    CHECK(relative_frobenius_difference(g.hosvd().expression_spectrum, d.hosvd().expression_spectrum) < tolerance);
     CHECK(std::abs(g.hosvd().total_energy - d.hosvd().total_energy) < tolerance * d.hosvd().total_energy);
-    CHECK(relative_difference(g.hosvd().person_basis, d.hosvd().person_basis) < tolerance);
-    CHECK(relative_difference(g.hosvd().expression_basis, d.hosvd().expression_basis) < tolerance);
-    CHECK(relative_difference(g.core_gram(), d.core_gram()) < tolerance);
-    CHECK(relative_difference(gram.projections, direct.projections) < tolerance);
-    CHECK(relative_difference(gram.energies, direct.energies) < tolerance);
+    CHECK(relative_frobenius_difference(g.hosvd().person_basis, d.hosvd().person_basis) < tolerance);
+    CHECK(relative_frobenius_difference(g.hosvd().expression_basis, d.hosvd().expression_basis) < tolerance);
+    CHECK(relative_frobenius_difference(g.core_gram(), d.core_gram()) < tolerance);
+    CHECK(relative_frobenius_difference(gram.projections, direct.projections) < tolerance);
+    CHECK(relative_frobenius_difference(gram.energies, direct.energies) < tolerance);
     REQUIRE(g.star().available == d.star().available);
     if (d.star().available) {
-        CHECK(relative_difference(g.star().apathy, d.star().apathy) < 1e-8);
-        CHECK(relative_difference(g.pursuit().moment_eigenvalues, d.pursuit().moment_eigenvalues) < 1e-8);
-        if (axes_well_defined) CHECK(relative_difference(g.pursuit().axes, d.pursuit().axes) < 1e-8);
+        CHECK(relative_frobenius_difference(g.star().apathy, d.star().apathy) < 1e-8);
+        CHECK(relative_frobenius_difference(g.pursuit().moment_eigenvalues, d.pursuit().moment_eigenvalues) < 1e-8);
+        if (axes_well_defined) CHECK(relative_frobenius_difference(g.pursuit().axes, d.pursuit().axes) < 1e-8);
     }
 }
 
