@@ -1,7 +1,9 @@
-# Fuzz targets: targets/<name>.cpp each define fuzz_one (fuzz_target.hpp).
-# Added when asked for (APATHY_BUILD_FUZZ; the test command asks): fuzz_replay_<name> runs the
-# committed corpus/<name> and regressions/<name> inputs as the ctest fuzz_corpus_<name>. With APATHY_FUZZ (clang) each target
-# is also a libFuzzer binary fuzz_<name>, and a 10-second run of it is the ctest fuzz_run_<name>.
+# Fuzz targets: targets/<name>.cpp each define fuzz_targets::<name> (fuzz_target.hpp).
+# Added when asked for (APATHY_BUILD_FUZZ; the test command asks): `fuzz_replay <name>` runs the
+# committed corpus/<name> and regressions/<name> inputs as the ctest fuzz_corpus_<name>; one
+# program for every target, so that a unity build compiles them as one file. With APATHY_FUZZ
+# (clang) each target is also a libFuzzer binary fuzz_<name>, and a 10-second run of it is the
+# ctest fuzz_run_<name>.
 set(APATHY_FUZZ_TARGETS pts recipe model obj bnd fit_result manifest cache image)
 if(APATHY_BUILD_VIEWER)
   list(APPEND APATHY_FUZZ_TARGETS scene)  # the scene reader lives in the viewer's logic library
@@ -10,8 +12,16 @@ endif()
 add_library(apathy_fuzz_support STATIC fuzz_support.cpp)
 target_include_directories(apathy_fuzz_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(apathy_fuzz_support PUBLIC apathy_core apathy_testing)
-add_library(apathy_fuzz_replay_main OBJECT replay_main.cpp)
-target_link_libraries(apathy_fuzz_replay_main PRIVATE apathy_core)
+set(replay_sources replay_main.cpp)
+foreach(name ${APATHY_FUZZ_TARGETS})
+  list(APPEND replay_sources targets/${name}.cpp)
+endforeach()
+add_executable(fuzz_replay ${replay_sources})
+target_link_libraries(fuzz_replay PRIVATE apathy_fuzz_support)
+if(APATHY_BUILD_VIEWER)
+  target_link_libraries(fuzz_replay PRIVATE apathy_viewer_state)
+  target_compile_definitions(fuzz_replay PRIVATE APATHY_FUZZ_SCENE)
+endif()
 
 add_executable(fuzz_cache_seeds targets/cache_seeds.cpp)
 target_link_libraries(fuzz_cache_seeds PRIVATE apathy_core apathy_testing)
@@ -26,15 +36,14 @@ foreach(name ${APATHY_FUZZ_TARGETS})
     list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   endif()
 
-  add_executable(fuzz_replay_${name} targets/${name}.cpp $<TARGET_OBJECTS:apathy_fuzz_replay_main>)
-  target_link_libraries(fuzz_replay_${name} PRIVATE ${links})
   if(APATHY_BUILD_TESTS)
-    add_test(NAME fuzz_corpus_${name} COMMAND fuzz_replay_${name} ${inputs})
+    add_test(NAME fuzz_corpus_${name} COMMAND fuzz_replay ${name} ${inputs})
     set_tests_properties(fuzz_corpus_${name} PROPERTIES LABELS fuzz)
   endif()
 
   if(APATHY_FUZZ)
     add_executable(fuzz_${name} fuzz_entry.cpp targets/${name}.cpp)
+    target_compile_definitions(fuzz_${name} PRIVATE APATHY_FUZZ_TARGET=${name})
     target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     target_link_libraries(fuzz_${name} PRIVATE ${links} -fsanitize=fuzzer)
     if(APATHY_BUILD_TESTS)
@@ -51,9 +60,9 @@ endforeach()
 
 # Every fuzz executable, so a build can ask for them by one name (scripts/test-sanitizers.sh).
 add_custom_target(apathy_fuzzers)
-foreach(name ${APATHY_FUZZ_TARGETS})
-  add_dependencies(apathy_fuzzers fuzz_replay_${name})
-  if(APATHY_FUZZ)
+add_dependencies(apathy_fuzzers fuzz_replay)
+if(APATHY_FUZZ)
+  foreach(name ${APATHY_FUZZ_TARGETS})
     add_dependencies(apathy_fuzzers fuzz_${name})
-  endif()
-endforeach()
+  endforeach()
+endif()

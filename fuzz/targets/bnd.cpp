@@ -3,4 +3,4 @@
 
 #include "apathy/layouts.hpp"
 
-void fuzz_one(const std::string& bytes) { apathy::read_bnd(fuzz_file("face.bnd", bytes)); }
+void fuzz_targets::bnd(const std::string& bytes) { apathy::read_bnd(fuzz_file("face.bnd", bytes)); }

@@ -6,7 +6,7 @@
 #include "../../core/io/src/dataset_cache.hpp"
 #include "cache_signature.hpp"
 
-void fuzz_one(const std::string& bytes) {
+void fuzz_targets::cache(const std::string& bytes) {
     fuzz_file(".apathy-cache.npz", bytes);
     std::string note;
     apathy::read_dataset_cache(fuzz_folder(), kFuzzSignature, note);

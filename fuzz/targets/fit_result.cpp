@@ -3,4 +3,4 @@
 
 #include "apathy/landmark_fit.hpp"
 
-void fuzz_one(const std::string& bytes) { apathy::parse_landmark_fit(bytes, "fuzz.json"); }
+void fuzz_targets::fit_result(const std::string& bytes) { apathy::parse_landmark_fit(bytes, "fuzz.json"); }

@@ -4,4 +4,4 @@
 
 #include "apathy/image.hpp"
 
-void fuzz_one(const std::string& bytes) { apathy::decode_image(bytes, "fuzz.img"); }
+void fuzz_targets::image(const std::string& bytes) { apathy::decode_image(bytes, "fuzz.img"); }

@@ -5,7 +5,7 @@
 #include "apathy/dataset.hpp"
 #include "apathy/dataset_io.hpp"
 
-void fuzz_one(const std::string& bytes) {
+void fuzz_targets::manifest(const std::string& bytes) {
     static const bool shapes_written = [] {
         fuzz_file("a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
         fuzz_file("b.obj", "v 0 0 0.5\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");

@@ -3,4 +3,4 @@
 
 #include "apathy/model_file.hpp"
 
-void fuzz_one(const std::string& bytes) { apathy::model_from_bytes(bytes, "fuzz.npz"); }
+void fuzz_targets::model(const std::string& bytes) { apathy::model_from_bytes(bytes, "fuzz.npz"); }

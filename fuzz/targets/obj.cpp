@@ -4,7 +4,7 @@
 #include "apathy/error.hpp"
 #include "apathy/mesh_io.hpp"
 
-void fuzz_one(const std::string& bytes) {
+void fuzz_targets::obj(const std::string& bytes) {
     const std::string path = fuzz_file("shape.obj", bytes);
     try {
         apathy::read_obj(path);

@@ -4,4 +4,4 @@
 #include "apathy/landmark_fit.hpp"
 #include "apathy/pts.hpp"
 
-void fuzz_one(const std::string& bytes) { apathy::parse_pts(bytes, "fuzz.pts"); }
+void fuzz_targets::pts(const std::string& bytes) { apathy::parse_pts(bytes, "fuzz.pts"); }

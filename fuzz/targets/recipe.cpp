@@ -3,4 +3,4 @@
 
 #include "apathy/ict_import.hpp"
 
-void fuzz_one(const std::string& bytes) { apathy::parse_recipe(bytes, "fuzz.json"); }
+void fuzz_targets::recipe(const std::string& bytes) { apathy::parse_recipe(bytes, "fuzz.json"); }

@@ -7,7 +7,7 @@
 #include "apathy/model.hpp"
 #include "apathy/planted.hpp"
 
-void fuzz_one(const std::string& bytes) {
+void fuzz_targets::scene(const std::string& bytes) {
     static const auto model = [] {
         apathy::PlantedSpec spec;
         spec.persons = 4;
