@@ -4,8 +4,8 @@
 # on by name, since scripts/demo.sh configures the same folder for the viewer alone.
 #
 # Each target compiles as one unity file (CMAKE_UNITY_BUILD, batch size 0): Eigen's templates are
-# parsed and instantiated once per target instead of once per source, which took a fresh build
-# from 940 to 494 CPU seconds on this project. An edit then recompiles its whole target; for
+# parsed and instantiated once per target instead of once per source, which halves a fresh
+# build (docs/BENCHMARKS_HISTORY.md). An edit then recompiles its whole target; for
 # day-to-day work configure with -DCMAKE_UNITY_BUILD=OFF (scripts/test-sanitizers.sh compiles
 # file by file, so CI builds both ways: each source on its own, and all of a target's together).
 set -euo pipefail

@@ -9,9 +9,8 @@ cd build
 # Two tests at a time on two cores: an OpenMP thread that has finished its share waits without
 # spinning, leaving the core to the other test; glibc keeps freed memory for the next
 # allocation instead of unmapping each large block and faulting it in again, and asks for
-# transparent huge pages where the kernel gives them on request (Debian's default). The suite
-# without the lint: 139 s; 120 s waiting passively; 102 s keeping memory (system time 58 s ->
-# 38 s); 84 s with huge pages (22 s).
+# transparent huge pages where the kernel gives them on request (Debian's default). What each
+# saves is in docs/BENCHMARKS_HISTORY.md ("One unity file per target").
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 export MALLOC_MMAP_THRESHOLD_=${MALLOC_MMAP_THRESHOLD_:-1073741824} MALLOC_TRIM_THRESHOLD_=${MALLOC_TRIM_THRESHOLD_:-4294967296}
 export MALLOC_TOP_PAD_=${MALLOC_TOP_PAD_:-268435456} GLIBC_TUNABLES=${GLIBC_TUNABLES:-glibc.malloc.hugetlb=1}

@@ -8,8 +8,7 @@
 # A unity build (scripts/build.sh configures one) compiles generated files that each include a
 # target's sources; its compile commands name only those. Then the unity files that include a
 # source under DIRS are linted, and what the checks find in the included sources is reported as
-# it is in headers: Eigen's templates are read once per unity file instead of once per source
-# (core/model: 40 s instead of 86 s on two cores at 2.1 GHz).
+# it is in headers: Eigen's templates are read once per unity file instead of once per source.
 set -euo pipefail
 source_dir=$(cd "$1" && pwd) build_dir=$2 dirs=${3:-core|app}
 commands="$build_dir/compile_commands.json"
