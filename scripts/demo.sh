@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh --viewer
 # One unity file per target, as scripts/build.sh configures the same folder (see there).
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=0 \
-      -DAPATHY_BUILD_TESTS=OFF -DAPATHY_BUILD_BENCHMARKS=OFF -DAPATHY_BUILD_CLI=OFF -DAPATHY_BUILD_PYTHON=OFF -DAPATHY_BUILD_FUZZ=OFF >/dev/null
+      -DAPATHY_BUILD_TESTS=OFF -DAPATHY_BUILD_BENCHMARKS=OFF -DAPATHY_BUILD_CLI=OFF -DAPATHY_BUILD_PYTHON=OFF \
+      -DAPATHY_BUILD_FUZZ=OFF >/dev/null
 cmake --build build --parallel 2 --target apathy-viewer
 if [ -n "${DISPLAY:-}" ]; then
   exec build/viewer/apathy-viewer "$@"
