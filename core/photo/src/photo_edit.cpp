@@ -12,6 +12,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 namespace apathy {
 using namespace photo_detail;
@@ -60,6 +62,9 @@ bool far_from_median(const Image& image, int x, int y, Usable&& usable, float fa
 // A speck: a pixel far (0.16) from its neighbourhood's median, by more (0.1) than the photo's
 // own pixel there is from its own (edges the photo has are not specks).
 constexpr float kSpeck = 0.16f, kSpeckOverPhoto = 0.1f;
+// How many times at most the pixels round the repaired specks are looked at again (a repair can
+// make a neighbour stand out; along a collar's edge the chain ends within about ten).
+constexpr int kSpeckPasses = 16;
 
 // The 5 x 5 luminance range around every pixel of a w x h grid, as the range over five rows of
 // each row's range over five pixels: taps beyond the grid are left out (a neighbourhood clamped
@@ -99,11 +104,59 @@ void luminance_ranges(std::vector<uint16_t>& low, std::vector<uint16_t>& high, s
     }
 }
 
+struct SpeckRepair {
+    size_t pixel;
+    std::array<uint8_t, 3> colour;
+};
+
+// The repair of the pixel at x, y when it is a speck: far from the median of its `usable` 5 x 5
+// neighbours by more than the photo's pixel is from its own; it takes their median colour.
+template <class Usable>
+std::optional<SpeckRepair> speck_repair(const Image& image, const Image& photo, int x, int y, Usable&& usable) {
+    const int W = photo.width, H = photo.height;
+    if (!far_from_median(image, x, y, usable, kSpeck)) return std::nullopt;
+    const auto [own, middle] = against_neighbourhood(image, x, y, usable);
+    const auto [photo_own, photo_middle] = against_neighbourhood(photo, x, y, [](size_t) { return true; });
+    if (std::abs(own - middle) <= std::abs(photo_own - photo_middle) + kSpeckOverPhoto) return std::nullopt;
+    SpeckRepair repair{pixel_index(x, y, W), {}};
+    for (int c = 0; c < 3; ++c) {
+        std::array<uint8_t, 25> values{};
+        size_t count = 0;
+        for (int dy = -2; dy <= 2; ++dy)
+            for (int dx = -2; dx <= 2; ++dx) {
+                const size_t j = pixel_index(std::clamp(x + dx, 0, W - 1), std::clamp(y + dy, 0, H - 1), W);
+                if (usable(j)) values[count++] = image.rgba[4 * j + static_cast<size_t>(c)];
+            }
+        std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(count / 2),
+                         values.begin() + static_cast<std::ptrdiff_t>(count));
+        repair.colour[static_cast<size_t>(c)] = values[count / 2];
+    }
+    return repair;
+}
+
+// Applies the repairs found (after all are found, so the image is read as it was throughout) and
+// gives the pixels whose neighbourhood they changed: where a repair may have left a new speck (a
+// pixel of a two-pixel line whose other half was repaired).
+std::vector<size_t> apply_repairs(Image& image, const std::vector<std::vector<SpeckRepair>>& repairs) {
+    const int W = image.width, H = image.height;
+    std::vector<size_t> around;
+    for (const std::vector<SpeckRepair>& found : repairs)
+        for (const SpeckRepair& repair : found) {
+            std::copy_n(repair.colour.begin(), 3, &image.rgba[4 * repair.pixel]);
+            const int x = static_cast<int>(repair.pixel % static_cast<size_t>(W)),
+                      y = static_cast<int>(repair.pixel / static_cast<size_t>(W));
+            for (int ny = std::max(0, y - 2); ny <= std::min(H - 1, y + 2); ++ny)
+                for (int nx = std::max(0, x - 2); nx <= std::min(W - 1, x + 2); ++nx) around.push_back(pixel_index(nx, ny, W));
+        }
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    return around;
+}
+
 // Specks (a sliver of a hidden surface, a dark line of the photo sampled at a few points of a
 // stretched face, a blend's overshoot beside an occluder) take their neighbourhood's median
 // colour: every pixel `candidate(i)` says may be one, against the neighbours `usable(j)` says
-// count. The repairs are made after all are found, so the image is read as it was throughout
-// (and the callers' tests may read it).
+// count. The pixels round each repair are looked at again, a few times at most, until none is left.
 template <class Candidate, class Usable>
 void repair_specks(Image& image, const Image& photo, const PixelWindow& window, ScratchPool& pool, Candidate&& candidate, Usable&& usable) {
     const int W = photo.width, H = photo.height;
@@ -123,38 +176,26 @@ void repair_specks(Image& image, const Image& photo, const PixelWindow& window, 
             low[k] = use ? sum : kNoLow, high[k] = use ? sum : 0;
         }
     luminance_ranges(*low, *high, *row_low, *row_high, w, h);
-    struct Repair {
-        size_t pixel;
-        std::array<uint8_t, 3> colour;
-    };
-    std::vector<std::vector<Repair>> repairs(static_cast<size_t>(omp_get_max_threads()));
+    std::vector<std::vector<SpeckRepair>> repairs(static_cast<size_t>(omp_get_max_threads()));
 #pragma omp parallel for schedule(dynamic, 8)
     for (int y = window.y0; y < window.y1; ++y)
         for (int x = window.x0; x < window.x1; ++x) {
             const size_t i = pixel_index(x, y, W), k = pixel_index(x - x0, y - y0, w);
             // The range in luminance is (high - low) / 765 (negative where no pixel counts).
-            if (!(static_cast<float>(high[k] - low[k]) > kSpeck * 765) || !candidate(i) || !far_from_median(image, x, y, usable, kSpeck))
-                continue;
-            const auto [own, middle] = against_neighbourhood(image, x, y, usable);
-            const auto [photo_own, photo_middle] = against_neighbourhood(photo, x, y, [](size_t) { return true; });
-            if (std::abs(own - middle) <= std::abs(photo_own - photo_middle) + kSpeckOverPhoto) continue;
-            Repair repair{i, {}};
-            for (int c = 0; c < 3; ++c) {
-                std::array<uint8_t, 25> values{};
-                size_t count = 0;
-                for (int dy = -2; dy <= 2; ++dy)
-                    for (int dx = -2; dx <= 2; ++dx) {
-                        const size_t j = pixel_index(std::clamp(x + dx, 0, W - 1), std::clamp(y + dy, 0, H - 1), W);
-                        if (usable(j)) values[count++] = image.rgba[4 * j + static_cast<size_t>(c)];
-                    }
-                std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(count / 2),
-                                 values.begin() + static_cast<std::ptrdiff_t>(count));
-                repair.colour[static_cast<size_t>(c)] = values[count / 2];
-            }
-            repairs[static_cast<size_t>(omp_get_thread_num())].push_back(repair);
+            if (!(static_cast<float>(high[k] - low[k]) > kSpeck * 765) || !candidate(i)) continue;
+            if (const std::optional<SpeckRepair> repair = speck_repair(image, photo, x, y, usable))
+                repairs[static_cast<size_t>(omp_get_thread_num())].push_back(*repair);
         }
-    for (const std::vector<Repair>& found : repairs)
-        for (const Repair& repair : found) std::copy_n(repair.colour.begin(), 3, &image.rgba[4 * repair.pixel]);
+    std::vector<size_t> again = apply_repairs(image, repairs);
+    for (int pass = 0; pass < kSpeckPasses && !again.empty(); ++pass) {
+        for (std::vector<SpeckRepair>& found : repairs) found.clear();
+        for (size_t i : again) {
+            const int x = static_cast<int>(i % static_cast<size_t>(W)), y = static_cast<int>(i / static_cast<size_t>(W));
+            if (x < window.x0 || y < window.y0 || x >= window.x1 || y >= window.y1 || !candidate(i)) continue;
+            if (const std::optional<SpeckRepair> repair = speck_repair(image, photo, x, y, usable)) repairs[0].push_back(*repair);
+        }
+        again = apply_repairs(image, repairs);
+    }
 }
 
 }  // namespace
@@ -417,6 +458,12 @@ void PhotoEditor::edit(const Eigen::VectorXd& edited, Image& out) const {
         gradient_blend(render, photo, s.pool, out);
     else
         out = alpha_blend(render, photo, s.options.feather_pixels);
+        // The occluders go back on top, as they were, before the specks are looked for, so that each
+        // repair reads the neighbourhood the user sees (a pixel that matched a blended occluder may
+        // stand out against the occluder's own colours).
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < render.occluder.size(); ++i)
+        if (render.occluder[i]) std::copy_n(&photo.rgba[4 * i], 4, &out.rgba[4 * i]);
     repair_specks(
         out, photo, render.window, s.pool,
         [&](size_t i) {
@@ -424,9 +471,6 @@ void PhotoEditor::edit(const Eigen::VectorXd& edited, Image& out) const {
                    !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &out.rgba[4 * i]);
         },
         [](size_t) { return true; });
-#pragma omp parallel for schedule(static)
-    for (size_t i = 0; i < render.occluder.size(); ++i)  // on top, as they were
-        if (render.occluder[i]) std::copy_n(&photo.rgba[4 * i], 4, &out.rgba[4 * i]);
     s.pool.give(std::move(render.image.rgba)), s.pool.give(std::move(render.moved)), s.pool.give(std::move(render.occluder));
     s.pool.give(std::move(render.uncovered)), s.pool.give(std::move(render.inside_mouth));
 }

@@ -291,6 +291,36 @@ TEST_CASE("photo edit on real photos: a round trip returns the photo, and the ba
     }
 }
 
+// The two example photos whose small faces showed the most specks (single pixels along a dropped
+// jaw and in the hair over a brow, left when a repair changed a neighbour's neighbourhood), fitted
+// to their annotated points and edited to every emotion at level 4.
+TEST_CASE("photo edit on real photos: no specks on any edit of the small faces of two crowded photos") {
+    if (!fs::exists(kFaces / "testing_with_face_landmarks.xml")) {
+        MESSAGE("skipped: Debian's libdlib19.1 examples are not installed");
+        return;
+    }
+    const Model& model = builtin_model();
+    double worst = 0;
+    int edits = 0;
+    for (const AnnotatedFace& face : annotated_faces()) {
+        if (face.image != "2008_004176.jpg" && face.image != "2008_007676.jpg") continue;
+        CAPTURE(face.image);
+        const Image photo = read_image((kFaces / face.image).string());
+        const LandmarkFit fit = fit_landmarks(model, face.points);
+        const PhotoEditor editor(model, model.synthesize(fit.shape.u2, fit.shape.u3), fit.camera, photo);
+        for (const std::string emotion : {"anger", "disgust", "fear", "happiness", "sadness", "surprise"}) {
+            CAPTURE(emotion);
+            const Eigen::VectorXd edited = model.synthesize(fit.shape.u2, model.emotion_coefficients(emotion, 4));
+            const double specks =
+                speckle_fraction(photo, editor.edit(edited), mouth_pixels(model, edited, fit.camera, photo.width, photo.height));
+            CHECK(specks <= 0.001);
+            worst = std::max(worst, specks), ++edits;
+        }
+    }
+    MESSAGE(edits << " edits, the worst with " << 100 * worst << "% specks");
+    CHECK(edits >= 60);
+}
+
 TEST_CASE("textured OBJ: an atlas with vt where the model has UVs, per-vertex colours where it has none") {
     const fs::path d = fs::temp_directory_path() / ("apathy_textured_" + std::to_string(::getpid()));
     fs::create_directories(d);
