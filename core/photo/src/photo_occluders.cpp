@@ -56,6 +56,17 @@ std::vector<char> feature_zones(const Model& model, const Eigen::Matrix3Xf& proj
     return zones;
 }
 
+// Calls visit(j) for each of pixel i's 8 neighbours inside the width x height grid.
+template <class Visit>
+void for_each_neighbour(size_t i, int width, int height, Visit&& visit) {
+    const int x = static_cast<int>(i % static_cast<size_t>(width)), y = static_cast<int>(i / static_cast<size_t>(width));
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = x + dx, ny = y + dy;
+            if ((dx || dy) && nx >= 0 && ny >= 0 && nx < width && ny < height) visit(pixel_index(nx, ny, width));
+        }
+}
+
 // Clears every 8-connected component of `mask` smaller than `least` pixels that holds no pixel
 // `keep` marks.
 void drop_small_components(std::vector<char>& mask, const std::vector<char>& keep, int width, int height, long least) {
@@ -70,14 +81,9 @@ void drop_small_components(std::vector<char>& mask, const std::vector<char>& kee
             const size_t i = stack.back();
             stack.pop_back();
             component.push_back(i);
-            const int x = static_cast<int>(i % static_cast<size_t>(width)), y = static_cast<int>(i / static_cast<size_t>(width));
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int nx = x + dx, ny = y + dy;
-                    if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
-                    const size_t j = pixel_index(nx, ny, width);
-                    if (mask[j] && !visited[j]) visited[j] = 1, stack.push_back(j);
-                }
+            for_each_neighbour(i, width, height, [&](size_t j) {
+                if (mask[j] && !visited[j]) visited[j] = 1, stack.push_back(j);
+            });
         }
         const bool kept = std::any_of(component.begin(), component.end(), [&](size_t i) { return keep[i] != 0; });
         if (static_cast<long>(component.size()) < least && !kept)
@@ -147,6 +153,16 @@ std::optional<SkinModel> skin_model(const Model& model, const PhotoView& view, c
     return skin;
 }
 
+// How far a colour (0..1) is from the skin's chromaticity at its own brightness, in absolute
+// units: the ratios of skin_colour times the pixel's sum. Dark hair is within a few hundredths,
+// and a fold's shadow, warmer than the lit skin (light scattered under it), within about 0.2;
+// a drawn mark, a blue shirt or a green leaf is 0.4 or more away.
+float absolute_chroma_offset(const Eigen::Vector3f& rgb, const SkinModel& skin) {
+    const float sum = rgb.sum();
+    return std::max(std::abs(rgb.x() - rgb.z() - skin.warmth * sum), std::abs(rgb.y() - (rgb.x() + rgb.z()) / 2 - skin.green * sum));
+}
+constexpr float kMarkChroma = 0.25f;
+
 // The side of the line through the eyes away from the mouth (every pixel, without landmarks).
 std::function<bool(int, int)> above_the_eyes(const Model& model, const PhotoView& view) {
     const auto it = model.landmarks.find("ibug68");
@@ -195,6 +211,22 @@ std::vector<char> without_lone_pixels(const std::vector<char>& candidate, int W,
     return kept;
 }
 
+// The features' own colours are never occluders, but an occluder found outside their zones that
+// runs on into one in colours no skin has (a ring drawn round the eye crossing the nose, a
+// glasses frame) is one all the way: `kept` grows through the `reachable` pixels it touches.
+void reach_into_features(std::vector<char>& kept, const std::vector<char>& reachable, int W, int H) {
+    std::vector<size_t> stack;
+    for (size_t i = 0; i < kept.size(); ++i)
+        if (kept[i]) stack.push_back(i);
+    while (!stack.empty()) {
+        const size_t i = stack.back();
+        stack.pop_back();
+        for_each_neighbour(i, W, H, [&](size_t j) {
+            if (reachable[j] && !kept[j]) kept[j] = kInFrontOfFace, stack.push_back(j);
+        });
+    }
+}
+
 }  // namespace
 
 std::vector<char> photo_detail::find_occluders_in(const Model& model, const PhotoView& view, const Image& photo, double spread,
@@ -206,28 +238,41 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
     if (!skin_or_none) return {};
     const SkinModel& skin = *skin_or_none;
     const std::function<bool(int, int)> above_eyes = above_the_eyes(model, view);
-    std::vector<char> candidate(static_cast<size_t>(W) * static_cast<size_t>(H), 0), unmistakable(candidate.size(), 0);
+    const float forehead_dark_share = static_cast<float>(std::max(dark_share, kOccluderForeheadDarkShare));
+    std::vector<char> candidate(static_cast<size_t>(W) * static_cast<size_t>(H), 0), unmistakable(candidate.size(), 0),
+        in_features(candidate.size(), 0);
     for (size_t i = 0; i < candidate.size(); ++i) {
         const int t = raster.triangle[i];
         // Over the scalp and the neck a photo shows hair and clothes as often as skin: tested too.
         const bool on_skin = t >= 0 && skin_vertex(model, model.faces(0, t));
-        if (t < 0 || zones[i] == kFeature || !(on_skin || is_part(model, model.faces(0, t), "head"))) continue;
-        const SkinColour s = skin_colour(Eigen::Vector3f(photo.rgba[4 * i], photo.rgba[4 * i + 1], photo.rgba[4 * i + 2]) / 255.0f);
+        if (t < 0 || (zones[i] != kFeature && !(on_skin || is_part(model, model.faces(0, t), "head")))) continue;
+        const Eigen::Vector3f rgb = Eigen::Vector3f(photo.rgba[4 * i], photo.rgba[4 * i + 1], photo.rgba[4 * i + 2]) / 255.0f;
+        const SkinColour s = skin_colour(rgb);
         const bool off_warmth = std::abs(s.warmth - skin.warmth) > skin.warmth_limit,
                    off_green = std::abs(s.green - skin.green) > skin.green_limit;
         // Twice the limits: no skin is that colour, however it is lit (a drawn ring, a blue shirt).
-        unmistakable[i] =
+        // A dark pixel's ratios are noise over a small sum, so it must also be coloured in
+        // absolute terms (a red ring is; brow hair and a smile fold's shadow are not).
+        const bool no_skin_colour =
             (std::abs(s.warmth - skin.warmth) > 2 * skin.warmth_limit || std::abs(s.green - skin.green) > 2 * skin.green_limit) &&
-            !(zones[i] == kBrow && s.luminance < 0.5f * skin.luminance);
+            absolute_chroma_offset(rgb, skin) >= kMarkChroma;
+        if (zones[i] == kFeature) {
+            in_features[i] = no_skin_colour;
+            continue;
+        }
+        unmistakable[i] = no_skin_colour;
         // Over the scalp and neck (hair, a collar) and the skin above the eyes (hair, a hat's
-        // brim) any colour off the skin's is an occluder; on the skin below the eyes and in the
-        // brows only an unmistakable one, for a smile's folds, a highlight, the shadow or
-        // stubble under the jaw are the face's own and move with it.
+        // brim) any colour off the skin's is an occluder, and on the forehead anything under half
+        // the skin's brightness (a dark brim or fringe in the skin's own hue: the forehead faces
+        // the light, and its folds are shallow); on the skin below the eyes and in the brows only
+        // an unmistakable one, for a smile's folds, a highlight, the shadow or stubble under the
+        // jaw are the face's own and move with it.
         const bool upper =
             !on_skin || above_eyes(static_cast<int>(i % static_cast<size_t>(W)), static_cast<int>(i / static_cast<size_t>(W)));
         const bool not_skin = zones[i] == kBrow || !upper
                                   ? unmistakable[i]
-                                  : off_warmth || off_green || s.luminance < static_cast<float>(dark_share) * skin.luminance;
+                                  : off_warmth || off_green ||
+                                        s.luminance < (on_skin ? forehead_dark_share : static_cast<float>(dark_share)) * skin.luminance;
         candidate[i] = not_skin ? (on_skin ? kInFrontOfFace : kInFrontOfHead) : 0;
     }
     close_cracks(candidate, W, H);
@@ -239,6 +284,7 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
     for (size_t i = 0; i < candidate.size(); ++i)
         skin_pixels += raster.triangle[i] >= 0 && skin_vertex(model, model.faces(0, raster.triangle[i]));
     drop_small_components(kept, unmistakable, W, H, std::max(30L, skin_pixels / 500));
+    reach_into_features(kept, in_features, W, H);
     std::vector<char> out = grow_mask(kept, W, H, 1);
     // In front of what: the face's skin, or the scalp and neck (a pixel the fitted face does not
     // cover at all is in front of the head: what lies around it).

@@ -12,6 +12,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <string>
@@ -150,6 +151,132 @@ TEST_CASE("photo edit: an outline moved by a fraction of a pixel over a collar l
         CHECK(outside > 100);
         CHECK(darkened == 0);
     }
+}
+
+namespace {
+
+std::string part_at(const Model& model, const Raster& raster, size_t i) {
+    const int t = raster.triangle[i];
+    return t < 0 ? "" : model.parts.names[static_cast<size_t>(model.parts.of_vertex[static_cast<size_t>(model.faces(0, t))])];
+}
+
+Eigen::Vector2d ibug_point(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, int k) {
+    return camera.project(shape.segment<3>(3 * model.landmarks.at("ibug68")[static_cast<size_t>(k)]));
+}
+
+// A training person at apathy facing the camera in a 512 x 600 photo, and where its parts lie.
+struct FrontFace : PlantedFace {
+    Raster raster;
+};
+FrontFace front_face(const Model& model, int person) {
+    FrontFace face;
+    static_cast<PlantedFace&>(face) = planted_face(model, person, 0, 0, 2.2, {256, 300}, 512, 600);
+    face.raster = rasterize(face.fitted, model.faces, face.camera, face.photo.width, face.photo.height);
+    return face;
+}
+
+// Paints a line `thickness` pixels thick from a to b, marking its pixels.
+void paint_line(Image& photo, std::vector<char>& mark, Eigen::Vector2d a, Eigen::Vector2d b, int thickness, const Eigen::Vector3i& colour) {
+    const int steps = static_cast<int>(std::ceil(4 * (b - a).norm()));
+    for (int k = 0; k <= steps; ++k) {
+        const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / steps);
+        for (int dy = -thickness / 2; dy <= thickness / 2; ++dy) {
+            const int x = static_cast<int>(std::lround(p.x())), y = static_cast<int>(std::lround(p.y())) + dy;
+            if (x < 0 || y < 0 || x >= photo.width || y >= photo.height) continue;
+            for (int c = 0; c < 3; ++c) pixel(photo, x, y)[c] = static_cast<uint8_t>(colour[c]);
+            mark[static_cast<size_t>(y) * static_cast<size_t>(photo.width) + static_cast<size_t>(x)] = 1;
+        }
+    }
+}
+
+}  // namespace
+
+// A dark red line across the face through the nose's zone and one along the brows: the face's
+// features are neither skin nor occluders, but a line found on the skin that runs on into them in
+// a colour no skin has is an occluder all the way; lips as red as the line, touching nothing
+// found, stay the face's and move, and so does a fold's warm shadow.
+TEST_CASE(
+    "occluders: a drawn line that runs on through the nose's and the brows' zones is found all the way, red lips and a fold are not") {
+    const Model& model = builtin_model();
+    FrontFace planted = front_face(model, 3);
+    const Eigen::VectorXd& fitted = planted.fitted;
+    const PhotoCamera& camera = planted.camera;
+    Image& photo = planted.photo;
+    const Raster& raster = planted.raster;
+    for (size_t i = 0; i < raster.triangle.size(); ++i)
+        if (part_at(model, raster, i) == "lips") std::copy_n(std::array<uint8_t, 3>{200, 30, 50}.begin(), 3, &photo.rgba[4 * i]);
+    std::vector<char> mark(raster.triangle.size(), 0);
+    auto point = [&](int k) { return ibug_point(model, fitted, camera, k); };
+    const Eigen::Vector3i dark_red(170, 10, 20);                               // luminance 0.26: darker than half the skin's
+    paint_line(photo, mark, point(2), 2 * point(30) - point(2), 3, dark_red);  // through the nose's tip
+    const double brow_y = (point(19).y() + point(24).y()) / 2;
+    paint_line(photo, mark, {point(17).x() - 10, brow_y}, {point(26).x() + 10, brow_y}, 3, dark_red);
+    // A smile fold's shadow on the right cheek, warmer than the lit skin (as shadows on skin are)
+    // and under half its brightness: the face's own.
+    std::vector<char> fold(mark.size(), 0);
+    const Eigen::Vector2d outward(0.25 * (point(54) - point(48)).norm(), 0);
+    paint_line(photo, fold, point(35) + outward, point(54) + outward, 3, {92, 38, 18});
+    const std::vector<char> occluders = find_occluders(model, fitted, camera, photo);
+    long fold_pixels = 0, fold_found = 0;
+    for (size_t i = 0; i < fold.size(); ++i)
+        if (fold[i] && !mark[i] && raster.triangle[i] >= 0) ++fold_pixels, fold_found += occluders[i] != 0;
+    MESSAGE(fold_found << " of the fold's " << fold_pixels << " pixels found");
+    CHECK(fold_pixels > 50);
+    CHECK(fold_found == 0);
+    long on_face = 0, found = 0, lips = 0, lips_found = 0;
+    for (size_t i = 0; i < mark.size(); ++i) {
+        if (raster.triangle[i] < 0) continue;
+        if (mark[i]) ++on_face, found += occluders[i] != 0;
+        if (!mark[i] && part_at(model, raster, i) == "lips") ++lips, lips_found += occluders[i] != 0;
+    }
+    MESSAGE(found << " of the lines' " << on_face << " pixels on the face found; " << lips_found << " of " << lips << " lip pixels");
+    CHECK(on_face > 400);
+    CHECK(found == on_face);
+    CHECK(lips > 500);
+    CHECK(lips_found == 0);
+    const Eigen::VectorXd surprised = model.synthesize(planted.u2, model.emotion_coefficients("surprise", 4));
+    const Image out = PhotoEditor(model, fitted, camera, photo).edit(surprised);
+    long lips_moved = 0;
+    for (size_t i = 0; i < mark.size(); ++i)
+        lips_moved += part_at(model, raster, i) == "lips" && !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &out.rgba[4 * i]);
+    MESSAGE("surprise 4: lines in place " << mark_iou(photo, out, mark) << ", " << lips_moved << " lip pixels changed");
+    CHECK(mark_iou(photo, out, mark) == 1.0);
+    CHECK(lips_moved > lips / 4);
+}
+
+// A hat's brim in the skin's own hue, at 0.4 of a darker skin's brightness: above the eyes (where
+// hats and hair are) anything under half the skin's brightness is in front of the face; below
+// them a shadow that dark would be the face's own.
+TEST_CASE("occluders: a dark brim in the skin's hue over the forehead of a darker face stays where it was") {
+    const Model& model = builtin_model();
+    FrontFace planted = front_face(model, 5);
+    const Eigen::VectorXd& fitted = planted.fitted;
+    const PhotoCamera& camera = planted.camera;
+    Image& photo = planted.photo;
+    const Raster& raster = planted.raster;
+    for (size_t i = 0; i < raster.triangle.size(); ++i)
+        if (raster.triangle[i] >= 0)
+            for (int c = 0; c < 3; ++c)
+                photo.rgba[4 * i + static_cast<size_t>(c)] = static_cast<uint8_t>(photo.rgba[4 * i + static_cast<size_t>(c)] * 0.55);
+    std::vector<char> mark(raster.triangle.size(), 0);
+    auto point = [&](int k) { return ibug_point(model, fitted, camera, k); };
+    const double eye_width = (point(39) - point(36)).norm(), brow = std::min(point(19).y(), point(24).y());
+    const Eigen::Vector3i brim(45, 36, 30);  // the planted skin's hue (warmth 0.135) at a fifth of its brightness
+    for (double y = brow - 2.2 * eye_width; y <= brow - 1.3 * eye_width; y += 1)
+        paint_line(photo, mark, {point(0).x(), y}, {point(16).x(), y}, 1, brim);
+    const std::vector<char> occluders = find_occluders(model, fitted, camera, photo);
+    long on_skin = 0, found = 0;
+    std::vector<char> on_skin_mark(mark.size(), 0);
+    for (size_t i = 0; i < mark.size(); ++i)
+        if (mark[i] && part_at(model, raster, i) == "skin") ++on_skin, found += occluders[i] != 0, on_skin_mark[i] = 1;
+    MESSAGE(found << " of the brim's " << on_skin << " pixels on the skin found");
+    CHECK(on_skin > 1000);
+    CHECK(found == on_skin);
+    const Image out =
+        PhotoEditor(model, fitted, camera, photo).edit(model.synthesize(planted.u2, model.emotion_coefficients("surprise", 4)));
+    MESSAGE("surprise 4: brim in place " << mark_iou(photo, out, mark) << ", on the skin " << mark_iou(photo, out, on_skin_mark));
+    CHECK(mark_iou(photo, out, on_skin_mark) == 1.0);
+    CHECK(mark_iou(photo, out, mark) >= 0.999);
 }
 
 TEST_CASE("photo edit into an image: a live edit's steps give a fresh edit's bytes in the image's own pixels") {
