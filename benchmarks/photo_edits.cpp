@@ -5,7 +5,8 @@
 // (a ring round an eye, a hat's brim, a stroke across the cheek: planted_photo.hpp) that must stay
 // where they were (the share of their pixels unchanged). Prints one row per face and a summary.
 //
-// Run: build/benchmarks/apathy_photo_edits [--save DIR] [--photos a.jpg,b.jpg]   (DIR: every edit as PNG, marked and not)
+// Run: build/benchmarks/apathy_photo_edits [--save DIR] [--photos a.jpg,b.jpg]
+// (DIR: every edit as PNG, marked and not, and each face's photo with its marks drawn)
 #include "apathy/face_detection.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/photo_texture.hpp"
@@ -67,6 +68,8 @@ int main(int argc, char** argv) {
             Image marked = photo;
             const std::vector<char> marks = draw_marks(marked, model, fitted, fit.camera);
             const PhotoEditor editor(model, fitted, fit.camera, photo), marked_editor(model, fitted, fit.camera, marked);
+            if (!save.empty())
+                write_png(marked, save + "/" + fs::path(name).stem().string() + "_" + std::to_string(f) + "_marks.png", Existing::replace);
             FaceScore score{name, f, face.box.width};
             double seconds = 0;
             for (const std::string& emotion : kEmotions) {
