@@ -156,7 +156,8 @@ std::vector<size_t> apply_repairs(Image& image, const std::vector<std::vector<Sp
 // Specks (a sliver of a hidden surface, a dark line of the photo sampled at a few points of a
 // stretched face, a blend's overshoot beside an occluder) take their neighbourhood's median
 // colour: every pixel `candidate(i)` says may be one, against the neighbours `usable(j)` says
-// count. The pixels round each repair are looked at again, a few times at most, until none is left.
+// count. The pixels round each pass's repairs are looked at again, until none is left or
+// kSpeckPasses passes have been made.
 template <class Candidate, class Usable>
 void repair_specks(Image& image, const Image& photo, const PixelWindow& window, ScratchPool& pool, Candidate&& candidate, Usable&& usable) {
     const int W = photo.width, H = photo.height;
@@ -454,13 +455,14 @@ void PhotoEditor::edit(const Eigen::VectorXd& edited, Image& out) const {
     const State& s = *state_;
     const Image& photo = s.photo;
     PhotoRender render = this->render(edited);
-    if (s.options.gradient_blend)
+    if (s.options.gradient_blend) {
         gradient_blend(render, photo, s.pool, out);
-    else
+    } else {
         out = alpha_blend(render, photo, s.options.feather_pixels);
-        // The occluders go back on top, as they were, before the specks are looked for, so that each
-        // repair reads the neighbourhood the user sees (a pixel that matched a blended occluder may
-        // stand out against the occluder's own colours).
+    }
+    // The occluders go back on top, as they were, before the specks are looked for, so that each
+    // repair reads the neighbourhood the user sees (a pixel that matched a blended occluder may
+    // stand out against the occluder's own colours).
 #pragma omp parallel for schedule(static)
     for (size_t i = 0; i < render.occluder.size(); ++i)
         if (render.occluder[i]) std::copy_n(&photo.rgba[4 * i], 4, &out.rgba[4 * i]);

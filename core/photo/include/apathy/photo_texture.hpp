@@ -88,10 +88,11 @@ struct PhotoEditOptions {
 /// (chromaticity beyond `spread` robust deviations, or darker than `dark_share` of the skin's
 /// median), away from the brows, eyes, nose and mouth (which are neither skin-coloured nor
 /// occluders, unless an occluder found outside them runs on into them in a colour no skin has),
-/// without patches smaller than a 500th of the skin (a fold's shadow) and grown by one pixel. Each is kInFrontOfFace (over the face's skin:
-/// hair, a hat, a hand, a mark) or kInFrontOfHead (over the scalp or neck: hair, a collar, which the face itself may move in front of).
-/// Empty when the photo shows too little skin to learn from. The edit keeps them in place; the texture (stricter: 4 and 0.5) takes none of
-/// their colours.
+/// without patches smaller than a 500th of the skin (a fold's shadow) and grown by one pixel.
+/// Each is kInFrontOfFace (over the face's skin: hair, a hat, a hand, a mark) or kInFrontOfHead
+/// (over the scalp or neck: hair, a collar, which the face itself may move in front of). Empty
+/// when the photo shows too little skin to learn from. The edit keeps them in place; the texture
+/// (stricter: 4 and 0.5) takes none of their colours.
 constexpr char kInFrontOfFace = 1, kInFrontOfHead = 2;
 /// The edit's limits (the texture's are stricter): a dark hat's brim or hair is under 0.3 of the
 /// lit skin, a fold's shadow rarely. On the forehead (the skin above the eyes) the dark share is at
