@@ -251,11 +251,12 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
         const bool off_warmth = std::abs(s.warmth - skin.warmth) > skin.warmth_limit,
                    off_green = std::abs(s.green - skin.green) > skin.green_limit;
         // Twice the limits: no skin is that colour, however it is lit (a drawn ring, a blue shirt).
-        // A dark pixel's ratios are noise over a small sum, so it must also be coloured in
-        // absolute terms (a red ring is; brow hair and a smile fold's shadow are not).
-        const bool no_skin_colour =
-            (std::abs(s.warmth - skin.warmth) > 2 * skin.warmth_limit || std::abs(s.green - skin.green) > 2 * skin.green_limit) &&
-            absolute_chroma_offset(rgb, skin) >= kMarkChroma;
+        // Skin in shadow turns warmer, and a dark pixel's ratios are noise over a small sum, so a
+        // pixel warmer than the skin must also be coloured in absolute terms (a red ring is; brow
+        // hair and a smile fold's shadow are not); one cooler than it (a dark blue suit) need not.
+        const bool twice_the_limits =
+            std::abs(s.warmth - skin.warmth) > 2 * skin.warmth_limit || std::abs(s.green - skin.green) > 2 * skin.green_limit;
+        const bool no_skin_colour = twice_the_limits && (s.warmth <= skin.warmth || absolute_chroma_offset(rgb, skin) >= kMarkChroma);
         if (zones[i] == kFeature) {
             in_features[i] = no_skin_colour;
             continue;

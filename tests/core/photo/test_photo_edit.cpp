@@ -194,7 +194,8 @@ void paint_line(Image& photo, std::vector<char>& mark, Eigen::Vector2d a, Eigen:
 // A dark red line across the face through the nose's zone and one along the brows: the face's
 // features are neither skin nor occluders, but a line found on the skin that runs on into them in
 // a colour no skin has is an occluder all the way; lips as red as the line, touching nothing
-// found, stay the face's and move, and so does a fold's warm shadow.
+// found, stay the face's and move, and so does a fold's warm shadow; small dark blue patches are
+// found.
 TEST_CASE(
     "occluders: a drawn line that runs on through the nose's and the brows' zones is found all the way, red lips and a fold are not") {
     const Model& model = builtin_model();
@@ -216,7 +217,21 @@ TEST_CASE(
     std::vector<char> fold(mark.size(), 0);
     const Eigen::Vector2d outward(0.25 * (point(54) - point(48)).norm(), 0);
     paint_line(photo, fold, point(35) + outward, point(54) + outward, 3, {92, 38, 18});
+    // Small patches of a dark blue suit over the jaw, under a 500th of the skin each: cooler than
+    // any skin, so found however dark (a collar's bits must not be painted onto the neck).
+    std::vector<char> suit(mark.size(), 0);
+    for (const int k : {4, 6, 10, 12})
+        for (int dy = -2; dy <= 2; ++dy) {
+            const Eigen::Vector2d p = point(k) + (point(33) - point(k)) * 0.15 + Eigen::Vector2d(0, dy);
+            paint_line(photo, suit, p - Eigen::Vector2d(2, 0), p + Eigen::Vector2d(2, 0), 1, {30, 30, 55});
+        }
     const std::vector<char> occluders = find_occluders(model, fitted, camera, photo);
+    long suit_pixels = 0, suit_found = 0;
+    for (size_t i = 0; i < suit.size(); ++i)
+        if (suit[i] && part_at(model, raster, i) == "skin") ++suit_pixels, suit_found += occluders[i] != 0;
+    MESSAGE(suit_found << " of the suit patches' " << suit_pixels << " pixels found");
+    CHECK(suit_pixels >= 80);
+    CHECK(suit_found == suit_pixels);
     long fold_pixels = 0, fold_found = 0;
     for (size_t i = 0; i < fold.size(); ++i)
         if (fold[i] && !mark[i] && raster.triangle[i] >= 0) ++fold_pixels, fold_found += occluders[i] != 0;
