@@ -215,9 +215,16 @@ std::vector<char> without_lone_pixels(const std::vector<char>& candidate, int W,
 // runs on into one in colours no skin has (a ring drawn round the eye crossing the nose, a
 // glasses frame) is one all the way: `kept` grows through the `reachable` pixels it touches.
 void reach_into_features(std::vector<char>& kept, const std::vector<char>& reachable, int W, int H) {
+    // The flood starts from the few reachable pixels that touch a kept one, not from every kept
+    // pixel (hair and a collar are most of them).
     std::vector<size_t> stack;
-    for (size_t i = 0; i < kept.size(); ++i)
-        if (kept[i]) stack.push_back(i);
+    for (size_t i = 0; i < kept.size(); ++i) {
+        if (!reachable[i] || kept[i]) continue;
+        bool touches = false;
+        for_each_neighbour(i, W, H, [&](size_t j) { touches = touches || kept[j] != 0; });
+        if (touches) stack.push_back(i);
+    }
+    for (size_t i : stack) kept[i] = kInFrontOfFace;
     while (!stack.empty()) {
         const size_t i = stack.back();
         stack.pop_back();
@@ -248,14 +255,13 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
         if (t < 0 || (zones[i] != kFeature && !(on_skin || is_part(model, model.faces(0, t), "head")))) continue;
         const Eigen::Vector3f rgb = Eigen::Vector3f(photo.rgba[4 * i], photo.rgba[4 * i + 1], photo.rgba[4 * i + 2]) / 255.0f;
         const SkinColour s = skin_colour(rgb);
-        const bool off_warmth = std::abs(s.warmth - skin.warmth) > skin.warmth_limit,
-                   off_green = std::abs(s.green - skin.green) > skin.green_limit;
+        const float warmth_offset = std::abs(s.warmth - skin.warmth), green_offset = std::abs(s.green - skin.green);
+        const bool off_warmth = warmth_offset > skin.warmth_limit, off_green = green_offset > skin.green_limit;
         // Twice the limits: no skin is that colour, however it is lit (a drawn ring, a blue shirt).
         // Skin in shadow turns warmer, and a dark pixel's ratios are noise over a small sum, so a
         // pixel warmer than the skin must also be coloured in absolute terms (a red ring is; brow
         // hair and a smile fold's shadow are not); one cooler than it (a dark blue suit) need not.
-        const bool twice_the_limits =
-            std::abs(s.warmth - skin.warmth) > 2 * skin.warmth_limit || std::abs(s.green - skin.green) > 2 * skin.green_limit;
+        const bool twice_the_limits = warmth_offset > 2 * skin.warmth_limit || green_offset > 2 * skin.green_limit;
         const bool no_skin_colour = twice_the_limits && (s.warmth <= skin.warmth || absolute_chroma_offset(rgb, skin) >= kMarkChroma);
         if (zones[i] == kFeature) {
             in_features[i] = no_skin_colour;

@@ -167,6 +167,7 @@ Eigen::Vector2d ibug_point(const Model& model, const Eigen::VectorXd& shape, con
 // A training person at apathy facing the camera in a 512 x 600 photo, and where its parts lie.
 struct FrontFace : PlantedFace {
     Raster raster;
+    Eigen::Vector2d point(const Model& model, int k) const { return ibug_point(model, fitted, camera, k); }
 };
 FrontFace front_face(const Model& model, int person) {
     FrontFace face;
@@ -200,14 +201,12 @@ TEST_CASE(
     "occluders: a drawn line that runs on through the nose's and the brows' zones is found all the way, red lips and a fold are not") {
     const Model& model = builtin_model();
     FrontFace planted = front_face(model, 3);
-    const Eigen::VectorXd& fitted = planted.fitted;
-    const PhotoCamera& camera = planted.camera;
     Image& photo = planted.photo;
     const Raster& raster = planted.raster;
     for (size_t i = 0; i < raster.triangle.size(); ++i)
         if (part_at(model, raster, i) == "lips") std::copy_n(std::array<uint8_t, 3>{200, 30, 50}.begin(), 3, &photo.rgba[4 * i]);
     std::vector<char> mark(raster.triangle.size(), 0);
-    auto point = [&](int k) { return ibug_point(model, fitted, camera, k); };
+    auto point = [&](int k) { return planted.point(model, k); };
     const Eigen::Vector3i dark_red(170, 10, 20);                               // luminance 0.26: darker than half the skin's
     paint_line(photo, mark, point(2), 2 * point(30) - point(2), 3, dark_red);  // through the nose's tip
     const double brow_y = (point(19).y() + point(24).y()) / 2;
@@ -225,7 +224,7 @@ TEST_CASE(
             const Eigen::Vector2d p = point(k) + (point(33) - point(k)) * 0.15 + Eigen::Vector2d(0, dy);
             paint_line(photo, suit, p - Eigen::Vector2d(2, 0), p + Eigen::Vector2d(2, 0), 1, {30, 30, 55});
         }
-    const std::vector<char> occluders = find_occluders(model, fitted, camera, photo);
+    const std::vector<char> occluders = find_occluders(model, planted.fitted, planted.camera, photo);
     long suit_pixels = 0, suit_found = 0;
     for (size_t i = 0; i < suit.size(); ++i)
         if (suit[i] && part_at(model, raster, i) == "skin") ++suit_pixels, suit_found += occluders[i] != 0;
@@ -250,7 +249,7 @@ TEST_CASE(
     CHECK(lips > 500);
     CHECK(lips_found == 0);
     const Eigen::VectorXd surprised = model.synthesize(planted.u2, model.emotion_coefficients("surprise", 4));
-    const Image out = PhotoEditor(model, fitted, camera, photo).edit(surprised);
+    const Image out = PhotoEditor(model, planted.fitted, planted.camera, photo).edit(surprised);
     long lips_moved = 0;
     for (size_t i = 0; i < mark.size(); ++i)
         lips_moved += part_at(model, raster, i) == "lips" && !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &out.rgba[4 * i]);
@@ -265,8 +264,6 @@ TEST_CASE(
 TEST_CASE("occluders: a dark brim in the skin's hue over the forehead of a darker face stays where it was") {
     const Model& model = builtin_model();
     FrontFace planted = front_face(model, 5);
-    const Eigen::VectorXd& fitted = planted.fitted;
-    const PhotoCamera& camera = planted.camera;
     Image& photo = planted.photo;
     const Raster& raster = planted.raster;
     for (size_t i = 0; i < raster.triangle.size(); ++i)
@@ -274,12 +271,12 @@ TEST_CASE("occluders: a dark brim in the skin's hue over the forehead of a darke
             for (int c = 0; c < 3; ++c)
                 photo.rgba[4 * i + static_cast<size_t>(c)] = static_cast<uint8_t>(photo.rgba[4 * i + static_cast<size_t>(c)] * 0.55);
     std::vector<char> mark(raster.triangle.size(), 0);
-    auto point = [&](int k) { return ibug_point(model, fitted, camera, k); };
+    auto point = [&](int k) { return planted.point(model, k); };
     const double eye_width = (point(39) - point(36)).norm(), brow = std::min(point(19).y(), point(24).y());
     const Eigen::Vector3i brim(45, 36, 30);  // the planted skin's hue (warmth 0.135) at a fifth of its brightness
     for (double y = brow - 2.2 * eye_width; y <= brow - 1.3 * eye_width; y += 1)
         paint_line(photo, mark, {point(0).x(), y}, {point(16).x(), y}, 1, brim);
-    const std::vector<char> occluders = find_occluders(model, fitted, camera, photo);
+    const std::vector<char> occluders = find_occluders(model, planted.fitted, planted.camera, photo);
     long on_skin = 0, found = 0;
     std::vector<char> on_skin_mark(mark.size(), 0);
     for (size_t i = 0; i < mark.size(); ++i)
@@ -287,8 +284,8 @@ TEST_CASE("occluders: a dark brim in the skin's hue over the forehead of a darke
     MESSAGE(found << " of the brim's " << on_skin << " pixels on the skin found");
     CHECK(on_skin > 1000);
     CHECK(found == on_skin);
-    const Image out =
-        PhotoEditor(model, fitted, camera, photo).edit(model.synthesize(planted.u2, model.emotion_coefficients("surprise", 4)));
+    const Image out = PhotoEditor(model, planted.fitted, planted.camera, photo)
+                          .edit(model.synthesize(planted.u2, model.emotion_coefficients("surprise", 4)));
     MESSAGE("surprise 4: brim in place " << mark_iou(photo, out, mark) << ", on the skin " << mark_iou(photo, out, on_skin_mark));
     CHECK(mark_iou(photo, out, on_skin_mark) == 1.0);
     CHECK(mark_iou(photo, out, mark) >= 0.999);
