@@ -407,3 +407,77 @@ TEST_CASE("speckle_fraction: isolated dark and bright pixels among the changed o
     CHECK(speckle_fraction(photo, photo) == 0.0);
     CHECK_THROWS_AS(speckle_fraction(photo, Image{10, 10, std::vector<uint8_t>(400, 0)}), Error);
 }
+
+// Glasses: a dark frame round both eyes and across the nose's bridge, and brows of dark hair above
+// them. The frame is darker than the face's own hair and crosses the bridge from one eye to the
+// other, so it is found and stays where it was when the face is edited; the brows (half the skin's
+// brightness, wide) and the eyes are the face's and move with it.
+TEST_CASE("occluders: a glasses frame round both eyes stays where it was, the brows above it move") {
+    const Model& model = builtin_model();
+    FrontFace planted = front_face(model, 3);
+    Image& photo = planted.photo;
+    const Raster& raster = planted.raster;
+    auto point = [&](int k) { return planted.point(model, k); };
+    const double eye_width = (point(39) - point(36)).norm();
+    std::vector<char> brows(raster.triangle.size(), 0), frame(brows.size(), 0);
+    const Eigen::Vector3i brow_hair(95, 70, 55);  // about half the planted skin's brightness
+    auto paint_brows = [&](Image& image, std::vector<char>& mark) {
+        for (int side : {17, 22})
+            for (int k = side; k < side + 4; ++k)
+                for (double up = 0; up <= 0.25 * eye_width; up += 1)
+                    paint_line(image, mark, point(k) - Eigen::Vector2d(0, up), point(k + 1) - Eigen::Vector2d(0, up), 2, brow_hair);
+    };
+    paint_brows(photo, brows);
+    const Eigen::Vector3i black(22, 18, 18);
+    std::array<Eigen::Vector2d, 2> centres{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+    for (int e = 0; e < 2; ++e) {
+        for (int k = 0; k < 6; ++k) centres[static_cast<size_t>(e)] += point(36 + 6 * e + k) / 6;
+        const int steps = 48;
+        for (int k = 0; k < steps; ++k) {  // a lens's rim: an ellipse round the eye
+            auto rim = [&](int j) -> Eigen::Vector2d {
+                const double a = 2 * M_PI * j / steps;
+                return centres[static_cast<size_t>(e)] + Eigen::Vector2d(0.8 * eye_width * std::cos(a), 0.45 * eye_width * std::sin(a));
+            };
+            paint_line(photo, frame, rim(k), rim(k + 1), 2, black);
+        }
+    }
+    const double bridge_y = (centres[0].y() + centres[1].y()) / 2 - 0.2 * eye_width;
+    paint_line(photo, frame, {centres[0].x() + 0.78 * eye_width, bridge_y}, {centres[1].x() - 0.78 * eye_width, bridge_y}, 2, black);
+    for (size_t i = 0; i < frame.size(); ++i) brows[i] = brows[i] && !frame[i];
+
+    const std::vector<char> occluders = find_occluders(model, planted.fitted, planted.camera, photo);
+    long frame_pixels = 0, frame_found = 0, brow_pixels = 0, brows_found = 0;
+    for (size_t i = 0; i < frame.size(); ++i) {
+        if (raster.triangle[i] < 0) continue;
+        if (frame[i]) ++frame_pixels, frame_found += occluders[i] != 0;
+        if (brows[i]) ++brow_pixels, brows_found += occluders[i] != 0;
+    }
+    MESSAGE(frame_found << " of the frame's " << frame_pixels << " pixels found; " << brows_found << " of the brows' " << brow_pixels);
+    CHECK(frame_pixels > 300);
+    CHECK(frame_found == frame_pixels);
+    CHECK(brow_pixels > 200);
+    CHECK(brows_found <= brow_pixels / 10);  // only where the frame's grown edge meets them
+
+    const Image out = PhotoEditor(model, planted.fitted, planted.camera, photo)
+                          .edit(model.synthesize(planted.u2, model.emotion_coefficients("surprise", 4)));
+    long brows_changed = 0;
+    for (size_t i = 0; i < brows.size(); ++i)
+        brows_changed += brows[i] && !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &out.rgba[4 * i]);
+    MESSAGE("surprise 4: frame in place " << mark_iou(photo, out, frame) << ", " << brows_changed << " of the brows' pixels changed");
+    CHECK(mark_iou(photo, out, frame) == 1.0);
+    CHECK(brows_changed > brow_pixels / 4);
+
+    // The same face without the frame: nothing near the eyes is taken for one.
+    FrontFace bare = front_face(model, 3);
+    std::vector<char> bare_brows(brows.size(), 0);
+    paint_brows(bare.photo, bare_brows);
+    const std::vector<char> bare_occluders = find_occluders(model, bare.fitted, bare.camera, bare.photo);
+    long near_eyes_found = 0;
+    for (size_t i = 0; i < bare_occluders.size(); ++i) {
+        const Eigen::Vector2d p(static_cast<double>(i % static_cast<size_t>(photo.width)),
+                                static_cast<double>(i / static_cast<size_t>(photo.width)));
+        near_eyes_found += bare_occluders[i] && std::min((p - centres[0]).norm(), (p - centres[1]).norm()) < 1.5 * eye_width;
+    }
+    MESSAGE("without the frame: " << near_eyes_found << " occluder pixels near the eyes");
+    CHECK(near_eyes_found == 0);
+}
