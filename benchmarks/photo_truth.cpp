@@ -13,13 +13,17 @@
 //      [--method prop1|prop2] [--real-photos yes]   (the latter: the labelled real photos over the weights, then stop)
 //      [--close-up-mm 400] [--pinhole-gains 0.02,0.05]   (the cameras' table on pinhole renders with the camera
 //      that close, auto at each gain, then stop)
-//      [--save DIR]
+//      [--learn-correction N] [--variants no]   (a correction of dlib's points learned on N other persons' renders,
+//      detector_correction.hpp, scored with each reading, and on the real photos with --real-photos yes; --variants no
+//      skips the other variants' rows)
+//      [--learn-landmarks yes] [--save DIR]
 #include "apathy/face_detection.hpp"
 #include "apathy/ict_import.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/morph.hpp"
 #include "apathy/person_typicality.hpp"
 #include "apathy/photo_texture.hpp"
+#include "detector_correction.hpp"
 #include "sources.hpp"
 
 #include <Eigen/Dense>
@@ -29,6 +33,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -37,6 +42,7 @@
 
 namespace {
 using namespace apathy;
+using benchmark::DetectorCorrection;
 
 std::vector<std::string> g_confusions;  // one line per scored variant, printed after the table
 
@@ -150,6 +156,8 @@ struct Sample {
 struct Options {
     int persons = 6, views_per_face = 2;
     bool learn_landmarks = false, real_photos = false;
+    int correction_persons = 0;         // > 0: learn the detector correction on a draw of this many persons
+    bool skip_variants = false;         // --variants no: the defaults and the corrected rows only
     double close_up_mm = 0;             // > 0: the close-up table only, the camera this far from the face
     std::vector<double> pinhole_gains;  // the close-up table's auto rows (empty: the default's)
     // Empty: the defaults' own (LandmarkFitOptions).
@@ -177,6 +185,10 @@ Options parse(int argc, char** argv) {
             o.persons = std::stoi(value);
         else if (key == "--learn-landmarks")
             o.learn_landmarks = value == "yes";
+        else if (key == "--variants")
+            o.skip_variants = value == "no";
+        else if (key == "--learn-correction")
+            o.correction_persons = std::stoi(value);
         else if (key == "--views")
             o.views_per_face = std::stoi(value);
         else if (key == "--save")
@@ -357,7 +369,7 @@ void print_score_header() {
 // projected through the true camera, plus Gaussian noise of that size (what the fit could do with
 // points of the model's own convention).
 void print_score(const Model& model, const PhotoSet& set, const std::vector<int>& face_vertices, const LandmarkFitOptions& fit_options,
-                 const char* landmarks, double ideal_noise_px = -1) {
+                 const char* landmarks, double ideal_noise_px = -1, const DetectorCorrection* correction = nullptr) {
     std::mt19937_64 random(99);
     std::normal_distribution<double> noise(0, std::max(ideal_noise_px, 0.0));
     const PersonSpread spread = person_spread(model);
@@ -369,7 +381,7 @@ void print_score(const Model& model, const PhotoSet& set, const std::vector<int>
     for (const Sample& s : set.samples) {
         if (!s.found) continue;
         const ExpressionLabel& label = data.labels.expressions[static_cast<size_t>(s.expression)];
-        const Eigen::Matrix2Xd points = ideal_noise_px < 0 ? s.points
+        const Eigen::Matrix2Xd points = ideal_noise_px < 0 ? (correction ? correction->apply(s.points) : s.points)
                                                            : model_points(model, data.shape(s.person, s.expression), s.camera,
                                                                           [&] { return Eigen::Vector2d(noise(random), noise(random)); });
         LandmarkFitOptions with_size = fit_options;
@@ -429,13 +441,14 @@ std::vector<LabelledPoints> labelled_photo_points() {
     return out;
 }
 
-void print_real_photos(const Model& model, const std::vector<LabelledPoints>& faces, const LandmarkFitOptions& options, const char* name) {
+void print_real_photos(const Model& model, const std::vector<LabelledPoints>& faces, const LandmarkFitOptions& options, const char* name,
+                       const DetectorCorrection* correction = nullptr) {
     int smiles = 0, smiles_read = 0, neutrals = 0, neutrals_weak = 0, pinholes = 0;
     double smile_strength = 0;
     for (const LabelledPoints& face : faces) {
         LandmarkFitOptions with_size = options;
         with_size.least_focal_px = least_focal_px(face.width, face.height);
-        const LandmarkFit fit = fit_landmarks(model, face.points, with_size);
+        const LandmarkFit fit = fit_landmarks(model, correction ? correction->apply(face.points) : face.points, with_size);
         const StarReading& r = fit.shape.reading;
         pinholes += fit.camera.perspective();
         if (face.label == "smile")
@@ -468,8 +481,20 @@ std::vector<Eigen::Matrix3Xf> photo_skins(const Model& model) {
     return skins;
 }
 
+const char* corrected_name(LandmarkReading reading) {
+    switch (reading) {
+        case LandmarkReading::coordinates:
+            return "corrected points, coordinates";
+        case LandmarkReading::points:
+            return "corrected points, star";
+        case LandmarkReading::face:
+            return "corrected points, the fitted face's star";
+    }
+    return "";
+}
+
 // The labelled real photos (tests/photos/expressions.csv): the defaults, then the methods and weights asked for.
-int real_photo_table(const Model& model, const Options& options) {
+int real_photo_table(const Model& model, const Options& options, const DetectorCorrection& correction) {
     const std::vector<LabelledPoints> faces = labelled_photo_points();
     std::printf(
         "\nlabelled real photos (tests/photos/expressions.csv), %zu faces:\n\n| fit | method | prior weights: person / "
@@ -477,6 +502,12 @@ int real_photo_table(const Model& model, const Options& options) {
         "| --- | --- | --- | --- | --- |\n",
         faces.size());
     print_real_photos(model, faces, LandmarkFitOptions{}, "the defaults");
+    if (!correction.empty())
+        for (const LandmarkReading reading : {LandmarkReading::coordinates, LandmarkReading::points, LandmarkReading::face}) {
+            LandmarkFitOptions o;
+            o.reading = reading;
+            print_real_photos(model, faces, o, corrected_name(reading), &correction);
+        }
     for (const LandmarkReading reading : {LandmarkReading::points, LandmarkReading::face}) {
         LandmarkFitOptions o;
         o.reading = reading;
@@ -649,6 +680,55 @@ void print_variants(Model& model, const PhotoSet& test, const std::vector<int>& 
     }
 }
 
+// dlib's points through the learned correction, each reading, at the weights asked for.
+void print_corrected(const Model& model, const PhotoSet& test, const std::vector<int>& face_vertices, const DetectorCorrection& correction,
+                     const Options& options) {
+    print_score_header();
+    const LandmarkFitOptions defaults;
+    const std::vector<double> person_weights =
+        options.person_weights.empty() ? std::vector<double>{defaults.person_prior_weight} : options.person_weights;
+    const std::vector<double> expression_weights =
+        options.expression_weights.empty() ? std::vector<double>{defaults.expression_prior_weight} : options.expression_weights;
+    for (double person_weight : person_weights)
+        for (double expression_weight : expression_weights)
+            for (const LandmarkReading reading : {LandmarkReading::coordinates, LandmarkReading::points, LandmarkReading::face}) {
+                LandmarkFitOptions o;
+                o.reading = reading;
+                o.person_prior_weight = person_weight, o.expression_prior_weight = expression_weight;
+                if (!options.method.empty()) o.method = parse_fit_method(options.method);
+                print_score(model, test, face_vertices, o, corrected_name(reading), -1, &correction);
+            }
+}
+
+// dlib's points on a draw of `correction_persons` other persons (seed 4049) against the model's
+// landmark vertices of the true faces: the correction learned at the ridge that predicts the last
+// third of those persons best, then on all of them.
+DetectorCorrection learned_correction(const Model& model, const std::vector<Eigen::Matrix3Xf>& skins, const Options& options) {
+    Options learning_options = options;
+    learning_options.persons = options.correction_persons;
+    const PhotoSet learning = make_photo_set(model, skins, learning_options, 4049, "");
+    std::printf("correction draw: %zu images of %d persons (seed 4049), dlib found %d faces\n", learning.samples.size(),
+                options.correction_persons, learning.found);
+    std::vector<benchmark::CorrectionSample> samples;
+    for (const Sample& s : learning.samples)
+        if (s.found) {
+            const Eigen::VectorXd shape = learning.cohort.data.shape(s.person, s.expression);
+            samples.push_back({s.points, model_points(model, shape, s.camera, [] { return Eigen::Vector2d::Zero(); }), s.person});
+        }
+    std::vector<int> held;
+    for (int p = 2 * options.correction_persons / 3; p < options.correction_persons; ++p) held.push_back(p);
+    double best = std::numeric_limits<double>::infinity(), best_ridge = 0;
+    for (double ridge : {1e-4, 1e-3, 1e-2, 3e-2, 1e-1, 3e-1, 1.0}) {
+        double before = 0, after = 0;
+        benchmark::learn_correction(samples, ridge, held, &before, &after);
+        std::printf("ridge %g: the held-out persons' RMS offset from the model's points %.4f -> %.4f (template units)\n", ridge, before,
+                    after);
+        if (after < best) best = after, best_ridge = ridge;
+    }
+    std::printf("correction learned at ridge %g on every person of the draw\n", best_ridge);
+    return benchmark::learn_correction(samples, best_ridge, {});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -667,7 +747,8 @@ int main(int argc, char** argv) {
     std::printf("training persons: farthest at %.2f x their RMS distance from the mean person (%.2f mm per vertex)\n", spread.farthest,
                 spread.rms_mm / std::sqrt(static_cast<double>(model.vertex_count())));
 
-    if (options.real_photos) return real_photo_table(model, options);
+    const DetectorCorrection correction = options.correction_persons > 0 ? learned_correction(model, skins, options) : DetectorCorrection{};
+    if (options.real_photos) return real_photo_table(model, options, correction);
     if (options.close_up_mm > 0) {
         const PhotoSet close = make_photo_set(model, skins, options, 2027, options.save);
         print_camera_table(model, close, face_vertices, options);
@@ -685,7 +766,8 @@ int main(int argc, char** argv) {
         if (!options.save.empty()) save_landmark_sets(model, learned, skins, options.save);
     }
     print_mean_neutral_error(model, test, face_vertices);
-    print_variants(model, test, face_vertices, learned, options);
+    if (!correction.empty()) print_corrected(model, test, face_vertices, correction, options);
+    if (!options.skip_variants) print_variants(model, test, face_vertices, learned, options);
     std::printf("\nmisread at levels 3-4 (truth -> read: count), per variant and weight:\n");
     for (const std::string& line : g_confusions) std::printf("%s\n", line.c_str());
     return 0;
