@@ -236,12 +236,14 @@ void reach_into_features(std::vector<char>& kept, const std::vector<char>& reach
     }
 }
 
-// Glasses: a frame is darker than any of the face's own hair round the eyes (brows and lashes are
-// about half the skin's brightness, a black or dark frame under a third) and thinner than a brow,
-// and it crosses the nose's bridge, where no hair grows, from one eye to the other. So the thin
-// dark pixels within reach of the eyes whose connected piece crosses the bridge and runs past both
-// inner eye corners are a frame. The eyes themselves, their lashes and the nostrils stay out: they
-// are the face's and move with it.
+// Glasses: a frame's rims are thin and dark (under kGlassesDarkShare of the skin's brightness and
+// darker than kGlassesContrast of their 9 x 9 surround, which a brow's middle is not: a brow is
+// wide), and a frame crosses the nose's bridge, where no hair grows, from one eye to the other.
+// So the thin dark pixels within reach of the eyes whose connected piece crosses the bridge and
+// runs past both inner eye corners are a frame. The eyes themselves, their lashes and the nostrils
+// stay out: they are the face's and move with it. Where the frame meets a brow it is no darker
+// than its surround; there its own darkness carries it on (under kGlassesFrameShare of the skin's:
+// a black frame is under a third, brow hair about half).
 constexpr float kGlassesDarkShare = 0.6f, kGlassesContrast = 0.7f, kGlassesFrameShare = 0.4f;
 // On a face whose eyes are closer than this (pixels), a frame is a pixel wide and its 9 x 9
 // surround takes in the eye itself: lashes and shadow cannot be told from it.
@@ -360,8 +362,7 @@ private:
         }
     }
 
-    // Where the frame meets a brow it is no darker than what lies round it: the frame's own
-    // darkness (under kGlassesFrameShare of the skin's, which a brow's hair is not) carries it on.
+    // The frame carried on through its own darkness where it meets a brow (above).
     void follow_frame(std::vector<char>& frame) const {
         std::vector<size_t> grow;
         for (size_t i = 0; i < frame.size(); ++i)
