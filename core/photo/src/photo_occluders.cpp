@@ -348,9 +348,10 @@ private:
                 piece.push_back(i);
                 const Eigen::Vector2f p = position(i);
                 if (dark_[i]) lowest = std::min(lowest, across.dot(p)), highest = std::max(highest, across.dot(p));
-                // Pixels two apart are one piece: a thin frame's line, blurred by JPEG, breaks here and there.
-                for (int dy = -2; dy <= 2; ++dy)
-                    for (int dx = -2; dx <= 2; ++dx) {
+                // Pixels up to three apart are one piece: a thin frame's line, blurred by JPEG, breaks
+                // here and there, and where it meets a brow it is no darker than its surround.
+                for (int dy = -3; dy <= 3; ++dy)
+                    for (int dx = -3; dx <= 3; ++dx) {
                         const int x = static_cast<int>(p.x()) + dx, y = static_cast<int>(p.y()) + dy;
                         if (x < 0 || y < 0 || x >= W_ || y >= H_) continue;
                         const size_t j = pixel_index(x, y, W_);

@@ -467,6 +467,22 @@ TEST_CASE("occluders: a glasses frame round both eyes stays where it was, the br
     CHECK(mark_iou(photo, out, frame) == 1.0);
     CHECK(brows_changed > brow_pixels / 4);
 
+    // The head's texture takes none of the frame's colour: the skin's vertices under it are
+    // filled (their mirror partners lie under the other lens), never painted black.
+    const FaceTexture texture = extract_texture(model, planted.fitted, planted.camera, photo, 0);
+    long under_frame = 0, dark_colours = 0;
+    for (int v : model.parts.vertices_of("skin")) {
+        const Eigen::Vector2d q = planted.camera.project(planted.fitted.segment<3>(3 * static_cast<Eigen::Index>(v)));
+        const long x = std::lround(q.x()), y = std::lround(q.y());
+        if (x < 0 || y < 0 || x >= photo.width || y >= photo.height) continue;
+        const size_t i = static_cast<size_t>(y) * static_cast<size_t>(photo.width) + static_cast<size_t>(x);
+        if (!frame[i]) continue;
+        ++under_frame, dark_colours += texture.vertex_colours.col(v).mean() < 0.25f;
+    }
+    MESSAGE(dark_colours << " of the " << under_frame << " skin vertices under the frame take a dark colour in the texture");
+    CHECK(under_frame > 50);
+    CHECK(dark_colours == 0);
+
     // The same face without the frame: nothing near the eyes is taken for one.
     FrontFace bare = front_face(model, 3);
     std::vector<char> bare_brows(brows.size(), 0);
