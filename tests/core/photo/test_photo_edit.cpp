@@ -408,6 +408,32 @@ TEST_CASE("speckle_fraction: isolated dark and bright pixels among the changed o
     CHECK_THROWS_AS(speckle_fraction(photo, Image{10, 10, std::vector<uint8_t>(400, 0)}), Error);
 }
 
+namespace {
+
+// A black glasses frame: an ellipse round each eye (centre: its six landmarks' mean) and a bridge
+// across the nose at the eyes' height, marked in `frame`. Returns the eyes' centres.
+template <class Point>
+std::array<Eigen::Vector2d, 2> paint_glasses(Image& photo, std::vector<char>& frame, Point&& point, double eye_width) {
+    const Eigen::Vector3i black(22, 18, 18);
+    std::array<Eigen::Vector2d, 2> centres{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+    for (int e = 0; e < 2; ++e) {
+        for (int k = 0; k < 6; ++k) centres[static_cast<size_t>(e)] += point(36 + 6 * e + k) / 6;
+        const int steps = 48;
+        for (int k = 0; k < steps; ++k) {  // a lens's rim: an ellipse round the eye
+            auto rim = [&](int j) -> Eigen::Vector2d {
+                const double a = 2 * M_PI * j / steps;
+                return centres[static_cast<size_t>(e)] + Eigen::Vector2d(0.8 * eye_width * std::cos(a), 0.45 * eye_width * std::sin(a));
+            };
+            paint_line(photo, frame, rim(k), rim(k + 1), 2, black);
+        }
+    }
+    const double bridge_y = (centres[0].y() + centres[1].y()) / 2 - 0.2 * eye_width;
+    paint_line(photo, frame, {centres[0].x() + 0.78 * eye_width, bridge_y}, {centres[1].x() - 0.78 * eye_width, bridge_y}, 2, black);
+    return centres;
+}
+
+}  // namespace
+
 // Glasses: a dark frame round both eyes and across the nose's bridge, and brows of dark hair above
 // them. The frame is darker than the face's own hair and crosses the bridge from one eye to the
 // other, so it is found and stays where it was when the face is edited; the brows (half the skin's
@@ -428,21 +454,7 @@ TEST_CASE("occluders: a glasses frame round both eyes stays where it was, the br
                     paint_line(image, mark, point(k) - Eigen::Vector2d(0, up), point(k + 1) - Eigen::Vector2d(0, up), 2, brow_hair);
     };
     paint_brows(photo, brows);
-    const Eigen::Vector3i black(22, 18, 18);
-    std::array<Eigen::Vector2d, 2> centres{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
-    for (int e = 0; e < 2; ++e) {
-        for (int k = 0; k < 6; ++k) centres[static_cast<size_t>(e)] += point(36 + 6 * e + k) / 6;
-        const int steps = 48;
-        for (int k = 0; k < steps; ++k) {  // a lens's rim: an ellipse round the eye
-            auto rim = [&](int j) -> Eigen::Vector2d {
-                const double a = 2 * M_PI * j / steps;
-                return centres[static_cast<size_t>(e)] + Eigen::Vector2d(0.8 * eye_width * std::cos(a), 0.45 * eye_width * std::sin(a));
-            };
-            paint_line(photo, frame, rim(k), rim(k + 1), 2, black);
-        }
-    }
-    const double bridge_y = (centres[0].y() + centres[1].y()) / 2 - 0.2 * eye_width;
-    paint_line(photo, frame, {centres[0].x() + 0.78 * eye_width, bridge_y}, {centres[1].x() - 0.78 * eye_width, bridge_y}, 2, black);
+    const std::array<Eigen::Vector2d, 2> centres = paint_glasses(photo, frame, point, eye_width);
     for (size_t i = 0; i < frame.size(); ++i) brows[i] = brows[i] && !frame[i];
 
     const std::vector<char> occluders = find_occluders(model, planted.fitted, planted.camera, photo);
