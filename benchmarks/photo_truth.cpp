@@ -45,6 +45,7 @@ using namespace apathy;
 using benchmark::DetectorCorrection;
 
 std::vector<std::string> g_confusions;  // one line per scored variant, printed after the table
+const char* const kDefaultsRow = "the defaults (model's points, group spreads, fixed jaw, coordinates)";
 
 const char* const kPhotoFolder = "/usr/share/doc/libdlib19.1/examples/faces/";
 // Photos whose largest face is near frontal and uncovered, for the skin (not for scoring).
@@ -157,7 +158,7 @@ struct Options {
     int persons = 6, views_per_face = 2;
     bool learn_landmarks = false, real_photos = false;
     int correction_persons = 0;         // > 0: learn the detector correction on a draw of this many persons
-    bool skip_variants = false;         // --variants no: the defaults and the corrected rows only
+    bool skip_variants = false;         // --variants no: with a correction, the defaults' row and the corrected rows only
     double close_up_mm = 0;             // > 0: the close-up table only, the camera this far from the face
     std::vector<double> pinhole_gains;  // the close-up table's auto rows (empty: the default's)
     // Empty: the defaults' own (LandmarkFitOptions).
@@ -175,6 +176,11 @@ std::vector<double> numbers(const std::string& list) {  // "3,30,300"
         start = comma == std::string::npos ? list.size() : comma + 1;
     }
     return out;
+}
+
+// The weights asked for, else the defaults' one.
+std::vector<double> or_default(const std::vector<double>& asked, double fallback) {
+    return asked.empty() ? std::vector<double>{fallback} : asked;
 }
 
 Options parse(int argc, char** argv) {
@@ -521,8 +527,8 @@ int real_photo_table(const Model& model, const Options& options, const DetectorC
         print_real_photos(model, faces, o, name.c_str());
     }
     for (const char* method : {"prop1", "prop2"})
-        for (double person_weight : options.person_weights.empty() ? std::vector<double>{3000} : options.person_weights)
-            for (double expression_weight : options.expression_weights.empty() ? std::vector<double>{30} : options.expression_weights) {
+        for (double person_weight : or_default(options.person_weights, LandmarkFitOptions{}.person_prior_weight))
+            for (double expression_weight : or_default(options.expression_weights, LandmarkFitOptions{}.expression_prior_weight)) {
                 LandmarkFitOptions o;
                 o.method = parse_fit_method(method);
                 o.person_prior_weight = person_weight, o.expression_prior_weight = expression_weight;
@@ -657,11 +663,9 @@ void print_variants(Model& model, const PhotoSet& test, const std::vector<int>& 
                                            {"learned points and spreads, star", true, Spread::learned, false, R::points}};
     const std::vector<int> original = model.landmarks.at("ibug68");
     const LandmarkFitOptions defaults;
-    const std::vector<double> person_weights =
-        options.person_weights.empty() ? std::vector<double>{defaults.person_prior_weight} : options.person_weights;
-    const std::vector<double> expression_weights =
-        options.expression_weights.empty() ? std::vector<double>{defaults.expression_prior_weight} : options.expression_weights;
-    print_score(model, test, face_vertices, defaults, "the defaults (model's points, group spreads, fixed jaw, coordinates)");
+    const std::vector<double> person_weights = or_default(options.person_weights, defaults.person_prior_weight);
+    const std::vector<double> expression_weights = or_default(options.expression_weights, defaults.expression_prior_weight);
+    print_score(model, test, face_vertices, defaults, kDefaultsRow);
     for (const Variant& v : variants) {
         if (v.learned && learned.vertices.empty()) continue;
         model.landmarks["ibug68"] = v.learned ? learned.vertices : original;
@@ -685,10 +689,9 @@ void print_corrected(const Model& model, const PhotoSet& test, const std::vector
                      const Options& options) {
     print_score_header();
     const LandmarkFitOptions defaults;
-    const std::vector<double> person_weights =
-        options.person_weights.empty() ? std::vector<double>{defaults.person_prior_weight} : options.person_weights;
-    const std::vector<double> expression_weights =
-        options.expression_weights.empty() ? std::vector<double>{defaults.expression_prior_weight} : options.expression_weights;
+    if (options.skip_variants) print_score(model, test, face_vertices, defaults, kDefaultsRow);  // else print_variants' first row
+    const std::vector<double> person_weights = or_default(options.person_weights, defaults.person_prior_weight);
+    const std::vector<double> expression_weights = or_default(options.expression_weights, defaults.expression_prior_weight);
     for (double person_weight : person_weights)
         for (double expression_weight : expression_weights)
             for (const LandmarkReading reading : {LandmarkReading::coordinates, LandmarkReading::points, LandmarkReading::face}) {

@@ -31,16 +31,32 @@ void paint_segment(std::vector<char>& mask, int width, int height, const Eigen::
         }
 }
 
+// The fitted face's 68 iBUG landmarks where the camera puts them in the photo, and the eyes'
+// centres (each the mean of its six points): what the zones, the eyes' line and the glasses
+// search are drawn from.
+struct PhotoLandmarks {
+    std::array<Eigen::Vector2f, 68> points{};
+    Eigen::Vector2f left_eye = Eigen::Vector2f::Zero(), right_eye = Eigen::Vector2f::Zero();
+    const Eigen::Vector2f& operator()(int k) const { return points[static_cast<size_t>(k)]; }
+};
+std::optional<PhotoLandmarks> photo_landmarks(const Model& model, const Eigen::Matrix3Xf& projected) {
+    const auto it = model.landmarks.find("ibug68");
+    if (it == model.landmarks.end() || it->second.size() != 68) return std::nullopt;
+    PhotoLandmarks marks;
+    for (size_t k = 0; k < 68; ++k) marks.points[k] = projected.col(it->second[k]).head<2>();
+    for (int k = 0; k < 6; ++k) marks.left_eye += marks(36 + k) / 6, marks.right_eye += marks(42 + k) / 6;
+    return marks;
+}
+
 // Where the face's own features are, the 68 landmarks' contours grown by a sixth of the eye-corner
 // distance: the eyes, the nose's tip and the mouth (kFeature: neither skin-coloured nor
 // occluders), and the brows (kBrow: dark hair that is the face's own, so only a colour no skin or
-// hair has is an occluder there).
+// hair has is an occluder there). None without landmarks.
 constexpr char kFeature = 1, kBrow = 2;
-std::vector<char> feature_zones(const Model& model, const Eigen::Matrix3Xf& projected, int width, int height) {
+std::vector<char> feature_zones(const std::optional<PhotoLandmarks>& marks, int width, int height) {
     std::vector<char> zones(static_cast<size_t>(width) * static_cast<size_t>(height), 0);
-    const auto it = model.landmarks.find("ibug68");
-    if (it == model.landmarks.end() || it->second.size() != 68) return zones;
-    auto point = [&](int k) -> Eigen::Vector2f { return projected.col(it->second[static_cast<size_t>(k)]).head<2>(); };
+    if (!marks) return zones;
+    const PhotoLandmarks& point = *marks;
     const float radius = std::max(2.0f, (point(36) - point(45)).norm() / 6);
     std::vector<char> brows(zones.size(), 0);
     auto contour = [&](std::vector<char>& mask, int first, int last, bool closed) {
@@ -166,12 +182,10 @@ float absolute_chroma_offset(const Eigen::Vector3f& rgb, const SkinModel& skin) 
 constexpr float kMarkChroma = 0.25f;
 
 // The side of the line through the eyes away from the mouth (every pixel, without landmarks).
-std::function<bool(int, int)> above_the_eyes(const Model& model, const PhotoView& view) {
-    const auto it = model.landmarks.find("ibug68");
-    if (it == model.landmarks.end() || it->second.size() != 68) return [](int, int) { return true; };
-    auto point = [&](int k) -> Eigen::Vector2f { return view.projected.col(it->second[static_cast<size_t>(k)]).head<2>(); };
-    Eigen::Vector2f left = Eigen::Vector2f::Zero(), right = Eigen::Vector2f::Zero();
-    for (int k = 0; k < 6; ++k) left += point(36 + k) / 6, right += point(42 + k) / 6;
+std::function<bool(int, int)> above_the_eyes(const std::optional<PhotoLandmarks>& marks) {
+    if (!marks) return [](int, int) { return true; };
+    const PhotoLandmarks& point = *marks;
+    const Eigen::Vector2f left = point.left_eye, right = point.right_eye;
     const Eigen::Vector2f along = right - left, mouth = (point(48) + point(54)) / 2 - left;
     Eigen::Vector2f down(-along.y(), along.x());
     if (down.dot(mouth) < 0) down = -down;
@@ -248,16 +262,23 @@ constexpr float kGlassesDarkShare = 0.6f, kGlassesContrast = 0.7f, kGlassesFrame
 // On a face whose eyes are closer than this (pixels), a frame is a pixel wide and its 9 x 9
 // surround takes in the eye itself: lashes and shadow cannot be told from it.
 constexpr float kGlassesLeastEyesApart = 16;
+// How far from an eye's centre a frame reaches, in eye-to-eye distances.
+constexpr float kGlassesReach = 0.65f;
 class GlassesSearch {
 public:
-    GlassesSearch(const Model& model, const PhotoView& view, const Image& photo, const SkinModel& skin)
+    GlassesSearch(const std::optional<PhotoLandmarks>& marks, const PhotoView& view, const Image& photo, const SkinModel& skin)
         : view_(view), photo_(photo), skin_(skin), W_(photo.width), H_(photo.height) {
-        const auto it = model.landmarks.find("ibug68");
-        if (it == model.landmarks.end() || it->second.size() != 68) return;
-        for (int k = 0; k < 68; ++k) points_[static_cast<size_t>(k)] = view.projected.col(it->second[static_cast<size_t>(k)]).head<2>();
-        for (int k = 0; k < 6; ++k) left_ += point(36 + k) / 6, right_ += point(42 + k) / 6;
+        if (!marks) return;
+        marks_ = *marks;
+        left_ = marks_.left_eye, right_ = marks_.right_eye;
         eyes_apart_ = (right_ - left_).norm();
         usable_ = eyes_apart_ >= kGlassesLeastEyesApart;
+        // Everything the search looks at lies within reach of an eye: the box round both.
+        const float reach = kGlassesReach * eyes_apart_;
+        const Eigen::Vector2f lo = left_.cwiseMin(right_).array() - reach, hi = left_.cwiseMax(right_).array() + reach;
+        x0_ = std::max(0, static_cast<int>(std::floor(lo.x()))), y0_ = std::max(0, static_cast<int>(std::floor(lo.y())));
+        x1_ = std::min(W_ - 1, static_cast<int>(std::ceil(hi.x()))), y1_ = std::min(H_ - 1, static_cast<int>(std::ceil(hi.y())));
+        usable_ = usable_ && x0_ <= x1_ && y0_ <= y1_;
     }
 
     std::vector<char> frame(const std::vector<char>& zones, const std::vector<char>& found) {
@@ -274,13 +295,20 @@ private:
     const Image& photo_;
     const SkinModel& skin_;
     int W_, H_;
-    std::array<Eigen::Vector2f, 68> points_{};
+    PhotoLandmarks marks_;
     Eigen::Vector2f left_ = Eigen::Vector2f::Zero(), right_ = Eigen::Vector2f::Zero();  // the eyes' centres
     float eyes_apart_ = 0;
     bool usable_ = false;
+    int x0_ = 0, y0_ = 0, x1_ = -1, y1_ = -1;  // the box round the eyes, inclusive
     std::vector<char> dark_, near_eyes_, own_;
 
-    const Eigen::Vector2f& point(int k) const { return points_[static_cast<size_t>(k)]; }
+    const Eigen::Vector2f& point(int k) const { return marks_(k); }
+    // Calls visit(i) for each pixel of the box round the eyes.
+    template <class Visit>
+    void for_each_near_eyes(Visit&& visit) const {
+        for (int y = y0_; y <= y1_; ++y)
+            for (int x = x0_; x <= x1_; ++x) visit(pixel_index(x, y, W_));
+    }
     Eigen::Vector2f position(size_t i) const {
         return {static_cast<float>(i % static_cast<size_t>(W_)), static_cast<float>(i / static_cast<size_t>(W_))};
     }
@@ -317,15 +345,15 @@ private:
         for (int first : {36, 42})
             for (int k = 0; k < 6; ++k) paint_segment(own_, W_, H_, point(first + k), point(first + (k + 1) % 6), lashes);
         for (int k = 31; k < 35; ++k) paint_segment(own_, W_, H_, point(k), point(k + 1), eyes_apart_ / 6);  // the nostrils
-        const float reach = 0.65f * eyes_apart_;
-        for (size_t i = 0; i < dark_.size(); ++i) {
+        const float reach = kGlassesReach * eyes_apart_;
+        for_each_near_eyes([&](size_t i) {
             const Eigen::Vector2f p = position(i);
-            if (view_.raster.triangle[i] < 0 || own_[i] || ((p - left_).norm() > reach && (p - right_).norm() > reach)) continue;
+            if (view_.raster.triangle[i] < 0 || own_[i] || ((p - left_).norm() > reach && (p - right_).norm() > reach)) return;
             near_eyes_[i] = 1;
-            if (zones[i] == kFeature && inside_eye(p)) continue;
+            if (zones[i] == kFeature && inside_eye(p)) return;
             const float l = luminance(i);
             dark_[i] = l < kGlassesDarkShare * skin_.luminance && l < kGlassesContrast * surround(p);
-        }
+        });
     }
 
     // The pieces of thin dark pixels (and of occluders already found near the eyes, such as a mark
@@ -336,8 +364,8 @@ private:
         const Eigen::Vector2f across = (right_ - left_) / eyes_apart_;
         const float inner_left = across.dot(point(39)), inner_right = across.dot(point(42));
         std::vector<size_t> piece, stack;
-        for (size_t start = 0; start < dark_.size(); ++start) {
-            if (!dark_[start] || !bridge[start] || visited[start]) continue;
+        for_each_near_eyes([&](size_t start) {
+            if (!dark_[start] || !bridge[start] || visited[start]) return;
             piece.clear();
             stack.assign(1, start);
             visited[start] = 1;
@@ -360,14 +388,15 @@ private:
             }
             if (lowest < inner_left && highest > inner_right)
                 for (size_t i : piece) frame[i] = dark_[i] ? kInFrontOfFace : 0;
-        }
+        });
     }
 
     // The frame carried on through its own darkness where it meets a brow (above).
     void follow_frame(std::vector<char>& frame) const {
         std::vector<size_t> grow;
-        for (size_t i = 0; i < frame.size(); ++i)
+        for_each_near_eyes([&](size_t i) {
             if (frame[i]) grow.push_back(i);
+        });
         while (!grow.empty()) {
             const size_t i = grow.back();
             grow.pop_back();
@@ -385,11 +414,12 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
                                                   double dark_share) {
     const int W = photo.width, H = photo.height;
     const Raster& raster = view.raster;
-    const std::vector<char> zones = feature_zones(model, view.projected, W, H);
+    const std::optional<PhotoLandmarks> marks = photo_landmarks(model, view.projected);
+    const std::vector<char> zones = feature_zones(marks, W, H);
     const std::optional<SkinModel> skin_or_none = skin_model(model, view, photo, zones, spread);
     if (!skin_or_none) return {};
     const SkinModel& skin = *skin_or_none;
-    const std::function<bool(int, int)> above_eyes = above_the_eyes(model, view);
+    const std::function<bool(int, int)> above_eyes = above_the_eyes(marks);
     const float forehead_dark_share = static_cast<float>(std::max(dark_share, kOccluderForeheadDarkShare));
     std::vector<char> candidate(static_cast<size_t>(W) * static_cast<size_t>(H), 0), unmistakable(candidate.size(), 0),
         in_features(candidate.size(), 0);
@@ -436,7 +466,7 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
     for (size_t i = 0; i < candidate.size(); ++i)
         skin_pixels += raster.triangle[i] >= 0 && skin_vertex(model, model.faces(0, raster.triangle[i]));
     drop_small_components(kept, unmistakable, W, H, std::max(30L, skin_pixels / 500));
-    const std::vector<char> glasses = GlassesSearch(model, view, photo, skin).frame(zones, kept);
+    const std::vector<char> glasses = GlassesSearch(marks, view, photo, skin).frame(zones, kept);
     for (size_t i = 0; i < kept.size(); ++i)
         if (glasses[i]) kept[i] = kInFrontOfFace;
     reach_into_features(kept, in_features, W, H);
