@@ -5,8 +5,9 @@
 // (a ring round an eye, a hat's brim, a stroke across the cheek: planted_photo.hpp) that must stay
 // where they were (the share of their pixels unchanged). Prints one row per face and a summary.
 //
-// Run: build/benchmarks/apathy_photo_edits [--save DIR] [--photos a.jpg,b.jpg]
-// (DIR: every edit as PNG, marked and not, and each face's photo with its marks drawn)
+// Run: build/benchmarks/apathy_photo_edits [--save DIR] [--photos a.jpg,b.jpg] [--face N]
+// (DIR: every edit as PNG, marked and not, each face's photo with its marks drawn, and that photo
+// with the occluders found in it tinted green; --face: only face N of each photo)
 #include "apathy/face_detection.hpp"
 #include "apathy/landmark_fit.hpp"
 #include "apathy/photo_texture.hpp"
@@ -16,6 +17,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -34,13 +36,26 @@ struct FaceScore {
     double worst_specks = 0, mean_specks = 0, worst_marks = 1, step_ms = 0;
 };
 
+// The photo with the occluders' pixels tinted green (those over the scalp and neck paler).
+Image tint_occluders(Image photo, const std::vector<char>& occluders) {
+    for (size_t i = 0; i < occluders.size(); ++i) {
+        if (!occluders[i]) continue;
+        uint8_t* p = &photo.rgba[4 * i];
+        const int green = occluders[i] == kInFrontOfFace ? 255 : 160;
+        p[0] = static_cast<uint8_t>(p[0] / 2), p[1] = static_cast<uint8_t>((p[1] + green) / 2), p[2] = static_cast<uint8_t>(p[2] / 2);
+    }
+    return photo;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     std::string save, only;
+    int only_face = -1;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (std::strcmp(argv[i], "--save") == 0) save = argv[i + 1];
         if (std::strcmp(argv[i], "--photos") == 0) only = "," + std::string(argv[i + 1]) + ",";
+        if (std::strcmp(argv[i], "--face") == 0) only_face = std::atoi(argv[i + 1]);
     }
     if (!face_detection_available()) {
         std::fprintf(stderr, "apathy_photo_edits: this build has no dlib\n");
@@ -62,14 +77,19 @@ int main(int argc, char** argv) {
         const Image photo = read_image(kPhotoFolder + name);
         const std::vector<FaceBox> boxes = detect_faces(photo, name);
         for (int f = 0; f < static_cast<int>(boxes.size()); ++f) {
+            if (only_face >= 0 && f != only_face) continue;
             const DetectedFace face = face_landmarks(photo, boxes, f, name);
             const LandmarkFit fit = fit_landmarks(model, face.landmarks);
             const Eigen::VectorXd fitted = model.synthesize(fit.shape.u2, fit.shape.u3);
             Image marked = photo;
             const std::vector<char> marks = draw_marks(marked, model, fitted, fit.camera);
             const PhotoEditor editor(model, fitted, fit.camera, photo), marked_editor(model, fitted, fit.camera, marked);
-            if (!save.empty())
-                write_png(marked, save + "/" + fs::path(name).stem().string() + "_" + std::to_string(f) + "_marks.png", Existing::replace);
+            if (!save.empty()) {
+                const std::string stem = save + "/" + fs::path(name).stem().string() + "_" + std::to_string(f);
+                write_png(marked, stem + "_marks.png", Existing::replace);
+                write_png(tint_occluders(marked, find_occluders(model, fitted, fit.camera, marked)), stem + "_occluders.png",
+                          Existing::replace);
+            }
             FaceScore score{name, f, face.box.width};
             double seconds = 0;
             for (const std::string& emotion : kEmotions) {

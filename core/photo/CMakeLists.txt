@@ -11,7 +11,8 @@ apathy_layer(photo
   src/photo_fill.cpp
   src/photo_blend.cpp
   src/photo_edit.cpp
-  src/photo_occluders.cpp)
+  src/photo_occluders.cpp
+  src/photo_glasses.cpp)
 target_link_libraries(apathy_photo PUBLIC apathy_io apathy_model PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # Face and landmark detection in photos (apathy fit-landmarks --image, the viewer's photo fit).

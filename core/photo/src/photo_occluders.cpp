@@ -2,6 +2,7 @@
 // itself, the face's own features kept out of it (see find_occluders in photo_texture.hpp).
 #include "apathy/photo_texture.hpp"
 
+#include "photo_occluders.hpp"
 #include "photo_view.hpp"
 
 #include <algorithm>
@@ -13,10 +14,9 @@
 
 namespace apathy {
 using namespace photo_detail;
-namespace {
 
-// Marks every pixel within `radius` of the segment a-b.
-void paint_segment(std::vector<char>& mask, int width, int height, const Eigen::Vector2f& a, const Eigen::Vector2f& b, float radius) {
+void photo_detail::paint_segment(std::vector<char>& mask, int width, int height, const Eigen::Vector2f& a, const Eigen::Vector2f& b,
+                                 float radius) {
     const Eigen::Vector2f lo = a.cwiseMin(b).array() - radius, hi = a.cwiseMax(b).array() + radius;
     if (!lo.allFinite() || !hi.allFinite()) return;
     const int x0 = std::max(0, static_cast<int>(std::floor(lo.x()))), x1 = std::min(width - 1, static_cast<int>(std::ceil(hi.x())));
@@ -31,14 +31,9 @@ void paint_segment(std::vector<char>& mask, int width, int height, const Eigen::
         }
 }
 
-// The fitted face's 68 iBUG landmarks where the camera puts them in the photo, and the eyes'
-// centres (each the mean of its six points): what the zones, the eyes' line and the glasses
-// search are drawn from.
-struct PhotoLandmarks {
-    std::array<Eigen::Vector2f, 68> points{};
-    Eigen::Vector2f left_eye = Eigen::Vector2f::Zero(), right_eye = Eigen::Vector2f::Zero();
-    const Eigen::Vector2f& operator()(int k) const { return points[static_cast<size_t>(k)]; }
-};
+namespace {
+
+// The fitted face's landmarks in the photo: none when the model has no iBUG 68 set.
 std::optional<PhotoLandmarks> photo_landmarks(const Model& model, const Eigen::Matrix3Xf& projected) {
     const auto it = model.landmarks.find("ibug68");
     if (it == model.landmarks.end() || it->second.size() != 68) return std::nullopt;
@@ -52,7 +47,6 @@ std::optional<PhotoLandmarks> photo_landmarks(const Model& model, const Eigen::M
 // distance: the eyes, the nose's tip and the mouth (kFeature: neither skin-coloured nor
 // occluders), and the brows (kBrow: dark hair that is the face's own, so only a colour no skin or
 // hair has is an occluder there). None without landmarks.
-constexpr char kFeature = 1, kBrow = 2;
 std::vector<char> feature_zones(const std::optional<PhotoLandmarks>& marks, int width, int height) {
     std::vector<char> zones(static_cast<size_t>(width) * static_cast<size_t>(height), 0);
     if (!marks) return zones;
@@ -72,17 +66,6 @@ std::vector<char> feature_zones(const std::optional<PhotoLandmarks>& marks, int 
     for (int k = 48; k <= 59; ++k) paint_segment(zones, width, height, point(k), point(48 + (k - 48 + 6) % 12), radius);
     for (size_t i = 0; i < zones.size(); ++i) zones[i] = zones[i] ? kFeature : brows[i] ? kBrow : 0;
     return zones;
-}
-
-// Calls visit(j) for each of pixel i's 8 neighbours inside the width x height grid.
-template <class Visit>
-void for_each_neighbour(size_t i, int width, int height, Visit&& visit) {
-    const int x = static_cast<int>(i % static_cast<size_t>(width)), y = static_cast<int>(i / static_cast<size_t>(width));
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-            const int nx = x + dx, ny = y + dy;
-            if ((dx || dy) && nx >= 0 && ny >= 0 && nx < width && ny < height) visit(pixel_index(nx, ny, width));
-        }
 }
 
 // Clears every 8-connected component of `mask` smaller than `least` pixels that holds no pixel
@@ -139,12 +122,7 @@ namespace {
 // Without parts every vertex is skin.
 bool skin_vertex(const Model& model, int v) { return model.parts.empty() || is_part(model, v, "skin"); }
 
-// The skin's colour: the robust centre and spread of the seen, camera-facing skin's colours.
-struct SkinModel {
-    float warmth = 0, green = 0, luminance = 0;  ///< centres
-    float warmth_limit = 0, green_limit = 0;     ///< how far off a chromatic axis skin goes
-};
-
+// The skin's colour model (SkinModel) from the seen, camera-facing skin vertices outside the zones.
 std::optional<SkinModel> skin_model(const Model& model, const PhotoView& view, const Image& photo, const std::vector<char>& zones,
                                     double spread) {
     const int W = photo.width, H = photo.height;
@@ -227,6 +205,63 @@ std::vector<char> without_lone_pixels(const std::vector<char>& candidate, int W,
     return kept;
 }
 
+// Paint: a drawn mark (a bar, a box, a filled shape) is one exact colour over many pixels, which
+// no photographed surface is: sensor noise and JPEG leave every real patch a little uneven. So a
+// colour that fills whole neighbourhoods (a pixel and its 8 neighbours alike) over at least
+// kPaintedLeast such pixels in one piece is paint, with every pixel of that colour the piece
+// touches (its edges), whatever its hue: a brown bar over brown skin too. Clipped colours (a
+// channel at 0 or 255: a blown highlight, a crushed shadow) are flat in photos and left out.
+constexpr int kPaintedTolerance = 3;
+constexpr long kPaintedLeast = 40;  // more than an 8 x 8 JPEG block that kept only its mean (36 flat pixels)
+std::vector<char> painted_pixels(const Model& model, const Image& photo, const Raster& raster) {
+    const int W = photo.width, H = photo.height;
+    auto on_skin = [&](size_t i) { return raster.triangle[i] >= 0 && skin_vertex(model, model.faces(0, raster.triangle[i])); };
+    auto same = [&](size_t i, size_t j) { return std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &photo.rgba[4 * j]); };
+    auto flat = [&](size_t i) {
+        const uint8_t* p = &photo.rgba[4 * i];
+        if (std::any_of(p, p + 3, [](uint8_t c) { return c == 0 || c == 255; })) return false;
+        int alike = 0, neighbours = 0;
+        for_each_neighbour(i, W, H, [&](size_t j) { ++neighbours, alike += same(i, j); });
+        return neighbours == 8 && alike == 8;
+    };
+    std::vector<char> painted(photo.rgba.size() / 4, 0), visited(painted.size(), 0);
+    std::vector<size_t> piece, stack;
+    for (size_t start = 0; start < painted.size(); ++start) {
+        if (visited[start] || !on_skin(start) || !flat(start)) continue;
+        piece.clear(), stack.assign(1, start), visited[start] = 1;
+        long flat_on_face = 0, flat_off_face = 0;
+        while (!stack.empty()) {
+            const size_t i = stack.back();
+            stack.pop_back();
+            const bool on_face = on_skin(i);
+            if (on_face) piece.push_back(i);
+            if (flat(i)) ++(on_face ? flat_on_face : flat_off_face);
+            for_each_neighbour(i, W, H, [&](size_t j) {
+                if (!visited[j] && same(i, j)) visited[j] = 1, stack.push_back(j);
+            });
+        }
+        // A smooth background or collar that JPEG flattened runs on beyond the face's skin; a
+        // mark drawn on the face lies mostly on it.
+        if (flat_on_face < kPaintedLeast || flat_on_face < flat_off_face) continue;
+        // And the pixels round it within a few levels of its colour: a drawn mark's blended edge.
+        const uint8_t* colour = &photo.rgba[4 * start];
+        auto near_colour = [&](size_t j) {
+            for (int c = 0; c < 3; ++c)
+                if (std::abs(photo.rgba[4 * j + static_cast<size_t>(c)] - colour[c]) > kPaintedTolerance) return false;
+            return true;
+        };
+        for (size_t i : piece) painted[i] = 1;
+        while (!piece.empty()) {
+            const size_t i = piece.back();
+            piece.pop_back();
+            for_each_neighbour(i, W, H, [&](size_t j) {
+                if (!painted[j] && on_skin(j) && near_colour(j)) painted[j] = 1, piece.push_back(j);
+            });
+        }
+    }
+    return painted;
+}
+
 // The features' own colours are never occluders, but an occluder found outside their zones that
 // runs on into one in colours no skin has (a ring drawn round the eye crossing the nose, a
 // glasses frame) is one all the way: `kept` grows through the `reachable` pixels it touches.
@@ -250,164 +285,6 @@ void reach_into_features(std::vector<char>& kept, const std::vector<char>& reach
     }
 }
 
-// Glasses: a frame's rims are thin and dark (under kGlassesDarkShare of the skin's brightness and
-// darker than kGlassesContrast of their 9 x 9 surround, which a brow's middle is not: a brow is
-// wide), and a frame crosses the nose's bridge, where no hair grows, from one eye to the other.
-// So the thin dark pixels within reach of the eyes whose connected piece crosses the bridge and
-// runs past both inner eye corners are a frame. The eyes themselves, their lashes and the nostrils
-// stay out: they are the face's and move with it. Where the frame meets a brow it is no darker
-// than its surround; there its own darkness carries it on (under kGlassesFrameShare of the skin's:
-// a black frame is under a third, brow hair about half).
-constexpr float kGlassesDarkShare = 0.6f, kGlassesContrast = 0.7f, kGlassesFrameShare = 0.4f;
-// On a face whose eyes are closer than this (pixels), a frame is a pixel wide and its 9 x 9
-// surround takes in the eye itself: lashes and shadow cannot be told from it.
-constexpr float kGlassesLeastEyesApart = 16;
-// How far from an eye's centre a frame reaches, in eye-to-eye distances.
-constexpr float kGlassesReach = 0.65f;
-class GlassesSearch {
-public:
-    GlassesSearch(const std::optional<PhotoLandmarks>& marks, const PhotoView& view, const Image& photo, const SkinModel& skin)
-        : view_(view), photo_(photo), skin_(skin), W_(photo.width), H_(photo.height) {
-        if (!marks) return;
-        marks_ = *marks;
-        left_ = marks_.left_eye, right_ = marks_.right_eye;
-        eyes_apart_ = (right_ - left_).norm();
-        usable_ = eyes_apart_ >= kGlassesLeastEyesApart;
-        // Everything the search looks at lies within reach of an eye: the box round both.
-        const float reach = kGlassesReach * eyes_apart_;
-        const Eigen::Vector2f lo = left_.cwiseMin(right_).array() - reach, hi = left_.cwiseMax(right_).array() + reach;
-        x0_ = std::max(0, static_cast<int>(std::floor(lo.x()))), y0_ = std::max(0, static_cast<int>(std::floor(lo.y())));
-        x1_ = std::min(W_ - 1, static_cast<int>(std::ceil(hi.x()))), y1_ = std::min(H_ - 1, static_cast<int>(std::ceil(hi.y())));
-        usable_ = usable_ && x0_ <= x1_ && y0_ <= y1_;
-    }
-
-    std::vector<char> frame(const std::vector<char>& zones, const std::vector<char>& found) {
-        std::vector<char> frame(zones.size(), 0);
-        if (!usable_) return frame;
-        mark_thin_dark(zones);
-        keep_pieces_across_bridge(found, frame);
-        follow_frame(frame);
-        return frame;
-    }
-
-private:
-    const PhotoView& view_;
-    const Image& photo_;
-    const SkinModel& skin_;
-    int W_, H_;
-    PhotoLandmarks marks_;
-    Eigen::Vector2f left_ = Eigen::Vector2f::Zero(), right_ = Eigen::Vector2f::Zero();  // the eyes' centres
-    float eyes_apart_ = 0;
-    bool usable_ = false;
-    int x0_ = 0, y0_ = 0, x1_ = -1, y1_ = -1;  // the box round the eyes, inclusive
-    std::vector<char> dark_, near_eyes_, own_;
-
-    const Eigen::Vector2f& point(int k) const { return marks_(k); }
-    // Calls visit(i) for each pixel of the box round the eyes.
-    template <class Visit>
-    void for_each_near_eyes(Visit&& visit) const {
-        for (int y = y0_; y <= y1_; ++y)
-            for (int x = x0_; x <= x1_; ++x) visit(pixel_index(x, y, W_));
-    }
-    Eigen::Vector2f position(size_t i) const {
-        return {static_cast<float>(i % static_cast<size_t>(W_)), static_cast<float>(i / static_cast<size_t>(W_))};
-    }
-    float luminance(size_t i) const { return (photo_.rgba[4 * i] + photo_.rgba[4 * i + 1] + photo_.rgba[4 * i + 2]) / (3 * 255.0f); }
-    bool inside_eye(const Eigen::Vector2f& p) const {
-        for (int first : {36, 42}) {
-            bool inside = false;  // crossings of a ray to the right
-            for (int k = 0; k < 6; ++k) {
-                const Eigen::Vector2f& a = point(first + k);
-                const Eigen::Vector2f& b = point(first + (k + 1) % 6);
-                if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x()))
-                    inside = !inside;
-            }
-            if (inside) return true;
-        }
-        return false;
-    }
-    // The mean luminance of the 9 x 9 pixels round p: a thin line is darker than it, a brow's
-    // middle is not.
-    float surround(const Eigen::Vector2f& p) const {
-        float sum = 0;
-        int count = 0;
-        for (int dy = -4; dy <= 4; ++dy)
-            for (int dx = -4; dx <= 4; ++dx) {
-                const int x = static_cast<int>(p.x()) + dx, y = static_cast<int>(p.y()) + dy;
-                if (x >= 0 && y >= 0 && x < W_ && y < H_) sum += luminance(pixel_index(x, y, W_)), ++count;
-            }
-        return sum / static_cast<float>(count);
-    }
-
-    void mark_thin_dark(const std::vector<char>& zones) {
-        dark_.assign(zones.size(), 0), near_eyes_.assign(zones.size(), 0), own_.assign(zones.size(), 0);
-        const float lashes = std::max(1.5f, eyes_apart_ / 16);
-        for (int first : {36, 42})
-            for (int k = 0; k < 6; ++k) paint_segment(own_, W_, H_, point(first + k), point(first + (k + 1) % 6), lashes);
-        for (int k = 31; k < 35; ++k) paint_segment(own_, W_, H_, point(k), point(k + 1), eyes_apart_ / 6);  // the nostrils
-        const float reach = kGlassesReach * eyes_apart_;
-        for_each_near_eyes([&](size_t i) {
-            const Eigen::Vector2f p = position(i);
-            if (view_.raster.triangle[i] < 0 || own_[i] || ((p - left_).norm() > reach && (p - right_).norm() > reach)) return;
-            near_eyes_[i] = 1;
-            if (zones[i] == kFeature && inside_eye(p)) return;
-            const float l = luminance(i);
-            dark_[i] = l < kGlassesDarkShare * skin_.luminance && l < kGlassesContrast * surround(p);
-        });
-    }
-
-    // The pieces of thin dark pixels (and of occluders already found near the eyes, such as a mark
-    // drawn across the frame) that start on the nose's bridge and run past both inner eye corners.
-    void keep_pieces_across_bridge(const std::vector<char>& found, std::vector<char>& frame) const {
-        std::vector<char> bridge(dark_.size(), 0), visited(dark_.size(), 0);
-        paint_segment(bridge, W_, H_, point(27), (point(39) + point(42)) / 2, eyes_apart_ / 5);
-        const Eigen::Vector2f across = (right_ - left_) / eyes_apart_;
-        const float inner_left = across.dot(point(39)), inner_right = across.dot(point(42));
-        std::vector<size_t> piece, stack;
-        for_each_near_eyes([&](size_t start) {
-            if (!dark_[start] || !bridge[start] || visited[start]) return;
-            piece.clear();
-            stack.assign(1, start);
-            visited[start] = 1;
-            float lowest = std::numeric_limits<float>::infinity(), highest = -lowest;
-            while (!stack.empty()) {
-                const size_t i = stack.back();
-                stack.pop_back();
-                piece.push_back(i);
-                const Eigen::Vector2f p = position(i);
-                if (dark_[i]) lowest = std::min(lowest, across.dot(p)), highest = std::max(highest, across.dot(p));
-                // Pixels up to three apart are one piece: a thin frame's line, blurred by JPEG, breaks
-                // here and there, and where it meets a brow it is no darker than its surround.
-                for (int dy = -3; dy <= 3; ++dy)
-                    for (int dx = -3; dx <= 3; ++dx) {
-                        const int x = static_cast<int>(p.x()) + dx, y = static_cast<int>(p.y()) + dy;
-                        if (x < 0 || y < 0 || x >= W_ || y >= H_) continue;
-                        const size_t j = pixel_index(x, y, W_);
-                        if ((dark_[j] || (found[j] && near_eyes_[j])) && !visited[j]) visited[j] = 1, stack.push_back(j);
-                    }
-            }
-            if (lowest < inner_left && highest > inner_right)
-                for (size_t i : piece) frame[i] = dark_[i] ? kInFrontOfFace : 0;
-        });
-    }
-
-    // The frame carried on through its own darkness where it meets a brow (above).
-    void follow_frame(std::vector<char>& frame) const {
-        std::vector<size_t> grow;
-        for_each_near_eyes([&](size_t i) {
-            if (frame[i]) grow.push_back(i);
-        });
-        while (!grow.empty()) {
-            const size_t i = grow.back();
-            grow.pop_back();
-            for_each_neighbour(i, W_, H_, [&](size_t j) {
-                if (!frame[j] && near_eyes_[j] && !own_[j] && luminance(j) < kGlassesFrameShare * skin_.luminance)
-                    frame[j] = kInFrontOfFace, grow.push_back(j);
-            });
-        }
-    }
-};
-
 }  // namespace
 
 std::vector<char> photo_detail::find_occluders_in(const Model& model, const PhotoView& view, const Image& photo, double spread,
@@ -421,6 +298,7 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
     const SkinModel& skin = *skin_or_none;
     const std::function<bool(int, int)> above_eyes = above_the_eyes(marks);
     const float forehead_dark_share = static_cast<float>(std::max(dark_share, kOccluderForeheadDarkShare));
+    const std::vector<char> painted = painted_pixels(model, photo, raster);
     std::vector<char> candidate(static_cast<size_t>(W) * static_cast<size_t>(H), 0), unmistakable(candidate.size(), 0),
         in_features(candidate.size(), 0);
     for (size_t i = 0; i < candidate.size(); ++i) {
@@ -437,7 +315,8 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
         // pixel warmer than the skin must also be coloured in absolute terms (a red ring is; brow
         // hair and a smile fold's shadow are not); one cooler than it (a dark blue suit) need not.
         const bool twice_the_limits = warmth_offset > 2 * skin.warmth_limit || green_offset > 2 * skin.green_limit;
-        const bool no_skin_colour = twice_the_limits && (s.warmth <= skin.warmth || absolute_chroma_offset(rgb, skin) >= kMarkChroma);
+        const bool no_skin_colour =
+            painted[i] || (twice_the_limits && (s.warmth <= skin.warmth || absolute_chroma_offset(rgb, skin) >= kMarkChroma));
         if (zones[i] == kFeature) {
             in_features[i] = no_skin_colour;
             continue;
@@ -453,7 +332,7 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
             !on_skin || above_eyes(static_cast<int>(i % static_cast<size_t>(W)), static_cast<int>(i / static_cast<size_t>(W)));
         const bool not_skin = zones[i] == kBrow || !upper
                                   ? unmistakable[i]
-                                  : off_warmth || off_green ||
+                                  : unmistakable[i] || off_warmth || off_green ||
                                         s.luminance < (on_skin ? forehead_dark_share : static_cast<float>(dark_share)) * skin.luminance;
         candidate[i] = not_skin ? (on_skin ? kInFrontOfFace : kInFrontOfHead) : 0;
     }
@@ -466,7 +345,7 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
     for (size_t i = 0; i < candidate.size(); ++i)
         skin_pixels += raster.triangle[i] >= 0 && skin_vertex(model, model.faces(0, raster.triangle[i]));
     drop_small_components(kept, unmistakable, W, H, std::max(30L, skin_pixels / 500));
-    const std::vector<char> glasses = GlassesSearch(marks, view, photo, skin).frame(zones, kept);
+    const std::vector<char> glasses = glasses_frame(marks, view, photo, skin, zones, kept);
     for (size_t i = 0; i < kept.size(); ++i)
         if (glasses[i]) kept[i] = kInFrontOfFace;
     reach_into_features(kept, in_features, W, H);

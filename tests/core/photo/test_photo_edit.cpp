@@ -190,6 +190,21 @@ void paint_line(Image& photo, std::vector<char>& mark, Eigen::Vector2d a, Eigen:
     }
 }
 
+// Gives the marked pixels the planted photo's grain (planted_photo.cpp), so that what they stand
+// for is photographed (hair, a hat), not painted: paint is one exact colour, and is an occluder
+// whatever its colour.
+void add_grain(Image& photo, const std::vector<char>& mark) {
+    for (size_t i = 0; i < mark.size(); ++i) {
+        if (!mark[i]) continue;
+        const auto x = static_cast<unsigned>(i % static_cast<size_t>(photo.width)),
+                   y = static_cast<unsigned>(i / static_cast<size_t>(photo.width));
+        const int grain = static_cast<int>((x * 2654435761u ^ y * 40503u) % 7) - 3;
+        for (int c = 0; c < 3; ++c)
+            photo.rgba[4 * i + static_cast<size_t>(c)] =
+                static_cast<uint8_t>(std::clamp(photo.rgba[4 * i + static_cast<size_t>(c)] + grain, 0, 255));
+    }
+}
+
 }  // namespace
 
 // A dark red line across the face through the nose's zone and one along the brows: the face's
@@ -276,6 +291,7 @@ TEST_CASE("occluders: a dark brim in the skin's hue over the forehead of a darke
     const Eigen::Vector3i brim(45, 36, 30);  // the planted skin's hue (warmth 0.135) at a fifth of its brightness
     for (double y = brow - 2.2 * eye_width; y <= brow - 1.3 * eye_width; y += 1)
         paint_line(photo, mark, {point(0).x(), y}, {point(16).x(), y}, 1, brim);
+    add_grain(photo, mark);  // a photographed brim: only its darkness tells it from the skin
     const std::vector<char> occluders = find_occluders(model, planted.fitted, planted.camera, photo);
     long on_skin = 0, found = 0;
     std::vector<char> on_skin_mark(mark.size(), 0);
@@ -452,6 +468,7 @@ TEST_CASE("occluders: a glasses frame round both eyes stays where it was, the br
             for (int k = side; k < side + 4; ++k)
                 for (double up = 0; up <= 0.25 * eye_width; up += 1)
                     paint_line(image, mark, point(k) - Eigen::Vector2d(0, up), point(k + 1) - Eigen::Vector2d(0, up), 2, brow_hair);
+        add_grain(image, mark);
     };
     paint_brows(photo, brows);
     const std::array<Eigen::Vector2d, 2> centres = paint_glasses(photo, frame, point, eye_width);
@@ -508,4 +525,70 @@ TEST_CASE("occluders: a glasses frame round both eyes stays where it was, the br
     }
     MESSAGE("without the frame: " << near_eyes_found << " occluder pixels near the eyes");
     CHECK(near_eyes_found == 0);
+}
+
+namespace {
+
+// Paints a width x height block of one colour centred on c, marking its pixels.
+void paint_block(Image& photo, std::vector<char>& mark, const Eigen::Vector2d& c, int width, int height, const Eigen::Vector3i& colour) {
+    for (int y = 0; y < height; ++y)
+        paint_line(photo, mark, c + Eigen::Vector2d(-width / 2, y - height / 2), c + Eigen::Vector2d(width / 2 - 1, y - height / 2), 1,
+                   colour);
+}
+
+// How many of the marked pixels over the skin are occluders, and how many there are.
+std::pair<long, long> found_on_skin(const Model& model, const Raster& raster, const std::vector<char>& mark,
+                                    const std::vector<char>& occluders) {
+    long found = 0, total = 0;
+    for (size_t i = 0; i < mark.size(); ++i)
+        if (mark[i] && part_at(model, raster, i) == "skin") ++total, found += occluders[i] != 0;
+    return {found, total};
+}
+
+}  // namespace
+
+// A bar painted in the skin's own colour, at its own brightness, over the forehead: no colour or
+// brightness tells it from the skin, only that it is one exact colour over many pixels, which no
+// photographed surface is. A blown highlight (one flat colour too, its red channel clipped) and a
+// flat patch smaller than a JPEG block are the face's own.
+TEST_CASE("occluders: a bar painted in the skin's own colour stays where it was, a clipped highlight and a small flat patch move") {
+    const Model& model = builtin_model();
+    FrontFace planted = front_face(model, 5);
+    Image& photo = planted.photo;
+    const Raster& raster = planted.raster;
+    auto point = [&](int k) { return planted.point(model, k); };
+    const double eye_width = (point(39) - point(36)).norm(), brow = std::min(point(19).y(), point(24).y());
+    const Eigen::Vector2d forehead((point(19).x() + point(24).x()) / 2, brow - 1.75 * eye_width);
+    const uint8_t* skin = pixel(photo, static_cast<int>(forehead.x()), static_cast<int>(forehead.y()));
+    const Eigen::Vector3i skin_colour(skin[0], skin[1], skin[2]);
+    const long occluders_before = found_on_skin(model, raster, std::vector<char>(raster.triangle.size(), 1),
+                                                find_occluders(model, planted.fitted, planted.camera, photo))
+                                      .first;
+
+    std::vector<char> bar(raster.triangle.size(), 0), highlight(bar.size(), 0), patch(bar.size(), 0);
+    for (double y = brow - 2.2 * eye_width; y <= brow - 1.3 * eye_width; y += 1)
+        paint_line(photo, bar, {point(0).x(), y}, {point(16).x(), y}, 1, skin_colour);
+    paint_block(photo, highlight, (point(36) + point(48)) / 2, 14, 14, {255, 205, 172});  // the skin's hue, red clipped
+    paint_block(photo, patch, (point(45) + point(54)) / 2, 5, 5, skin_colour);
+    const std::vector<char> occluders = find_occluders(model, planted.fitted, planted.camera, photo);
+    const auto [bar_found, bar_pixels] = found_on_skin(model, raster, bar, occluders);
+    const long highlight_found = found_on_skin(model, raster, highlight, occluders).first;
+    const long patch_found = found_on_skin(model, raster, patch, occluders).first;
+    MESSAGE("skin colour " << skin_colour.transpose() << ": " << bar_found << " of the bar's " << bar_pixels
+                           << " pixels on the skin found; highlight " << highlight_found << ", small patch " << patch_found
+                           << ", occluders on the skin before painting " << occluders_before);
+    CHECK(occluders_before == 0);
+    CHECK(bar_pixels > 1000);
+    CHECK(bar_found == bar_pixels);
+    CHECK(highlight_found == 0);
+    CHECK(patch_found == 0);
+
+    const Image out = PhotoEditor(model, planted.fitted, planted.camera, photo)
+                          .edit(model.synthesize(planted.u2, model.emotion_coefficients("surprise", 4)));
+    long highlight_changed = 0;
+    for (size_t i = 0; i < highlight.size(); ++i)
+        highlight_changed += highlight[i] && !std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &out.rgba[4 * i]);
+    MESSAGE("surprise 4: bar in place " << mark_iou(photo, out, bar) << ", " << highlight_changed << " of the highlight's pixels changed");
+    CHECK(mark_iou(photo, out, bar) >= 0.999);
+    CHECK(highlight_changed > 0);
 }

@@ -89,6 +89,8 @@ struct PhotoEditOptions {
 /// median), away from the brows, eyes, nose and mouth (which are neither skin-coloured nor
 /// occluders, unless an occluder found outside them runs on into them in a colour no skin has),
 /// without patches smaller than a 500th of the skin (a fold's shadow) and grown by one pixel.
+/// Paint over the skin (one exact colour filling whole neighbourhoods over 40 pixels or more: a
+/// drawn bar or box) is an occluder whatever its colour.
 /// Each is kInFrontOfFace (over the face's skin: hair, a hat, a hand, a mark) or kInFrontOfHead
 /// (over the scalp or neck: hair, a collar, which the face itself may move in front of). Empty
 /// when the photo shows too little skin to learn from. The edit keeps them in place; the texture
