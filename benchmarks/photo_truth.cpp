@@ -364,7 +364,8 @@ Eigen::Matrix2Xd model_points(const Model& model, const Eigen::VectorXd& shape, 
 
 void print_score_header() {
     std::printf(
-        "\n| landmarks | prior weights: person / expression | neutral read neutral | neutral at strength <= 1.5 | level 1 | level 2 | "
+        "\n| landmarks | prior weights: person / expression | neutral read neutral | neutral read neutral or at strength <= 1.5 | level 1 "
+        "| level 2 | "
         "level 3 | level 4 | strength "
         "error, median (levels 3-4) | "
         "neutral 3D error mm, median | head distance, median | max | within the farthest training person | reprojection px, median |\n");
@@ -400,7 +401,7 @@ void print_score(const Model& model, const PhotoSet& set, const std::vector<int>
         auto& tally = by_level[label.level];
         tally.first += right, ++tally.second;
         if (right && label.level >= 3) strength_errors.push_back(std::abs(r.strength - label.level));
-        if (label.is_neutral()) neutrals_weak += std::abs(r.strength) <= 1.5, ++neutrals;
+        if (label.is_neutral()) neutrals_weak += read_neutral || std::abs(r.strength) <= 1.5, ++neutrals;
         if (label.is_neutral())
             neutral_errors.push_back(
                 aligned_error_mm(model.synthesize(fit.shape.u2, fit.shape.u3), data.shape(s.person, s.expression), face_vertices));
@@ -457,9 +458,10 @@ void print_real_photos(const Model& model, const std::vector<LabelledPoints>& fa
         const LandmarkFit fit = fit_landmarks(model, correction ? correction->apply(face.points) : face.points, with_size);
         const StarReading& r = fit.shape.reading;
         pinholes += fit.camera.perspective();
-        if (face.label == "smile")
-            ++smiles, smiles_read += r.emotion == "happiness", smile_strength += r.emotion == "happiness" ? r.strength : 0;
-        if (face.label == "neutral") ++neutrals, neutrals_weak += std::abs(r.strength) <= 1.5;
+        // As the user reads it: a face read as neutral is no smile, and is weak whatever its line's strength.
+        const bool read_neutral = r.clarity == Clarity::neutral, read_happy = !read_neutral && r.emotion == "happiness";
+        if (face.label == "smile") ++smiles, smiles_read += read_happy, smile_strength += read_happy ? r.strength : 0;
+        if (face.label == "neutral") ++neutrals, neutrals_weak += read_neutral || std::abs(r.strength) <= 1.5;
     }
     std::printf("| %s | %s | %g / %g | %d of %d | %.2f | %d of %d | %d of %zu |\n", name, fit_method_name(options.method),
                 options.person_prior_weight, options.expression_prior_weight, smiles_read, smiles,
@@ -495,6 +497,8 @@ const char* corrected_name(LandmarkReading reading) {
             return "corrected points, star";
         case LandmarkReading::face:
             return "corrected points, the fitted face's star";
+        case LandmarkReading::line_from_coordinates:
+            return "corrected points, the coordinates' line read on the star";
     }
     return "";
 }
@@ -504,7 +508,8 @@ int real_photo_table(const Model& model, const Options& options, const DetectorC
     const std::vector<LabelledPoints> faces = labelled_photo_points();
     std::printf(
         "\nlabelled real photos (tests/photos/expressions.csv), %zu faces:\n\n| fit | method | prior weights: person / "
-        "expression | smiles read as happiness | their mean strength | neutral faces at strength <= 1.5 | pinhole kept |\n| --- | --- "
+        "expression | smiles read as happiness | their mean strength | neutral faces read neutral or at strength <= 1.5 | pinhole kept "
+        "|\n| --- | --- "
         "| --- | --- | --- | --- | --- |\n",
         faces.size());
     print_real_photos(model, faces, LandmarkFitOptions{}, "the defaults");
@@ -514,11 +519,13 @@ int real_photo_table(const Model& model, const Options& options, const DetectorC
             o.reading = reading;
             print_real_photos(model, faces, o, corrected_name(reading), &correction);
         }
-    for (const LandmarkReading reading : {LandmarkReading::points, LandmarkReading::face}) {
+    for (const auto& [reading, name] : std::vector<std::pair<LandmarkReading, const char*>>{
+             {LandmarkReading::points, "the defaults, star"},
+             {LandmarkReading::face, "the defaults, the fitted face's star"},
+             {LandmarkReading::line_from_coordinates, "the defaults, the coordinates' line read on the star"}}) {
         LandmarkFitOptions o;
         o.reading = reading;
-        print_real_photos(model, faces, o,
-                          reading == LandmarkReading::points ? "the defaults, star" : "the defaults, the fitted face's star");
+        print_real_photos(model, faces, o, name);
     }
     for (double gain : options.pinhole_gains) {
         LandmarkFitOptions o;
@@ -649,18 +656,21 @@ void print_variants(Model& model, const PhotoSet& test, const std::vector<int>& 
         double ideal_noise_px = -1;
     };
     using R = LandmarkReading;
-    const std::vector<Variant> variants = {{"ideal points, 2 px noise, coordinates", false, Spread::alike, false, R::coordinates, 2},
-                                           {"ideal points, 2 px noise, star", false, Spread::alike, false, R::points, 2},
-                                           {"ideal points, 2 px noise, the fitted face's star", false, Spread::alike, false, R::face, 2},
-                                           {"model's points, sliding jaw, coordinates", false, Spread::alike, true, R::coordinates},
-                                           {"model's points, coordinates", false, Spread::alike, false, R::coordinates},
-                                           {"model's points, group spreads, coordinates", false, Spread::groups, false, R::coordinates},
-                                           {"model's points, group spreads, star", false, Spread::groups, false, R::points},
-                                           {"model's points, group spreads, the fitted face's star", false, Spread::groups, false, R::face},
-                                           {"learned points, group spreads, coordinates", true, Spread::groups, false, R::coordinates},
-                                           {"learned points, group spreads, star", true, Spread::groups, false, R::points},
-                                           {"learned points and spreads, coordinates", true, Spread::learned, false, R::coordinates},
-                                           {"learned points and spreads, star", true, Spread::learned, false, R::points}};
+    const std::vector<Variant> variants = {
+        {"ideal points, 2 px noise, coordinates", false, Spread::alike, false, R::coordinates, 2},
+        {"ideal points, 2 px noise, star", false, Spread::alike, false, R::points, 2},
+        {"ideal points, 2 px noise, the fitted face's star", false, Spread::alike, false, R::face, 2},
+        {"model's points, sliding jaw, coordinates", false, Spread::alike, true, R::coordinates},
+        {"model's points, coordinates", false, Spread::alike, false, R::coordinates},
+        {"model's points, group spreads, coordinates", false, Spread::groups, false, R::coordinates},
+        {"model's points, group spreads, star", false, Spread::groups, false, R::points},
+        {"model's points, group spreads, the fitted face's star", false, Spread::groups, false, R::face},
+        {"model's points, group spreads, the coordinates' line read on the star", false, Spread::groups, false, R::line_from_coordinates},
+        {"ideal points, 2 px noise, the coordinates' line read on the star", false, Spread::alike, false, R::line_from_coordinates, 2},
+        {"learned points, group spreads, coordinates", true, Spread::groups, false, R::coordinates},
+        {"learned points, group spreads, star", true, Spread::groups, false, R::points},
+        {"learned points and spreads, coordinates", true, Spread::learned, false, R::coordinates},
+        {"learned points and spreads, star", true, Spread::learned, false, R::points}};
     const std::vector<int> original = model.landmarks.at("ibug68");
     const LandmarkFitOptions defaults;
     const std::vector<double> person_weights = or_default(options.person_weights, defaults.person_prior_weight);

@@ -322,7 +322,7 @@ void read_between(StarReading& reading, const std::vector<LineFit>& fits, const 
 }  // namespace
 
 StarReading read_expression(const Model& model, const ReducedTarget& target, const Eigen::VectorXd& u2_fitted, const PersonPrior* prior,
-                            PersonAnchor anchor) {
+                            PersonAnchor anchor, int line) {
     const StarStructure& star = model.star();
     StarReading reading;
     if (!star.available || star.lines.empty()) return reading;
@@ -332,6 +332,10 @@ StarReading read_expression(const Model& model, const ReducedTarget& target, con
     for (size_t k = 0; k < star.lines.size(); ++k)
         fits.push_back(fit_line(target, right_a, star, static_cast<int>(k), u2_fitted, prior, anchor));
     std::sort(fits.begin(), fits.end(), [](const LineFit& a, const LineFit& b) { return a.energy < b.energy; });
+    if (line >= 0 && line < static_cast<int>(fits.size())) {
+        const auto chosen = std::find_if(fits.begin(), fits.end(), [line](const LineFit& f) { return f.line == line; });
+        std::rotate(fits.begin(), chosen, chosen + 1);
+    }
 
     // How far off the star, at the best line's person: against the best expression of any kind
     // and the person's apathy face (scaled), in the target's metric.

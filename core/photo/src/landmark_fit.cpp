@@ -287,14 +287,15 @@ LandmarkFit LandmarkProblem::alternate(bool pinhole) const {
 void LandmarkProblem::read(LandmarkFit& fit) const {
     if (o.reading == LandmarkReading::face && m.star().available) {
         fit.shape.reading = read_face(m, fit.shape.u2, fit.shape.u3);
-    } else if (o.reading == LandmarkReading::points && m.star().available) {
+    } else if ((o.reading == LandmarkReading::points || o.reading == LandmarkReading::line_from_coordinates) && m.star().available) {
         const Eigen::VectorXd current = rows.positions(core_kron(fit.shape.u2, fit.shape.u3));
         LinearisedPoints linear;
         linear.at(fit.camera, fit.vertices, rows, current, points, spread);
         const Eigen::VectorXd g = linear.B.transpose() * linear.y;
         const PersonPrior prior = person_prior(m, prior_scale(linear, o.person_prior_weight));
+        const int line = o.reading == LandmarkReading::line_from_coordinates ? read_star(m.star(), fit.shape.u3).line : -1;
         fit.shape.reading = read_expression(m, {linear.H, g, linear.y.squaredNorm(), prior_scale(linear, o.expression_prior_weight)},
-                                            fit.shape.u2, &prior, o.anchor);
+                                            fit.shape.u2, &prior, o.anchor, line);
     } else {
         fit.shape.reading = read_star(m.star(), fit.shape.u3);
     }

@@ -177,3 +177,28 @@ TEST_CASE("reading a landmark fit: the built-in face's own expressions seen from
     CHECK(right >= 0.9 * total);
     CHECK(mean_error < 0.8);
 }
+
+TEST_CASE("reading on a line another reader chose: that line's position and residual, the nearest other line second") {
+    // Happiness 3 of a training person, read on the sadness line: the reading names sadness,
+    // measures how far off it the face lies (far: the face lies on another line) and names
+    // happiness, where it lies, second at its own strength.
+    const Model& m = builtin_model();
+    const Eigen::VectorXd u2 = m.person_coefficients(m.person_index("p020"));
+    const int happy = m.star().line_of("happiness"), sad = m.star().line_of("sadness");
+    REQUIRE(happy >= 0);
+    REQUIRE(sad >= 0);
+    const Eigen::VectorXd k = core_kron(u2, m.star().point(happy, 3));
+    const Eigen::VectorXd projection = m.core_gram() * k;
+    const ReducedTarget face{m.core_gram(), projection, k.dot(projection), m.shape_scale()};
+    const StarReading own = read_expression(m, face, u2, nullptr, PersonAnchor::given);
+    const StarReading on_sadness = read_expression(m, face, u2, nullptr, PersonAnchor::given, sad);
+    INFO(describe_reading(own), " / ", describe_reading(on_sadness), ", off_star ", on_sadness.off_star);
+    CHECK(own.line == happy);
+    CHECK(own.strength == doctest::Approx(3).epsilon(1e-6));
+    CHECK(on_sadness.line == sad);
+    CHECK(on_sadness.emotion == "sadness");
+    CHECK(on_sadness.off_star > 0.5);
+    CHECK(on_sadness.second_line == happy);
+    CHECK(on_sadness.second_strength == doctest::Approx(3).epsilon(1e-6));
+    CHECK(on_sadness.clarity != Clarity::clear);
+}

@@ -43,8 +43,11 @@ PersonPrior person_prior(const Model& model, double prior_scale);
 /// scale was free (the baseline), so the strength means the same for every method. The line with
 /// the least residual is read. How far the face lies off the star is measured against the best
 /// unconstrained expression at the line's person, in the target's own metric.
+/// `line` >= 0: that line is read whatever its residual (another reader chose it), the nearest of
+/// the others as the second line.
 StarReading read_expression(const Model& model, const ReducedTarget& target, const Eigen::VectorXd& u2,
-                            const PersonPrior* person_prior = nullptr, PersonAnchor anchor = PersonAnchor::training_persons);
+                            const PersonPrior* person_prior = nullptr, PersonAnchor anchor = PersonAnchor::training_persons,
+                            int line = -1);
 
 /// The reading of the model's own face W0 + M (u3 (x) u2) (the viewer's read-out).
 StarReading read_face(const Model& model, const Eigen::VectorXd& u2, const Eigen::VectorXd& u3);

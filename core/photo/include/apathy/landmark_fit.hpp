@@ -20,7 +20,9 @@ namespace apathy {
 /// own metric, with the person as LandmarkFitOptions::anchor says. `face`: off the star from the
 /// fitted face itself (read_face: each line's best position at the fitted person, in the dense
 /// shape's metric), so that how far it lies off the star is measured.
-enum class LandmarkReading { coordinates, points, face };
+/// `line_from_coordinates`: the line `coordinates` names, read as `points` reads it (the strength and
+/// how far off the star in the points' own metric).
+enum class LandmarkReading { coordinates, points, face, line_from_coordinates };
 
 struct LandmarkFitOptions {
     /// prop2 by default: its expression prior pulls towards apathy, where prop1's pulls towards
