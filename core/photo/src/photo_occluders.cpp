@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <optional>
+#include <string>
 
 namespace apathy {
 using namespace photo_detail;
@@ -122,6 +124,27 @@ namespace {
 // Without parts every vertex is skin.
 bool skin_vertex(const Model& model, int v) { return model.parts.empty() || is_part(model, v, "skin"); }
 
+// What the fitted face shows at each pixel: nothing, its skin, its scalp and neck, or another part
+// (the eyes, lips, teeth). Looked up once: comparing the parts' names pixel by pixel costs more
+// than the colour tests themselves. Without parts the whole face is skin.
+enum PixelPart : char { kNoFace = 0, kSkinPixel, kHeadPixel, kOtherPart };
+std::vector<char> pixel_parts(const Model& model, const Raster& raster) {
+    const std::vector<std::string>& names = model.parts.names;
+    auto index_of = [&](const char* name) {
+        const auto it = std::find(names.begin(), names.end(), name);
+        return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+    };
+    const int skin = index_of("skin"), head = index_of("head");
+    std::vector<char> parts(raster.triangle.size(), kNoFace);
+    for (size_t i = 0; i < parts.size(); ++i) {
+        const int t = raster.triangle[i];
+        if (t < 0) continue;
+        const int part = model.parts.empty() ? skin : model.parts.of_vertex[static_cast<size_t>(model.faces(0, t))];
+        parts[i] = model.parts.empty() || part == skin ? kSkinPixel : part == head ? kHeadPixel : kOtherPart;
+    }
+    return parts;
+}
+
 // The skin's colour model (SkinModel) from the seen, camera-facing skin vertices outside the zones.
 std::optional<SkinModel> skin_model(const Model& model, const PhotoView& view, const Image& photo, const std::vector<char>& zones,
                                     double spread) {
@@ -213,16 +236,19 @@ std::vector<char> without_lone_pixels(const std::vector<char>& candidate, int W,
 // channel at 0 or 255: a blown highlight, a crushed shadow) are flat in photos and left out.
 constexpr int kPaintedTolerance = 3;
 constexpr long kPaintedLeast = 40;  // more than an 8 x 8 JPEG block that kept only its mean (36 flat pixels)
-std::vector<char> painted_pixels(const Model& model, const Image& photo, const Raster& raster) {
+std::vector<char> painted_pixels(const Image& photo, const std::vector<char>& parts) {
     const int W = photo.width, H = photo.height;
-    auto on_skin = [&](size_t i) { return raster.triangle[i] >= 0 && skin_vertex(model, model.faces(0, raster.triangle[i])); };
-    auto same = [&](size_t i, size_t j) { return std::equal(&photo.rgba[4 * i], &photo.rgba[4 * i] + 3, &photo.rgba[4 * j]); };
+    auto on_skin = [&](size_t i) { return parts[i] == kSkinPixel; };
+    auto same = [&](size_t i, size_t j) { return std::memcmp(&photo.rgba[4 * i], &photo.rgba[4 * j], 3) == 0; };
+    // The right-hand neighbour first: on photographed skin it differs, and the test ends there.
+    const std::array<std::ptrdiff_t, 8> neighbours = {1, W, W + 1, W - 1, -1, -W, -W - 1, -W + 1};
     auto flat = [&](size_t i) {
+        const size_t x = i % static_cast<size_t>(W), y = i / static_cast<size_t>(W);
+        if (x == 0 || y == 0 || x + 1 == static_cast<size_t>(W) || y + 1 == static_cast<size_t>(H)) return false;
+        for (const std::ptrdiff_t d : neighbours)
+            if (!same(i, static_cast<size_t>(static_cast<std::ptrdiff_t>(i) + d))) return false;
         const uint8_t* p = &photo.rgba[4 * i];
-        if (std::any_of(p, p + 3, [](uint8_t c) { return c == 0 || c == 255; })) return false;
-        int alike = 0, neighbours = 0;
-        for_each_neighbour(i, W, H, [&](size_t j) { ++neighbours, alike += same(i, j); });
-        return neighbours == 8 && alike == 8;
+        return std::none_of(p, p + 3, [](uint8_t c) { return c == 0 || c == 255; });
     };
     std::vector<char> painted(photo.rgba.size() / 4, 0), visited(painted.size(), 0);
     std::vector<size_t> piece, stack;
@@ -298,14 +324,14 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
     const SkinModel& skin = *skin_or_none;
     const std::function<bool(int, int)> above_eyes = above_the_eyes(marks);
     const float forehead_dark_share = static_cast<float>(std::max(dark_share, kOccluderForeheadDarkShare));
-    const std::vector<char> painted = painted_pixels(model, photo, raster);
+    const std::vector<char> parts = pixel_parts(model, raster);
+    const std::vector<char> painted = painted_pixels(photo, parts);
     std::vector<char> candidate(static_cast<size_t>(W) * static_cast<size_t>(H), 0), unmistakable(candidate.size(), 0),
         in_features(candidate.size(), 0);
     for (size_t i = 0; i < candidate.size(); ++i) {
-        const int t = raster.triangle[i];
         // Over the scalp and the neck a photo shows hair and clothes as often as skin: tested too.
-        const bool on_skin = t >= 0 && skin_vertex(model, model.faces(0, t));
-        if (t < 0 || (zones[i] != kFeature && !(on_skin || is_part(model, model.faces(0, t), "head")))) continue;
+        const bool on_skin = parts[i] == kSkinPixel;
+        if (parts[i] == kNoFace || (zones[i] != kFeature && !(on_skin || parts[i] == kHeadPixel))) continue;
         const Eigen::Vector3f rgb = Eigen::Vector3f(photo.rgba[4 * i], photo.rgba[4 * i + 1], photo.rgba[4 * i + 2]) / 255.0f;
         const SkinColour s = skin_colour(rgb);
         const float warmth_offset = std::abs(s.warmth - skin.warmth), green_offset = std::abs(s.green - skin.green);
@@ -342,8 +368,7 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
     // is unmistakably not skin (a thin drawn stroke): an occluder worth keeping otherwise covers a
     // share of the skin (hair, a hat, a hand).
     long skin_pixels = 0;
-    for (size_t i = 0; i < candidate.size(); ++i)
-        skin_pixels += raster.triangle[i] >= 0 && skin_vertex(model, model.faces(0, raster.triangle[i]));
+    for (size_t i = 0; i < candidate.size(); ++i) skin_pixels += parts[i] == kSkinPixel;
     drop_small_components(kept, unmistakable, W, H, std::max(30L, skin_pixels / 500));
     const std::vector<char> glasses = glasses_frame(marks, view, photo, skin, zones, kept);
     for (size_t i = 0; i < kept.size(); ++i)
@@ -353,8 +378,7 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
     // In front of what: the face's skin, or the scalp and neck (a pixel the fitted face does not
     // cover at all is in front of the head: what lies around it).
     for (size_t i = 0; i < out.size(); ++i)
-        if (out[i])
-            out[i] = raster.triangle[i] >= 0 && skin_vertex(model, model.faces(0, raster.triangle[i])) ? kInFrontOfFace : kInFrontOfHead;
+        if (out[i]) out[i] = parts[i] == kSkinPixel ? kInFrontOfFace : kInFrontOfHead;
     return out;
 }
 
