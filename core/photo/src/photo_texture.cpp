@@ -20,18 +20,36 @@ namespace {
 // Texels no triangle wrote take their written neighbours' mean, twice: no dark seams where
 // bilinear filtering reaches across a chart's border. In place (each pass gathers its new texels,
 // then writes them): copies of the atlas would cost more in fresh pages than the work itself.
+// Most of the atlas lies far from every chart, so each pass first marks the texels with a written
+// one in their 3 x 3 (a maximum over rows, then over columns) and averages only those.
 void dilate(Image& atlas, std::vector<char>& written) {
     struct Texel {
         size_t index;
         uint8_t rgb[3];
     };
+    const size_t W = static_cast<size_t>(atlas.width);
+    std::vector<char> in_row(written.size()), near_written(written.size());
     for (int pass = 0; pass < 2; ++pass) {
+        const int H = atlas.height;
+#pragma omp parallel for schedule(static)
+        for (int y = 0; y < H; ++y) {
+            const char* from = &written[static_cast<size_t>(y) * W];
+            char* to = &in_row[static_cast<size_t>(y) * W];
+            for (size_t x = 0; x < W; ++x) to[x] = static_cast<char>(from[x] | (x > 0 && from[x - 1]) | (x + 1 < W && from[x + 1]));
+        }
+#pragma omp parallel for schedule(static)
+        for (int y = 0; y < H; ++y) {
+            const size_t row = static_cast<size_t>(y) * W;
+            for (size_t x = 0; x < W; ++x)
+                near_written[row + x] =
+                    static_cast<char>(in_row[row + x] | (y > 0 && in_row[row + x - W]) | (y + 1 < H && in_row[row + x + W]));
+        }
         std::vector<std::vector<Texel>> found(static_cast<size_t>(omp_get_max_threads()));
 #pragma omp parallel for schedule(static)
         for (int y = 0; y < atlas.height; ++y)
             for (int x = 0; x < atlas.width; ++x) {
-                const size_t i = static_cast<size_t>(y) * static_cast<size_t>(atlas.width) + static_cast<size_t>(x);
-                if (written[i]) continue;
+                const size_t i = static_cast<size_t>(y) * W + static_cast<size_t>(x);
+                if (written[i] || !near_written[i]) continue;
                 int sum[3] = {0, 0, 0}, count = 0;
                 for (int ny = std::max(0, y - 1); ny <= std::min(atlas.height - 1, y + 1); ++ny)
                     for (int nx = std::max(0, x - 1); nx <= std::min(atlas.width - 1, x + 1); ++nx) {
