@@ -46,8 +46,7 @@ PersonPrior person_prior(const Model& model, double prior_scale);
 /// `line` >= 0: that line is read whatever its residual (another reader chose it), the nearest of
 /// the others as the second line.
 StarReading read_expression(const Model& model, const ReducedTarget& target, const Eigen::VectorXd& u2,
-                            const PersonPrior* person_prior = nullptr, PersonAnchor anchor = PersonAnchor::training_persons,
-                            int line = -1);
+                            const PersonPrior* person_prior = nullptr, PersonAnchor anchor = PersonAnchor::training_persons, int line = -1);
 
 /// The reading of the model's own face W0 + M (u3 (x) u2) (the viewer's read-out).
 StarReading read_face(const Model& model, const Eigen::VectorXd& u2, const Eigen::VectorXd& u3);
