@@ -73,19 +73,6 @@ private:
         return {static_cast<float>(i % static_cast<size_t>(W_)), static_cast<float>(i / static_cast<size_t>(W_))};
     }
     float luminance(size_t i) const { return (photo_.rgba[4 * i] + photo_.rgba[4 * i + 1] + photo_.rgba[4 * i + 2]) / (3 * 255.0f); }
-    bool inside_eye(const Eigen::Vector2f& p) const {
-        for (int first : {36, 42}) {
-            bool inside = false;  // crossings of a ray to the right
-            for (int k = 0; k < 6; ++k) {
-                const Eigen::Vector2f& a = point(first + k);
-                const Eigen::Vector2f& b = point(first + (k + 1) % 6);
-                if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x()))
-                    inside = !inside;
-            }
-            if (inside) return true;
-        }
-        return false;
-    }
     // The mean luminance of the 9 x 9 pixels round p: a thin line is darker than it, a brow's
     // middle is not.
     float surround(const Eigen::Vector2f& p) const {
@@ -110,7 +97,7 @@ private:
             const Eigen::Vector2f p = position(i);
             if (view_.raster.triangle[i] < 0 || own_[i] || ((p - left_).norm() > reach && (p - right_).norm() > reach)) return;
             near_eyes_[i] = 1;
-            if (zones[i] == kFeature && inside_eye(p)) return;
+            if (zones[i] == kFeature && marks_.inside_eye(p)) return;
             const float l = luminance(i);
             dark_[i] = l < kGlassesDarkShare * skin_.luminance && l < kGlassesContrast * surround(p);
         });

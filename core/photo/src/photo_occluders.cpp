@@ -33,6 +33,19 @@ void photo_detail::paint_segment(std::vector<char>& mask, int width, int height,
         }
 }
 
+bool PhotoLandmarks::inside_eye(const Eigen::Vector2f& p) const {
+    for (int first : {36, 42}) {
+        bool inside = false;  // crossings of a ray to the right
+        for (int k = 0; k < 6; ++k) {
+            const Eigen::Vector2f& a = (*this)(first + k);
+            const Eigen::Vector2f& b = (*this)(first + (k + 1) % 6);
+            if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x())) inside = !inside;
+        }
+        if (inside) return true;
+    }
+    return false;
+}
+
 namespace {
 
 // The fitted face's landmarks in the photo: none when the model has no iBUG 68 set.
@@ -46,15 +59,16 @@ std::optional<PhotoLandmarks> photo_landmarks(const Model& model, const Eigen::M
 }
 
 // Where the face's own features are, the 68 landmarks' contours grown by a sixth of the eye-corner
-// distance: the eyes, the nose's tip and the mouth (kFeature: neither skin-coloured nor
-// occluders), and the brows (kBrow: dark hair that is the face's own, so only a colour no skin or
-// hair has is an occluder there). None without landmarks.
+// distance: the eyes themselves, the nose's tip and the mouth (kFeature: neither skin-coloured nor
+// occluders), the brows (kBrow: dark hair that is the face's own, so only a colour no skin or
+// hair has is an occluder there), and round the eyes outside their contours (kEyeBand: lids and
+// lashes, where only a vivid colour is an occluder). None without landmarks.
 std::vector<char> feature_zones(const std::optional<PhotoLandmarks>& marks, int width, int height) {
     std::vector<char> zones(static_cast<size_t>(width) * static_cast<size_t>(height), 0);
     if (!marks) return zones;
     const PhotoLandmarks& point = *marks;
     const float radius = std::max(2.0f, (point(36) - point(45)).norm() / 6);
-    std::vector<char> brows(zones.size(), 0);
+    std::vector<char> brows(zones.size(), 0), eyes(zones.size(), 0);
     auto contour = [&](std::vector<char>& mask, int first, int last, bool closed) {
         for (int k = first; k < last; ++k) paint_segment(mask, width, height, point(k), point(k + 1), radius);
         if (closed) paint_segment(mask, width, height, point(last), point(first), radius);
@@ -62,11 +76,15 @@ std::vector<char> feature_zones(const std::optional<PhotoLandmarks>& marks, int 
     contour(brows, 17, 21, false);
     contour(brows, 22, 26, false);
     contour(zones, 30, 35, true);  // the nose's tip and nostrils
-    contour(zones, 36, 41, true);  // eyes
-    contour(zones, 42, 47, true);
+    contour(eyes, 36, 41, true);
+    contour(eyes, 42, 47, true);
     contour(zones, 48, 59, true);  // the lips' outer contour, and inside it
     for (int k = 48; k <= 59; ++k) paint_segment(zones, width, height, point(k), point(48 + (k - 48 + 6) % 12), radius);
-    for (size_t i = 0; i < zones.size(); ++i) zones[i] = zones[i] ? kFeature : brows[i] ? kBrow : 0;
+    for (size_t i = 0; i < zones.size(); ++i) {
+        const Eigen::Vector2f p(static_cast<float>(i % static_cast<size_t>(width)), static_cast<float>(i / static_cast<size_t>(width)));
+        const char eye = eyes[i] ? (point.inside_eye(p) ? kFeature : kEyeBand) : 0;
+        zones[i] = zones[i] ? kFeature : eye ? eye : brows[i] ? kBrow : 0;
+    }
     return zones;
 }
 
@@ -182,6 +200,12 @@ float absolute_chroma_offset(const Eigen::Vector3f& rgb, const SkinModel& skin) 
 }
 constexpr float kMarkChroma = 0.25f;
 
+// A vivid colour (its brightest channel above its darkest by kVividChroma of full scale): a red
+// ring, a blue stroke. Round the eyes the lids' skin, the lashes and their shadows never are; an
+// iris may be, but it lies inside the eye's contour.
+constexpr float kVividChroma = 0.3f;
+bool vivid(const Eigen::Vector3f& rgb) { return rgb.maxCoeff() - rgb.minCoeff() >= kVividChroma; }
+
 // The side of the line through the eyes away from the mouth (every pixel, without landmarks).
 std::function<bool(int, int)> above_the_eyes(const std::optional<PhotoLandmarks>& marks) {
     if (!marks) return [](int, int) { return true; };
@@ -211,8 +235,11 @@ void close_cracks(std::vector<char>& candidate, int W, int H) {
         }
 }
 
-// Lone pixels are the skin's own texture: the candidates with at least three candidate neighbours.
-std::vector<char> without_lone_pixels(const std::vector<char>& candidate, int W, int H) {
+// Lone pixels are the skin's own texture: the candidates with at least three candidate neighbours,
+// or two for a vivid one no skin could be (a line drawn one pixel thick, its blended edges within
+// the skin's limits; a dark pixel's noisy ratios, a fold's cool shadow, are never vivid).
+constexpr char kNoSkinColour = 1, kVividMark = 2;  // `unmistakable`'s values
+std::vector<char> without_lone_pixels(const std::vector<char>& candidate, const std::vector<char>& unmistakable, int W, int H) {
     std::vector<char> kept(candidate.size(), 0);
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
@@ -223,7 +250,8 @@ std::vector<char> without_lone_pixels(const std::vector<char>& candidate, int W,
                     const int nx = x + dx, ny = y + dy;
                     neighbours += (dx || dy) && nx >= 0 && ny >= 0 && nx < W && ny < H && candidate[pixel_index(nx, ny, W)];
                 }
-            kept[pixel_index(x, y, W)] = neighbours >= 3 ? candidate[pixel_index(x, y, W)] : 0;
+            const size_t i = pixel_index(x, y, W);
+            kept[i] = neighbours >= (unmistakable[i] == kVividMark ? 2 : 3) ? candidate[i] : 0;
         }
     return kept;
 }
@@ -288,6 +316,20 @@ std::vector<char> painted_pixels(const Image& photo, const std::vector<char>& pa
     return painted;
 }
 
+// Round the eyes, outside their contours, the vivid pieces at least as long as an eye is wide: a
+// ring or a stroke drawn there. The smaller ones are the face's own (an eye's pink inner corner,
+// a lid's crease in a warm light: on the example photos a few pixels each, none that long).
+std::vector<size_t> drawn_round_eyes(std::vector<char>& vivid_round_eyes, const std::optional<PhotoLandmarks>& marks, int W, int H) {
+    if (!marks) return {};
+    const PhotoLandmarks& point = *marks;
+    const float eye_width = ((point(39) - point(36)).norm() + (point(45) - point(42)).norm()) / 2;
+    drop_small_components(vivid_round_eyes, std::vector<char>(vivid_round_eyes.size(), 0), W, H, std::max(12L, std::lround(eye_width)));
+    std::vector<size_t> drawn;
+    for (size_t i = 0; i < vivid_round_eyes.size(); ++i)
+        if (vivid_round_eyes[i]) drawn.push_back(i);
+    return drawn;
+}
+
 // The features' own colours are never occluders, but an occluder found outside their zones that
 // runs on into one in colours no skin has (a ring drawn round the eye crossing the nose, a
 // glasses frame) is one all the way: `kept` grows through the `reachable` pixels it touches.
@@ -327,11 +369,11 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
     const std::vector<char> parts = pixel_parts(model, raster);
     const std::vector<char> painted = painted_pixels(photo, parts);
     std::vector<char> candidate(static_cast<size_t>(W) * static_cast<size_t>(H), 0), unmistakable(candidate.size(), 0),
-        in_features(candidate.size(), 0);
+        in_features(candidate.size(), 0), round_eyes(candidate.size(), 0);
     for (size_t i = 0; i < candidate.size(); ++i) {
         // Over the scalp and the neck a photo shows hair and clothes as often as skin: tested too.
         const bool on_skin = parts[i] == kSkinPixel;
-        if (parts[i] == kNoFace || (zones[i] != kFeature && !(on_skin || parts[i] == kHeadPixel))) continue;
+        if (parts[i] == kNoFace || (zones[i] != kFeature && zones[i] != kEyeBand && !(on_skin || parts[i] == kHeadPixel))) continue;
         const Eigen::Vector3f rgb = Eigen::Vector3f(photo.rgba[4 * i], photo.rgba[4 * i + 1], photo.rgba[4 * i + 2]) / 255.0f;
         const SkinColour s = skin_colour(rgb);
         const float warmth_offset = std::abs(s.warmth - skin.warmth), green_offset = std::abs(s.green - skin.green);
@@ -343,11 +385,12 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
         const bool twice_the_limits = warmth_offset > 2 * skin.warmth_limit || green_offset > 2 * skin.green_limit;
         const bool no_skin_colour =
             painted[i] || (twice_the_limits && (s.warmth <= skin.warmth || absolute_chroma_offset(rgb, skin) >= kMarkChroma));
-        if (zones[i] == kFeature) {
+        if (zones[i] == kFeature || zones[i] == kEyeBand) {
             in_features[i] = no_skin_colour;
+            round_eyes[i] = zones[i] == kEyeBand && no_skin_colour && vivid(rgb);
             continue;
         }
-        unmistakable[i] = no_skin_colour;
+        unmistakable[i] = no_skin_colour ? (vivid(rgb) ? kVividMark : kNoSkinColour) : 0;
         // Over the scalp and neck (hair, a collar) and the skin above the eyes (hair, a hat's
         // brim) any colour off the skin's is an occluder, and on the forehead anything under half
         // the skin's brightness (a dark brim or fringe in the skin's own hue: the forehead faces
@@ -362,8 +405,9 @@ std::vector<char> photo_detail::find_occluders_in(const Model& model, const Phot
                                         s.luminance < (on_skin ? forehead_dark_share : static_cast<float>(dark_share)) * skin.luminance;
         candidate[i] = not_skin ? (on_skin ? kInFrontOfFace : kInFrontOfHead) : 0;
     }
+    for (size_t i : drawn_round_eyes(round_eyes, marks, W, H)) candidate[i] = kInFrontOfFace, unmistakable[i] = kVividMark;
     close_cracks(candidate, W, H);
-    std::vector<char> kept = without_lone_pixels(candidate, W, H);
+    std::vector<char> kept = without_lone_pixels(candidate, unmistakable, W, H);
     // So are small patches inside the face (a fold's shadow, a mole) unless some pixel of theirs
     // is unmistakably not skin (a thin drawn stroke): an occluder worth keeping otherwise covers a
     // share of the skin (hair, a hat, a hand).

@@ -22,10 +22,13 @@ struct PhotoLandmarks {
     std::array<Eigen::Vector2f, 68> points{};
     Eigen::Vector2f left_eye = Eigen::Vector2f::Zero(), right_eye = Eigen::Vector2f::Zero();
     const Eigen::Vector2f& operator()(int k) const { return points[static_cast<size_t>(k)]; }
+    /// Inside either eye's contour of six points (the lids' edges): the eye itself.
+    bool inside_eye(const Eigen::Vector2f& p) const;
 };
 
-// feature_zones' values: the eyes, the nose's tip and the mouth; the brows.
-constexpr char kFeature = 1, kBrow = 2;
+// feature_zones' values: the eyes themselves, the nose's tip and the mouth; the brows; round the
+// eyes, outside their contours (the lids and lashes, where a ring may be drawn round an eye).
+constexpr char kFeature = 1, kBrow = 2, kEyeBand = 3;
 
 // Calls visit(j) for each of pixel i's 8 neighbours inside the width x height grid.
 template <class Visit>

@@ -75,6 +75,20 @@ std::vector<char> draw_marks(Image& photo, const Model& model, const Eigen::Vect
     const double left = landmark(model, shape, camera, 0).x(), right = landmark(model, shape, camera, 16).x();
     for (int y = static_cast<int>(top); brim && y <= static_cast<int>(bottom); ++y)
         for (int x = static_cast<int>(left); x <= static_cast<int>(right); ++x) paint(x, y, {60, 40, 30});
+    // A ring drawn tight round the right eye as a paint program draws it: two pixels wide, its
+    // edges blended into the photo; it lies within the zone kept for the eye's own colours.
+    Eigen::Vector2d right_eye = Eigen::Vector2d::Zero();
+    for (int k = 42; k <= 47; ++k) right_eye += landmark(model, shape, camera, k) / 6;
+    const double tight = 0.6 * (landmark(model, shape, camera, 45) - landmark(model, shape, camera, 42)).norm();
+    for (int y = 0; y < photo.height; ++y)
+        for (int x = 0; x < photo.width; ++x) {
+            const double off = std::abs((Eigen::Vector2d(x, y) - right_eye).norm() - tight);
+            if (off > 1.6) continue;
+            const double ink = off <= 1 ? 1.0 : (1.6 - off) / 0.6;
+            const uint8_t* p = pixel(photo, x, y);
+            const Eigen::Vector3d blended = ink * Eigen::Vector3d(40, 170, 70) + (1 - ink) * Eigen::Vector3d(p[0], p[1], p[2]);
+            paint(x, y, blended.array().round().cast<int>());
+        }
     const Eigen::Vector2d a = landmark(model, shape, camera, 13), b = landmark(model, shape, camera, 35);
     for (double s = 0.15; s <= 0.75; s += 0.002) {
         const Eigen::Vector2d p = a + s * (b - a);

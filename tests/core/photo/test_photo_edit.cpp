@@ -527,6 +527,75 @@ TEST_CASE("occluders: a glasses frame round both eyes stays where it was, the br
     CHECK(near_eyes_found == 0);
 }
 
+// A ring drawn tight round an eye, as a user circles it in a paint program (two pixels wide, its
+// edges blended into the photo), lies wholly within the zone kept for the eye's own colours. It is
+// vivid, which the lids, lashes and their shadows never are, so it stays; the eye inside it opens.
+TEST_CASE("occluders: a ring drawn tight round an eye stays where it was, the eye inside it moves") {
+    const Model& model = builtin_model();
+    FrontFace planted = front_face(model, 4);
+    Image& photo = planted.photo;
+    auto point = [&](int k) { return planted.point(model, k); };
+    Eigen::Vector2d eye = Eigen::Vector2d::Zero();
+    for (int k = 36; k <= 41; ++k) eye += point(k) / 6;
+    const double eye_width = (point(39) - point(36)).norm(), radius = 0.6 * eye_width;
+    const Image before = photo;
+    std::vector<char> ring(static_cast<size_t>(photo.width) * static_cast<size_t>(photo.height), 0), inside(ring.size(), 0);
+    for (int y = 0; y < photo.height; ++y)
+        for (int x = 0; x < photo.width; ++x) {
+            const double off = std::abs((Eigen::Vector2d(x, y) - eye).norm() - radius);
+            const size_t i = static_cast<size_t>(y) * static_cast<size_t>(photo.width) + static_cast<size_t>(x);
+            inside[i] = (Eigen::Vector2d(x, y) - eye).norm() < 0.45 * eye_width;
+            if (off > 1.6) continue;
+            const double ink = off <= 1 ? 1.0 : (1.6 - off) / 0.6;  // the stroke's blended edge
+            const std::array<int, 3> red = {220, 30, 40};
+            for (int c = 0; c < 3; ++c)
+                pixel(photo, x, y)[c] = static_cast<uint8_t>(std::lround(ink * red[c] + (1 - ink) * pixel(photo, x, y)[c]));
+            ring[i] = 1;
+        }
+    const std::vector<char> occluders = find_occluders(model, planted.fitted, planted.camera, photo);
+    long ring_pixels = 0, ring_found = 0;
+    for (size_t i = 0; i < ring.size(); ++i) ring_pixels += ring[i], ring_found += ring[i] && occluders[i];
+    const Image out = PhotoEditor(model, planted.fitted, planted.camera, photo)
+                          .edit(model.synthesize(planted.u2, model.emotion_coefficients("surprise", 4)));
+    long eye_pixels = 0, eye_changed = 0;
+    for (size_t i = 0; i < inside.size(); ++i)
+        eye_pixels += inside[i], eye_changed += inside[i] && !std::equal(&before.rgba[4 * i], &before.rgba[4 * i] + 3, &out.rgba[4 * i]);
+    MESSAGE(ring_found << " of the ring's " << ring_pixels << " pixels found; surprise 4: ring in place " << mark_iou(photo, out, ring)
+                       << ", " << eye_changed << " of the eye's " << eye_pixels << " pixels changed");
+    CHECK(ring_pixels > 100);
+    CHECK(ring_found == ring_pixels);
+    CHECK(mark_iou(photo, out, ring) == 1.0);
+    CHECK(eye_changed > eye_pixels / 4);
+}
+
+// A line drawn one pixel thick (a box's edge across the chin, its blended rows within the skin's
+// limits) has only two neighbours of its own colour per pixel; it stays while the jaw drops under it.
+TEST_CASE("occluders: a line one pixel thick across the chin stays where it was as the jaw drops") {
+    const Model& model = builtin_model();
+    FrontFace planted = front_face(model, 6);
+    Image& photo = planted.photo;
+    auto point = [&](int k) { return planted.point(model, k); };
+    const int y = static_cast<int>(std::lround(point(57).y() + 0.75 * (point(8).y() - point(57).y())));  // below the lip's zone
+    std::vector<char> line(static_cast<size_t>(photo.width) * static_cast<size_t>(photo.height), 0);
+    for (int x = static_cast<int>(point(5).x()); x <= static_cast<int>(point(11).x()); ++x)
+        for (int dy = -1; dy <= 1; ++dy) {
+            const double ink = dy == 0 ? 1.0 : 0.2;  // the blended rows above and below
+            const std::array<int, 3> yellow = {250, 220, 0};
+            uint8_t* p = pixel(photo, x, y + dy);
+            for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>(std::lround(ink * yellow[c] + (1 - ink) * p[c]));
+            line[static_cast<size_t>(y + dy) * static_cast<size_t>(photo.width) + static_cast<size_t>(x)] = 1;
+        }
+    const std::vector<char> occluders = find_occluders(model, planted.fitted, planted.camera, photo);
+    long line_pixels = 0, line_found = 0;
+    for (size_t i = 0; i < line.size(); ++i) line_pixels += line[i], line_found += line[i] && occluders[i];
+    const Image out = PhotoEditor(model, planted.fitted, planted.camera, photo)
+                          .edit(model.synthesize(planted.u2, model.emotion_coefficients("surprise", 4)));
+    MESSAGE(line_found << " of the line's " << line_pixels << " pixels found; surprise 4: line in place " << mark_iou(photo, out, line));
+    CHECK(line_pixels > 100);
+    CHECK(line_found == line_pixels);
+    CHECK(mark_iou(photo, out, line) == 1.0);
+}
+
 namespace {
 
 // Paints a width x height block of one colour centred on c, marking its pixels.

@@ -17,8 +17,9 @@ namespace apathy {
 Image planted_photo(const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, int width, int height);
 
 /// Draws marks over the face (in place) and returns them as a per-pixel mask: a red ring round the
-/// left eye, a dark brown hat's brim over the top of the forehead (`brim`), a blue stroke across
-/// the right cheek. Needs the model's ibug68 landmarks.
+/// left eye, a green one drawn tight round the right eye with blended edges, a dark brown hat's
+/// brim over the top of the forehead (`brim`), a blue stroke across the right cheek. Needs the
+/// model's ibug68 landmarks.
 std::vector<char> draw_marks(Image& photo, const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, bool brim = true);
 
 /// The share of the marks' pixels whose colour in `edited` is still the photo's.
