@@ -33,19 +33,6 @@ void photo_detail::paint_segment(std::vector<char>& mask, int width, int height,
         }
 }
 
-bool PhotoLandmarks::inside_eye(const Eigen::Vector2f& p) const {
-    for (int first : {36, 42}) {
-        bool inside = false;  // crossings of a ray to the right
-        for (int k = 0; k < 6; ++k) {
-            const Eigen::Vector2f& a = (*this)(first + k);
-            const Eigen::Vector2f& b = (*this)(first + (k + 1) % 6);
-            if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x())) inside = !inside;
-        }
-        if (inside) return true;
-    }
-    return false;
-}
-
 namespace {
 
 // The fitted face's landmarks in the photo: none when the model has no iBUG 68 set.
@@ -81,9 +68,14 @@ std::vector<char> feature_zones(const std::optional<PhotoLandmarks>& marks, int 
     contour(zones, 48, 59, true);  // the lips' outer contour, and inside it
     for (int k = 48; k <= 59; ++k) paint_segment(zones, width, height, point(k), point(48 + (k - 48 + 6) % 12), radius);
     for (size_t i = 0; i < zones.size(); ++i) {
-        const Eigen::Vector2f p(static_cast<float>(i % static_cast<size_t>(width)), static_cast<float>(i / static_cast<size_t>(width)));
-        const char eye = eyes[i] ? (point.inside_eye(p) ? kFeature : kEyeBand) : 0;
-        zones[i] = zones[i] ? kFeature : eye ? eye : brows[i] ? kBrow : 0;
+        if (zones[i]) {
+            zones[i] = kFeature;
+        } else if (eyes[i]) {
+            const Eigen::Vector2f p(static_cast<float>(i % static_cast<size_t>(width)), static_cast<float>(i / static_cast<size_t>(width)));
+            zones[i] = point.inside_eye(p) ? kFeature : kEyeBand;
+        } else {
+            zones[i] = brows[i] ? kBrow : 0;
+        }
     }
     return zones;
 }
@@ -320,7 +312,8 @@ std::vector<char> painted_pixels(const Image& photo, const std::vector<char>& pa
 // ring or a stroke drawn there. The smaller ones are the face's own (an eye's pink inner corner,
 // a lid's crease in a warm light: on the example photos a few pixels each, none that long).
 std::vector<size_t> drawn_round_eyes(std::vector<char>& vivid_round_eyes, const std::optional<PhotoLandmarks>& marks, int W, int H) {
-    if (!marks) return {};
+    // Most faces have none: the search is skipped.
+    if (!marks || std::find(vivid_round_eyes.begin(), vivid_round_eyes.end(), 1) == vivid_round_eyes.end()) return {};
     const PhotoLandmarks& point = *marks;
     const float eye_width = ((point(39) - point(36)).norm() + (point(45) - point(42)).norm()) / 2;
     drop_small_components(vivid_round_eyes, std::vector<char>(vivid_round_eyes.size(), 0), W, H, std::max(12L, std::lround(eye_width)));

@@ -26,6 +26,20 @@ struct PhotoLandmarks {
     bool inside_eye(const Eigen::Vector2f& p) const;
 };
 
+// Inline: the zones and the glasses search ask it of every pixel near the eyes.
+inline bool PhotoLandmarks::inside_eye(const Eigen::Vector2f& p) const {
+    for (int first : {36, 42}) {
+        bool inside = false;  // crossings of a ray to the right
+        for (int k = 0; k < 6; ++k) {
+            const Eigen::Vector2f& a = (*this)(first + k);
+            const Eigen::Vector2f& b = (*this)(first + (k + 1) % 6);
+            if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) / (b.y() - a.y()) * (b.x() - a.x())) inside = !inside;
+        }
+        if (inside) return true;
+    }
+    return false;
+}
+
 // feature_zones' values: the eyes themselves, the nose's tip and the mouth; the brows; round the
 // eyes, outside their contours (the lids and lashes, where a ring may be drawn round an eye).
 constexpr char kFeature = 1, kBrow = 2, kEyeBand = 3;
