@@ -80,15 +80,7 @@ std::vector<char> draw_marks(Image& photo, const Model& model, const Eigen::Vect
     Eigen::Vector2d right_eye = Eigen::Vector2d::Zero();
     for (int k = 42; k <= 47; ++k) right_eye += landmark(model, shape, camera, k) / 6;
     const double tight = 0.6 * (landmark(model, shape, camera, 45) - landmark(model, shape, camera, 42)).norm();
-    for (int y = 0; y < photo.height; ++y)
-        for (int x = 0; x < photo.width; ++x) {
-            const double off = std::abs((Eigen::Vector2d(x, y) - right_eye).norm() - tight);
-            if (off > 1.6) continue;
-            const double ink = off <= 1 ? 1.0 : (1.6 - off) / 0.6;
-            const uint8_t* p = pixel(photo, x, y);
-            const Eigen::Vector3d blended = ink * Eigen::Vector3d(40, 170, 70) + (1 - ink) * Eigen::Vector3d(p[0], p[1], p[2]);
-            paint(x, y, blended.array().round().cast<int>());
-        }
+    draw_soft_ring(photo, mark, right_eye, tight, {40, 170, 70});
     const Eigen::Vector2d a = landmark(model, shape, camera, 13), b = landmark(model, shape, camera, 35);
     for (double s = 0.15; s <= 0.75; s += 0.002) {
         const Eigen::Vector2d p = a + s * (b - a);
@@ -96,6 +88,23 @@ std::vector<char> draw_marks(Image& photo, const Model& model, const Eigen::Vect
             paint(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y())) + dy, {30, 40, 160});
     }
     return mark;
+}
+
+void draw_soft_ring(Image& photo, std::vector<char>& mark, const Eigen::Vector2d& centre, double radius, const Eigen::Vector3i& colour) {
+    constexpr double kCore = 1, kEdge = 1.6;  // full colour within kCore of the radius, blended out to kEdge
+    const int x0 = std::max(0, static_cast<int>(std::floor(centre.x() - radius - kEdge))),
+              x1 = std::min(photo.width - 1, static_cast<int>(std::ceil(centre.x() + radius + kEdge)));
+    const int y0 = std::max(0, static_cast<int>(std::floor(centre.y() - radius - kEdge))),
+              y1 = std::min(photo.height - 1, static_cast<int>(std::ceil(centre.y() + radius + kEdge)));
+    for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+            const double off = std::abs((Eigen::Vector2d(x, y) - centre).norm() - radius);
+            if (off > kEdge) continue;
+            const double ink = off <= kCore ? 1.0 : (kEdge - off) / (kEdge - kCore);
+            uint8_t* p = pixel(photo, x, y);
+            for (int c = 0; c < 3; ++c) p[c] = static_cast<uint8_t>(std::lround(ink * colour[c] + (1 - ink) * p[c]));
+            mark[static_cast<size_t>(y) * static_cast<size_t>(photo.width) + static_cast<size_t>(x)] = 1;
+        }
 }
 
 double mark_iou(const Image& photo, const Image& edited, const std::vector<char>& mark) {

@@ -540,18 +540,11 @@ TEST_CASE("occluders: a ring drawn tight round an eye stays where it was, the ey
     const double eye_width = (point(39) - point(36)).norm(), radius = 0.6 * eye_width;
     const Image before = photo;
     std::vector<char> ring(static_cast<size_t>(photo.width) * static_cast<size_t>(photo.height), 0), inside(ring.size(), 0);
+    draw_soft_ring(photo, ring, eye, radius, {220, 30, 40});
     for (int y = 0; y < photo.height; ++y)
-        for (int x = 0; x < photo.width; ++x) {
-            const double off = std::abs((Eigen::Vector2d(x, y) - eye).norm() - radius);
-            const size_t i = static_cast<size_t>(y) * static_cast<size_t>(photo.width) + static_cast<size_t>(x);
-            inside[i] = (Eigen::Vector2d(x, y) - eye).norm() < 0.45 * eye_width;
-            if (off > 1.6) continue;
-            const double ink = off <= 1 ? 1.0 : (1.6 - off) / 0.6;  // the stroke's blended edge
-            const std::array<int, 3> red = {220, 30, 40};
-            for (int c = 0; c < 3; ++c)
-                pixel(photo, x, y)[c] = static_cast<uint8_t>(std::lround(ink * red[c] + (1 - ink) * pixel(photo, x, y)[c]));
-            ring[i] = 1;
-        }
+        for (int x = 0; x < photo.width; ++x)
+            inside[static_cast<size_t>(y) * static_cast<size_t>(photo.width) + static_cast<size_t>(x)] =
+                (Eigen::Vector2d(x, y) - eye).norm() < 0.45 * eye_width;
     const std::vector<char> occluders = find_occluders(model, planted.fitted, planted.camera, photo);
     long ring_pixels = 0, ring_found = 0;
     for (size_t i = 0; i < ring.size(); ++i) ring_pixels += ring[i], ring_found += ring[i] && occluders[i];

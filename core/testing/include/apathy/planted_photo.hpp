@@ -22,6 +22,11 @@ Image planted_photo(const Model& model, const Eigen::VectorXd& shape, const Phot
 /// model's ibug68 landmarks.
 std::vector<char> draw_marks(Image& photo, const Model& model, const Eigen::VectorXd& shape, const PhotoCamera& camera, bool brim = true);
 
+/// Draws a ring round `centre` as a paint program draws a 2 px stroke: the full colour within a
+/// pixel of `radius`, blended into the photo out to 1.6 px; marks its pixels in `mark` (one per
+/// photo pixel).
+void draw_soft_ring(Image& photo, std::vector<char>& mark, const Eigen::Vector2d& centre, double radius, const Eigen::Vector3i& colour);
+
 /// The share of the marks' pixels whose colour in `edited` is still the photo's.
 double mark_iou(const Image& photo, const Image& edited, const std::vector<char>& mark);
 
