@@ -45,7 +45,7 @@ using namespace apathy;
 using benchmark::DetectorCorrection;
 
 std::vector<std::string> g_confusions;  // one line per scored variant, printed after the table
-const char* const kDefaultsRow = "the defaults (model's points, group spreads, fixed jaw, coordinates)";
+const char* const kDefaultsRow = "the defaults (dlib's offsets, group spreads, fixed jaw, coordinates)";
 
 const char* const kPhotoFolder = "/usr/share/doc/libdlib19.1/examples/faces/";
 // Photos whose largest face is near frontal and uncovered, for the skin (not for scoring).
@@ -158,6 +158,7 @@ struct Options {
     int persons = 6, views_per_face = 2;
     bool learn_landmarks = false, real_photos = false;
     int correction_persons = 0;         // > 0: learn the detector correction on a draw of this many persons
+    int offset_persons = 0;             // > 0: learn the points' offsets from their vertices on a draw of this many persons
     bool skip_variants = false;         // --variants no: with a correction, the defaults' row and the corrected rows only
     double close_up_mm = 0;             // > 0: the close-up table only, the camera this far from the face
     std::vector<double> pinhole_gains;  // the close-up table's auto rows (empty: the default's)
@@ -195,6 +196,8 @@ Options parse(int argc, char** argv) {
             o.skip_variants = value == "no";
         else if (key == "--learn-correction")
             o.correction_persons = std::stoi(value);
+        else if (key == "--learn-offsets")
+            o.offset_persons = std::stoi(value);
         else if (key == "--views")
             o.views_per_face = std::stoi(value);
         else if (key == "--save")
@@ -478,6 +481,7 @@ std::vector<Eigen::Matrix3Xf> photo_skins(const Model& model) {
     skin_fit.person_prior_weight = 3000;
     skin_fit.expression_prior_weight = 300;
     skin_fit.camera = CameraModel::orthographic;
+    skin_fit.detector_offsets = false;
     for (const auto& [count, spread] : std::vector<std::pair<int, double>>{{17, 9}, {10, 5}, {9, 3}, {12, 3.5}, {20, 3}})
         skin_fit.point_spread.insert(skin_fit.point_spread.end(), static_cast<size_t>(count), spread);
     for (const std::string& name : kSkinPhotos) {
@@ -503,8 +507,17 @@ const char* corrected_name(LandmarkReading reading) {
     return "";
 }
 
+// The rows scored with the learned point offsets: each reading.
+std::vector<std::pair<LandmarkReading, const char*>> offset_rows() {
+    return {{LandmarkReading::coordinates, "offsets learned now, coordinates"},
+            {LandmarkReading::points, "offsets learned now, star"},
+            {LandmarkReading::face, "offsets learned now, the fitted face's star"},
+            {LandmarkReading::line_from_coordinates, "offsets learned now, the coordinates' line read on the star"}};
+}
+
 // The labelled real photos (tests/photos/expressions.csv): the defaults, then the methods and weights asked for.
-int real_photo_table(const Model& model, const Options& options, const DetectorCorrection& correction) {
+int real_photo_table(const Model& model, const Options& options, const DetectorCorrection& correction,
+                     const std::vector<Eigen::Vector3d>& offsets) {
     const std::vector<LabelledPoints> faces = labelled_photo_points();
     std::printf(
         "\nlabelled real photos (tests/photos/expressions.csv), %zu faces:\n\n| fit | method | prior weights: person / "
@@ -517,8 +530,12 @@ int real_photo_table(const Model& model, const Options& options, const DetectorC
         for (const LandmarkReading reading : {LandmarkReading::coordinates, LandmarkReading::points, LandmarkReading::face}) {
             LandmarkFitOptions o;
             o.reading = reading;
+            o.detector_offsets = false;  // the correction maps dlib's points onto the vertices
             print_real_photos(model, faces, o, corrected_name(reading), &correction);
         }
+    LandmarkFitOptions on_vertices;
+    on_vertices.detector_offsets = false;
+    print_real_photos(model, faces, on_vertices, "the defaults on the vertices (no offsets)");
     for (const auto& [reading, name] : std::vector<std::pair<LandmarkReading, const char*>>{
              {LandmarkReading::points, "the defaults, star"},
              {LandmarkReading::face, "the defaults, the fitted face's star"},
@@ -527,6 +544,13 @@ int real_photo_table(const Model& model, const Options& options, const DetectorC
         o.reading = reading;
         print_real_photos(model, faces, o, name);
     }
+    if (!offsets.empty())
+        for (const auto& [reading, name] : offset_rows()) {
+            LandmarkFitOptions o;
+            o.reading = reading;
+            o.point_offsets = offsets;
+            print_real_photos(model, faces, o, name);
+        }
     for (double gain : options.pinhole_gains) {
         LandmarkFitOptions o;
         o.pinhole_gain = gain;
@@ -654,6 +678,7 @@ void print_variants(Model& model, const PhotoSet& test, const std::vector<int>& 
         bool slide;
         LandmarkReading reading;
         double ideal_noise_px = -1;
+        bool offsets = false;  // dlib's offsets from the vertices (ibug68_detector_offsets)
     };
     using R = LandmarkReading;
     const std::vector<Variant> variants = {
@@ -670,7 +695,12 @@ void print_variants(Model& model, const PhotoSet& test, const std::vector<int>& 
         {"learned points, group spreads, coordinates", true, Spread::groups, false, R::coordinates},
         {"learned points, group spreads, star", true, Spread::groups, false, R::points},
         {"learned points and spreads, coordinates", true, Spread::learned, false, R::coordinates},
-        {"learned points and spreads, star", true, Spread::learned, false, R::points}};
+        {"learned points and spreads, star", true, Spread::learned, false, R::points},
+        {"dlib's offsets, group spreads, coordinates", false, Spread::groups, false, R::coordinates, -1, true},
+        {"dlib's offsets, group spreads, star", false, Spread::groups, false, R::points, -1, true},
+        {"dlib's offsets, group spreads, the fitted face's star", false, Spread::groups, false, R::face, -1, true},
+        {"dlib's offsets, group spreads, the coordinates' line read on the star", false, Spread::groups, false, R::line_from_coordinates,
+         -1, true}};
     const std::vector<int> original = model.landmarks.at("ibug68");
     const LandmarkFitOptions defaults;
     const std::vector<double> person_weights = or_default(options.person_weights, defaults.person_prior_weight);
@@ -688,9 +718,23 @@ void print_variants(Model& model, const PhotoSet& test, const std::vector<int>& 
                 fit_options.slide_contour = v.slide;
                 fit_options.reading = v.reading;
                 if (v.spread == Spread::alike) fit_options.point_spread.assign(68, 1.0);
+                fit_options.detector_offsets = v.offsets;
                 if (v.spread == Spread::learned) fit_options.point_spread = learned.spread;
                 print_score(model, test, face_vertices, fit_options, v.name, v.ideal_noise_px);
             }
+    }
+}
+
+// dlib's points fitted with the learned offsets, each reading, at the defaults' weights (a table of its own).
+void print_offset_scores(const Model& model, const PhotoSet& test, const std::vector<int>& face_vertices,
+                         const std::vector<Eigen::Vector3d>& offsets) {
+    print_score_header();
+    print_score(model, test, face_vertices, LandmarkFitOptions{}, kDefaultsRow);
+    for (const auto& [reading, name] : offset_rows()) {
+        LandmarkFitOptions o;
+        o.reading = reading;
+        o.point_offsets = offsets;
+        print_score(model, test, face_vertices, o, name);
     }
 }
 
@@ -707,10 +751,81 @@ void print_corrected(const Model& model, const PhotoSet& test, const std::vector
             for (const LandmarkReading reading : {LandmarkReading::coordinates, LandmarkReading::points, LandmarkReading::face}) {
                 LandmarkFitOptions o;
                 o.reading = reading;
+                o.detector_offsets = false;  // the correction maps dlib's points onto the vertices
                 o.person_prior_weight = person_weight, o.expression_prior_weight = expression_weight;
                 if (!options.method.empty()) o.method = parse_fit_method(options.method);
                 print_score(model, test, face_vertices, o, corrected_name(reading), -1, &correction);
             }
+}
+
+// A detector's convention has no side: each point's offset is averaged with its mirror point's
+// (x negated), after the mean sideways shift of the face's points, which the camera's translation
+// takes up in any fit, is removed.
+void symmetrise_offsets(std::vector<Eigen::Vector3d>& offsets) {
+    static const std::array<int, 68> mirror = {16, 15, 14, 13, 12, 11, 10, 9,  8,  7,  6,  5,  4,  3,  2,  1,  0,  26, 25, 24, 23, 22, 21,
+                                               20, 19, 18, 17, 27, 28, 29, 30, 35, 34, 33, 32, 31, 45, 44, 43, 42, 47, 46, 39, 38, 37, 36,
+                                               41, 40, 54, 53, 52, 51, 50, 49, 48, 59, 58, 57, 56, 55, 64, 63, 62, 61, 60, 67, 66, 65};
+    double shift = 0;
+    for (size_t l = 17; l < 68; ++l) shift += offsets[l].x() / 51;
+    for (Eigen::Vector3d& o : offsets) o.x() -= shift;
+    const std::vector<Eigen::Vector3d> sided = offsets;
+    for (size_t l = 0; l < 68; ++l) {
+        const Eigen::Vector3d& other = sided[static_cast<size_t>(mirror[l])];
+        offsets[l] = 0.5 * (sided[l] + Eigen::Vector3d(-other.x(), other.y(), other.z()));
+    }
+}
+
+// Where dlib puts each point against its landmark vertex on the true faces of a draw of
+// `offset_persons` other persons (seed 4049), in the model's coordinates: for each point the 3D
+// offset whose projections through the true cameras lie nearest dlib's points, by least squares
+// over the views (their yaw and pitch make the depth seen; the jaw's only within 20 degrees of
+// frontal, where the contour does not slide far).
+std::vector<Eigen::Vector3d> learned_offsets(const Model& model, const std::vector<Eigen::Matrix3Xf>& skins, const Options& options) {
+    Options learning_options = options;
+    learning_options.persons = options.offset_persons;
+    const PhotoSet set = make_photo_set(model, skins, learning_options, 4049, "");
+    std::printf("offset draw: %zu images of %d persons (seed 4049), dlib found %d faces\n", set.samples.size(), options.offset_persons,
+                set.found);
+    const std::vector<int>& landmarks = model.landmarks.at("ibug68");
+    std::vector<Eigen::Matrix3d> normal(68, Eigen::Matrix3d::Zero());
+    std::vector<Eigen::Vector3d> rhs(68, Eigen::Vector3d::Zero());
+    double before = 0, after = 0;
+    int terms = 0;
+    for (const Sample& s : set.samples) {
+        if (!s.found) continue;
+        const Eigen::VectorXd shape = set.cohort.data.shape(s.person, s.expression);
+        for (size_t l = 0; l < 68; ++l) {
+            if (l < 17 && std::abs(s.view.yaw) > 20) continue;
+            const Eigen::Vector3d X = shape.segment<3>(3 * static_cast<Eigen::Index>(landmarks[l]));
+            const Eigen::Matrix<double, 2, 3> A = s.camera.jacobian(X) / s.camera.scale;  // mm on the face
+            const Eigen::Vector2d d = (s.points.col(static_cast<Eigen::Index>(l)) - s.camera.project(X)) / s.camera.scale;
+            normal[l] += A.transpose() * A;
+            rhs[l] += A.transpose() * d;
+        }
+    }
+    std::vector<Eigen::Vector3d> offsets(68);
+    for (size_t l = 0; l < 68; ++l)  // a light ridge keeps the depth of points seen from near the front
+        offsets[l] = (normal[l] + 1e-2 * normal[l].trace() / 3 * Eigen::Matrix3d::Identity()).ldlt().solve(rhs[l]);
+    symmetrise_offsets(offsets);
+    for (const Sample& s : set.samples) {
+        if (!s.found) continue;
+        const Eigen::VectorXd shape = set.cohort.data.shape(s.person, s.expression);
+        for (size_t l = 17; l < 68; ++l, ++terms) {
+            const Eigen::Vector3d X = shape.segment<3>(3 * static_cast<Eigen::Index>(landmarks[l]));
+            const Eigen::Vector2d p = s.points.col(static_cast<Eigen::Index>(l));
+            before += (p - s.camera.project(X)).squaredNorm() / (s.camera.scale * s.camera.scale);
+            after += (p - s.camera.project(X + offsets[l])).squaredNorm() / (s.camera.scale * s.camera.scale);
+        }
+    }
+    std::printf("offsets learned: dlib's points 17-67 from the true faces' landmarks, RMS %.2f mm -> %.2f mm with the offsets\n",
+                std::sqrt(before / std::max(1, terms)), std::sqrt(after / std::max(1, terms)));
+    // The jaw's offsets are printed but left at zero, as ibug68_detector_offsets() leaves them.
+    std::printf("offsets (mm, x right, y up, z out of the face; vertex: x y z):\n");
+    for (size_t l = 0; l < 68; ++l)
+        std::printf("    {%d, %.2f, %.2f, %.2f},%s", landmarks[l], offsets[l].x(), offsets[l].y(), offsets[l].z(), l % 3 == 2 ? "\n" : "");
+    std::printf("\n");
+    for (size_t l = 0; l < 17; ++l) offsets[l].setZero();
+    return offsets;
 }
 
 // dlib's points on a draw of `correction_persons` other persons (seed 4049) against the model's
@@ -761,7 +876,9 @@ int main(int argc, char** argv) {
                 spread.rms_mm / std::sqrt(static_cast<double>(model.vertex_count())));
 
     const DetectorCorrection correction = options.correction_persons > 0 ? learned_correction(model, skins, options) : DetectorCorrection{};
-    if (options.real_photos) return real_photo_table(model, options, correction);
+    const std::vector<Eigen::Vector3d> offsets =
+        options.offset_persons > 0 ? learned_offsets(model, skins, options) : std::vector<Eigen::Vector3d>{};
+    if (options.real_photos) return real_photo_table(model, options, correction, offsets);
     if (options.close_up_mm > 0) {
         const PhotoSet close = make_photo_set(model, skins, options, 2027, options.save);
         print_camera_table(model, close, face_vertices, options);
@@ -780,6 +897,7 @@ int main(int argc, char** argv) {
     }
     print_mean_neutral_error(model, test, face_vertices);
     if (!correction.empty()) print_corrected(model, test, face_vertices, correction, options);
+    if (!offsets.empty()) print_offset_scores(model, test, face_vertices, offsets);
     if (!options.skip_variants) print_variants(model, test, face_vertices, learned, options);
     std::printf("\nmisread at levels 3-4 (truth -> read: count), per variant and weight:\n");
     for (const std::string& line : g_confusions) std::printf("%s\n", line.c_str());

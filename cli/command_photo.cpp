@@ -257,7 +257,8 @@ void register_fit_landmarks(CLI::App& app, Action& run) {
                   "doubled the fitted face's error)");
     cmd->add_flag("--exact-points", o->exact_points,
                   "The points are the model's own landmark vertices projected, within a pixel (synthetic data): light priors, every "
-                  "point alike (a detector's or a hand's points need the defaults)");
+                  "point alike and on its vertex (a detector's or a hand's points need the defaults, which place dlib's points "
+                  "where dlib puts them against the vertices)");
     cmd->add_option("--camera", o->camera,
                     "auto (the default: a pinhole where it draws the points clearly closer than the orthographic camera, as for a "
                     "face near the lens), orthographic (the paper's) or pinhole")

@@ -347,7 +347,8 @@ void bind_model_files(py::class_<Model, ModelPtr>& model_class) {
 method: "prop2" (the default: the expression's prior pulls towards apathy) or "prop1" (the default
 with exact_points). The priors suit a detector's points (dlib's, or a hand's in iBUG's convention); exact_points=True
 is for synthetic points that are the model's own landmark vertices projected: light priors, every
-point alike. camera: "auto" (the default: the pinhole where it draws the points clearly closer than the
+point alike and on its vertex (without it, on the built-in face, each point is placed where dlib puts
+it against its vertex). camera: "auto" (the default: the pinhole where it draws the points clearly closer than the
 orthographic camera, as for a face near the lens), "orthographic" or "pinhole"; focal_px > 0 gives the
 pinhole's focal length; image_size (width, height) keeps an estimated focal length to a field of view of
 at most 90 degrees across the photo's longer side. Returns a LandmarkFit: camera (rotation, scale, translation, distance, focal_px, yaw_pitch_roll, project),

@@ -4,6 +4,7 @@ find_package(nlohmann_json 3 REQUIRED)
 apathy_layer(photo
   src/face_detection.cpp
   src/landmark_fit.cpp
+  src/detector_offsets.cpp
   src/landmark_overlay.cpp
   src/photo_camera.cpp
   src/photo_texture.cpp

@@ -122,6 +122,7 @@ LandmarkFitOptions exact_point_options() {
     options.person_prior_weight = 3;
     options.expression_prior_weight = 3;
     options.equal_spreads = true;
+    options.detector_offsets = false;
     return options;
 }
 
@@ -150,6 +151,21 @@ std::vector<double> point_spreads(const LandmarkFitOptions& o, size_t landmark_c
     return spread;
 }
 
+// The options' point offsets, checked; the detector's for a model that has them; else zeros.
+std::vector<Eigen::Vector3d> point_offsets(const Model& m, const LandmarkFitOptions& o, size_t landmark_count) {
+    if (o.point_offsets.empty()) {
+        std::vector<Eigen::Vector3d> detector =
+            o.detector_offsets ? ibug68_detector_offsets(m, o.landmark_set) : std::vector<Eigen::Vector3d>{};
+        return detector.size() == landmark_count ? detector : std::vector<Eigen::Vector3d>(landmark_count, Eigen::Vector3d::Zero());
+    }
+    if (o.point_offsets.size() != landmark_count)
+        throw InputError(std::to_string(o.point_offsets.size()) + " point offsets given for " + std::to_string(landmark_count) +
+                         " landmarks");
+    if (std::any_of(o.point_offsets.begin(), o.point_offsets.end(), [](const Eigen::Vector3d& d) { return !d.allFinite(); }))
+        throw InputError("a point offset is not a finite number");
+    return o.point_offsets;
+}
+
 // The vertices a fit reads: the landmarks and every contour candidate, each once.
 std::vector<int> active_vertices(const std::vector<int>& landmarks, const std::vector<std::vector<int>>& candidates) {
     std::vector<int> active = landmarks;
@@ -162,25 +178,27 @@ std::vector<int> active_vertices(const std::vector<int>& landmarks, const std::v
 // With the camera fixed the projected landmarks are linear in the core coefficients k for the
 // orthographic camera, and for the pinhole nearly so about the current shape (its Jacobian J at
 // each point): B k + offset, so the data term is |B k - y|^2 with H = B^T B (each point's rows
-// over its spread). Alternation re-linearises at every round.
+// over its spread). A point's offset from its vertex moves it by a constant. Alternation
+// re-linearises at every round.
 struct LinearisedPoints {
     Eigen::MatrixXd B, H;
     Eigen::VectorXd y;
     void at(const PhotoCamera& camera, const std::vector<int>& vertices, const VertexRows& rows, const Eigen::VectorXd& current,
-            const Eigen::Matrix2Xd& points, const std::vector<double>& spread) {
+            const Eigen::Matrix2Xd& points, const std::vector<double>& spread, const std::vector<Eigen::Vector3d>& point_offsets) {
         const Eigen::Index n = points.cols(), r = rows.basis.cols();
         B.resize(2 * n, r), H.resize(r, r), y.resize(2 * n);
         Eigen::MatrixXd J(2, 3);  // dynamic, element by element: GCC 12 misreads a fixed 2x3's AVX-512 copy
         for (Eigen::Index i = 0; i < n; ++i) {
             const int vertex = vertices[static_cast<size_t>(i)];
             const Eigen::Index s = 3 * rows.slot_of[static_cast<size_t>(vertex)];
-            const Eigen::Vector3d x = rows.position(vertex, current);
+            const Eigen::Vector3d& shift = point_offsets[static_cast<size_t>(i)];
+            const Eigen::Vector3d x = rows.position(vertex, current) + shift;
             const Eigen::Matrix<double, 2, 3> jacobian = camera.jacobian(x);
             for (int a = 0; a < 2; ++a)
                 for (int b = 0; b < 3; ++b) J(a, b) = jacobian(a, b);
             const Eigen::Vector2d offset = camera.project(x) - J * x;
             B.middleRows(2 * i, 2).noalias() = J * rows.basis.middleRows(s, 3);
-            y.segment<2>(2 * i) = points.col(i) - J * rows.mean.segment<3>(s) - offset;
+            y.segment<2>(2 * i) = points.col(i) - J * (rows.mean.segment<3>(s) + shift) - offset;
             B.middleRows(2 * i, 2) /= spread[static_cast<size_t>(i)];
             y.segment<2>(2 * i) /= spread[static_cast<size_t>(i)];
         }
@@ -209,6 +227,7 @@ struct LandmarkProblem {
     const LandmarkFitOptions& o;
     const std::vector<int>& landmarks;
     std::vector<double> spread;
+    std::vector<Eigen::Vector3d> offsets;
     std::vector<std::vector<int>> candidates;
     VertexRows rows;
     double training_shapes;
@@ -219,13 +238,15 @@ struct LandmarkProblem {
           o(options),
           landmarks(landmarks_of_points(model, p, options)),
           spread(point_spreads(options, landmarks.size())),
+          offsets(point_offsets(model, options, landmarks.size())),
           candidates(options.slide_contour ? contour_candidates(model, landmarks) : std::vector<std::vector<int>>{}),
           rows(model, active_vertices(landmarks, candidates)),
           training_shapes(static_cast<double>(std::max(1, model.person_count() * model.expression_count()))) {}
 
     Eigen::Matrix3Xd positions(const std::vector<int>& vertices, const Eigen::VectorXd& current) const {
         Eigen::Matrix3Xd X(3, points.cols());
-        for (Eigen::Index i = 0; i < points.cols(); ++i) X.col(i) = rows.position(vertices[static_cast<size_t>(i)], current);
+        for (Eigen::Index i = 0; i < points.cols(); ++i)
+            X.col(i) = rows.position(vertices[static_cast<size_t>(i)], current) + offsets[static_cast<size_t>(i)];
         return X;
     }
     double rms_error(const LandmarkFit& fit, const Eigen::VectorXd& current) const {
@@ -265,7 +286,7 @@ LandmarkFit LandmarkProblem::alternate(bool pinhole) const {
     update_camera(fit, current, pinhole);
     LinearisedPoints linear;
     for (fit.iterations = 1; fit.iterations <= o.max_iterations; ++fit.iterations) {
-        linear.at(fit.camera, fit.vertices, rows, current, points, spread);
+        linear.at(fit.camera, fit.vertices, rows, current, points, spread, offsets);
         const Eigen::VectorXd g = linear.B.transpose() * linear.y;
         FitOptions unread;  // read once, at the best iterate
         unread.reading = FitReading::none;
@@ -290,7 +311,7 @@ void LandmarkProblem::read(LandmarkFit& fit) const {
     } else if ((o.reading == LandmarkReading::points || o.reading == LandmarkReading::line_from_coordinates) && m.star().available) {
         const Eigen::VectorXd current = rows.positions(core_kron(fit.shape.u2, fit.shape.u3));
         LinearisedPoints linear;
-        linear.at(fit.camera, fit.vertices, rows, current, points, spread);
+        linear.at(fit.camera, fit.vertices, rows, current, points, spread, offsets);
         const Eigen::VectorXd g = linear.B.transpose() * linear.y;
         const PersonPrior prior = person_prior(m, prior_scale(linear, o.person_prior_weight));
         const int line = o.reading == LandmarkReading::line_from_coordinates ? read_star(m.star(), fit.shape.u3).line : -1;

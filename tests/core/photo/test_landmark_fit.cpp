@@ -4,6 +4,7 @@
 #include "apathy/landmark_fit.hpp"
 #include "apathy/pts.hpp"
 #include "apathy/random.hpp"
+#include "fixtures.hpp"
 
 #include <doctest/doctest.h>
 #include <Eigen/Geometry>
@@ -134,6 +135,81 @@ TEST_CASE("a cohort face seen by a known camera (yaw -40..40 degrees) with 1 px 
     }
 }
 
+// A planted convention: a detector that puts each group of points a known distance from the
+// model's landmark vertices (brows below them, eyes and nose above, the lips in front), as dlib's
+// points lie from the built-in model's (docs/PHOTO_BENCHMARK.md). Given those offsets, the fit
+// must do as well as on the vertices themselves; without them it must not.
+TEST_CASE("point offsets: points a known distance from their vertices fit as well as the vertices, given the offsets") {
+    const Setup& s = setup();
+    const Model& m = s.model;
+    const Eigen::VectorXd truth = s.cohort.data.shape(3, m.expression_index("happiness_3"));
+    const PhotoCamera camera = PhotoCamera::from_angles(20, 5, -3, 2.0, {320, 260});
+    std::vector<Eigen::Vector3d> offsets;
+    for (const auto& [count, offset] : std::vector<std::pair<int, Eigen::Vector3d>>{
+             {17, {0, -1, 0}}, {10, {0, -3, 0}}, {9, {0, 3, 0}}, {12, {0, 2.5, 0}}, {20, {0, 1.5, 1}}})
+        offsets.insert(offsets.end(), static_cast<size_t>(count), offset);
+    const std::vector<int>& landmarks = m.landmarks.at("ibug68");
+    Random rng(11);
+    Eigen::Matrix2Xd on_vertices(2, 68), off_vertices(2, 68);
+    for (int i = 0; i < 68; ++i) {
+        const Eigen::Vector3d X = truth.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)]));
+        const Eigen::Vector2d noise = 0.5 * Eigen::Vector2d(rng.normal(), rng.normal());
+        on_vertices.col(i) = camera.project(X) + noise;
+        off_vertices.col(i) = camera.project(X + offsets[static_cast<size_t>(i)]) + noise;
+    }
+    LandmarkFitOptions options = exact_point_options();
+    const LandmarkFit reference = fit_landmarks(m, on_vertices, options);
+    const LandmarkFit unaware = fit_landmarks(m, off_vertices, options);
+    options.point_offsets = offsets;
+    const LandmarkFit aware = fit_landmarks(m, off_vertices, options);
+    auto error = [&](const LandmarkFit& f) { return aligned_rms_mm(m.synthesize(f.shape.u2, f.shape.u3), truth); };
+    MESSAGE("on the vertices: " << error(reference) << " mm, " << reference.reprojection_error_px
+                                << " px; offset points given the offsets: " << error(aware) << " mm, " << aware.reprojection_error_px
+                                << " px; not given them: " << error(unaware) << " mm, " << unaware.reprojection_error_px << " px");
+    CHECK(aware.reprojection_error_px < 1.5 * reference.reprojection_error_px);
+    CHECK(error(aware) < 1.1 * error(reference));
+    CHECK(aware.shape.reading.emotion == "happiness");
+    CHECK(unaware.reprojection_error_px > 1.5 * aware.reprojection_error_px);
+    CHECK(error(unaware) > 1.25 * error(aware));
+}
+
+// The committed table (src/detector_offsets.cpp) is of the ICT Face Model's vertices: the
+// built-in face has them, the procedural cohort's landmark vertices are others.
+TEST_CASE("dlib's offsets: the built-in face has them, mirrored and zero on the jaw, and a default fit places the points there") {
+    const Model& builtin = apathy::testing::builtin_model();
+    const std::vector<Eigen::Vector3d> offsets = ibug68_detector_offsets(builtin);
+    REQUIRE(offsets.size() == 68);
+    CHECK(ibug68_detector_offsets(setup().model).empty());
+    for (int i = 0; i < 17; ++i) CHECK(offsets[static_cast<size_t>(i)].norm() == 0);
+    // Mirrored pairs (the eyes' outer corners, the mouth's corners, the brows' inner ends): x negated.
+    for (const auto& [a, b] : std::vector<std::pair<int, int>>{{36, 45}, {48, 54}, {21, 22}, {31, 35}}) {
+        CHECK(offsets[static_cast<size_t>(a)].x() == doctest::Approx(-offsets[static_cast<size_t>(b)].x()));
+        CHECK(offsets[static_cast<size_t>(a)].y() == doctest::Approx(offsets[static_cast<size_t>(b)].y()));
+    }
+    double brows_y = 0, eyes_y = 0;  // as the correspondence table has them: brows below, eyes above
+    for (int i = 17; i < 27; ++i) brows_y += offsets[static_cast<size_t>(i)].y() / 10;
+    for (int i = 36; i < 48; ++i) eyes_y += offsets[static_cast<size_t>(i)].y() / 12;
+    CHECK(brows_y < -1);
+    CHECK(eyes_y > 1);
+
+    // Points where dlib would put them on a training person's face: the default fit explains them.
+    const Eigen::VectorXd truth =
+        builtin.synthesize(builtin.person_coefficients(3), builtin.expression_coefficients(builtin.expression_index("happiness_3")));
+    const PhotoCamera camera = PhotoCamera::from_angles(-15, 5, 0, 1.5, {240, 240});
+    const std::vector<int>& landmarks = builtin.landmarks.at("ibug68");
+    Eigen::Matrix2Xd points(2, 68);
+    for (int i = 0; i < 68; ++i)
+        points.col(i) = camera.project(truth.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)])) +
+                                       offsets[static_cast<size_t>(i)]);
+    const LandmarkFit placed = fit_landmarks(builtin, points);
+    LandmarkFitOptions on_vertices;
+    on_vertices.detector_offsets = false;
+    const LandmarkFit unplaced = fit_landmarks(builtin, points, on_vertices);
+    MESSAGE("reprojection with dlib's offsets " << placed.reprojection_error_px << " px, on the vertices " << unplaced.reprojection_error_px
+                                                << " px");
+    CHECK(placed.reprojection_error_px < 0.7 * unplaced.reprojection_error_px);
+}
+
 TEST_CASE("landmark fit: wrong point counts, missing landmark sets and non-finite points are input errors") {
     const Model& m = setup().model;
     CHECK_THROWS_AS(fit_landmarks(m, Eigen::Matrix2Xd::Zero(2, 5)), InputError);
@@ -149,6 +225,12 @@ TEST_CASE("landmark fit: wrong point counts, missing landmark sets and non-finit
     options.point_spread.assign(68, 1.0);
     options.point_spread[9] = 0;
     CHECK_THROWS_WITH_AS(fit_landmarks(m, Eigen::Matrix2Xd::Zero(2, 68), options), "a point spread is not a positive number", InputError);
+    options.point_spread.clear();
+    options.point_offsets.assign(67, Eigen::Vector3d::Zero());
+    CHECK_THROWS_WITH_AS(fit_landmarks(m, Eigen::Matrix2Xd::Zero(2, 68), options), "67 point offsets given for 68 landmarks", InputError);
+    options.point_offsets.assign(68, Eigen::Vector3d::Zero());
+    options.point_offsets[5].y() = std::nan("");
+    CHECK_THROWS_WITH_AS(fit_landmarks(m, Eigen::Matrix2Xd::Zero(2, 68), options), "a point offset is not a finite number", InputError);
 }
 
 TEST_CASE("fit-landmarks results round-trip through RESULT.json") {

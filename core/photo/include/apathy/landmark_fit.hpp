@@ -51,6 +51,16 @@ struct LandmarkFitOptions {
     /// its points alike.
     std::vector<double> point_spread;
     bool equal_spreads = false;
+    /// Where each point lies from its landmark vertex, in the model's coordinates (mm; it turns
+    /// with the head): a detector whose convention puts a point 2 mm below the model's vertex
+    /// gives (0, -2, 0) for it. Empty: ibug68_detector_offsets() where `detector_offsets` and the
+    /// model has them, else every point on its vertex.
+    std::vector<Eigen::Vector3d> point_offsets;
+    /// The points are dlib's (or another iBUG detector's): on a model with the ICT Face Model's
+    /// landmark vertices (the built-in face, `import ict`) each is placed where dlib puts it. On
+    /// the photo benchmark this read levels 3-4 right 62% and 61% (on the vertices: 62% and 52%)
+    /// and on the labelled real photos 40 of 46 smiles (38) (docs/PHOTO_BENCHMARK.md).
+    bool detector_offsets = true;
     PersonAnchor anchor = PersonAnchor::prior;
     CameraModel camera = CameraModel::automatic;
     /// The pinhole's focal length in pixels when known (> 0: the pinhole, at this focal length).
@@ -68,7 +78,7 @@ struct LandmarkFitOptions {
 
 /// Options for points that are the model's own landmark vertices projected with about a pixel of
 /// noise (synthetic data): prop1 with light priors, as 3 gave the least shape error on held-out
-/// procedural cohort faces at 1 px noise, and every point alike. A detector's points need the
+/// procedural cohort faces at 1 px noise, every point alike and on its vertex. A detector's points need the
 /// defaults.
 LandmarkFitOptions exact_point_options();
 
@@ -77,6 +87,12 @@ LandmarkFitOptions exact_point_options();
 /// persons (docs/PHOTO_BENCHMARK.md). The jaw line has no fixed place on the skin and the brows'
 /// points sit on hair, so they count for less than the eye corners and the lips.
 std::vector<double> ibug68_detector_spread();
+
+/// Where dlib's 68 points lie from the model's `landmark_set` vertices when those are the ICT Face
+/// Model's (the built-in face and `import ict` models), in the model's coordinates (mm, x right, y
+/// up, z out of the face): measured on the photo benchmark's renders of persons the model was not
+/// trained on (src/detector_offsets.cpp). Empty for any other landmark vertices.
+std::vector<Eigen::Vector3d> ibug68_detector_offsets(const Model& model, const std::string& landmark_set = "ibug68");
 
 struct LandmarkFit {
     PhotoCamera camera;
