@@ -340,6 +340,7 @@ LandmarkFit fit_landmarks(const Model& m, const Eigen::Matrix2Xd& points, const 
         if (close.camera.perspective() && close.reprojection_error_px < (1 - o.pinhole_gain) * orthographic_error) fit = std::move(close);
         fit.orthographic_error_px = orthographic_error;
     }
+    fit.point_offsets = problem.offsets;
     problem.read(fit);
     return fit;
 }

@@ -36,8 +36,9 @@ Figure landmark_fit_overlay(const Model& m, const LandmarkFit& fit, const Eigen:
             f.circle(p.x(), p.y(), 0.8, mesh);
         }
     for (Eigen::Index i = 0; i < points.cols(); ++i) f.circle(points(0, i), points(1, i), 1.6 * dot, {40, 220, 60});
-    for (size_t i = 0; i < fit.vertices.size(); ++i) {
-        const Eigen::Vector2d p = fit.camera.project(vertex(fit.vertices[i]));
+    for (size_t i = 0; i < fit.vertices.size(); ++i) {  // the fitted points: each vertex plus its offset
+        const Eigen::Vector3d offset = i < fit.point_offsets.size() ? fit.point_offsets[i] : Eigen::Vector3d::Zero();
+        const Eigen::Vector2d p = fit.camera.project(vertex(fit.vertices[i]) + offset);
         f.circle(p.x(), p.y(), 1.0 * dot, {230, 30, 30});
     }
     return f;

@@ -208,6 +208,16 @@ TEST_CASE("dlib's offsets: the built-in face has them, mirrored and zero on the 
     MESSAGE("reprojection with dlib's offsets " << placed.reprojection_error_px << " px, on the vertices " << unplaced.reprojection_error_px
                                                 << " px");
     CHECK(placed.reprojection_error_px < 0.7 * unplaced.reprojection_error_px);
+    // The fit says which offsets it used: its fitted points are those vertices plus them.
+    REQUIRE(placed.point_offsets.size() == 68);
+    const Eigen::VectorXd fitted = builtin.synthesize(placed.shape.u2, placed.shape.u3);
+    double squared = 0;
+    for (int i = 0; i < 68; ++i) {
+        const Eigen::Vector3d X = fitted.segment<3>(3 * static_cast<Eigen::Index>(placed.vertices[static_cast<size_t>(i)]));
+        squared += (placed.camera.project(X + placed.point_offsets[static_cast<size_t>(i)]) - points.col(i)).squaredNorm();
+    }
+    CHECK(std::sqrt(squared / 68) == doctest::Approx(placed.reprojection_error_px).epsilon(1e-6));
+    CHECK(unplaced.point_offsets == std::vector<Eigen::Vector3d>(68, Eigen::Vector3d::Zero()));
 }
 
 TEST_CASE("landmark fit: wrong point counts, missing landmark sets and non-finite points are input errors") {

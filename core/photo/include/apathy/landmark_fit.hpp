@@ -96,8 +96,11 @@ std::vector<Eigen::Vector3d> ibug68_detector_offsets(const Model& model, const s
 
 struct LandmarkFit {
     PhotoCamera camera;
-    FitResult shape;                   ///< u2, u3, weights, nearest emotion and strength
-    std::vector<int> vertices;         ///< the vertex matched to each landmark at the end
+    FitResult shape;            ///< u2, u3, weights, nearest emotion and strength
+    std::vector<int> vertices;  ///< the vertex matched to each landmark at the end
+    /// Each landmark's offset from its vertex as fitted (model coordinates; zeros on the
+    /// vertices): the fitted point is the vertex plus this, which reprojection_error_px measures.
+    std::vector<Eigen::Vector3d> point_offsets;
     double reprojection_error_px = 0;  ///< RMS over landmarks
     /// `automatic`: the orthographic fit's error, whichever camera was kept (else 0).
     double orthographic_error_px = 0;
