@@ -373,6 +373,11 @@ nlohmann::json landmark_fit_document(const Model& m, const LandmarkFit& fit, con
                           {"farthest_training_person", fit.farthest_training_person},
                           {"unit", "the training persons' RMS distance of their apathy faces from the mean person's"}};
     j["landmark_vertices"] = fit.vertices;
+    // Where each point was placed from its vertex (mm, model coordinates): dlib's offsets by
+    // default on the built-in face, so the fitted points are landmark_vertices + these.
+    std::vector<std::vector<double>> offsets;
+    for (const Eigen::Vector3d& d : fit.point_offsets) offsets.push_back({d.x(), d.y(), d.z()});
+    j["point_offsets_mm"] = offsets;
     if (m.star().available && fit.shape.reading.line >= 0) add_reading_json(j, fit.shape.reading);
     if (!record.landmarks_from.empty()) j["landmarks_from"] = record.landmarks_from;
     if (record.detected) {

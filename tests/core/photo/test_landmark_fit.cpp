@@ -218,6 +218,9 @@ TEST_CASE("dlib's offsets: the built-in face has them, mirrored and zero on the 
     }
     CHECK(std::sqrt(squared / 68) == doctest::Approx(placed.reprojection_error_px).epsilon(1e-6));
     CHECK(unplaced.point_offsets == std::vector<Eigen::Vector3d>(68, Eigen::Vector3d::Zero()));
+    const nlohmann::json written = nlohmann::json::parse(landmark_fit_json(builtin, placed));
+    CHECK(written["point_offsets_mm"][21] ==
+          std::vector<double>{offsets[21].x(), offsets[21].y(), offsets[21].z()});  // the brow's inner end, below its vertex
 }
 
 TEST_CASE("landmark fit: wrong point counts, missing landmark sets and non-finite points are input errors") {
@@ -262,6 +265,9 @@ TEST_CASE("fit-landmarks results round-trip through RESULT.json") {
     CHECK(coordinates["clarity"] == "not measured");
     CHECK(coordinates["off_star"].is_null());
     CHECK(coordinates["nearest_lines"].size() == 1);
+    // The procedural cohort's landmarks have no detector offsets: every point on its vertex.
+    REQUIRE(coordinates["point_offsets_mm"].size() == 68);
+    CHECK(coordinates["point_offsets_mm"][40] == std::vector<double>{0, 0, 0});
     LandmarkFitOptions on_star;
     on_star.reading = LandmarkReading::points;
     const LandmarkFit star_fit = fit_landmarks(m, observe(m, s.cohort.data.shape(3, 0), camera, 0.5, 3), on_star);
