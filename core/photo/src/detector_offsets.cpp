@@ -16,9 +16,9 @@ struct VertexOffset {
 // points"), as printed: 574 renders of 12 persons the built-in model was not trained on (seed
 // 4049), each point's offset by least squares over the views, mirrored pairs averaged. The jaw's
 // are zero: on the renders dlib puts those points on the silhouette of a bald head against a bare
-// wall, 12-18 mm in front of the vertices; on photographs the outline of the jaw is another thing
-// (hair, collars, shadow), and with the renders' jaw offsets the labelled real photos read 35 of 46
-// smiles against 40 without them.
+// wall, up to 18 mm in front of the vertices at the jaw's sides; on photographs the outline of the
+// jaw is another thing (hair, collars, shadow), and with the renders' jaw offsets the labelled
+// real photos read 35 of 46 smiles against 40 without them.
 constexpr std::array<VertexOffset, 68> kIctDlibOffsets = {{
     // jaw 0-16: zero (see above)
     {1225, 0.00, 0.00, 0.00},

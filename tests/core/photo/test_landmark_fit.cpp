@@ -67,6 +67,16 @@ double aligned_rms_mm(const Eigen::VectorXd& shape, const Eigen::VectorXd& truth
     return std::sqrt((moved - b).squaredNorm() / static_cast<double>(n));
 }
 
+// Each vertex plus its offset, through the camera: where a detector with those offsets puts the points.
+Eigen::Matrix2Xd offset_points(const PhotoCamera& camera, const Eigen::VectorXd& shape, const std::vector<int>& vertices,
+                               const std::vector<Eigen::Vector3d>& offsets) {
+    Eigen::Matrix2Xd points(2, static_cast<Eigen::Index>(vertices.size()));
+    for (size_t i = 0; i < vertices.size(); ++i)
+        points.col(static_cast<Eigen::Index>(i)) =
+            camera.project(shape.segment<3>(3 * static_cast<Eigen::Index>(vertices[i])) + offsets[i]);
+    return points;
+}
+
 }  // namespace
 
 TEST_CASE("scaled-orthographic camera from exact correspondences is recovered exactly") {
@@ -150,13 +160,11 @@ TEST_CASE("point offsets: points a known distance from their vertices fit as wel
         offsets.insert(offsets.end(), static_cast<size_t>(count), offset);
     const std::vector<int>& landmarks = m.landmarks.at("ibug68");
     Random rng(11);
-    Eigen::Matrix2Xd on_vertices(2, 68), off_vertices(2, 68);
-    for (int i = 0; i < 68; ++i) {
-        const Eigen::Vector3d X = truth.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)]));
-        const Eigen::Vector2d noise = 0.5 * Eigen::Vector2d(rng.normal(), rng.normal());
-        on_vertices.col(i) = camera.project(X) + noise;
-        off_vertices.col(i) = camera.project(X + offsets[static_cast<size_t>(i)]) + noise;
-    }
+    Eigen::Matrix2Xd noise(2, 68);
+    for (int i = 0; i < 68; ++i) noise.col(i) = 0.5 * Eigen::Vector2d(rng.normal(), rng.normal());
+    const Eigen::Matrix2Xd on_vertices =
+        offset_points(camera, truth, landmarks, std::vector<Eigen::Vector3d>(68, Eigen::Vector3d::Zero())) + noise;
+    const Eigen::Matrix2Xd off_vertices = offset_points(camera, truth, landmarks, offsets) + noise;
     LandmarkFitOptions options = exact_point_options();
     const LandmarkFit reference = fit_landmarks(m, on_vertices, options);
     const LandmarkFit unaware = fit_landmarks(m, off_vertices, options);
@@ -196,11 +204,7 @@ TEST_CASE("dlib's offsets: the built-in face has them, mirrored and zero on the 
     const Eigen::VectorXd truth =
         builtin.synthesize(builtin.person_coefficients(3), builtin.expression_coefficients(builtin.expression_index("happiness_3")));
     const PhotoCamera camera = PhotoCamera::from_angles(-15, 5, 0, 1.5, {240, 240});
-    const std::vector<int>& landmarks = builtin.landmarks.at("ibug68");
-    Eigen::Matrix2Xd points(2, 68);
-    for (int i = 0; i < 68; ++i)
-        points.col(i) = camera.project(truth.segment<3>(3 * static_cast<Eigen::Index>(landmarks[static_cast<size_t>(i)])) +
-                                       offsets[static_cast<size_t>(i)]);
+    const Eigen::Matrix2Xd points = offset_points(camera, truth, builtin.landmarks.at("ibug68"), offsets);
     const LandmarkFit placed = fit_landmarks(builtin, points);
     LandmarkFitOptions on_vertices;
     on_vertices.detector_offsets = false;
@@ -210,13 +214,9 @@ TEST_CASE("dlib's offsets: the built-in face has them, mirrored and zero on the 
     CHECK(placed.reprojection_error_px < 0.7 * unplaced.reprojection_error_px);
     // The fit says which offsets it used: its fitted points are those vertices plus them.
     REQUIRE(placed.point_offsets.size() == 68);
-    const Eigen::VectorXd fitted = builtin.synthesize(placed.shape.u2, placed.shape.u3);
-    double squared = 0;
-    for (int i = 0; i < 68; ++i) {
-        const Eigen::Vector3d X = fitted.segment<3>(3 * static_cast<Eigen::Index>(placed.vertices[static_cast<size_t>(i)]));
-        squared += (placed.camera.project(X + placed.point_offsets[static_cast<size_t>(i)]) - points.col(i)).squaredNorm();
-    }
-    CHECK(std::sqrt(squared / 68) == doctest::Approx(placed.reprojection_error_px).epsilon(1e-6));
+    const Eigen::Matrix2Xd fitted_points =
+        offset_points(placed.camera, builtin.synthesize(placed.shape.u2, placed.shape.u3), placed.vertices, placed.point_offsets);
+    CHECK(std::sqrt((fitted_points - points).squaredNorm() / 68) == doctest::Approx(placed.reprojection_error_px).epsilon(1e-6));
     CHECK(unplaced.point_offsets == std::vector<Eigen::Vector3d>(68, Eigen::Vector3d::Zero()));
     const nlohmann::json written = nlohmann::json::parse(landmark_fit_json(builtin, placed));
     CHECK(written["point_offsets_mm"][21] ==
